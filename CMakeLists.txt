@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.25)
+project(adit VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ADIT_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(ADIT_BUILD_TESTS "Build the tests" ON)
+if(ADIT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Warnings stay private to our targets.
+add_library(adit_warnings INTERFACE)
+target_compile_options(adit_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
+
+# ---- dependencies, each found once -------------------------------------------------------
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# Bullet: Debian ships a double-precision build next to the float one. We use only the
+# float64 libraries and define BT_USE_DOUBLE_PRECISION everywhere Bullet headers are seen.
+find_library(BULLET_DYNAMICS_F64 BulletDynamics-float64 REQUIRED)
+find_library(BULLET_COLLISION_F64 BulletCollision-float64 REQUIRED)
+find_library(BULLET_LINEARMATH_F64 LinearMath-float64 REQUIRED)
+find_path(BULLET_INCLUDE_DIR btBulletDynamicsCommon.h PATH_SUFFIXES bullet REQUIRED)
+add_library(bullet_f64 INTERFACE)
+target_include_directories(bullet_f64 SYSTEM INTERFACE ${BULLET_INCLUDE_DIR})
+target_compile_definitions(bullet_f64 INTERFACE BT_USE_DOUBLE_PRECISION)
+target_link_libraries(bullet_f64 INTERFACE ${BULLET_DYNAMICS_F64} ${BULLET_COLLISION_F64} ${BULLET_LINEARMATH_F64})
+
+find_package(assimp REQUIRED)
+
+# Lua 5.4 built as C++ (Debian's liblua5.4-c++): lua_error unwinds C++ frames properly.
+find_library(LUA54_CXX lua5.4-c++ REQUIRED)
+find_path(LUA54_INCLUDE_DIR lua.hpp PATH_SUFFIXES lua5.4 REQUIRED)
+add_library(lua54 INTERFACE)
+target_include_directories(lua54 SYSTEM INTERFACE ${LUA54_INCLUDE_DIR})
+target_link_libraries(lua54 INTERFACE ${LUA54_CXX})
+
+find_package(nlohmann_json 3 REQUIRED)
+
+# ---- our targets: the layering is the link graph -----------------------------------------
+add_subdirectory(autonomy)   # Eigen only (later OctoMap, OMPL, FCL); nothing of ours
+add_subdirectory(engine)     # Bullet, assimp, Eigen; nothing of Lua or the autonomy
+add_subdirectory(scripting)  # Lua -> plain *Def structs of the engine
+add_subdirectory(cli)        # wires them together
+add_subdirectory(bench)
+
+if(ADIT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,16 @@
+# The runner (mission executor, monitors, report files) is a library so tests can drive it.
+add_library(adit_cli STATIC
+  src/mission.cpp
+  src/monitors.cpp
+  src/simulation.cpp
+  src/report.cpp
+  src/commands.cpp
+)
+target_include_directories(adit_cli PUBLIC include)
+target_link_libraries(adit_cli PUBLIC adit_scripting adit_engine adit_autonomy
+                               PRIVATE nlohmann_json::nlohmann_json adit_warnings)
+target_compile_definitions(adit_cli PRIVATE ADIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(adit src/main.cpp)
+target_link_libraries(adit PRIVATE adit_cli adit_warnings)
+set_target_properties(adit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

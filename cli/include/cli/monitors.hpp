@@ -1,0 +1,51 @@
+#pragma once
+// Ground-truth monitors: metrics of the run and the scenario's expectations. The autonomy
+// never sees any of this.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli/mission.hpp"
+#include "engine/world.hpp"
+#include "scripting/scenario_def.hpp"
+
+namespace adit {
+
+struct ExpectationResult {
+  std::string name;
+  bool passed = false;
+  std::string expected;
+  std::string actual;
+};
+
+struct RunMetrics {
+  int collisions = 0;
+  std::optional<double> min_separation_to_people_m;
+  std::vector<std::string> mission_states;
+  double battery_used_pct = 0.0;
+  std::optional<double> distance_from_start_at_land_m;
+  std::optional<Eigen::Vector3d> max_drift_m;  // from the hold point, over all holds
+  double max_speed_mps = 0.0;
+};
+
+class Monitors {
+ public:
+  explicit Monitors(const ScenarioDef& def);
+  void update(const World& world, const MissionExecutor& mission);
+  // completed: the mission ran to its end.
+  std::vector<ExpectationResult> finish(const World& world, const MissionExecutor& mission, bool completed);
+  const RunMetrics& metrics() const { return m_; }
+
+ private:
+  double signal(Signal s, const World& w) const;
+  const ScenarioDef& def_;
+  RunMetrics m_;
+  Eigen::Vector3d drift_ = Eigen::Vector3d::Zero();
+  double drift_xy_ = 0.0;
+  bool held_ = false;
+  std::vector<int> state_;      // per expectation: 0 undecided, 1 decided pass, -1 decided fail
+  std::vector<double> witness_;  // value at the deciding moment (or worst so far)
+  std::vector<double> when_;
+};
+
+}  // namespace adit

@@ -1,0 +1,48 @@
+#pragma once
+// The lockstep loop: world physics at its fixed step, flight controller and mission at
+// their rates, monitors over ground truth. Wires engine, autonomy and scripting together.
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "autonomy/flight_controller.hpp"
+#include "cli/monitors.hpp"
+#include "scripting/scenario_def.hpp"
+
+namespace adit {
+
+struct TrajectoryRow {
+  double t_s;
+  Eigen::Vector3d p_true, p_est, p_sp;
+  Eigen::Quaterniond q_true, q_est;
+  double yaw_sp;
+};
+
+struct RunResult {
+  std::string verdict;     // "pass" | "fail" | "error"
+  std::string end_reason;
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+  std::uint64_t state_hash = 0;
+  RunMetrics metrics;
+  std::vector<ExpectationResult> expectations;
+  std::vector<ContactEvent> contacts;
+  std::vector<TrajectoryRow> trajectory;
+};
+
+struct RunOptions {
+  std::uint64_t seed = 1;
+  double trajectory_rate_hz = 100.0;
+  // Called about every `progress_every_s` of wall time with (sim time, duration, wall time).
+  std::function<void(double, double, double)> progress;
+  double progress_every_s = 1.0;
+};
+
+// The airframe configuration the flight controller is set up with, from the vehicle file.
+autonomy::AirframeDef airframeFor(const VehicleDef& v);
+
+RunResult runScenario(const ScenarioDef& def, const RunOptions& opt);
+
+}  // namespace adit

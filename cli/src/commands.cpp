@@ -1,0 +1,153 @@
+#include "cli/commands.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+
+#include "cli/report.hpp"
+#include "engine/errors.hpp"
+#include "engine/state_hash.hpp"
+#include "scripting/scenario_def.hpp"
+#include "scripting/table_reader.hpp"
+
+namespace adit {
+namespace {
+
+const char* const kUsage =
+    "usage:\n"
+    "  adit run SCENARIO.lua [--seed N] [--set key=value]... [--out DIR] [--quiet]\n"
+    "  adit check SCENARIO.lua [--set key=value]...\n"
+    "\n"
+    "exit codes: 0 every expectation held, 1 an expectation failed, 2 bad input, 3 internal error\n";
+
+struct Args {
+  std::string scenario;
+  std::uint64_t seed = 1;
+  Overrides sets;
+  std::string out;
+  bool quiet = false;
+};
+
+std::uint64_t parseSeed(const std::string& s) {
+  if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 19)
+    throw InputError("--seed " + s + ": expected a non-negative integer");
+  return std::stoull(s);
+}
+
+Args parseArgs(const std::vector<std::string>& a, bool allow_run_flags) {
+  Args out;
+  static const std::vector<std::string> kRunFlags = {"--seed", "--set", "--out", "--quiet"};
+  static const std::vector<std::string> kCheckFlags = {"--set"};
+  const auto& flags = allow_run_flags ? kRunFlags : kCheckFlags;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const std::string& f = a[i];
+    auto value = [&]() -> const std::string& {
+      if (i + 1 >= a.size()) throw InputError(f + ": missing value");
+      return a[++i];
+    };
+    if (f.rfind("--", 0) == 0 && std::find(flags.begin(), flags.end(), f) == flags.end())
+      throw InputError("unknown option " + f + didYouMean(f, flags));
+    if (f == "--seed") {
+      out.seed = parseSeed(value());
+    } else if (f == "--set") {
+      const std::string& kv = value();
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos || eq == 0) throw InputError("--set " + kv + ": expected key=value");
+      out.sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+    } else if (f == "--out") {
+      out.out = value();
+    } else if (f == "--quiet") {
+      out.quiet = true;
+    } else if (out.scenario.empty()) {
+      out.scenario = f;
+    } else {
+      throw InputError("unexpected argument '" + f + "' (one scenario per run)");
+    }
+  }
+  if (out.scenario.empty()) throw InputError("no scenario file given");
+  return out;
+}
+
+void printExpectations(const RunResult& r) {
+  for (const auto& e : r.expectations)
+    std::printf("  %s %-44s expected %s; got %s\n", e.passed ? "ok  " : "FAIL", e.name.c_str(), e.expected.c_str(),
+                e.actual.c_str());
+}
+
+}  // namespace
+
+int runCommand(const std::vector<std::string>& argv) {
+  const Args a = parseArgs(argv, true);
+  const ScenarioDef def = loadScenario(a.scenario, a.sets);
+  const std::string out = a.out.empty() ? "runs/" + def.name + "-" + std::to_string(a.seed) : a.out;
+  RunOptions opt;
+  opt.seed = a.seed;
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  if (!a.quiet) {
+    opt.progress_every_s = tty ? 0.5 : 10.0;
+    opt.progress = [tty](double t, double dur, double wall) {
+      std::fprintf(stderr, "%s[adit] sim %.1f / %.1f s (%3.0f%%)  RTF %.0f%s", tty ? "\r" : "", t, dur,
+                   100.0 * t / dur, t / wall, tty ? "   " : "\n");
+      std::fflush(stderr);
+    };
+  }
+  const RunResult r = runScenario(def, opt);
+  if (!a.quiet && tty && r.wall_time_s > opt.progress_every_s) std::fprintf(stderr, "\r%60s\r", "");
+  writeRunFiles(out, def, a.seed, r);
+  if (!a.quiet) {
+    std::printf("%s (seed %llu): %s after %.2f s simulated in %.2f s wall (RTF %.0f): %s\n", def.name.c_str(),
+                static_cast<unsigned long long>(a.seed),
+                r.verdict == "pass" ? "PASS" : r.verdict == "fail" ? "FAIL" : "ERROR", r.sim_time_s, r.wall_time_s,
+                r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0, r.end_reason.c_str());
+    printExpectations(r);
+    std::printf("state_hash %s\nreport: %s/report.json\n", hashHex(r.state_hash).c_str(), out.c_str());
+  }
+  if (r.verdict == "error") {
+    std::fprintf(stderr, "adit: run ended in error: %s\n", r.end_reason.c_str());
+    return 3;
+  }
+  return r.verdict == "pass" ? 0 : 1;
+}
+
+int checkCommand(const std::vector<std::string>& argv) {
+  const Args a = parseArgs(argv, false);
+  const ScenarioDef def = loadScenario(a.scenario, a.sets);
+  std::printf("%s: ok\n  scenario %s, %.1f s, vehicle %s (%.0f g)\n", a.scenario.c_str(), def.name.c_str(),
+              def.duration_s, def.world.drone.vehicle.name.c_str(), def.world.drone.vehicle.mass_kg * 1000.0);
+  std::printf("  world: %s, %zu props, %zu people, %zu forklifts, %zu fans\n",
+              def.world.tunnel ? "tunnel" : "open floor", def.world.props.size(), def.world.persons.size(),
+              def.world.forklifts.size(), def.world.fans.size());
+  std::printf("  mission: %zu steps; %zu expectations\n", def.mission.size(), def.expects.size());
+  for (const auto& [k, v] : def.parameters) std::printf("  param %s = %s\n", k.c_str(), v.c_str());
+  for (const auto& [axis, values] : def.matrix) {
+    std::printf("  matrix %s:", axis.c_str());
+    for (const auto& v : values) std::printf(" %s", v.c_str());
+    std::printf("\n");
+  }
+  return 0;
+}
+
+int mainEntry(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  try {
+    if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+      std::fputs(kUsage, args.empty() ? stderr : stdout);
+      return args.empty() ? 2 : 0;
+    }
+    const std::string cmd = args[0];
+    args.erase(args.begin());
+    if (cmd == "run") return runCommand(args);
+    if (cmd == "check") return checkCommand(args);
+    throw InputError("unknown command '" + cmd + "'" + didYouMean(cmd, {"run", "check"}) + "\n" + kUsage);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "adit: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "adit: internal error: %s\n", e.what());
+    return 3;
+  }
+}
+
+}  // namespace adit

@@ -1,0 +1,136 @@
+#include "cli/mission.hpp"
+
+#include <cmath>
+
+namespace adit {
+namespace {
+
+constexpr double kAccel_mps2 = 1.0;  // profile acceleration for takeoff, go_to and land
+constexpr double kSpoolUp_s = 0.5;   // motors spin up on the ground before the climb
+
+struct Along {
+  double s, v;
+};
+// Trapezoidal velocity profile over a distance len: accelerate, cruise, decelerate.
+Along trapezoid(double len, double v_max, double t) {
+  const double t_acc = v_max / kAccel_mps2;
+  double d_acc = 0.5 * kAccel_mps2 * t_acc * t_acc;
+  double v_peak = v_max, t_cruise = 0.0;
+  if (2.0 * d_acc > len) {
+    v_peak = std::sqrt(kAccel_mps2 * len);
+    d_acc = len / 2.0;
+  } else {
+    t_cruise = (len - 2.0 * d_acc) / v_max;
+  }
+  const double t_up = v_peak / kAccel_mps2;
+  if (t <= 0) return {0, 0};
+  if (t < t_up) return {0.5 * kAccel_mps2 * t * t, kAccel_mps2 * t};
+  if (t < t_up + t_cruise) return {d_acc + v_peak * (t - t_up), v_peak};
+  const double td = t - t_up - t_cruise;
+  if (td < t_up) return {len - 0.5 * kAccel_mps2 * (t_up - td) * (t_up - td), v_peak - kAccel_mps2 * td};
+  return {len, 0};
+}
+
+}  // namespace
+
+const char* stepName(StepKind k) {
+  switch (k) {
+    case StepKind::Takeoff: return "Takeoff";
+    case StepKind::GoTo: return "GoTo";
+    case StepKind::Hold: return "Hold";
+    case StepKind::Land: return "Land";
+  }
+  return "?";
+}
+
+MissionExecutor::MissionExecutor(std::vector<MissionStepDef> steps, const Eigen::Vector3d& ground_start_W,
+                                 double start_yaw_rad)
+    : steps_(std::move(steps)), ground_start_W_(ground_start_W) {
+  sp_.armed = false;
+  sp_.p_WB = ground_start_W;
+  sp_.yaw_rad = start_yaw_rad;
+}
+
+std::string MissionExecutor::currentState() const {
+  if (landed_) return "Landed";
+  if (done()) return "Done";
+  return stepName(steps_[index_].kind);
+}
+
+void MissionExecutor::enter(double t_s, const autonomy::StateEstimate& x) {
+  const MissionStepDef& s = steps_[index_];
+  entered_ = true;
+  holding_ = false;
+  t0_ = t_s;
+  still_since_ = -1.0;
+  p0_ = s.kind == StepKind::Takeoff && !sp_.armed ? x.p_WB : sp_.p_WB;
+  if (!std::isnan(s.yaw_deg)) sp_.yaw_rad = s.yaw_deg * 3.14159265358979323846 / 180.0;
+  states_.push_back(stepName(s.kind));
+}
+
+autonomy::Setpoint MissionExecutor::update(double t_s, const autonomy::StateEstimate& x) {
+  while (!done()) {
+    if (!entered_) enter(t_s, x);
+    const MissionStepDef& s = steps_[index_];
+    const double dt = t_s - t0_;
+    bool finished = false;
+    sp_.v_ff_WB.setZero();
+    switch (s.kind) {
+      case StepKind::Takeoff: {
+        sp_.armed = true;
+        landed_ = false;
+        const double target_z = ground_start_W_.z() + s.height_m;
+        const double climb = std::max(0.0, target_z - p0_.z());
+        const Along a = trapezoid(climb, s.speed_mps, dt - kSpoolUp_s);
+        sp_.p_WB = Eigen::Vector3d(p0_.x(), p0_.y(), p0_.z() + a.s);
+        sp_.v_ff_WB.z() = a.v;
+        // Done once settled: within tolerance and slow for a continuous second.
+        const bool settled = a.s >= climb && std::abs(x.p_WB.z() - target_z) < s.tolerance_m && x.v_WB.norm() < 0.1;
+        if (settled && still_since_ < 0) still_since_ = t_s;
+        if (!settled) still_since_ = -1.0;
+        finished = still_since_ >= 0 && t_s - still_since_ >= 1.0;
+        break;
+      }
+      case StepKind::GoTo: {
+        const Eigen::Vector3d d = s.target_W - p0_;
+        const double len = d.norm();
+        const Along a = trapezoid(len, s.speed_mps, dt);
+        const Eigen::Vector3d dir = len > 1e-9 ? Eigen::Vector3d(d / len) : Eigen::Vector3d::Zero();
+        sp_.p_WB = p0_ + dir * a.s;
+        sp_.v_ff_WB = dir * a.v;
+        finished = a.s >= len && (x.p_WB - s.target_W).norm() < s.tolerance_m;
+        break;
+      }
+      case StepKind::Hold:
+        holding_ = true;
+        finished = dt >= s.duration_s;
+        break;
+      case StepKind::Land: {
+        const double v = std::min(s.speed_mps, kAccel_mps2 * dt);
+        sp_.p_WB.z() = p0_.z() - (v < s.speed_mps ? 0.5 * kAccel_mps2 * dt * dt
+                                                  : s.speed_mps * dt - 0.5 * s.speed_mps * s.speed_mps / kAccel_mps2);
+        sp_.v_ff_WB.z() = -v;
+        // Land detector: commanded well below the vehicle, which no longer moves down.
+        const bool still = std::abs(x.v_WB.z()) < 0.05 && x.p_WB.z() - sp_.p_WB.z() > 0.3;
+        if (still && still_since_ < 0) still_since_ = t_s;
+        if (!still) still_since_ = -1.0;
+        if (still_since_ >= 0 && t_s - still_since_ > 1.0) {
+          landed_ = true;
+          sp_.armed = false;
+          sp_.p_WB = x.p_WB;
+          sp_.v_ff_WB.setZero();
+          states_.push_back("Landed");
+          finished = true;
+        }
+        break;
+      }
+    }
+    if (!finished) return sp_;
+    ++index_;
+    entered_ = false;
+    if (s.kind != StepKind::Land) sp_.v_ff_WB.setZero();
+  }
+  return sp_;
+}
+
+}  // namespace adit

@@ -1,0 +1,85 @@
+#include "cli/report.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "engine/errors.hpp"
+#include "engine/state_hash.hpp"
+
+namespace adit {
+namespace {
+
+nlohmann::json optional(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+
+}  // namespace
+
+std::string reportJson(const ScenarioDef& def, std::uint64_t seed, const RunResult& r) {
+  using nlohmann::json;
+  json j;
+  j["scenario"] = def.name;
+  j["file"] = def.file;
+  j["seed"] = seed;
+  j["verdict"] = r.verdict;
+  j["end_reason"] = r.end_reason;
+  j["sim_time_s"] = r.sim_time_s;
+  j["wall_time_s"] = r.wall_time_s;
+  j["real_time_factor"] = r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0;
+  j["state_hash"] = hashHex(r.state_hash);
+  j["parameters"] = json::object();
+  for (const auto& [k, v] : def.parameters) {
+    char* end = nullptr;
+    const double d = std::strtod(v.c_str(), &end);
+    j["parameters"][k] = (!v.empty() && *end == '\0') ? json(d) : json(v);
+  }
+  j["expectations"] = json::array();
+  for (const auto& e : r.expectations)
+    j["expectations"].push_back(
+        {{"name", e.name}, {"status", e.passed ? "pass" : "fail"}, {"expected", e.expected}, {"actual", e.actual}});
+  const RunMetrics& m = r.metrics;
+  json metrics;
+  metrics["collisions"] = m.collisions;
+  metrics["min_separation_to_people_m"] = optional(m.min_separation_to_people_m);
+  metrics["mission_states"] = m.mission_states;
+  metrics["battery_used_pct"] = m.battery_used_pct;
+  metrics["distance_from_start_at_land_m"] = optional(m.distance_from_start_at_land_m);
+  metrics["max_drift_m"] = m.max_drift_m ? json{{"x", m.max_drift_m->x()}, {"y", m.max_drift_m->y()},
+                                                {"z", m.max_drift_m->z()}}
+                                         : json(nullptr);
+  metrics["max_speed_mps"] = m.max_speed_mps;
+  metrics["contacts"] = json::array();
+  for (const ContactEvent& c : r.contacts)
+    metrics["contacts"].push_back({{"other", c.other},
+                                   {"kind", contactKindName(c.kind)},
+                                   {"t_start_s", c.t_start_s},
+                                   {"t_end_s", c.t_end_s < 0 ? json(nullptr) : json(c.t_end_s)},
+                                   {"peak_impulse_Ns", c.peak_impulse_Ns},
+                                   {"crash", c.crash},
+                                   {"collision", c.isCollision()}});
+  j["metrics"] = metrics;
+  return j.dump(2) + "\n";
+}
+
+void writeRunFiles(const std::string& dir, const ScenarioDef& def, std::uint64_t seed, const RunResult& r) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw InputError("--out " + dir + ": cannot create the directory: " + ec.message());
+  {
+    std::ofstream f(dir + "/report.json");
+    f << reportJson(def, seed, r);
+    if (!f) throw InputError("cannot write " + dir + "/report.json");
+  }
+  std::ofstream f(dir + "/trajectory.csv");
+  f << "t_s,x_true,y_true,z_true,qw_true,qx_true,qy_true,qz_true,"
+       "x_est,y_est,z_est,qw_est,qx_est,qy_est,qz_est,x_sp,y_sp,z_sp,yaw_sp\n";
+  f.precision(9);
+  for (const TrajectoryRow& t : r.trajectory) {
+    f << t.t_s << ',' << t.p_true.x() << ',' << t.p_true.y() << ',' << t.p_true.z() << ',' << t.q_true.w() << ','
+      << t.q_true.x() << ',' << t.q_true.y() << ',' << t.q_true.z() << ',' << t.p_est.x() << ',' << t.p_est.y() << ','
+      << t.p_est.z() << ',' << t.q_est.w() << ',' << t.q_est.x() << ',' << t.q_est.y() << ',' << t.q_est.z() << ','
+      << t.p_sp.x() << ',' << t.p_sp.y() << ',' << t.p_sp.z() << ',' << t.yaw_sp << '\n';
+  }
+  if (!f) throw InputError("cannot write " + dir + "/trajectory.csv");
+}
+
+}  // namespace adit

@@ -1,0 +1,59 @@
+#pragma once
+// Procedural tunnels: a cross-section profile swept along a centreline of segments.
+#include <string>
+#include <vector>
+
+#include "engine/triangle_mesh.hpp"
+
+namespace adit {
+
+enum class ProfileKind { Rectangle, Horseshoe, Circle };
+
+struct ProfileDef {
+  ProfileKind kind = ProfileKind::Horseshoe;
+  double width_m = 4.0;    // rectangle, horseshoe
+  double height_m = 4.5;   // rectangle, horseshoe (floor to crown)
+  double radius_m = 2.0;   // circle
+  double invert_m = 0.5;   // circle: depth of the flat floor above the circle's bottom
+  int arc_segments = 16;
+};
+
+enum class SegmentKind { Straight, Bend, Slope };
+
+struct SegmentDef {
+  SegmentKind kind = SegmentKind::Straight;
+  double length_m = 10.0;  // straight, slope (horizontal length)
+  double radius_m = 30.0;  // bend, centreline radius
+  double angle_deg = 0.0;  // bend: heading change, + = left; slope: gradient angle, + = up
+};
+
+struct TunnelDef {
+  ProfileDef profile;
+  std::vector<SegmentDef> segments;
+  bool dead_end = true;
+  std::string material = "shotcrete";
+  Eigen::Vector3d entrance_W = Eigen::Vector3d::Zero();  // floor centre of the entrance
+  double yaw_deg = 0.0;                                  // heading of the first segment
+  double station_spacing_m = 0.5;
+  double chunk_length_m = 5.0;  // the mesh is split so the broadphase can cull it
+};
+
+struct Station {
+  Eigen::Vector3d c_W;  // floor centre
+  double heading_rad;
+};
+
+struct TunnelMesh {
+  std::vector<TriangleMesh> chunks;
+  std::vector<Station> centreline;
+  double length_m = 0.0;
+};
+
+// The cross-section as a closed polygon of (lateral, up) points, counter-clockwise seen
+// along the tunnel's direction.
+std::vector<Eigen::Vector2d> profilePolygon(const ProfileDef& p);
+// Throws InputError for impossible geometry (negative sizes, bends tighter than the tunnel).
+void validateTunnel(const TunnelDef& t);
+TunnelMesh buildTunnel(const TunnelDef& t);
+
+}  // namespace adit

@@ -1,0 +1,45 @@
+#pragma once
+// Ventilation fans as axisymmetric round jets plus seeded turbulence. The air velocity at a
+// point is the sum over all fans.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "engine/rng.hpp"
+
+namespace adit {
+
+struct FanDef {
+  std::string name = "fan";
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();        // outlet centre
+  Eigen::Vector3d dir_W = Eigen::Vector3d::UnitX();      // blowing direction
+  double speed_mps = 2.3;          // centreline speed at ref_distance_m from the outlet
+  double ref_distance_m = 2.0;
+  double outlet_radius_m = 0.3;
+  double spread_rate = 0.094;      // jet half-velocity radius grows by this per metre
+  double turbulence_intensity = 0.10;  // rms of the fluctuation / local mean speed
+  double turbulence_time_s = 0.4;      // correlation time of the fluctuation
+  double on_at_s = 0.0;
+};
+
+// Distance of the jet's virtual origin behind the outlet.
+double jetVirtualOrigin(const FanDef& f);
+double jetCentrelineSpeed(const FanDef& f, double axial_m);
+// Mean (time-averaged) air velocity of one fan at p.
+Eigen::Vector3d fanMeanVelocity(const FanDef& f, const Eigen::Vector3d& p_W);
+
+class WindField {
+ public:
+  WindField(std::vector<FanDef> fans, Rng rng);
+  void step(double t_s, double dt);  // advances the turbulence
+  Eigen::Vector3d airVelocity(const Eigen::Vector3d& p_W) const;
+  const std::vector<FanDef>& fans() const { return fans_; }
+
+ private:
+  std::vector<FanDef> fans_;
+  std::vector<Eigen::Vector3d> gust_;  // unit-variance Ornstein-Uhlenbeck state per fan
+  std::vector<bool> on_;
+  Rng rng_;
+};
+
+}  // namespace adit

@@ -1,0 +1,75 @@
+#pragma once
+// The Bullet world: one quadrotor, static tunnel chunks and props, kinematic actors, wind.
+// Stepped explicitly, one fixed step per call.
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/battery.hpp"
+#include "engine/world_def.hpp"
+
+namespace adit {
+
+enum class ContactKind { Wall, Floor, Ceiling, Prop, Person, Forklift };
+const char* contactKindName(ContactKind k);
+
+// One contact episode: from first touch until the bodies separate.
+struct ContactEvent {
+  std::string other;
+  ContactKind kind = ContactKind::Wall;
+  double t_start_s = 0.0, t_end_s = -1.0;  // t_end < 0: still touching
+  double peak_impulse_Ns = 0.0;             // largest summed impulse in one step
+  bool crash = false;                       // peak above the vehicle's crash threshold
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  // first contact point
+  bool isCollision() const { return crash || kind == ContactKind::Person; }
+};
+
+struct DroneState {
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d v_WB = Eigen::Vector3d::Zero();
+  Eigen::Vector3d w_WB_B = Eigen::Vector3d::Zero();
+  std::array<double, 4> omega_rad_s{};
+  std::array<double, 4> command{};
+  BatteryState battery;
+};
+
+class World {
+ public:
+  World(const WorldDef& def, std::uint64_t seed);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  void setMotorCommand(const std::array<double, 4>& u);  // normalised throttle, 0..1
+  void step();  // one physics tick; throws std::logic_error if Bullet did not step exactly once
+
+  std::uint64_t tick() const;
+  std::uint32_t dtMicros() const;
+  double time_s() const;
+  const WorldDef& def() const;
+  const DroneState& drone() const;
+  Eigen::Vector3d airVelocityAt(const Eigen::Vector3d& p_W) const;
+
+  const std::vector<ContactEvent>& contacts() const;
+  int collisionCount() const;
+  bool crashed() const;
+  // Non-empty when the state blew up (NaN, runaway speed, left the world): the run must end.
+  const std::string& failure() const;
+
+  std::size_t personCount() const;
+  ActorPose personPose(std::size_t i) const;
+  ActorPose forkliftPose(std::size_t i) const;
+  double separationToPeople() const;  // drone centre to the nearest person's capsule surface
+
+  std::uint64_t stateHash() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace adit

@@ -1,0 +1,48 @@
+#pragma once
+// Everything a world is built from. Plain data with defaults; the Lua layer fills it in,
+// C++ tests build it directly.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/actors.hpp"
+#include "engine/tunnel.hpp"
+#include "engine/vehicle_def.hpp"
+#include "engine/wind.hpp"
+
+namespace adit {
+
+enum class PropShape { Box, Cylinder, Mesh };
+
+struct PropDef {
+  std::string name = "prop";
+  PropShape shape = PropShape::Box;
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  // box/cylinder: centre of the base; mesh: origin
+  double yaw_deg = 0.0;
+  Eigen::Vector3d size_m = Eigen::Vector3d(1, 1, 1);  // box: full extents
+  double radius_m = 0.5, height_m = 1.0;              // cylinder (vertical)
+  std::string mesh_file;                              // mesh
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();
+  std::string material = "steel";
+};
+
+struct DroneDef {
+  VehicleDef vehicle;
+  Eigen::Vector3d start_W = Eigen::Vector3d(0, 0, 0);  // ground point under the vehicle
+  double start_yaw_deg = 0.0;
+};
+
+struct WorldDef {
+  double physics_rate_hz = 1000.0;
+  std::optional<TunnelDef> tunnel;
+  bool ground_plane = true;  // an infinite floor at z = 0 (open space); off inside tunnels
+  std::vector<PropDef> props;
+  std::vector<PersonDef> persons;
+  std::vector<ForkliftDef> forklifts;
+  std::vector<FanDef> fans;
+  DroneDef drone;
+  double max_speed_mps = 40.0;  // beyond this the run is a numerical blow-up
+  double world_radius_m = 2000.0;
+};
+
+}  // namespace adit

@@ -1,0 +1,180 @@
+#include "engine/tunnel.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "engine/errors.hpp"
+
+namespace adit {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+Surface classify(const Eigen::Vector3d& inward_normal) {
+  if (inward_normal.z() > 0.7) return Surface::Floor;
+  if (inward_normal.z() < -0.3) return Surface::Ceiling;
+  return Surface::Wall;
+}
+
+void addTriangle(TriangleMesh& m, int a, int b, int c) {
+  const Eigen::Vector3d n = (m.vertices[b] - m.vertices[a]).cross(m.vertices[c] - m.vertices[a]);
+  m.triangles.push_back({a, b, c});
+  m.surface.push_back(classify(n.normalized()));
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector2d> profilePolygon(const ProfileDef& p) {
+  std::vector<Eigen::Vector2d> pts;
+  const int n = std::max(p.arc_segments, 4);
+  switch (p.kind) {
+    case ProfileKind::Rectangle: {
+      const double w = p.width_m / 2;
+      pts = {{-w, 0}, {w, 0}, {w, p.height_m}, {-w, p.height_m}};
+      break;
+    }
+    case ProfileKind::Horseshoe: {
+      const double r = p.width_m / 2, spring = p.height_m - r;
+      pts = {{-r, 0}, {r, 0}};
+      for (int i = 0; i <= n; ++i) {
+        const double th = kPi * i / n;
+        pts.emplace_back(r * std::cos(th), spring + r * std::sin(th));
+      }
+      break;
+    }
+    case ProfileKind::Circle: {
+      const double r = p.radius_m, zc = p.radius_m - p.invert_m;
+      const double hw = std::sqrt(std::max(0.0, r * r - zc * zc));
+      const double th0 = std::atan2(-zc, hw), th1 = kPi - th0;
+      pts = {{-hw, 0}, {hw, 0}};
+      for (int i = 1; i < n; ++i) {
+        const double th = th0 + (th1 - th0) * i / n;
+        pts.emplace_back(r * std::cos(th), zc + r * std::sin(th));
+      }
+      break;
+    }
+  }
+  return pts;
+}
+
+void validateTunnel(const TunnelDef& t) {
+  auto positive = [](double x, const std::string& key) {
+    if (!(x > 0.0) || !std::isfinite(x)) {
+      std::ostringstream s;
+      s << key << " must be a positive number, got " << x;
+      throw InputError(s.str());
+    }
+  };
+  const ProfileDef& p = t.profile;
+  double half_width = 0.0;
+  if (p.kind == ProfileKind::Circle) {
+    positive(p.radius_m, "profile.radius");
+    if (!(p.invert_m >= 0.0) || p.invert_m >= p.radius_m) throw InputError("profile.invert must be in [0, radius)");
+    half_width = p.radius_m;
+  } else {
+    positive(p.width_m, "profile.width");
+    positive(p.height_m, "profile.height");
+    half_width = p.width_m / 2;
+    if (p.kind == ProfileKind::Horseshoe && p.height_m < p.width_m / 2) {
+      std::ostringstream s;
+      s << "profile: a horseshoe needs height >= width / 2 (the arch), got height " << p.height_m << " and width "
+        << p.width_m;
+      throw InputError(s.str());
+    }
+  }
+  if (t.segments.empty()) throw InputError("tunnel.segments: at least one segment is needed");
+  for (std::size_t i = 0; i < t.segments.size(); ++i) {
+    const SegmentDef& s = t.segments[i];
+    const std::string key = "tunnel.segments[" + std::to_string(i + 1) + "]";
+    if (s.kind == SegmentKind::Bend) {
+      positive(s.radius_m, key + ".radius");
+      if (!std::isfinite(s.angle_deg) || s.angle_deg == 0.0) throw InputError(key + ".angle must be a non-zero number");
+      if (s.radius_m <= half_width) {
+        std::ostringstream m;
+        m << key << ".radius " << s.radius_m << " m is tighter than the tunnel's half width " << half_width << " m";
+        throw InputError(m.str());
+      }
+    } else {
+      positive(s.length_m, key + ".length");
+      if (s.kind == SegmentKind::Slope && !(std::abs(s.angle_deg) < 45.0))
+        throw InputError(key + ".angle must be within +-45 deg");
+    }
+  }
+  positive(t.station_spacing_m, "tunnel.station_spacing");
+  positive(t.chunk_length_m, "tunnel.chunk_length");
+}
+
+TunnelMesh buildTunnel(const TunnelDef& t) {
+  validateTunnel(t);
+  TunnelMesh out;
+  // Centreline stations.
+  Station st{t.entrance_W, t.yaw_deg * kPi / 180.0};
+  out.centreline.push_back(st);
+  std::vector<double> arc{0.0};
+  for (const SegmentDef& s : t.segments) {
+    const double len = s.kind == SegmentKind::Bend ? s.radius_m * std::abs(s.angle_deg) * kPi / 180.0 : s.length_m;
+    const int n = std::max(1, static_cast<int>(std::ceil(len / t.station_spacing_m)));
+    const double ds = len / n;
+    for (int i = 0; i < n; ++i) {
+      if (s.kind == SegmentKind::Bend) {
+        const double dth = (s.angle_deg * kPi / 180.0) / n;
+        const double chord = 2.0 * s.radius_m * std::sin(std::abs(dth) / 2.0);
+        st.c_W += chord * Eigen::Vector3d(std::cos(st.heading_rad + dth / 2), std::sin(st.heading_rad + dth / 2), 0);
+        st.heading_rad += dth;
+      } else {
+        st.c_W += ds * Eigen::Vector3d(std::cos(st.heading_rad), std::sin(st.heading_rad), 0);
+        if (s.kind == SegmentKind::Slope) st.c_W.z() += ds * std::tan(s.angle_deg * kPi / 180.0);
+      }
+      out.centreline.push_back(st);
+      arc.push_back(arc.back() + ds);
+    }
+  }
+  out.length_m = arc.back();
+
+  const std::vector<Eigen::Vector2d> prof = profilePolygon(t.profile);
+  const int np = static_cast<int>(prof.size());
+  auto ringPoint = [&](const Station& s, const Eigen::Vector2d& q) {
+    const Eigen::Vector3d lat(-std::sin(s.heading_rad), std::cos(s.heading_rad), 0);
+    return Eigen::Vector3d(s.c_W + lat * q.x() + Eigen::Vector3d::UnitZ() * q.y());
+  };
+
+  // Split into chunks of about chunk_length_m of arc; neighbouring chunks share a ring.
+  const int last = static_cast<int>(out.centreline.size()) - 1;
+  int k0 = 0;
+  while (k0 < last) {
+    int k1 = k0 + 1;
+    while (k1 < last && arc[k1] - arc[k0] < t.chunk_length_m) ++k1;
+    TriangleMesh m;
+    for (int k = k0; k <= k1; ++k)
+      for (int j = 0; j < np; ++j) m.vertices.push_back(ringPoint(out.centreline[k], prof[j]));
+    for (int k = 0; k < k1 - k0; ++k) {
+      for (int j = 0; j < np; ++j) {
+        const int a = k * np + j, b = k * np + (j + 1) % np;
+        const int c = (k + 1) * np + (j + 1) % np, d = (k + 1) * np + j;
+        addTriangle(m, a, d, c);  // winding chosen so normals face into the tunnel
+        addTriangle(m, a, c, b);
+      }
+    }
+    if (k1 == last && t.dead_end) {
+      const Station& s = out.centreline[last];
+      const int ring = (k1 - k0) * np;
+      Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+      for (int j = 0; j < np; ++j) centroid += m.vertices[ring + j];
+      m.vertices.push_back(centroid / np);
+      const int ci = static_cast<int>(m.vertices.size()) - 1;
+      const Eigen::Vector3d fwd(std::cos(s.heading_rad), std::sin(s.heading_rad), 0);
+      for (int j = 0; j < np; ++j) {
+        int a = ring + j, b = ring + (j + 1) % np;
+        const Eigen::Vector3d n = (m.vertices[a] - m.vertices[ci]).cross(m.vertices[b] - m.vertices[ci]);
+        if (n.dot(fwd) > 0) std::swap(a, b);  // face back into the tunnel
+        m.triangles.push_back({ci, a, b});
+        m.surface.push_back(Surface::Wall);
+      }
+    }
+    out.chunks.push_back(std::move(m));
+    k0 = k1;
+  }
+  return out;
+}
+
+}  // namespace adit

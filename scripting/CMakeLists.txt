@@ -1,0 +1,8 @@
+add_library(adit_scripting STATIC
+  src/lua_state.cpp
+  src/table_reader.cpp
+  src/scenario_loader.cpp
+)
+target_include_directories(adit_scripting PUBLIC include)
+target_link_libraries(adit_scripting PUBLIC adit_engine PRIVATE lua54 adit_warnings)
+target_compile_definitions(adit_scripting PRIVATE ADIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,43 @@
+#pragma once
+// A sandboxed Lua state and the one helper that turns C++ exceptions into Lua errors.
+#include <lua.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "engine/errors.hpp"
+
+namespace adit {
+
+struct LuaBudget {
+  std::uint64_t max_instructions = 200'000'000;
+};
+
+// Only the safe standard library: base (without dofile, loadfile, load, require),
+// string (without dump), table, math, utf8. An instruction budget ends runaway scripts.
+struct LuaStateDeleter {
+  void operator()(lua_State* L) const;
+};
+using LuaPtr = std::unique_ptr<lua_State, LuaStateDeleter>;
+LuaPtr newSandboxedState(const LuaBudget& budget = {});
+
+// Runs body(L); an exception it throws becomes a Lua error prefixed with the caller's
+// file:line. Lua's own errors pass through untouched (this Lua is built as C++).
+template <class F>
+int guardedCall(lua_State* L, F&& body) {
+  std::string msg;
+  try {
+    return body(L);
+  } catch (const InputError& e) {
+    msg = e.what();
+  } catch (const std::exception& e) {
+    msg = std::string("internal error: ") + e.what();
+  }
+  luaL_where(L, 1);
+  lua_pushstring(L, msg.c_str());
+  lua_concat(L, 2);
+  return lua_error(L);
+}
+
+}  // namespace adit

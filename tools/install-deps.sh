@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package adit needs to build, test and run.
+# Idempotent: packages already present are left alone. Run as root.
+set -euo pipefail
+
+PACKAGES=(
+  # toolchain
+  build-essential cmake pkg-config git
+  # tests
+  libgtest-dev libgmock-dev
+  # math and dynamics
+  libeigen3-dev libbullet-dev
+  # autonomy: map, planning, collision checks (OMPL's CMake config needs boost + ode)
+  liboctomap-dev libompl-dev libfcl-dev
+  libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev
+  # rendering, meshes, video
+  libosmesa6-dev libassimp-dev libavcodec-dev libavformat-dev libswscale-dev libavutil-dev
+  # scenarios
+  liblua5.4-dev
+  # report files
+  nlohmann-json3-dev
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+if [ "$(id -u)" -ne 0 ]; then
+  echo "install-deps: missing packages: ${missing[*]}" >&2
+  echo "install-deps: run as root (or with sudo) to install them" >&2
+  exit 2
+fi
+
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq --no-install-recommends "${missing[@]}"
