@@ -37,6 +37,7 @@ struct ActiveContact {
   int key;
   std::size_t event;
   bool seen;
+  bool seen_before = false;  // false until the first step of the episode is counted
 };
 
 }  // namespace
@@ -332,6 +333,7 @@ struct World::Impl {
       ActiveContact* ac = nullptr;
       for (auto& x : active)
         if (x.key == key) ac = &x;
+      bool was_collision = false;
       if (ac == nullptr) {
         ContactEvent ev;
         ev.other = info.name;
@@ -344,8 +346,9 @@ struct World::Impl {
       }
       ac->seen = true;
       ContactEvent& ev = contacts[ac->event];
+      if (ac->seen_before) was_collision = ev.isCollision();
+      ac->seen_before = true;
       ev.peak_impulse_Ns = std::max(ev.peak_impulse_Ns, impulse);
-      const bool was_collision = ev.isCollision();
       if (ev.peak_impulse_Ns > def.drone.vehicle.crash_impulse_Ns && !ev.crash) {
         ev.crash = true;
         crashed = true;

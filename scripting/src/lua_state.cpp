@@ -16,7 +16,7 @@ void countHook(lua_State* L, lua_Debug*) {
   lua_pop(L, 1);
   b->used += kHookEvery;
   if (b->used > b->max_instructions) {
-    luaL_where(L, 1);
+    luaL_where(L, 0);  // in a hook, level 0 is the running Lua function
     lua_pushfstring(L, "instruction budget exceeded (%I instructions; an endless loop?)",
                     static_cast<lua_Integer>(b->max_instructions));
     lua_concat(L, 2);

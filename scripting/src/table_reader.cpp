@@ -58,6 +58,20 @@ void TableReader::typeError(const char* key, const char* expected) {
   throw InputError(keyPath(key) + ": expected " + expected + ", got " + got);
 }
 
+void TableReader::missing(const char* key, const char* expected) {
+  // A required key is absent: if a misspelling of it is there, say so.
+  std::vector<std::string> present;
+  lua_pushnil(L_);
+  while (lua_next(L_, index_) != 0) {
+    lua_pop(L_, 1);
+    if (lua_type(L_, -1) == LUA_TSTRING) present.emplace_back(lua_tostring(L_, -1));
+  }
+  std::string hint;
+  for (const auto& p : present)
+    if (!known_.count(p) && !didYouMean(p, {key}).empty()) hint = "; found unknown key '" + p + "' (did you mean '" + key + "'?)";
+  throw InputError(keyPath(key) + ": missing (" + expected + " is required)" + hint);
+}
+
 int TableReader::push(const char* key) {
   known_.insert(key);
   return lua_getfield(L_, index_, key);
@@ -83,7 +97,7 @@ double TableReader::number(const char* key, double fallback) {
 }
 
 double TableReader::number(const char* key) {
-  if (!has(key)) throw InputError(keyPath(key) + ": missing (a number is required)");
+  if (!has(key)) missing(key, "a number");
   return number(key, 0.0);
 }
 
@@ -155,7 +169,7 @@ Eigen::Vector3d TableReader::vec3(const char* key, const Eigen::Vector3d& fallba
 }
 
 Eigen::Vector3d TableReader::vec3(const char* key, bool allow_2d) {
-  if (!has(key)) throw InputError(keyPath(key) + ": missing (a vector is required)");
+  if (!has(key)) missing(key, "a vector");
   return vec3(key, Eigen::Vector3d::Zero(), allow_2d);
 }
 

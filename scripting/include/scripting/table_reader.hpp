@@ -33,6 +33,7 @@ class TableReader {
 
  private:
   [[noreturn]] void typeError(const char* key, const char* expected);
+  [[noreturn]] void missing(const char* key, const char* expected);
   lua_State* L_;
   int index_;
   std::string path_;

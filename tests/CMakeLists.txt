@@ -1,0 +1,34 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(adit_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main adit_warnings)
+  target_compile_definitions(${name} PRIVATE ADIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             ADIT_BINARY="$<TARGET_FILE:adit>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+# The autonomy's tests link the autonomy alone: they cannot peek at the world.
+adit_test(autonomy_tests SOURCES autonomy/flight_controller_test.cpp LIBS adit_autonomy)
+
+adit_test(engine_tests
+  SOURCES engine/battery_test.cpp engine/rotor_test.cpp engine/vehicle_def_test.cpp engine/wind_test.cpp
+          engine/actors_test.cpp engine/tunnel_test.cpp engine/mesh_test.cpp engine/world_test.cpp
+  LIBS adit_engine)
+
+adit_test(scripting_tests SOURCES scripting/table_reader_test.cpp scripting/scenario_loader_test.cpp
+  LIBS adit_scripting lua54)
+
+adit_test(cli_tests SOURCES cli/mission_test.cpp cli/simulation_test.cpp e2e/cli_test.cpp
+  LIBS adit_cli nlohmann_json::nlohmann_json)
+add_dependencies(cli_tests adit)
+
+# Layering: adit_autonomy must not link or include the engine, Bullet, Lua or OSMesa.
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/autonomy_links.txt
+     CONTENT "$<TARGET_PROPERTY:adit_autonomy,LINK_LIBRARIES>;$<TARGET_PROPERTY:adit_autonomy,INTERFACE_LINK_LIBRARIES>;$<TARGET_PROPERTY:adit_autonomy,INCLUDE_DIRECTORIES>\n")
+add_test(NAME layering.autonomy_is_isolated
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DLINKS_FILE=${CMAKE_CURRENT_BINARY_DIR}/autonomy_links.txt
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/layering_check.cmake)

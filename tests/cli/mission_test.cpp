@@ -1,0 +1,74 @@
+#include "cli/mission.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace adit;
+
+namespace {
+MissionStepDef step(StepKind k) {
+  MissionStepDef s;
+  s.kind = k;
+  return s;
+}
+}  // namespace
+
+TEST(Mission, TakeoffArmsSpoolsUpThenClimbsWithALimitedAcceleration) {
+  MissionStepDef t = step(StepKind::Takeoff);
+  t.height_m = 1.0;
+  MissionExecutor m({t}, Eigen::Vector3d::Zero(), 0.0);
+  autonomy::StateEstimate x;
+  autonomy::Setpoint sp = m.update(0.0, x);
+  EXPECT_TRUE(sp.armed);
+  EXPECT_EQ(sp.p_WB.z(), 0.0);
+  sp = m.update(0.4, x);  // still spooling up
+  EXPECT_EQ(sp.p_WB.z(), 0.0);
+  sp = m.update(0.7, x);  // 0.2 s into the climb at 1 m/s^2
+  EXPECT_NEAR(sp.p_WB.z(), 0.5 * 1.0 * 0.2 * 0.2, 1e-12);
+  EXPECT_NEAR(sp.v_ff_WB.z(), 0.2, 1e-12);
+  sp = m.update(100.0, x);
+  EXPECT_NEAR(sp.p_WB.z(), 1.0, 1e-12);
+  EXPECT_EQ(sp.v_ff_WB.z(), 0.0);
+  EXPECT_FALSE(m.done());  // the vehicle has not climbed
+}
+
+TEST(Mission, GoToMovesTheSetpointAlongTheLineAndFinishesOnArrival) {
+  MissionStepDef g = step(StepKind::GoTo);
+  g.target_W = Eigen::Vector3d(4, 0, 0);
+  g.speed_mps = 0.5;
+  MissionExecutor m({g}, Eigen::Vector3d::Zero(), 0.0);
+  autonomy::StateEstimate x;
+  m.update(0.0, x);
+  const autonomy::Setpoint mid = m.update(5.0, x);
+  EXPECT_GT(mid.p_WB.x(), 0.0);
+  EXPECT_LT(mid.p_WB.x(), 4.0);
+  EXPECT_NEAR(mid.v_ff_WB.x(), 0.5, 1e-12);
+  x.p_WB = Eigen::Vector3d(4, 0, 0);
+  m.update(30.0, x);
+  EXPECT_TRUE(m.done());
+  EXPECT_EQ(m.statesEntered(), std::vector<std::string>{"GoTo"});
+}
+
+TEST(Mission, HoldKeepsThePointForItsDuration) {
+  MissionStepDef h = step(StepKind::Hold);
+  h.duration_s = 2.0;
+  MissionExecutor m({h}, Eigen::Vector3d(1, 2, 0), 0.0);
+  autonomy::StateEstimate x;
+  m.update(0.0, x);
+  EXPECT_TRUE(m.holding());
+  EXPECT_EQ(m.holdPoint(), Eigen::Vector3d(1, 2, 0));
+  m.update(1.9, x);
+  EXPECT_FALSE(m.done());
+  m.update(2.0, x);
+  EXPECT_TRUE(m.done());
+}
+
+TEST(Mission, LandDisarmsOnceTheVehicleStopsDescending) {
+  MissionExecutor m({step(StepKind::Land)}, Eigen::Vector3d::Zero(), 0.0);
+  autonomy::StateEstimate x;  // sits still at z = 0
+  autonomy::Setpoint sp;
+  for (double t = 0; t < 5.0 && !m.done(); t += 0.01) sp = m.update(t, x);
+  EXPECT_TRUE(m.done());
+  EXPECT_TRUE(m.landed());
+  EXPECT_FALSE(sp.armed);
+  EXPECT_EQ(m.statesEntered().back(), "Landed");
+}

@@ -1,0 +1,107 @@
+#include "cli/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include "../support/temp_file.hpp"
+
+using namespace adit;
+
+namespace {
+
+ScenarioDef shipped(const std::string& name, const Overrides& o = {}) {
+  return loadScenario(std::string(ADIT_SOURCE_DIR) + "/scenarios/" + name, o);
+}
+
+const ExpectationResult& find(const RunResult& r, const std::string& name) {
+  for (const auto& e : r.expectations)
+    if (e.name == name) return e;
+  throw std::runtime_error("no expectation " + name);
+}
+
+}  // namespace
+
+TEST(Simulation, HoverInStillAirOnTheTrueStateDriftsLessThan5cm) {
+  const RunResult r = runScenario(shipped("hover.lua"), RunOptions{});
+  EXPECT_EQ(r.verdict, "pass") << r.end_reason;
+  ASSERT_TRUE(r.metrics.max_drift_m.has_value());
+  EXPECT_LT(r.metrics.max_drift_m->head<2>().norm(), 0.05);
+  EXPECT_LT(r.metrics.max_drift_m->z(), 0.05);
+  EXPECT_EQ(r.metrics.mission_states, (std::vector<std::string>{"Takeoff", "Hold", "Land", "Landed"}));
+  ASSERT_TRUE(r.metrics.distance_from_start_at_land_m.has_value());
+  EXPECT_LT(*r.metrics.distance_from_start_at_land_m, 0.05);
+  EXPECT_GT(r.metrics.battery_used_pct, 0.5);
+  EXPECT_EQ(r.metrics.collisions, 0);
+}
+
+TEST(Simulation, WallCrashFailsWithACollision) {
+  const RunResult r = runScenario(shipped("wall_crash.lua"), RunOptions{});
+  EXPECT_EQ(r.verdict, "fail");
+  EXPECT_GE(r.metrics.collisions, 1);
+  EXPECT_FALSE(find(r, "no_collision()").passed);
+  EXPECT_NE(r.end_reason.find("wall"), std::string::npos) << r.end_reason;
+}
+
+TEST(Simulation, WindPushesTheHoverDownwindMoreAtHigherLevels) {
+  double prev = -1.0;
+  for (const char* w : {"0", "2.30", "3.24"}) {
+    const RunResult r = runScenario(shipped("wind_hover.lua", {{"wind", w}}), RunOptions{});
+    ASSERT_TRUE(r.metrics.max_drift_m.has_value());
+    EXPECT_GT(r.metrics.max_drift_m->x(), prev) << "wind " << w;
+    prev = r.metrics.max_drift_m->x();
+  }
+}
+
+TEST(Simulation, SameScenarioAndSeedGiveTheSameStateHash) {
+  const ScenarioDef d = shipped("wind_hover.lua");
+  RunOptions a, b;
+  a.seed = b.seed = 42;
+  const RunResult r1 = runScenario(d, a), r2 = runScenario(d, b);
+  EXPECT_EQ(r1.state_hash, r2.state_hash);
+  EXPECT_EQ(r1.trajectory.size(), r2.trajectory.size());
+  RunOptions c;
+  c.seed = 43;
+  EXPECT_NE(runScenario(d, c).state_hash, r1.state_hash);  // turbulence follows the seed
+}
+
+TEST(Simulation, PersonWalkingIntoAHoveringDroneIsACollision) {
+  const ScenarioDef d = loadScenario(adit::test::tempFile("walk_into.lua", R"(
+scenario { name = "walk_into", duration = 20 }
+drone { vehicle = vehicle "prototype_v1", start = {0, 0, 0} }
+person { path = { {0, -6}, {0, 6} }, speed = 1.2, mode = "once", start_delay = 4 }
+mission { takeoff(1.0), hold(12), land() }
+expect { no_collision() }
+)"));
+  const RunResult r = runScenario(d, RunOptions{});
+  EXPECT_EQ(r.verdict, "fail");
+  EXPECT_GE(r.metrics.collisions, 1);
+  bool person = false;
+  for (const auto& c : r.contacts) person = person || (c.kind == ContactKind::Person && c.isCollision());
+  EXPECT_TRUE(person);
+  ASSERT_TRUE(r.metrics.min_separation_to_people_m.has_value());
+  EXPECT_LT(*r.metrics.min_separation_to_people_m, 0.2);  // within reach of the guard rings
+}
+
+TEST(Simulation, NumericalBlowUpEndsTheRunAsAnError) {
+  ScenarioDef d = shipped("hover.lua");
+  d.world.max_speed_mps = 0.2;  // the climb alone exceeds it
+  const RunResult r = runScenario(d, RunOptions{});
+  EXPECT_EQ(r.verdict, "error");
+  EXPECT_NE(r.end_reason.find("blow-up"), std::string::npos) << r.end_reason;
+  EXPECT_FALSE(r.trajectory.empty());  // what was computed is kept
+}
+
+TEST(Simulation, TemporalExpectationsAreJudgedOverTheRun) {
+  const ScenarioDef d = loadScenario(adit::test::tempFile("temporal.lua", R"(
+scenario { name = "temporal", duration = 20 }
+drone { vehicle = vehicle "prototype_v1", start = {0, 0, 0} }
+mission { takeoff(1.0), hold(2), land() }
+expect { eventually(altitude():above(0.9)), always(altitude():below(0.5)), always(speed():below(5)),
+         eventually(altitude():above(3)) }
+)"));
+  const RunResult r = runScenario(d, RunOptions{});
+  EXPECT_TRUE(find(r, "eventually(altitude() > 0.9)").passed);
+  EXPECT_FALSE(find(r, "always(altitude() < 0.5)").passed);
+  EXPECT_TRUE(find(r, "always(speed() < 5)").passed);
+  EXPECT_FALSE(find(r, "eventually(altitude() > 3)").passed);
+  EXPECT_EQ(r.verdict, "fail");
+}

@@ -1,0 +1,112 @@
+// The `adit` command as a user runs it: exit codes, messages, report files.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "../support/temp_file.hpp"
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out;  // stdout and stderr
+};
+
+Result runAdit(const std::string& args) {
+  const std::string cmd = std::string(ADIT_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), p) != nullptr) out += buf.data();
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+nlohmann::json report(const std::string& dir) { return nlohmann::json::parse(std::ifstream(dir + "/report.json")); }
+
+const std::string kScenarios = std::string(ADIT_SOURCE_DIR) + "/scenarios/";
+
+}  // namespace
+
+TEST(Cli, HoverPassesAndWritesTheReportContract) {
+  const std::string out = adit::test::tempDir("hover_run");
+  const Result r = runAdit("run " + kScenarios + "hover.lua --seed 7 --out " + out);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("report: " + out + "/report.json"), std::string::npos) << r.out;
+  const auto j = report(out);
+  for (const char* k : {"scenario", "seed", "verdict", "sim_time_s", "wall_time_s", "real_time_factor", "state_hash",
+                        "parameters", "expectations", "metrics"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  for (const char* k : {"collisions", "min_separation_to_people_m", "mission_states", "battery_used_pct",
+                        "distance_from_start_at_land_m", "max_drift_m"})
+    EXPECT_TRUE(j["metrics"].contains(k)) << k;
+  EXPECT_EQ(j["verdict"], "pass");
+  EXPECT_EQ(j["seed"], 7);
+  EXPECT_LT(j["metrics"]["max_drift_m"]["x"].get<double>(), 0.05);
+  std::ifstream csv(out + "/trajectory.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("t_s,x_true,y_true,z_true", 0), 0u);
+}
+
+TEST(Cli, WallCrashExitsOneWithACollisionInTheReport) {
+  const std::string out = adit::test::tempDir("wall_crash");
+  const Result r = runAdit("run " + kScenarios + "wall_crash.lua --out " + out + " --quiet");
+  EXPECT_EQ(r.code, 1) << r.out;
+  const auto j = report(out);
+  EXPECT_EQ(j["verdict"], "fail");
+  EXPECT_GE(j["metrics"]["collisions"].get<int>(), 1);
+}
+
+TEST(Cli, SameSeedInTwoProcessesGivesTheSameStateHash) {
+  const std::string a = adit::test::tempDir("det_a"), b = adit::test::tempDir("det_b");
+  ASSERT_EQ(runAdit("run " + kScenarios + "wind_hover.lua --seed 5 --quiet --out " + a).code, 0);
+  ASSERT_EQ(runAdit("run " + kScenarios + "wind_hover.lua --seed 5 --quiet --out " + b).code, 0);
+  EXPECT_EQ(report(a)["state_hash"], report(b)["state_hash"]);
+}
+
+TEST(Cli, SetOverridesAParameterAndIsRecorded) {
+  const std::string out = adit::test::tempDir("set_run");
+  ASSERT_EQ(runAdit("run " + kScenarios + "wind_hover.lua --set wind=3.24 --quiet --out " + out).code, 0);
+  EXPECT_DOUBLE_EQ(report(out)["parameters"]["wind"].get<double>(), 3.24);
+}
+
+TEST(Cli, MalformedScenarioExitsTwoWithFileAndLine) {
+  const std::string f = adit::test::tempFile("malformed.lua",
+                                             "scenario { name = 'm' }\nperson { path = {{0,0},{1,0}}, speed = \"fast\" }\n");
+  const Result r = runAdit("run " + f);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("malformed.lua:2: person[1].speed: expected a number, got string \"fast\""), std::string::npos)
+      << r.out;
+}
+
+TEST(Cli, UnderpoweredVehicleExitsTwoWithBothNumbers) {
+  const std::string f = adit::test::tempFile("heavy_cli.lua",
+                                             "local v = vehicle('prototype_v1', { mass_kg = 1.3 })\n");
+  const Result r = runAdit("check " + f);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("2500 g"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("2600 g"), std::string::npos) << r.out;
+}
+
+TEST(Cli, BadFlagsAndCommandsExitTwo) {
+  EXPECT_EQ(runAdit("").code, 2);
+  const Result unknown = runAdit("rnu x.lua");
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_NE(unknown.out.find("did you mean 'run'"), std::string::npos) << unknown.out;
+  EXPECT_EQ(runAdit("run " + kScenarios + "hover.lua --seed -3").code, 2);
+  EXPECT_EQ(runAdit("run " + kScenarios + "hover.lua --sed 3").code, 2);
+  EXPECT_EQ(runAdit("run /nonexistent.lua").code, 2);
+  EXPECT_EQ(runAdit("run " + kScenarios + "hover.lua --set nope=1").code, 2);
+}
+
+TEST(Cli, CheckValidatesWithoutRunning) {
+  const Result r = runAdit("check " + kScenarios + "wind_hover.lua");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("param wind = 2.3"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("matrix wind: 0 2.3 2.71 3.24"), std::string::npos) << r.out;
+}

@@ -1,0 +1,206 @@
+#include "engine/world.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engine/errors.hpp"
+#include "engine/rotor.hpp"
+
+using namespace adit;
+
+namespace {
+
+WorldDef airborne(double z = 20.0) {
+  WorldDef w;
+  w.ground_plane = false;
+  w.drone.start_W = Eigen::Vector3d(0, 0, z);
+  return w;
+}
+
+// Throttle that makes one rotor give thrust_N at the world's current battery voltage.
+double throttleFor(const World& w, double thrust_N) {
+  const VehicleDef& v = w.def().drone.vehicle;
+  return std::sqrt(thrust_N / thrustCoefficient(v)) / maxRotorSpeed(v, w.drone().battery.voltage_V);
+}
+
+}  // namespace
+
+TEST(World, StepsExactlyOnceAtTheFixedRate) {
+  World w(airborne(), 1);
+  for (int i = 0; i < 1000; ++i) w.step();
+  EXPECT_EQ(w.tick(), 1000u);
+  EXPECT_EQ(w.dtMicros(), 1000u);
+  EXPECT_DOUBLE_EQ(w.time_s(), 1.0);
+}
+
+TEST(World, FreeFallAcceleratesAtG) {
+  WorldDef d = airborne(100.0);
+  d.drone.vehicle.drag_area_m2.setZero();
+  World w(d, 1);
+  const double z0 = w.drone().p_WB.z();
+  for (int i = 0; i < 500; ++i) w.step();
+  const double t = 0.5;
+  EXPECT_NEAR(w.drone().v_WB.z(), -kStandardGravity * t, 1e-9);
+  EXPECT_NEAR(w.drone().p_WB.z(), z0 - 0.5 * kStandardGravity * t * t, 5e-3);  // symplectic Euler, dt = 1 ms
+  EXPECT_NEAR(w.drone().v_WB.head<2>().norm(), 0.0, 1e-12);
+}
+
+TEST(World, BodyDragSlowsAFall) {
+  World with(airborne(100.0), 1);
+  WorldDef d = airborne(100.0);
+  d.drone.vehicle.drag_area_m2.setZero();
+  World without(d, 1);
+  for (int i = 0; i < 2000; ++i) with.step(), without.step();
+  EXPECT_GT(with.drone().v_WB.z(), without.drone().v_WB.z() + 0.5);
+}
+
+TEST(World, HoverThrustEqualsWeight) {
+  WorldDef d = airborne();
+  d.drone.vehicle.drag_area_m2.setZero();
+  d.drone.vehicle.rotor_drag_coefficient = 0.0;
+  d.drone.vehicle.prop_pitch_m = 1e6;  // no inflow loss
+  World w(d, 1);
+  const double per_rotor = d.drone.vehicle.mass_kg * kStandardGravity / 4.0;
+  auto step = [&] {
+    const double u = throttleFor(w, per_rotor);
+    w.setMotorCommand({u, u, u, u});
+    w.step();
+  };
+  for (int i = 0; i < 1000; ++i) step();  // motors spin up
+  const double v1 = w.drone().v_WB.z();
+  for (int i = 0; i < 1000; ++i) step();
+  EXPECT_NEAR(w.drone().v_WB.z(), v1, 2e-3);  // no vertical acceleration
+  const double kf = thrustCoefficient(d.drone.vehicle);
+  double thrust = 0;
+  for (double o : w.drone().omega_rad_s) thrust += kf * o * o;
+  EXPECT_NEAR(thrust, d.drone.vehicle.mass_kg * kStandardGravity, 1e-3);
+  EXPECT_NEAR(w.drone().w_WB_B.norm(), 0.0, 1e-6);
+}
+
+TEST(World, FasterCounterClockwiseMotorsYawTheBodyClockwise) {
+  World w(airborne(), 1);
+  for (int i = 0; i < 300; ++i) {
+    w.setMotorCommand({0.7, 0.7, 0.5, 0.5});  // motors 0 and 1 spin counter-clockwise
+    w.step();
+  }
+  EXPECT_LT(w.drone().w_WB_B.z(), -0.5);
+  EXPECT_NEAR(w.drone().w_WB_B.x(), 0.0, 1e-6);
+}
+
+TEST(World, BatteryDrainsUnderThrottle) {
+  World w(airborne(), 1);
+  const double v0 = w.drone().battery.voltage_V;
+  for (int i = 0; i < 1000; ++i) {
+    w.setMotorCommand({0.6, 0.6, 0.6, 0.6});
+    w.step();
+  }
+  EXPECT_GT(w.drone().battery.current_A, 10.0);
+  EXPECT_LT(w.drone().battery.voltage_V, v0);
+  EXPECT_LT(w.drone().battery.soc, 1.0);
+}
+
+TEST(World, RestingOnTheFloorIsAFloorContactNotACollision) {
+  WorldDef d;
+  World w(d, 1);
+  for (int i = 0; i < 500; ++i) w.step();
+  ASSERT_FALSE(w.contacts().empty());
+  EXPECT_EQ(w.contacts()[0].kind, ContactKind::Floor);
+  EXPECT_EQ(w.collisionCount(), 0);
+  EXPECT_NEAR(w.drone().p_WB.z(), d.drone.vehicle.gear_height_m, 5e-3);
+}
+
+TEST(World, GuardRingTouchingAnObstacleIsAContact) {
+  // A small block under the front-right guard ring only, away from the frame and the skids.
+  WorldDef d;
+  d.ground_plane = false;
+  const VehicleDef& v = d.drone.vehicle;
+  const Eigen::Vector3d hub = rotorLayout(v)[0].p_B;
+  PropDef block;
+  block.name = "block";
+  block.size_m = Eigen::Vector3d(0.03, 0.03, 0.3);
+  block.p_W = Eigen::Vector3d(hub.x() + 0.05, hub.y() - 0.05, 0.0);
+  d.props.push_back(block);
+  d.drone.start_W = Eigen::Vector3d(0, 0, 0.35);
+  World w(d, 1);
+  for (int i = 0; i < 400 && w.contacts().empty(); ++i) w.step();
+  ASSERT_FALSE(w.contacts().empty());
+  const ContactEvent& c = w.contacts()[0];
+  EXPECT_EQ(c.other, "block");
+  EXPECT_EQ(c.kind, ContactKind::Prop);
+  const Eigen::Vector2d offset = (c.p_W - w.drone().p_WB).head<2>();
+  EXPECT_GT(offset.norm(), 0.5 * v.frame_size_m.head<2>().norm());  // outside the frame: the ring
+  EXPECT_GT(c.p_W.z(), w.drone().p_WB.z());  // the rings are above the centre of mass
+}
+
+TEST(World, HardImpactIsACrash) {
+  WorldDef d;  // falls 2 m onto the floor: ~6 m/s
+  d.drone.start_W = Eigen::Vector3d(0, 0, 2.0);
+  World w(d, 1);
+  for (int i = 0; i < 1000 && !w.crashed(); ++i) w.step();
+  EXPECT_TRUE(w.crashed());
+  EXPECT_EQ(w.collisionCount(), 1);
+  EXPECT_GT(w.contacts()[0].peak_impulse_Ns, d.drone.vehicle.crash_impulse_Ns);
+}
+
+TEST(World, StartInsideAnObstacleIsRefused) {
+  WorldDef d;
+  PropDef box;
+  box.name = "crate";
+  box.p_W = Eigen::Vector3d(0, 0, 0);
+  d.props.push_back(box);
+  try {
+    World w(d, 1);
+    FAIL() << "a start inside a crate was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("crate"), std::string::npos) << e.what();
+  }
+}
+
+TEST(World, RunawaySpeedIsReportedAsABlowUp) {
+  WorldDef d = airborne();
+  d.max_speed_mps = 1.0;
+  World w(d, 1);
+  for (int i = 0; i < 200 && w.failure().empty(); ++i) w.step();
+  EXPECT_NE(w.failure().find("blow-up"), std::string::npos) << w.failure();
+}
+
+TEST(World, PersonWalkingThroughTheDroneIsACollision) {
+  WorldDef d;  // drone parked on the floor, a worker walks straight through it
+  PersonDef p;
+  p.path.points = {Eigen::Vector3d(0, -3, 0), Eigen::Vector3d(0, 3, 0)};
+  p.path.mode = PathMode::Once;
+  d.persons.push_back(p);
+  World w(d, 1);
+  for (int i = 0; i < 4000; ++i) w.step();
+  EXPECT_GE(w.collisionCount(), 1);
+  bool person = false;
+  for (const auto& c : w.contacts()) person = person || c.kind == ContactKind::Person;
+  EXPECT_TRUE(person);
+}
+
+TEST(World, SeparationToPeopleIsMeasuredToTheCapsuleSurface) {
+  WorldDef d = airborne(1.0);
+  PersonDef p;
+  p.path.points = {Eigen::Vector3d(3, 0, 0)};
+  d.persons.push_back(p);
+  World w(d, 1);
+  EXPECT_NEAR(w.separationToPeople(), 3.0 - p.radius_m, 1e-9);
+}
+
+TEST(World, SameSeedGivesTheSameStateHashAndAnotherSeedDoesNot) {
+  WorldDef d = airborne(5.0);
+  FanDef f;
+  f.p_W = Eigen::Vector3d(-2, 0, 5);
+  d.fans.push_back(f);
+  auto run = [&](std::uint64_t seed) {
+    World w(d, seed);
+    for (int i = 0; i < 2000; ++i) {
+      w.setMotorCommand({0.55, 0.55, 0.55, 0.55});
+      w.step();
+    }
+    return w.stateHash();
+  };
+  EXPECT_EQ(run(3), run(3));
+  EXPECT_NE(run(3), run(4));
+}

@@ -1,0 +1,142 @@
+#include "scripting/scenario_def.hpp"
+
+#include <gtest/gtest.h>
+
+#include "../support/temp_file.hpp"
+#include "engine/errors.hpp"
+
+using namespace adit;
+using adit::test::tempFile;
+
+namespace {
+
+const char* kMinimal = R"(scenario { name = "mini", duration = 10 }
+drone { vehicle = vehicle "prototype_v1", start = {0, 0, 0} }
+mission { takeoff(1.0), hold(2), land() }
+)";
+
+// The message of the InputError that loading `body` raises ("" if it loads).
+std::string loadError(const std::string& name, const std::string& body, const Overrides& o = {}) {
+  try {
+    loadScenario(tempFile(name, body), o);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(ScenarioLoader, LoadsTheShippedScenarios) {
+  for (const char* f : {"hover.lua", "wind_hover.lua", "wall_crash.lua"}) {
+    const ScenarioDef d = loadScenario(std::string(ADIT_SOURCE_DIR) + "/scenarios/" + f);
+    EXPECT_FALSE(d.mission.empty()) << f;
+    EXPECT_EQ(d.world.drone.vehicle.name, "prototype_v1") << f;
+  }
+}
+
+TEST(ScenarioLoader, BuildsTheDefsItDescribes) {
+  const ScenarioDef d = loadScenario(tempFile("full.lua", R"(
+scenario { name = "full", duration = 30 }
+tunnel { profile = horseshoe { width = 4, height = 4.5 }, segments = { straight(20), bend { radius = 30, angle = 15 } } }
+person { path = { {5, 1.2}, {25, 1.2} }, speed = 1.1, loop = true }
+forklift { at = {12, -1.2}, yaw = 90 }
+fan { at = {18, -1.9, 1.5}, toward = {0, 1, 0}, speed = 2.71 }
+prop { shape = "cylinder", at = {8, 1, 0}, radius = 0.2, height = 2 }
+drone { vehicle = vehicle("prototype_v2"), start = {1, 0, 0} }
+mission { takeoff(1.0), go_to { 5, 0, 1, speed = 0.3 }, hold(1), land() }
+expect { no_collision(), always(separation_to_people():above(1.0)), returned_to_start(0.5) }
+)"));
+  EXPECT_EQ(d.name, "full");
+  ASSERT_TRUE(d.world.tunnel.has_value());
+  EXPECT_EQ(d.world.tunnel->segments.size(), 2u);
+  EXPECT_FALSE(d.world.ground_plane);
+  EXPECT_EQ(d.world.persons.at(0).path.speed_mps, 1.1);
+  EXPECT_EQ(d.world.forklifts.at(0).yaw_deg, 90);
+  EXPECT_NEAR(d.world.fans.at(0).speed_mps, 2.71, 1e-12);
+  EXPECT_EQ(d.world.props.at(0).shape, PropShape::Cylinder);
+  EXPECT_EQ(d.world.drone.vehicle.name, "prototype_v2");
+  EXPECT_EQ(d.mission.at(1).target_W, Eigen::Vector3d(5, 0, 1));
+  ASSERT_EQ(d.expects.size(), 4u);  // three written plus mission_completed
+  EXPECT_EQ(d.expects[1].name, "always(separation_to_people() > 1.0)");
+  EXPECT_EQ(d.expects[1].temporal, Temporal::Always);
+}
+
+TEST(ScenarioLoader, ParametersTakeDefaultsOrOverridesAndAreRecorded) {
+  const std::string body = std::string("local w = param('wind', 2.3)\nfan { at = {0,0,1}, toward = {1,0,0}, speed = w }\n") + kMinimal;
+  ScenarioDef d = loadScenario(tempFile("p.lua", body));
+  EXPECT_NEAR(d.world.fans[0].speed_mps, 2.3, 1e-12);
+  d = loadScenario(tempFile("p.lua", body), {{"wind", "3.24"}});
+  EXPECT_NEAR(d.world.fans[0].speed_mps, 3.24, 1e-12);
+  ASSERT_EQ(d.parameters.size(), 1u);
+  EXPECT_EQ(d.parameters[0], (std::pair<std::string, std::string>("wind", "3.24")));
+}
+
+TEST(ScenarioLoader, UnknownOverrideIsRefusedWithASuggestion) {
+  const std::string body = std::string("param('wind', 2.3)\n") + kMinimal;
+  const std::string e = loadError("u.lua", body, {{"wnd", "1"}});
+  EXPECT_NE(e.find("no parameter 'wnd' (did you mean 'wind'?)"), std::string::npos) << e;
+  EXPECT_NE(loadError("u2.lua", body, {{"wind", "fast"}}).find("expected a number"), std::string::npos);
+}
+
+TEST(ScenarioLoader, WrongTypeNamesFileLineAndKey) {
+  const std::string e = loadError("bad_speed.lua", std::string(kMinimal) + "person { path = {{0,0},{1,0}}, speed = \"fast\" }\n");
+  EXPECT_NE(e.find("bad_speed.lua:4: person[1].speed: expected a number, got string \"fast\""), std::string::npos) << e;
+}
+
+TEST(ScenarioLoader, UnknownKeyGetsDidYouMean) {
+  const std::string e = loadError("typo.lua", std::string(kMinimal) + "fan { at = {0,0,1}, towards = {1,0,0}, speed = 2 }\n");
+  EXPECT_NE(e.find("typo.lua:4:"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean 'toward'"), std::string::npos) << e;
+}
+
+TEST(ScenarioLoader, SyntaxErrorNamesFileAndLine) {
+  const std::string e = loadError("syntax.lua", "scenario { name = 'x' \n drone {");
+  EXPECT_NE(e.find("syntax.lua:2:"), std::string::npos) << e;
+}
+
+TEST(ScenarioLoader, UnderpoweredVehicleIsRefusedAtTheLineThatLoadsIt) {
+  const std::string e = loadError("heavy.lua", "scenario { name = 'h' }\nlocal v = vehicle('prototype_v1', { mass_kg = 1.4 })\n");
+  EXPECT_NE(e.find("heavy.lua:2:"), std::string::npos) << e;
+  EXPECT_NE(e.find("underpowered"), std::string::npos) << e;
+  EXPECT_NE(e.find("2800 g"), std::string::npos) << e;
+}
+
+TEST(ScenarioLoader, UnknownVehicleListsTheAvailableOnes) {
+  const std::string e = loadError("nov.lua", "local v = vehicle 'prototype_v3'\n");
+  EXPECT_NE(e.find("nov.lua:1:"), std::string::npos) << e;
+  EXPECT_NE(e.find("prototype_v1"), std::string::npos) << e;
+}
+
+TEST(ScenarioLoader, NegativeSizesAndImpossibleTunnelsAreRefused) {
+  EXPECT_NE(loadError("neg.lua", "tunnel { profile = rectangle { width = -4, height = 3 }, segments = { straight(5) } }\n")
+                .find("neg.lua:1: profile.width must be a positive number"),
+            std::string::npos);
+  EXPECT_NE(loadError("bend.lua", "tunnel { segments = { straight(5), bend { radius = 1, angle = 30 } } }\n")
+                .find("tighter than the tunnel"),
+            std::string::npos);
+}
+
+TEST(ScenarioLoader, MissingDroneOrMissionIsReported) {
+  EXPECT_NE(loadError("nodrone.lua", "scenario { name = 'x' }\n").find("no drone"), std::string::npos);
+  EXPECT_NE(loadError("nomission.lua", "drone { vehicle = 'prototype_v1' }\n").find("no mission"), std::string::npos);
+}
+
+TEST(ScenarioLoader, SandboxHasNoIoOsOrLoaders) {
+  for (const char* g : {"io", "os", "package", "debug", "dofile", "loadfile", "load", "require"}) {
+    const std::string e = loadError(std::string("sb_") + g + ".lua", std::string("local x = ") + g + ".x\n");
+    EXPECT_NE(e.find("attempt to index a nil value"), std::string::npos) << g << ": " << e;
+  }
+  EXPECT_NE(loadError("dump.lua", "string.dump(print)\n").find("nil"), std::string::npos);
+}
+
+TEST(ScenarioLoader, EndlessLoopHitsTheInstructionBudget) {
+  const std::string e = loadError("loop.lua", "while true do end\n");
+  EXPECT_NE(e.find("loop.lua:1:"), std::string::npos) << e;
+  EXPECT_NE(e.find("instruction budget"), std::string::npos) << e;
+}
+
+TEST(ScenarioLoader, MissingMeshFileIsReported) {
+  const std::string e = loadError("mesh.lua", "mesh { file = 'nope.obj', at = {0,0,0} }\n");
+  EXPECT_NE(e.find("mesh.lua:1: mesh[1].file: no such file"), std::string::npos) << e;
+}
