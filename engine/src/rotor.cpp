@@ -24,6 +24,10 @@ double motorLagStep(const RotorModel& m, double omega, double omega_target, doub
   return omega + (omega_target - omega) * (1.0 - std::exp(-dt / tau));
 }
 
+MotorLag motorLag(const RotorModel& m, double dt) {
+  return {1.0 - std::exp(-dt / m.tau_up_s), 1.0 - std::exp(-dt / m.tau_down_s)};
+}
+
 RotorWrench rotorWrench(const RotorModel& m, const RotorDef& r, double omega, const Eigen::Vector3d& v_air_B) {
   RotorWrench w;
   const double thrust = std::max(0.0, m.kf * omega * omega - m.k_inflow * omega * v_air_B.z());

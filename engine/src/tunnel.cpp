@@ -1,5 +1,6 @@
 #include "engine/tunnel.hpp"
 
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -138,40 +139,55 @@ TunnelMesh buildTunnel(const TunnelDef& t) {
     return Eigen::Vector3d(s.c_W + lat * q.x() + Eigen::Vector3d::UnitZ() * q.y());
   };
 
-  // Split into chunks of about chunk_length_m of arc; neighbouring chunks share a ring.
+  // Split into chunks of about chunk_length_m of arc, and each chunk into pieces by surface
+  // and side (floor, left wall, right wall, ceiling, end face). Each piece has a thin AABB,
+  // so the broadphase culls all but the surfaces the drone is really near.
+  enum Group { kFloor, kLeft, kRight, kCeiling, kEnd, kGroups };
   const int last = static_cast<int>(out.centreline.size()) - 1;
   int k0 = 0;
   while (k0 < last) {
     int k1 = k0 + 1;
     while (k1 < last && arc[k1] - arc[k0] < t.chunk_length_m) ++k1;
-    TriangleMesh m;
-    for (int k = k0; k <= k1; ++k)
-      for (int j = 0; j < np; ++j) m.vertices.push_back(ringPoint(out.centreline[k], prof[j]));
-    for (int k = 0; k < k1 - k0; ++k) {
+    std::array<TriangleMesh, kGroups> groups;
+    auto add = [&](int g, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+      TriangleMesh& m = groups[g];
+      const int i = static_cast<int>(m.vertices.size());
+      m.vertices.insert(m.vertices.end(), {a, b, c});
+      addTriangle(m, i, i + 1, i + 2);
+    };
+    for (int k = k0; k < k1; ++k) {
+      const Station& s0 = out.centreline[k];
+      const Station& s1 = out.centreline[k + 1];
       for (int j = 0; j < np; ++j) {
-        const int a = k * np + j, b = k * np + (j + 1) % np;
-        const int c = (k + 1) * np + (j + 1) % np, d = (k + 1) * np + j;
-        addTriangle(m, a, d, c);  // winding chosen so normals face into the tunnel
-        addTriangle(m, a, c, b);
+        const int jn = (j + 1) % np;
+        const Eigen::Vector3d a = ringPoint(s0, prof[j]), b = ringPoint(s0, prof[jn]);
+        const Eigen::Vector3d c = ringPoint(s1, prof[jn]), d = ringPoint(s1, prof[j]);
+        // Winding chosen so normals face into the tunnel.
+        const Surface surf = classify((d - a).cross(c - a).normalized());
+        const int g = surf == Surface::Floor     ? kFloor
+                      : surf == Surface::Ceiling ? kCeiling
+                      : prof[j].x() + prof[jn].x() > 0 ? kLeft
+                                                        : kRight;
+        add(g, a, d, c);
+        add(g, a, c, b);
       }
     }
     if (k1 == last && t.dead_end) {
       const Station& s = out.centreline[last];
-      const int ring = (k1 - k0) * np;
       Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-      for (int j = 0; j < np; ++j) centroid += m.vertices[ring + j];
-      m.vertices.push_back(centroid / np);
-      const int ci = static_cast<int>(m.vertices.size()) - 1;
+      for (int j = 0; j < np; ++j) centroid += ringPoint(s, prof[j]);
+      centroid /= np;
       const Eigen::Vector3d fwd(std::cos(s.heading_rad), std::sin(s.heading_rad), 0);
       for (int j = 0; j < np; ++j) {
-        int a = ring + j, b = ring + (j + 1) % np;
-        const Eigen::Vector3d n = (m.vertices[a] - m.vertices[ci]).cross(m.vertices[b] - m.vertices[ci]);
-        if (n.dot(fwd) > 0) std::swap(a, b);  // face back into the tunnel
-        m.triangles.push_back({ci, a, b});
-        m.surface.push_back(Surface::Wall);
+        Eigen::Vector3d a = ringPoint(s, prof[j]), b = ringPoint(s, prof[(j + 1) % np]);
+        if ((a - centroid).cross(b - centroid).dot(fwd) > 0) std::swap(a, b);  // face back into the tunnel
+        add(kEnd, centroid, a, b);
+        groups[kEnd].surface.back() = Surface::Wall;
       }
     }
-    out.chunks.push_back(std::move(m));
+    for (auto& g : groups)
+      if (!g.triangles.empty()) out.pieces.push_back(std::move(g));
+    ++out.chunk_count;
     k0 = k1;
   }
   return out;

@@ -76,6 +76,7 @@ struct World::Impl {
   btRigidBody* drone_body = nullptr;
   std::array<RotorDef, 4> rotors{};
   RotorModel rotor_model;
+  MotorLag lag;
   DroneState drone;
   WindField wind;
 
@@ -125,15 +126,18 @@ struct World::Impl {
     btTransform id;
     id.setIdentity();
     if (def.ground_plane) {
-      auto* plane = makeShape<btStaticPlaneShape>(btVector3(0, 0, 1), 0.0);
-      addBody(plane, id, 0.0, {"ground", BodyKind::Ground}, kStatic, kStaticMask)->setFriction(0.8);
+      // A large slab rather than btStaticPlaneShape: the plane's infinite AABB keeps a
+      // narrowphase pair with the drone alive at any height; the slab's top face culls it.
+      const double half = def.world_radius_m;
+      auto* slab = makeShape<btBoxShape>(btVector3(half, half, 0.5));
+      btTransform below = id;
+      below.setOrigin(btVector3(0, 0, -0.5));
+      addBody(slab, below, 0.0, {"ground", BodyKind::Ground}, kStatic, kStaticMask)->setFriction(0.8);
     }
     if (def.tunnel) {
       const TunnelMesh tm = buildTunnel(*def.tunnel);
-      for (std::size_t i = 0; i < tm.chunks.size(); ++i) {
-        addBody(meshShape(tm.chunks[i]), id, 0.0, {"tunnel", BodyKind::Tunnel}, kStatic, kStaticMask)
-            ->setFriction(0.8);
-      }
+      for (const TriangleMesh& piece : tm.pieces)
+        addBody(meshShape(piece), id, 0.0, {"tunnel", BodyKind::Tunnel}, kStatic, kStaticMask)->setFriction(0.8);
     }
     for (const PropDef& p : def.props) {
       btCollisionShape* shape = nullptr;
@@ -200,6 +204,7 @@ struct World::Impl {
     const VehicleDef& v = def.drone.vehicle;
     rotors = rotorLayout(v);
     rotor_model = rotorModel(v);
+    lag = motorLag(rotor_model, dt);
     constexpr double kMargin = 0.002;
     auto* compound = makeShape<btCompoundShape>(true, 8);
     btTransform local;
@@ -279,7 +284,7 @@ struct World::Impl {
     double shaft_W = 0.0;
     for (int i = 0; i < 4; ++i) {
       const double target = std::clamp(drone.command[i], 0.0, 1.0) * w_max;
-      drone.omega_rad_s[i] = motorLagStep(rotor_model, drone.omega_rad_s[i], target, dt);
+      drone.omega_rad_s[i] = motorLagStep(lag, drone.omega_rad_s[i], target);
       const Eigen::Vector3d v_hub_W = drone.v_WB + w_W.cross(R * rotors[i].p_B) - wind_W;
       const RotorWrench rw = rotorWrench(rotor_model, rotors[i], drone.omega_rad_s[i], R.transpose() * v_hub_W);
       f_B += rw.f_B;
@@ -395,6 +400,7 @@ World::World(const WorldDef& def, std::uint64_t seed) : impl_(std::make_unique<I
   w.dt = w.dt_us * 1e-6;
   validateVehicle(def.drone.vehicle);
   w.world.setGravity(btVector3(0, 0, -kStandardGravity));
+  w.world.setForceUpdateAllAabbs(false);  // static bodies never move: keep their AABBs
   w.buildStatic();
   w.buildActors();
   w.buildDrone();

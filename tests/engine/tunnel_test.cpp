@@ -38,7 +38,7 @@ TEST(Tunnel, NormalsFaceInwardsAndSurfacesAreClassified) {
   for (ProfileKind k : {ProfileKind::Rectangle, ProfileKind::Horseshoe, ProfileKind::Circle}) {
     const TunnelMesh tm = buildTunnel(straightTunnel(k, 10));
     int floors = 0, walls = 0, ceilings = 0;
-    for (const auto& m : tm.chunks)
+    for (const auto& m : tm.pieces)
       for (std::size_t i = 0; i < m.triangles.size(); ++i) {
         const Eigen::Vector3d n = normal(m, m.triangles[i]);
         const Eigen::Vector3d c = (m.vertices[m.triangles[i][0]] + m.vertices[m.triangles[i][1]] +
@@ -63,8 +63,17 @@ TEST(Tunnel, IsSplitIntoChunksOfTheGivenLength) {
   TunnelDef t = straightTunnel(ProfileKind::Horseshoe, 40);
   t.chunk_length_m = 5.0;
   const TunnelMesh tm = buildTunnel(t);
-  EXPECT_EQ(tm.chunks.size(), 8u);
+  EXPECT_EQ(tm.chunk_count, 8);
   EXPECT_NEAR(tm.length_m, 40.0, 1e-9);
+  // Each piece is one surface on one side, so its bounding box stays thin.
+  EXPECT_EQ(tm.pieces.size(), 8u * 4u + 1u);  // floor, two walls, ceiling per chunk; the end face
+  for (const auto& piece : tm.pieces) {
+    Eigen::Vector3d lo = piece.vertices[0], hi = lo;
+    for (const auto& v : piece.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+    EXPECT_LE(hi.x() - lo.x(), 5.0 + 1e-9);
+    const Surface s = piece.surface[0];
+    for (Surface x : piece.surface) EXPECT_EQ(x, s);
+  }
 }
 
 TEST(Tunnel, BendTurnsTheHeadingAndSlopeClimbs) {
@@ -82,9 +91,14 @@ TEST(Tunnel, BendTurnsTheHeadingAndSlopeClimbs) {
 TEST(Tunnel, DeadEndIsClosedAndAnOpenTunnelIsNot) {
   TunnelDef t = straightTunnel(ProfileKind::Rectangle, 5);
   t.chunk_length_m = 100;
-  const std::size_t closed = buildTunnel(t).chunks[0].triangles.size();
+  auto triangles = [](const TunnelMesh& m) {
+    std::size_t n = 0;
+    for (const auto& p : m.pieces) n += p.triangles.size();
+    return n;
+  };
+  const std::size_t closed = triangles(buildTunnel(t));
   t.dead_end = false;
-  const std::size_t open = buildTunnel(t).chunks[0].triangles.size();
+  const std::size_t open = triangles(buildTunnel(t));
   EXPECT_EQ(closed - open, 4u);  // fan over the 4-point rectangle
 }
 

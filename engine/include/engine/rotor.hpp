@@ -21,6 +21,15 @@ RotorModel rotorModel(const VehicleDef& v);
 // Rotor speed after dt seconds of first-order lag towards the target.
 double motorLagStep(const RotorModel& m, double omega, double omega_target, double dt);
 
+// The same lag with its per-step factors computed once for a fixed step.
+struct MotorLag {
+  double up = 0.0, down = 0.0;  // 1 - exp(-dt / tau)
+};
+MotorLag motorLag(const RotorModel& m, double dt);
+inline double motorLagStep(const MotorLag& l, double omega, double omega_target) {
+  return omega + (omega_target - omega) * (omega_target > omega ? l.up : l.down);
+}
+
 struct RotorWrench {
   Eigen::Vector3d f_B = Eigen::Vector3d::Zero();    // force on the body, body frame
   Eigen::Vector3d tau_B = Eigen::Vector3d::Zero();  // torque about the centre of mass

@@ -44,7 +44,9 @@ struct Station {
 };
 
 struct TunnelMesh {
-  std::vector<TriangleMesh> chunks;
+  // Static pieces: each chunk of ~chunk_length_m split by surface and side.
+  std::vector<TriangleMesh> pieces;
+  int chunk_count = 0;
   std::vector<Station> centreline;
   double length_m = 0.0;
 };
