@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "engine/errors.hpp"
 #include "engine/rotor.hpp"
@@ -131,6 +135,26 @@ TEST(World, GuardRingTouchingAnObstacleIsAContact) {
   const Eigen::Vector2d offset = (c.p_W - w.drone().p_WB).head<2>();
   EXPECT_GT(offset.norm(), 0.5 * v.frame_size_m.head<2>().norm());  // outside the frame: the ring
   EXPECT_GT(c.p_W.z(), w.drone().p_WB.z());  // the rings are above the centre of mass
+}
+
+TEST(World, MeshPropIsACollisionBody) {
+  const auto path = std::filesystem::temp_directory_path() / ("adit_world_mesh_" + std::to_string(::getpid()) + ".obj");
+  std::ofstream(path) << "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nf 1 2 3 4\n";
+  WorldDef d;
+  d.ground_plane = false;
+  PropDef deck;
+  deck.name = "deck";
+  deck.shape = PropShape::Mesh;
+  deck.mesh_file = path.string();
+  deck.scale = Eigen::Vector3d(2, 2, 1);
+  deck.p_W = Eigen::Vector3d(0, 0, 0.5);
+  d.props.push_back(deck);
+  d.drone.start_W = Eigen::Vector3d(0, 0, 0.55);
+  World w(d, 1);
+  for (int i = 0; i < 1000; ++i) w.step();
+  ASSERT_FALSE(w.contacts().empty());
+  EXPECT_EQ(w.contacts()[0].other, "deck");
+  EXPECT_NEAR(w.drone().p_WB.z(), 0.5 + d.drone.vehicle.gear_height_m, 5e-3);  // resting on the mesh
 }
 
 TEST(World, HardImpactIsACrash) {

@@ -136,6 +136,20 @@ TEST(ScenarioLoader, EndlessLoopHitsTheInstructionBudget) {
   EXPECT_NE(e.find("instruction budget"), std::string::npos) << e;
 }
 
+TEST(ScenarioLoader, MeshFilesResolveNextToTheScenario) {
+  adit::test::tempFile("crate.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\n");
+  const ScenarioDef d = loadScenario(tempFile("with_mesh.lua", std::string(kMinimal) +
+                                                                   "mesh { file = 'crate.obj', at = {3, 0, 0}, scale = 2 }\n"));
+  ASSERT_EQ(d.world.props.size(), 1u);
+  EXPECT_EQ(d.world.props[0].name, "crate");
+  EXPECT_EQ(d.world.props[0].scale, Eigen::Vector3d(2, 2, 2));
+}
+
+TEST(ScenarioLoader, OnlyTheTrueStateIsAvailableToTheControllerYet) {
+  const std::string e = loadError("est.lua", "drone { vehicle = 'prototype_v1', controller_state = 'estimator' }\n");
+  EXPECT_NE(e.find("est.lua:1: drone.controller_state"), std::string::npos) << e;
+}
+
 TEST(ScenarioLoader, MissingMeshFileIsReported) {
   const std::string e = loadError("mesh.lua", "mesh { file = 'nope.obj', at = {0,0,0} }\n");
   EXPECT_NE(e.find("mesh.lua:1: mesh[1].file: no such file"), std::string::npos) << e;
