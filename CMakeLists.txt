@@ -35,6 +35,13 @@ target_link_libraries(bullet_f64 INTERFACE ${BULLET_DYNAMICS_F64} ${BULLET_COLLI
 
 find_package(assimp REQUIRED)
 
+# Off-screen OpenGL: Debian's libosmesa6 (gallium llvmpipe) exports the GL entry points too.
+find_library(OSMESA_LIBRARY OSMesa REQUIRED)
+find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
+add_library(osmesa INTERFACE)
+target_include_directories(osmesa SYSTEM INTERFACE ${OSMESA_INCLUDE_DIR})
+target_link_libraries(osmesa INTERFACE ${OSMESA_LIBRARY})
+
 # Lua 5.4 built as C++ (Debian's liblua5.4-c++): lua_error unwinds C++ frames properly.
 find_library(LUA54_CXX lua5.4-c++ REQUIRED)
 find_path(LUA54_INCLUDE_DIR lua.hpp PATH_SUFFIXES lua5.4 REQUIRED)
@@ -43,6 +50,10 @@ target_include_directories(lua54 SYSTEM INTERFACE ${LUA54_INCLUDE_DIR})
 target_link_libraries(lua54 INTERFACE ${LUA54_CXX})
 
 find_package(nlohmann_json 3 REQUIRED)
+
+# Video: Debian's FFmpeg libraries (libavcodec carries libx264). They have no CMake config.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil libswscale)
 
 # ---- our targets: the layering is the link graph -----------------------------------------
 add_subdirectory(autonomy)   # Eigen only (later OctoMap, OMPL, FCL); nothing of ours

@@ -1,3 +1,9 @@
+# The boundary between the world and the onboard stack: plain data (sensor frames, state
+# estimates, setpoints, motor commands), Eigen only. Both sides link it.
+add_library(adit_autonomy_interface INTERFACE)
+target_include_directories(adit_autonomy_interface INTERFACE interface)
+target_link_libraries(adit_autonomy_interface INTERFACE Eigen3::Eigen)
+
 # The onboard stack. It must build as a library you could put on the drone: its only
 # dependencies are Eigen (and later OctoMap, OMPL, FCL). It never links or includes the
 # engine, Bullet, Lua or OSMesa; tests/layering_check.cmake fails the tests if it does.
@@ -5,4 +11,4 @@ add_library(adit_autonomy STATIC
   src/flight_controller.cpp
 )
 target_include_directories(adit_autonomy PUBLIC include)
-target_link_libraries(adit_autonomy PUBLIC Eigen3::Eigen PRIVATE adit_warnings)
+target_link_libraries(adit_autonomy PUBLIC adit_autonomy_interface PRIVATE adit_warnings)

@@ -8,6 +8,14 @@ add_library(adit_engine STATIC
   src/actors.cpp
   src/world.cpp
   src/state_hash.cpp
+  src/materials.cpp
+  src/primitives.cpp
+  src/renderer.cpp
+  src/scene.cpp
+  src/sensors.cpp
+  src/video_writer.cpp
+  src/video_frame.cpp
+  src/font.cpp
 )
 target_include_directories(adit_engine PUBLIC include)
-target_link_libraries(adit_engine PUBLIC Eigen3::Eigen bullet_f64 PRIVATE assimp::assimp adit_warnings)
+target_link_libraries(adit_engine PUBLIC Eigen3::Eigen bullet_f64 adit_autonomy_interface PRIVATE assimp::assimp osmesa PkgConfig::LIBAV adit_warnings)

@@ -26,9 +26,13 @@ adit_test(cli_tests SOURCES cli/mission_test.cpp cli/simulation_test.cpp e2e/cli
 add_dependencies(cli_tests adit)
 
 # Layering: adit_autonomy must not link or include the engine, Bullet, Lua or OSMesa.
+# The engine sees only the interface headers of the autonomy, never its library.
 file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/autonomy_links.txt
      CONTENT "$<TARGET_PROPERTY:adit_autonomy,LINK_LIBRARIES>;$<TARGET_PROPERTY:adit_autonomy,INTERFACE_LINK_LIBRARIES>;$<TARGET_PROPERTY:adit_autonomy,INCLUDE_DIRECTORIES>\n")
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/engine_links.txt
+     CONTENT "$<TARGET_PROPERTY:adit_engine,LINK_LIBRARIES>;$<TARGET_PROPERTY:adit_engine,INTERFACE_LINK_LIBRARIES>\n")
 add_test(NAME layering.autonomy_is_isolated
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DLINKS_FILE=${CMAKE_CURRENT_BINARY_DIR}/autonomy_links.txt
+                 -DENGINE_LINKS_FILE=${CMAKE_CURRENT_BINARY_DIR}/engine_links.txt
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/layering_check.cmake)

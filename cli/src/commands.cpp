@@ -18,6 +18,7 @@ namespace {
 const char* const kUsage =
     "usage:\n"
     "  adit run SCENARIO.lua [--seed N] [--set key=value]... [--out DIR] [--quiet]\n"
+    "                        [--video FILE.mp4] [--video-size WxH]\n"
     "  adit check SCENARIO.lua [--set key=value]...\n"
     "\n"
     "exit codes: 0 every expectation held, 1 an expectation failed, 2 bad input, 3 internal error\n";
@@ -28,7 +29,24 @@ struct Args {
   Overrides sets;
   std::string out;
   bool quiet = false;
+  std::string video;
+  int video_w = 1280, video_h = 720;
 };
+
+void parseSize(const std::string& s, int& w, int& h) {
+  const auto x = s.find('x');
+  try {
+    if (x == std::string::npos) throw std::invalid_argument("no x");
+    std::size_t a = 0, b = 0;
+    w = std::stoi(s.substr(0, x), &a);
+    h = std::stoi(s.substr(x + 1), &b);
+    if (a != x || b != s.size() - x - 1) throw std::invalid_argument("trailing");
+  } catch (const std::exception&) {
+    throw InputError("--video-size " + s + ": expected WIDTHxHEIGHT, e.g. 1280x720");
+  }
+  if (w < 64 || h < 64 || w > 3840 || h > 2160 || w % 2 || h % 2)
+    throw InputError("--video-size " + s + ": width and height must be even, 64..3840 x 64..2160");
+}
 
 std::uint64_t parseSeed(const std::string& s) {
   if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 19)
@@ -38,7 +56,7 @@ std::uint64_t parseSeed(const std::string& s) {
 
 Args parseArgs(const std::vector<std::string>& a, bool allow_run_flags) {
   Args out;
-  static const std::vector<std::string> kRunFlags = {"--seed", "--set", "--out", "--quiet"};
+  static const std::vector<std::string> kRunFlags = {"--seed", "--set", "--out", "--quiet", "--video", "--video-size"};
   static const std::vector<std::string> kCheckFlags = {"--set"};
   const auto& flags = allow_run_flags ? kRunFlags : kCheckFlags;
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -60,6 +78,12 @@ Args parseArgs(const std::vector<std::string>& a, bool allow_run_flags) {
       out.out = value();
     } else if (f == "--quiet") {
       out.quiet = true;
+    } else if (f == "--video") {
+      out.video = value();
+      if (out.video.size() < 5 || out.video.substr(out.video.size() - 4) != ".mp4")
+        throw InputError("--video " + out.video + ": the file name must end in .mp4");
+    } else if (f == "--video-size") {
+      parseSize(value(), out.video_w, out.video_h);
     } else if (out.scenario.empty()) {
       out.scenario = f;
     } else {
@@ -84,6 +108,9 @@ int runCommand(const std::vector<std::string>& argv) {
   const std::string out = a.out.empty() ? "runs/" + def.name + "-" + std::to_string(a.seed) : a.out;
   RunOptions opt;
   opt.seed = a.seed;
+  opt.video_path = a.video;
+  opt.video_width = a.video_w;
+  opt.video_height = a.video_h;
   const bool tty = isatty(STDERR_FILENO) != 0;
   if (!a.quiet) {
     opt.progress_every_s = tty ? 0.5 : 10.0;
@@ -103,6 +130,7 @@ int runCommand(const std::vector<std::string>& argv) {
                 r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0, r.end_reason.c_str());
     printExpectations(r);
     std::printf("state_hash %s\nreport: %s/report.json\n", hashHex(r.state_hash).c_str(), out.c_str());
+    if (r.video_frames > 0) std::printf("video: %s (%d frames)\n", a.video.c_str(), r.video_frames);
   }
   if (r.verdict == "error") {
     std::fprintf(stderr, "adit: run ended in error: %s\n", r.end_reason.c_str());

@@ -57,6 +57,17 @@ std::string reportJson(const ScenarioDef& def, std::uint64_t seed, const RunResu
                                    {"crash", c.crash},
                                    {"collision", c.isCollision()}});
   j["metrics"] = metrics;
+  const SensorStats& st = r.sensors;
+  j["sensors"] = {{"depth_frames", st.depth_frames},
+                  {"depth_valid_fraction", st.depth_valid_fraction},
+                  {"detection_samples", st.detection_samples},
+                  {"detections", st.detections},
+                  {"vio_samples", st.vio_samples},
+                  {"imu_samples", st.imu_samples},
+                  {"vio_error_at_end_m", st.vio_error_m},
+                  {"distance_flown_m", st.distance_flown_m},
+                  {"render_wall_s", st.render_s}};
+  if (r.video_frames > 0) j["video"] = {{"frames", r.video_frames}, {"wall_s", r.video_s}};
   return j.dump(2) + "\n";
 }
 

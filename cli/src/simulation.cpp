@@ -4,6 +4,9 @@
 #include <cmath>
 
 #include "cli/mission.hpp"
+#include "engine/sensors.hpp"
+#include "engine/video_frame.hpp"
+#include "engine/video_writer.hpp"
 #include "engine/world.hpp"
 
 namespace adit {
@@ -46,6 +49,31 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
   autonomy::FlightController fc(fc_def);
   MissionExecutor mission(def.mission, def.world.drone.start_W, def.world.drone.start_yaw_deg * M_PI / 180.0);
   Monitors monitors(def);
+  const SensorsDef& sd = def.sensors;
+  std::unique_ptr<Scene> scene;
+  const bool video = !opt.video_path.empty();
+  if (video || sd.depth.enabled || sd.rgb.enabled || sd.detector.enabled) scene = std::make_unique<Scene>(def.world);
+  // The sensors draw from their own stream, apart from the world's.
+  SensorSuite sensors(sd, def.world, scene.get(), Rng(opt.seed ^ 0x53454e534f5253ull));
+  std::unique_ptr<VideoWriter> writer;
+  std::unique_ptr<VideoComposer> composer;
+  RateSchedule video_sched(30);
+  if (video) {
+    writer = std::make_unique<VideoWriter>(opt.video_path, opt.video_width, opt.video_height, 30);
+    composer = std::make_unique<VideoComposer>(opt.video_width, opt.video_height, sd);
+  }
+  auto videoFrame = [&] {
+    const auto v0 = Clock::now();
+    OverlayInfo info;
+    info.scenario = def.name;
+    info.state = mission.currentState();
+    if (world.personCount() > 0) info.closest_person_m = std::max(0.0, world.separationToPeople());
+    writer->addFrame(composer->compose(*scene, world, sensors, info).rgb.data());
+    ++r.video_frames;
+    r.video_s += std::chrono::duration<double>(Clock::now() - v0).count();
+  };
+  SensorStats& st = r.sensors;
+  double valid_sum = 0.0;
 
   const auto log_every = static_cast<std::uint64_t>(
       std::max(1.0, std::round(def.world.physics_rate_hz / opt.trajectory_rate_hz)));
@@ -68,6 +96,20 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
     }
     world.setMotorCommand(fc.update(x, sp).u);
     world.step();
+    const autonomy::SensorFrame& frame = sensors.sample(world);
+    if (frame.depth != nullptr) {
+      ++st.depth_frames;
+      std::size_t valid = 0;
+      for (float z : frame.depth->depth_m) valid += !std::isnan(z);
+      valid_sum += static_cast<double>(valid) / frame.depth->depth_m.size();
+    }
+    if (frame.detections) ++st.detection_samples, st.detections += static_cast<int>(frame.detections->detections.size());
+    if (frame.vio) {
+      ++st.vio_samples;
+      st.vio_error_m = (frame.vio->p_WB - world.drone().p_WB).norm();
+    }
+    if (frame.imu) ++st.imu_samples;
+    if (video && video_sched.due(world.tick() * world.dtMicros())) videoFrame();
     monitors.update(world, mission);
     if (world.tick() % log_every == 0) {
       const DroneState& d = world.drone();
@@ -92,10 +134,14 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
       next_progress = Clock::now() + std::chrono::duration<double>(opt.progress_every_s);
     }
   }
+  if (writer) writer->close();
   r.expectations = monitors.finish(world, mission, completed);
   r.metrics = monitors.metrics();
   r.contacts = world.contacts();
   r.sim_time_s = world.time_s();
+  st.depth_valid_fraction = st.depth_frames > 0 ? valid_sum / st.depth_frames : 0.0;
+  st.distance_flown_m = sensors.distanceFlown();
+  st.render_s = sensors.renderSeconds();
   r.state_hash = world.stateHash();
   bool all = true;
   for (const auto& e : r.expectations) all = all && e.passed;

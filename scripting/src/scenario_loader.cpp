@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <set>
 
+#include "engine/materials.hpp"
 #include "scripting/lua_state.hpp"
 #include "scripting/scenario_def.hpp"
 #include "scripting/table_reader.hpp"
@@ -85,6 +86,17 @@ PathDef readPathDef(lua_State* L, TableReader& t, PathMode fallback) {
   p.start_delay_s = t.number("start_delay", 0.0);
   if (p.start_delay_s < 0) throw InputError(t.keyPath("start_delay") + ": must be >= 0");
   return p;
+}
+
+std::string readMaterial(TableReader& t, const char* key, const std::string& fallback) {
+  const std::string m = t.string(key, fallback);
+  if (materialIndex(m) < 0) {
+    std::string list;
+    for (const auto& n : materialNames()) list += (list.empty() ? "" : ", ") + n;
+    throw InputError(t.keyPath(key) + ": unknown material \"" + m + "\"" + didYouMean(m, materialNames()) +
+                     "; materials: " + list);
+  }
+  return m;
 }
 
 // ---- world ------------------------------------------------------------------------------
@@ -284,7 +296,7 @@ int lTunnel(lua_State* L, Loader& ld) {
   }
   lua_pop(L, 1);
   d.dead_end = t.boolean("dead_end", d.dead_end);
-  d.material = t.string("material", d.material);
+  d.material = readMaterial(t, "material", d.material);
   d.entrance_W = t.vec3("at", d.entrance_W);
   d.yaw_deg = t.number("yaw", d.yaw_deg);
   d.chunk_length_m = t.positive("chunk_length", d.chunk_length_m);
@@ -304,7 +316,7 @@ int lProp(lua_State* L, Loader& ld) {
   p.name = t.string("name", shape + std::to_string(ld.def.world.props.size() + 1));
   p.p_W = t.vec3("at");
   p.yaw_deg = t.number("yaw", 0.0);
-  p.material = t.string("material", p.material);
+  p.material = readMaterial(t, "material", p.material);
   if (shape == "box") {
     p.shape = PropShape::Box;
     p.size_m = t.vec3("size", p.size_m);
@@ -336,7 +348,7 @@ int lMesh(lua_State* L, Loader& ld) {
   p.name = t.string("name", fs::path(file).stem().string());
   p.p_W = t.vec3("at", p.p_W);
   p.yaw_deg = t.number("yaw", 0.0);
-  p.material = t.string("material", p.material);
+  p.material = readMaterial(t, "material", p.material);
   if (t.push("scale") == LUA_TNUMBER) {
     p.scale = Eigen::Vector3d::Constant(lua_tonumber(L, -1));
     lua_pop(L, 1);
@@ -429,6 +441,113 @@ int lDrone(lua_State* L, Loader& ld) {
   t.finish();
   ld.def.world.drone = d;
   ld.have_drone = true;
+  return 0;
+}
+
+// ---- sensors -------------------------------------------------------------------------------
+
+int rateOf(TableReader& t, int fallback) {
+  const int r = t.integer("rate", fallback);
+  if (r < 1 || r > 10000) throw InputError(t.keyPath("rate") + ": expected whole hertz in 1..10000");
+  return r;
+}
+
+double fraction(TableReader& t, const char* key, double fallback) {
+  const double v = t.number(key, fallback);
+  if (!(v >= 0.0 && v <= 1.0)) throw InputError(t.keyPath(key) + ": expected a fraction in [0, 1]");
+  return v;
+}
+
+void readCamera(TableReader& t, CameraModel& c) {
+  c.width = t.integer("width", c.width);
+  c.height = t.integer("height", c.height);
+  if (c.width < 8 || c.height < 8 || c.width > 4096 || c.height > 4096)
+    throw InputError(t.keyPath("width") + ": image size must be within 8..4096 pixels");
+  c.hfov_deg = t.positive("hfov", c.hfov_deg);
+  c.vfov_deg = t.positive("vfov", c.vfov_deg);
+  if (c.hfov_deg >= 170 || c.vfov_deg >= 170) throw InputError(t.keyPath("hfov") + ": field of view must be below 170 deg");
+}
+
+// Runs body on the sub-table `key` of t when present.
+template <class F>
+void sub(lua_State* L, TableReader& t, const char* key, F&& body) {
+  if (t.push(key) != LUA_TNIL) {
+    TableReader s(L, -1, t.keyPath(key));
+    body(s);
+    s.finish();
+  }
+  lua_pop(L, 1);
+}
+
+int lSensors(lua_State* L, Loader& ld) {
+  TableReader t(L, 1, "sensors");
+  SensorsDef& s = ld.def.sensors;
+  sub(L, t, "depth", [&](TableReader& r) {
+    DepthCameraDef& d = s.depth;
+    d.enabled = r.boolean("enabled", d.enabled);
+    d.rate_hz = rateOf(r, d.rate_hz);
+    readCamera(r, d.camera);
+    d.min_range_m = r.positive("min_range", d.min_range_m);
+    d.max_range_m = r.positive("max_range", d.max_range_m);
+    if (d.max_range_m <= d.min_range_m) throw InputError(r.keyPath("max_range") + ": must exceed min_range");
+    d.noise_base_m = r.number("noise", d.noise_base_m);
+    d.noise_quadratic_per_m = r.number("noise_per_m2", d.noise_quadratic_per_m);
+    d.reflective_dropout = fraction(r, "reflective_dropout", d.reflective_dropout);
+    d.reflective_garbage = fraction(r, "reflective_garbage", d.reflective_garbage);
+    d.absorbing_dropout = fraction(r, "absorbing_dropout", d.absorbing_dropout);
+    if (d.reflective_dropout + d.reflective_garbage > 1.0)
+      throw InputError(r.keyPath("reflective_garbage") + ": dropout + garbage must not exceed 1");
+    d.pitch_deg = r.number("pitch", d.pitch_deg);
+    d.p_BC = r.vec3("mount", d.p_BC);
+  });
+  sub(L, t, "rgb", [&](TableReader& r) {
+    s.rgb.enabled = r.boolean("enabled", s.rgb.enabled);
+    s.rgb.rate_hz = rateOf(r, s.rgb.rate_hz);
+    readCamera(r, s.rgb.camera);
+    s.rgb.p_BC = r.vec3("mount", s.rgb.p_BC);
+  });
+  sub(L, t, "detector", [&](TableReader& r) {
+    DetectorDef& d = s.detector;
+    d.enabled = r.boolean("enabled", d.enabled);
+    d.rate_hz = rateOf(r, d.rate_hz);
+    d.recall = fraction(r, "recall", d.recall);
+    d.false_positives_per_frame = r.number("false_positives", d.false_positives_per_frame);
+    if (d.false_positives_per_frame < 0 || d.false_positives_per_frame > 5)
+      throw InputError(r.keyPath("false_positives") + ": expected 0..5 per frame");
+    d.max_range_m = r.positive("max_range", d.max_range_m);
+    d.latency_s = r.number("latency", d.latency_s);
+    if (d.latency_s < 0 || d.latency_s > 5) throw InputError(r.keyPath("latency") + ": expected 0..5 s");
+    d.min_pixels = r.integer("min_pixels", d.min_pixels);
+  });
+  sub(L, t, "vio", [&](TableReader& r) {
+    VioDef& d = s.vio;
+    d.enabled = r.boolean("enabled", d.enabled);
+    d.rate_hz = rateOf(r, d.rate_hz);
+    d.position_noise_m = r.number("position_noise", d.position_noise_m);
+    d.velocity_noise_mps = r.number("velocity_noise", d.velocity_noise_mps);
+    d.attitude_noise_rad = r.number("attitude_noise", d.attitude_noise_rad);
+    d.drift_per_m = r.number("drift", d.drift_per_m);
+    d.yaw_drift_rad_per_m = r.number("yaw_drift", d.yaw_drift_rad_per_m);
+    d.tracking_loss = r.boolean("tracking_loss", d.tracking_loss);
+  });
+  sub(L, t, "imu", [&](TableReader& r) {
+    s.imu.enabled = r.boolean("enabled", s.imu.enabled);
+    s.imu.rate_hz = rateOf(r, s.imu.rate_hz);
+    s.imu.gyro_noise_density = r.number("gyro_noise", s.imu.gyro_noise_density);
+    s.imu.accel_noise_density = r.number("accel_noise", s.imu.accel_noise_density);
+    s.imu.gyro_bias_walk = r.number("gyro_bias_walk", s.imu.gyro_bias_walk);
+    s.imu.accel_bias_walk = r.number("accel_bias_walk", s.imu.accel_bias_walk);
+  });
+  sub(L, t, "compass", [&](TableReader& r) {
+    s.compass.enabled = r.boolean("enabled", s.compass.enabled);
+    s.compass.rate_hz = rateOf(r, s.compass.rate_hz);
+    s.compass.heading_noise_rad = r.number("noise", s.compass.heading_noise_rad);
+  });
+  sub(L, t, "battery", [&](TableReader& r) {
+    s.battery.enabled = r.boolean("enabled", s.battery.enabled);
+    s.battery.rate_hz = rateOf(r, s.battery.rate_hz);
+  });
+  t.finish();
   return 0;
 }
 
@@ -598,7 +717,8 @@ ScenarioDef loadScenario(const std::string& path, const Overrides& overrides) {
                                  {"person", bound<lPerson>},     {"forklift", bound<lForklift>},
                                  {"fan", bound<lFan>},           {"drone", bound<lDrone>},
                                  {"mission", bound<lMission>},   {"expect", bound<lExpect>},
-                                 {"matrix", bound<lMatrix>},     {nullptr, nullptr}};
+                                 {"matrix", bound<lMatrix>},     {"sensors", bound<lSensors>},
+                                 {nullptr, nullptr}};
   lua_pushglobaltable(L);
   lua_pushlightuserdata(L, &ld);
   luaL_setfuncs(L, api, 1);
@@ -622,6 +742,8 @@ ScenarioDef loadScenario(const std::string& path, const Overrides& overrides) {
     }
   }
   if (!ld.have_drone) throw InputError(path + ": no drone { vehicle = ..., start = {...} } in the scenario");
+  const std::string meshes = assetsDir() + "/meshes/";
+  ld.def.world.appearance = {meshes + "person.obj", meshes + "forklift.obj", meshes + "drone.obj", meshes + "fan.obj"};
   if (!ld.have_mission) throw InputError(path + ": no mission { ... } in the scenario");
   ExpectDef done;
   done.kind = ExpectDef::Kind::MissionCompleted;

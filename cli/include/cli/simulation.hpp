@@ -20,6 +20,14 @@ struct TrajectoryRow {
   double yaw_sp;
 };
 
+struct SensorStats {
+  int depth_frames = 0, detection_samples = 0, detections = 0, vio_samples = 0, imu_samples = 0;
+  double depth_valid_fraction = 0.0;  // mean share of pixels with a return
+  double vio_error_m = 0.0;           // |VIO - truth| at the end
+  double distance_flown_m = 0.0;
+  double render_s = 0.0;              // wall time spent rendering and post-processing cameras
+};
+
 struct RunResult {
   std::string verdict;     // "pass" | "fail" | "error"
   std::string end_reason;
@@ -30,6 +38,9 @@ struct RunResult {
   std::vector<ExpectationResult> expectations;
   std::vector<ContactEvent> contacts;
   std::vector<TrajectoryRow> trajectory;
+  SensorStats sensors;
+  int video_frames = 0;
+  double video_s = 0.0;  // wall time spent composing and encoding video
 };
 
 struct RunOptions {
@@ -38,6 +49,9 @@ struct RunOptions {
   // Called about every `progress_every_s` of wall time with (sim time, duration, wall time).
   std::function<void(double, double, double)> progress;
   double progress_every_s = 1.0;
+  // Video of the run (empty: none): 30 frames per second of simulated time.
+  std::string video_path;
+  int video_width = 1280, video_height = 720;
 };
 
 // The airframe configuration the flight controller is set up with, from the vehicle file.

@@ -17,3 +17,9 @@ struct TriangleMesh {
 };
 
 }  // namespace adit
+
+namespace adit {
+// Simple solids, for props and for fallbacks when a mesh asset is not given.
+TriangleMesh boxMesh(const Eigen::Vector3d& size, const Eigen::Vector3d& centre);
+TriangleMesh cylinderMesh(double radius, double height, const Eigen::Vector3d& base_centre, int sides = 24);
+}  // namespace adit

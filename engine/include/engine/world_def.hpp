@@ -32,8 +32,14 @@ struct DroneDef {
   double start_yaw_deg = 0.0;
 };
 
+// Meshes the renderer draws actors with; empty: simple boxes and cylinders.
+struct AppearanceDef {
+  std::string person_mesh, forklift_mesh, drone_mesh, fan_mesh;
+};
+
 struct WorldDef {
   double physics_rate_hz = 1000.0;
+  AppearanceDef appearance;
   std::optional<TunnelDef> tunnel;
   bool ground_plane = true;  // an infinite floor at z = 0 (open space); off inside tunnels
   std::vector<PropDef> props;

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/sensors_def.hpp"
 #include "engine/world_def.hpp"
 
 namespace adit {
@@ -51,6 +52,7 @@ struct ScenarioDef {
   std::string description;
   double duration_s = 60.0;
   WorldDef world;
+  SensorsDef sensors;
   std::vector<MissionStepDef> mission;
   std::vector<ExpectDef> expects;
   ControllerState controller_state = ControllerState::Truth;

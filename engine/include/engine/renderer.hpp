@@ -1,0 +1,61 @@
+#pragma once
+// Off-screen OpenGL through OSMesa (no display, no GPU). One context per renderer; any
+// number of cameras render from it. Two passes: lit colour, and labels (flat colours that
+// encode semantic class, material and instance per pixel). Both give the depth buffer.
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "engine/materials.hpp"
+#include "engine/triangle_mesh.hpp"
+
+namespace adit {
+
+struct Label {
+  SemanticClass cls = SemanticClass::None;
+  std::uint8_t material = 0;
+  std::uint8_t instance = 0;
+};
+
+// A pinhole camera; the camera frame is optical: z forward, x right, y down.
+struct CameraModel {
+  int width = 320, height = 240;
+  double hfov_deg = 70.0, vfov_deg = 55.0;
+  double near_m = 0.05, far_m = 60.0;
+  double fx() const;
+  double fy() const;
+  double cx() const { return 0.5 * width; }
+  double cy() const { return 0.5 * height; }
+};
+
+struct RenderOutput {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgba;  // top row first; labels pass: r = class, g = material, b = instance
+  std::vector<float> depth_m;      // z-depth along the optical axis; +inf where nothing was hit
+  Label labelAt(int x, int y) const {
+    const std::uint8_t* p = &rgba[4 * (static_cast<std::size_t>(y) * width + x)];
+    return {static_cast<SemanticClass>(p[0]), p[1], p[2]};
+  }
+};
+
+class Renderer {
+ public:
+  enum class Pass { Lit, Labels };
+  Renderer();  // throws std::runtime_error if no OSMesa context can be made
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // Adds a mesh in its model frame; returns its handle. Pose defaults to identity.
+  int addMesh(const TriangleMesh& m, const Eigen::Vector3f& rgb, Label label);
+  void setPose(int handle, const Eigen::Isometry3d& T_W_M);
+  void setVisible(int handle, bool visible);
+  void render(const Eigen::Isometry3d& T_W_C, const CameraModel& cam, Pass pass, RenderOutput& out);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace adit

@@ -1,0 +1,67 @@
+#pragma once
+// The sensor suite: samples the world at each sensor's rate in the lockstep clock, with its
+// own seeded noise, and hands the autonomy a SensorFrame. Cameras render through a Scene.
+#include <deque>
+#include <memory>
+
+#include "autonomy/sensor_frame.hpp"
+#include "engine/rng.hpp"
+#include "engine/scene.hpp"
+#include "engine/sensors_def.hpp"
+
+namespace adit {
+
+// A rate in hertz as due times in whole microseconds: sample n is due at n * 1e6 / rate.
+class RateSchedule {
+ public:
+  explicit RateSchedule(int rate_hz) : rate_(rate_hz) {}
+  bool due(std::uint64_t t_us);  // true once per sample, at the first tick at or after its time
+ private:
+  std::uint64_t rate_;
+  std::uint64_t n_ = 0;
+};
+
+class SensorSuite {
+ public:
+  SensorSuite(const SensorsDef& def, const WorldDef& world, Scene* scene, Rng rng);
+  // Samples what is due after the world's latest step. scene may be null when no camera is on.
+  const autonomy::SensorFrame& sample(const World& w);
+
+  const autonomy::DepthImage& lastDepth() const { return depth_; }
+  const RenderOutput& lastDepthLabels() const { return depth_render_; }
+  const RenderOutput& lastRgb() const { return rgb_render_; }
+  const RenderOutput& lastSegmentation() const { return seg_render_; }
+  const SensorsDef& def() const { return def_; }
+  double distanceFlown() const { return distance_m_; }
+  const Eigen::Vector3d& vioDrift() const { return drift_; }
+  // Milliseconds spent rendering and post-processing camera images, for benchmarks.
+  double renderSeconds() const { return render_s_; }
+
+ private:
+  void sampleDepth(const World& w, std::uint64_t t_us);
+  void sampleDetections(const World& w, std::uint64_t t_us);
+  void sampleVio(const World& w, std::uint64_t t_us);
+  void sampleImu(const World& w, std::uint64_t t_us);
+
+  SensorsDef def_;
+  Scene* scene_;
+  Rng depth_rng_, det_rng_, vio_rng_, imu_rng_, compass_rng_, battery_rng_;
+  RateSchedule depth_sched_, rgb_sched_, det_sched_, vio_sched_, imu_sched_, compass_sched_, battery_sched_;
+  autonomy::SensorFrame frame_;
+  autonomy::DepthImage depth_;
+  RenderOutput depth_render_, rgb_render_, seg_render_;
+  std::deque<autonomy::DetectionSample> pending_;
+  // VIO drift state
+  Eigen::Vector3d drift_ = Eigen::Vector3d::Zero(), drift_dir_ = Eigen::Vector3d::Zero();
+  double yaw_drift_ = 0.0, distance_m_ = 0.0;
+  Eigen::Vector3d last_p_ = Eigen::Vector3d::Zero();
+  bool have_last_p_ = false;
+  autonomy::VioSample last_vio_;
+  // IMU state
+  Eigen::Vector3d gyro_bias_ = Eigen::Vector3d::Zero(), accel_bias_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d imu_prev_v_ = Eigen::Vector3d::Zero();
+  std::uint64_t imu_prev_t_us_ = 0;
+  double render_s_ = 0.0;
+};
+
+}  // namespace adit

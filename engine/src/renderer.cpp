@@ -1,0 +1,189 @@
+#include "engine/renderer.hpp"
+
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/osmesa.h>
+#include <GL/gl.h>
+#include <GL/glext.h>
+
+#include <stdlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace adit {
+
+double CameraModel::fx() const { return 0.5 * width / std::tan(0.5 * hfov_deg * M_PI / 180.0); }
+double CameraModel::fy() const { return 0.5 * height / std::tan(0.5 * vfov_deg * M_PI / 180.0); }
+
+namespace {
+struct GpuMesh {
+  GLuint vbo = 0;
+  GLsizei vertices = 0;
+  Eigen::Vector3f rgb;
+  Label label;
+  Eigen::Matrix4d T_W_M = Eigen::Matrix4d::Identity();
+  bool visible = true;
+};
+}  // namespace
+
+struct Renderer::Impl {
+  OSMesaContext ctx = nullptr;
+  // One canvas that only grows: every camera renders into a viewport of it, so switching
+  // cameras never makes OSMesa reallocate (and page in) a new framebuffer.
+  std::vector<std::uint8_t> canvas;
+  int canvas_w = 0, canvas_h = 0;
+  std::vector<std::uint8_t> rgba_raw;
+  std::vector<float> depth_raw;
+  std::vector<GpuMesh> meshes;
+
+  void makeCurrent(int w, int h) {
+    if (w > canvas_w || h > canvas_h || OSMesaGetCurrentContext() != ctx) {
+      canvas_w = std::max(w, canvas_w);
+      canvas_h = std::max(h, canvas_h);
+      canvas.resize(static_cast<std::size_t>(canvas_w) * canvas_h * 4);
+      if (!OSMesaMakeCurrent(ctx, canvas.data(), GL_UNSIGNED_BYTE, canvas_w, canvas_h))
+        throw std::runtime_error("OSMesaMakeCurrent failed");
+    }
+  }
+};
+
+Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
+  // llvmpipe rasterises on the calling thread: fastest here for small images, and a run
+  // stays on one core (sweeps run one process per core). A user's setting wins.
+  setenv("LP_NUM_THREADS", "0", 0);
+  impl_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
+  if (impl_->ctx == nullptr) throw std::runtime_error("cannot create an OSMesa context");
+  impl_->makeCurrent(1, 1);
+}
+
+Renderer::~Renderer() {
+  if (impl_->ctx != nullptr) {
+    impl_->makeCurrent(1, 1);
+    for (auto& m : impl_->meshes) glDeleteBuffers(1, &m.vbo);
+    OSMesaDestroyContext(impl_->ctx);
+  }
+}
+
+int Renderer::addMesh(const TriangleMesh& m, const Eigen::Vector3f& rgb, Label label) {
+  impl_->makeCurrent(1, 1);
+  std::vector<float> data;
+  data.reserve(m.triangles.size() * 18);
+  for (const auto& t : m.triangles) {
+    const Eigen::Vector3d n =
+        (m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]).normalized();
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d& p = m.vertices[t[k]];
+      data.insert(data.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()),
+                               static_cast<float>(n.x()), static_cast<float>(n.y()), static_cast<float>(n.z())});
+    }
+  }
+  GpuMesh g;
+  g.rgb = rgb;
+  g.label = label;
+  g.vertices = static_cast<GLsizei>(m.triangles.size() * 3);
+  glGenBuffers(1, &g.vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  impl_->meshes.push_back(g);
+  return static_cast<int>(impl_->meshes.size()) - 1;
+}
+
+void Renderer::setPose(int handle, const Eigen::Isometry3d& T_W_M) { impl_->meshes.at(handle).T_W_M = T_W_M.matrix(); }
+void Renderer::setVisible(int handle, bool visible) { impl_->meshes.at(handle).visible = visible; }
+
+void Renderer::render(const Eigen::Isometry3d& T_W_C, const CameraModel& cam, Pass pass, RenderOutput& out) {
+  const int w = cam.width, h = cam.height;
+  out.width = w;
+  out.height = h;
+  out.rgba.resize(static_cast<std::size_t>(w) * h * 4);
+  impl_->makeCurrent(w, h);
+  glViewport(0, 0, w, h);
+  glEnable(GL_SCISSOR_TEST);
+  glScissor(0, 0, w, h);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_DITHER);
+  glClearColor(0.f, 0.f, 0.f, 1.f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+
+  const double n = cam.near_m, f = cam.far_m;
+  glMatrixMode(GL_PROJECTION);
+  glLoadIdentity();
+  const double tx = n * std::tan(0.5 * cam.hfov_deg * M_PI / 180.0);
+  const double ty = n * std::tan(0.5 * cam.vfov_deg * M_PI / 180.0);
+  glFrustum(-tx, tx, -ty, ty, n, f);
+
+  glMatrixMode(GL_MODELVIEW);
+  glLoadIdentity();
+  const bool lit = pass == Pass::Lit;
+  if (lit) {
+    // A headlamp at the camera, as the drone carries in a dark tunnel, plus some ambient.
+    const GLfloat pos[] = {0, 0, 0, 1}, diffuse[] = {1.0f, 1.0f, 0.95f, 1}, ambient[] = {0.18f, 0.18f, 0.2f, 1};
+    glEnable(GL_LIGHTING);
+    glEnable(GL_LIGHT0);
+    glLightfv(GL_LIGHT0, GL_POSITION, pos);
+    glLightfv(GL_LIGHT0, GL_DIFFUSE, diffuse);
+    glLightModelfv(GL_LIGHT_MODEL_AMBIENT, ambient);
+    glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
+    glLightf(GL_LIGHT0, GL_CONSTANT_ATTENUATION, 0.6f);
+    glLightf(GL_LIGHT0, GL_LINEAR_ATTENUATION, 0.05f);
+    glLightf(GL_LIGHT0, GL_QUADRATIC_ATTENUATION, 0.01f);
+    glEnable(GL_COLOR_MATERIAL);
+    glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+    glEnable(GL_NORMALIZE);
+    glShadeModel(GL_SMOOTH);
+  } else {
+    glDisable(GL_LIGHTING);
+    glShadeModel(GL_FLAT);
+  }
+  // GL eye frame from the optical frame: y and z flip.
+  Eigen::Matrix4d gl_from_optical = Eigen::Matrix4d::Identity();
+  gl_from_optical(1, 1) = -1;
+  gl_from_optical(2, 2) = -1;
+  const Eigen::Matrix4d view = gl_from_optical * T_W_C.inverse().matrix();
+
+  glEnableClientState(GL_VERTEX_ARRAY);
+  if (lit) glEnableClientState(GL_NORMAL_ARRAY);
+  for (const GpuMesh& m : impl_->meshes) {
+    if (!m.visible) continue;
+    const Eigen::Matrix4d mv = view * m.T_W_M;
+    glLoadMatrixd(mv.data());
+    if (lit) glColor3f(m.rgb.x(), m.rgb.y(), m.rgb.z());
+    else glColor3ub(static_cast<GLubyte>(m.label.cls), m.label.material, m.label.instance);
+    glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
+    glVertexPointer(3, GL_FLOAT, 6 * sizeof(float), nullptr);
+    if (lit) glNormalPointer(GL_FLOAT, 6 * sizeof(float), reinterpret_cast<const void*>(3 * sizeof(float)));
+    glDrawArrays(GL_TRIANGLES, 0, m.vertices);
+  }
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  glDisableClientState(GL_VERTEX_ARRAY);
+  glDisableClientState(GL_NORMAL_ARRAY);
+  if (lit) glDisable(GL_LIGHTING);
+
+  // Read back the viewport (GL rows run bottom-up) and flip to top-down.
+  auto& raw = impl_->depth_raw;
+  raw.resize(static_cast<std::size_t>(w) * h);
+  impl_->rgba_raw.resize(out.rgba.size());
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, impl_->rgba_raw.data());
+  glReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, raw.data());
+  const std::size_t row = static_cast<std::size_t>(w) * 4;
+  for (int y = 0; y < h; ++y)
+    std::copy_n(&impl_->rgba_raw[(h - 1 - y) * row], row, &out.rgba[y * row]);
+  out.depth_m.resize(raw.size());
+  const float inf = std::numeric_limits<float>::infinity();
+  for (int y = 0; y < h; ++y) {
+    const float* src = &raw[static_cast<std::size_t>(h - 1 - y) * w];
+    float* dst = &out.depth_m[static_cast<std::size_t>(y) * w];
+    for (int x = 0; x < w; ++x) {
+      const double d = src[x];
+      dst[x] = d >= 1.0 ? inf : static_cast<float>(2.0 * n * f / (f + n - (2.0 * d - 1.0) * (f - n)));
+    }
+  }
+}
+
+}  // namespace adit

@@ -1,0 +1,335 @@
+#include "engine/sensors.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace adit {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Standard normal quantiles at 2^16 evenly spaced probabilities (Acklam's rational
+// approximation of the inverse CDF): one 64-bit draw gives four normals, which keeps
+// per-pixel noise cheap and the stream identical everywhere.
+const std::array<float, 65536>& normalTable() {
+  static const std::array<float, 65536> table = [] {
+    std::array<float, 65536> t{};
+    const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
+                        1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
+    const double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
+                        6.680131188771972e+01,  -1.328068155288572e+01};
+    const double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
+                        -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
+    const double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00, 3.754408661907416e+00};
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const double p = (i + 0.5) / t.size();
+      double x;
+      if (p < 0.02425) {
+        const double q = std::sqrt(-2 * std::log(p));
+        x = (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
+            ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1);
+      } else if (p > 1 - 0.02425) {
+        const double q = std::sqrt(-2 * std::log(1 - p));
+        x = -(((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
+            ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1);
+      } else {
+        const double q = p - 0.5, r = q * q;
+        x = (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
+            (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1);
+      }
+      t[i] = static_cast<float>(x);
+    }
+    return t;
+  }();
+  return table;
+}
+
+class FastNormals {
+ public:
+  explicit FastNormals(Rng& rng) : rng_(rng), table_(normalTable()) {}
+  float next() {
+    if (left_ == 0) {
+      bits_ = rng_.next();
+      left_ = 4;
+    }
+    const float v = table_[bits_ & 0xffff];
+    bits_ >>= 16;
+    --left_;
+    return v;
+  }
+
+ private:
+  Rng& rng_;
+  const std::array<float, 65536>& table_;
+  std::uint64_t bits_ = 0;
+  int left_ = 0;
+};
+
+Eigen::Vector3d gaussian3(Rng& r) { return Eigen::Vector3d(r.normal(), r.normal(), r.normal()); }
+
+double yawOf(const Eigen::Quaterniond& q) {
+  const Eigen::Vector3d x = q * Eigen::Vector3d::UnitX();
+  return std::atan2(x.y(), x.x());
+}
+
+Eigen::Isometry3d bodyPose(const DroneState& d) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translate(d.p_WB);
+  T.rotate(d.q_WB);
+  return T;
+}
+
+}  // namespace
+
+Eigen::Isometry3d forwardCamera(const Eigen::Vector3d& p_BC, double pitch_deg) {
+  Eigen::Matrix3d R0;
+  R0.col(0) = -Eigen::Vector3d::UnitY();  // image right = body right
+  R0.col(1) = -Eigen::Vector3d::UnitZ();  // image down = body down
+  R0.col(2) = Eigen::Vector3d::UnitX();   // optical axis = body forward
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translate(p_BC);
+  T.rotate(Eigen::AngleAxisd(pitch_deg * M_PI / 180.0, Eigen::Vector3d::UnitY()) * R0);
+  return T;
+}
+
+bool RateSchedule::due(std::uint64_t t_us) {
+  if (rate_ == 0 || t_us * rate_ < n_ * 1000000ull) return false;
+  ++n_;
+  return true;
+}
+
+SensorSuite::SensorSuite(const SensorsDef& def, const WorldDef& world, Scene* scene, Rng rng)
+    : def_(def),
+      scene_(scene),
+      depth_rng_(rng.split()),
+      det_rng_(rng.split()),
+      vio_rng_(rng.split()),
+      imu_rng_(rng.split()),
+      compass_rng_(rng.split()),
+      battery_rng_(rng.split()),
+      depth_sched_(def.depth.enabled ? def.depth.rate_hz : 0),
+      rgb_sched_(def.rgb.enabled ? def.rgb.rate_hz : 0),
+      det_sched_(def.detector.enabled ? def.detector.rate_hz : 0),
+      vio_sched_(def.vio.enabled ? def.vio.rate_hz : 0),
+      imu_sched_(def.imu.enabled ? def.imu.rate_hz : 0),
+      compass_sched_(def.compass.enabled ? def.compass.rate_hz : 0),
+      battery_sched_(def.battery.enabled ? def.battery.rate_hz : 0) {
+  const CameraModel& c = def.depth.camera;
+  depth_.width = c.width;
+  depth_.height = c.height;
+  depth_.fx = c.fx();
+  depth_.fy = c.fy();
+  depth_.cx = c.cx();
+  depth_.cy = c.cy();
+  depth_.min_range_m = def.depth.min_range_m;
+  depth_.max_range_m = def.depth.max_range_m;
+  depth_.T_B_C = forwardCamera(def.depth.p_BC, def.depth.pitch_deg);
+  depth_.depth_m.assign(static_cast<std::size_t>(c.width) * c.height, std::numeric_limits<float>::quiet_NaN());
+  drift_dir_ = gaussian3(vio_rng_) / std::sqrt(3.0);
+  (void)world;
+}
+
+const autonomy::SensorFrame& SensorSuite::sample(const World& w) {
+  const std::uint64_t t_us = w.tick() * w.dtMicros();
+  frame_.t_us = t_us;
+  frame_.imu.reset();
+  frame_.vio.reset();
+  frame_.compass.reset();
+  frame_.battery.reset();
+  frame_.depth = nullptr;
+  frame_.detections.reset();
+  const bool depth_due = depth_sched_.due(t_us);
+  const bool rgb_due = rgb_sched_.due(t_us);
+  const bool det_due = det_sched_.due(t_us);
+  if ((depth_due || rgb_due || det_due) && scene_ != nullptr) {
+    const auto t0 = std::chrono::steady_clock::now();
+    scene_->update(w);
+    scene_->setDroneVisible(false);  // onboard cameras do not see their own frame
+    if (depth_due) sampleDepth(w, t_us);
+    if (rgb_due) {
+      const Eigen::Isometry3d T_W_C = bodyPose(w.drone()) * forwardCamera(def_.rgb.p_BC, 0.0);
+      scene_->renderer().render(T_W_C, def_.rgb.camera, Renderer::Pass::Lit, rgb_render_);
+    }
+    if (det_due) sampleDetections(w, t_us);
+    scene_->setDroneVisible(true);
+    render_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  if (!pending_.empty() &&
+      pending_.front().t_us + static_cast<std::uint64_t>(std::llround(def_.detector.latency_s * 1e6)) <= t_us) {
+    frame_.detections = std::move(pending_.front());
+    pending_.pop_front();
+  }
+  if (vio_sched_.due(t_us)) sampleVio(w, t_us);
+  if (imu_sched_.due(t_us)) sampleImu(w, t_us);
+  if (compass_sched_.due(t_us)) {
+    double h = yawOf(w.drone().q_WB) + def_.compass.heading_noise_rad * compass_rng_.normal();
+    h = std::atan2(std::sin(h), std::cos(h));
+    frame_.compass = autonomy::CompassSample{t_us, h};
+  }
+  if (battery_sched_.due(t_us)) {
+    const BatteryState& b = w.drone().battery;
+    frame_.battery = autonomy::BatterySample{t_us, b.voltage_V + def_.battery.voltage_noise_V * battery_rng_.normal(),
+                                             b.current_A + def_.battery.current_noise_A * battery_rng_.normal()};
+  }
+  return frame_;
+}
+
+void SensorSuite::sampleDepth(const World& w, std::uint64_t t_us) {
+  const DepthCameraDef& d = def_.depth;
+  const Eigen::Isometry3d T_W_C = bodyPose(w.drone()) * depth_.T_B_C;
+  scene_->renderer().render(T_W_C, d.camera, Renderer::Pass::Labels, depth_render_);
+  FastNormals gauss(depth_rng_);
+  const auto& mats = materials();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const std::size_t n = depth_render_.depth_m.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const float z = depth_render_.depth_m[i];
+    float out = nan;
+    if (z >= d.min_range_m && z <= d.max_range_m) {
+      const std::uint8_t m = depth_render_.rgba[4 * i + 1];
+      const MaterialClass cls = m < mats.size() ? mats[m].cls : MaterialClass::Matte;
+      bool keep = true;
+      if (cls == MaterialClass::Reflective) {
+        const double u = depth_rng_.uniform();
+        if (u < d.reflective_dropout) keep = false;
+        else if (u < d.reflective_dropout + d.reflective_garbage) {
+          out = static_cast<float>(depth_rng_.uniform(d.min_range_m, d.max_range_m));  // multipath garbage
+          keep = false;
+        }
+      } else if (cls == MaterialClass::Absorbing) {
+        keep = depth_rng_.uniform() >= d.absorbing_dropout;
+      }
+      if (keep) {
+        const double sigma = d.noise_base_m + d.noise_quadratic_per_m * z * z;
+        out = static_cast<float>(z + sigma * gauss.next());
+      }
+    }
+    depth_.depth_m[i] = out;
+  }
+  depth_.t_us = t_us;
+  frame_.depth = &depth_;
+}
+
+void SensorSuite::sampleDetections(const World& w, std::uint64_t t_us) {
+  const DetectorDef& d = def_.detector;
+  const CameraModel& cam = def_.rgb.camera;
+  const Eigen::Isometry3d T_B_C = forwardCamera(def_.rgb.p_BC, 0.0);
+  scene_->renderer().render(bodyPose(w.drone()) * T_B_C, cam, Renderer::Pass::Labels, seg_render_);
+  // Group person pixels by instance: count, bounding box, nearest depth.
+  struct Blob {
+    int count = 0, x0 = 1 << 30, x1 = -1, y0 = 1 << 30, y1 = -1;
+    double sum_x = 0, sum_y = 0;
+    float min_z = std::numeric_limits<float>::infinity();
+  };
+  std::array<Blob, 256> blobs{};
+  for (int y = 0; y < seg_render_.height; ++y)
+    for (int x = 0; x < seg_render_.width; ++x) {
+      const Label l = seg_render_.labelAt(x, y);
+      if (l.cls != SemanticClass::Person) continue;
+      Blob& b = blobs[l.instance];
+      ++b.count;
+      b.x0 = std::min(b.x0, x), b.x1 = std::max(b.x1, x), b.y0 = std::min(b.y0, y), b.y1 = std::max(b.y1, y);
+      b.sum_x += x, b.sum_y += y;
+      b.min_z = std::min(b.min_z, seg_render_.depth_m[static_cast<std::size_t>(y) * seg_render_.width + x]);
+    }
+  autonomy::DetectionSample s;
+  s.t_us = t_us;
+  s.T_B_C = T_B_C;
+  const double fx = cam.fx(), fy = cam.fy();
+  for (const Blob& b : blobs) {
+    if (b.count < d.min_pixels || b.min_z > d.max_range_m) continue;
+    if (det_rng_.uniform() >= d.recall) continue;
+    const double u = b.sum_x / b.count, v = b.sum_y / b.count;
+    autonomy::Detection det;
+    det.azimuth_rad = -std::atan((u + 0.5 - cam.cx()) / fx) + d.bearing_noise_rad * det_rng_.normal();
+    det.elevation_rad = -std::atan((v + 0.5 - cam.cy()) / fy) + d.bearing_noise_rad * det_rng_.normal();
+    const double z = b.min_z;
+    const double ray = z * std::sqrt(1.0 + std::pow((u - cam.cx()) / fx, 2) + std::pow((v - cam.cy()) / fy, 2));
+    det.range_m = ray * (1.0 + d.range_noise_frac * det_rng_.normal());
+    det.height_m = (b.y1 - b.y0 + 1) / fy * z;
+    det.confidence = std::min(1.0, 0.5 + b.count / 2000.0);
+    s.detections.push_back(det);
+  }
+  // False positives: Poisson count, anywhere in the image.
+  double p = std::exp(-d.false_positives_per_frame), cdf = p, u = det_rng_.uniform();
+  int k = 0;
+  while (u > cdf && k < 10) {
+    ++k;
+    p *= d.false_positives_per_frame / k;
+    cdf += p;
+  }
+  for (int i = 0; i < k; ++i) {
+    autonomy::Detection det;
+    det.azimuth_rad = det_rng_.uniform(-0.5, 0.5) * cam.hfov_deg * M_PI / 180.0;
+    det.elevation_rad = det_rng_.uniform(-0.5, 0.5) * cam.vfov_deg * M_PI / 180.0;
+    det.range_m = det_rng_.uniform(1.0, d.max_range_m);
+    det.height_m = det_rng_.uniform(0.5, 2.0);
+    det.confidence = det_rng_.uniform(0.3, 0.6);
+    s.detections.push_back(det);
+  }
+  if (pending_.size() < 64) pending_.push_back(std::move(s));
+}
+
+void SensorSuite::sampleVio(const World& w, std::uint64_t t_us) {
+  const VioDef& d = def_.vio;
+  const DroneState& x = w.drone();
+  if (have_last_p_) {
+    const double ds = (x.p_WB - last_p_).norm();
+    distance_m_ += ds;
+    // The drift direction wanders with distance (Ornstein-Uhlenbeck in metres flown).
+    const double a = std::exp(-ds / d.drift_correlation_m);
+    drift_dir_ = a * drift_dir_ + std::sqrt(1 - a * a) * gaussian3(vio_rng_) / std::sqrt(3.0);
+    drift_ += d.drift_per_m * ds * drift_dir_;
+    yaw_drift_ += d.yaw_drift_rad_per_m * ds * drift_dir_.z() * std::sqrt(3.0);
+  }
+  last_p_ = x.p_WB;
+  have_last_p_ = true;
+  bool tracking = true;
+  if (d.tracking_loss && !depth_render_.rgba.empty()) {
+    std::size_t featureless = 0;
+    const auto& mats = materials();
+    const std::size_t n = depth_render_.rgba.size() / 4;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint8_t m = depth_render_.rgba[4 * i + 1];
+      featureless += m < mats.size() && mats[m].featureless && depth_render_.rgba[4 * i] != 0;
+    }
+    tracking = featureless < d.featureless_fraction * n;
+  }
+  autonomy::VioSample s = last_vio_;
+  s.t_us = t_us;
+  s.tracking = tracking;
+  if (tracking) {
+    s.p_WB = x.p_WB + drift_ + d.position_noise_m * gaussian3(vio_rng_);
+    s.v_WB = x.v_WB + d.velocity_noise_mps * gaussian3(vio_rng_);
+    const Eigen::Vector3d e = d.attitude_noise_rad * gaussian3(vio_rng_) + Eigen::Vector3d(0, 0, yaw_drift_);
+    s.q_WB = (Eigen::AngleAxisd(e.z(), Eigen::Vector3d::UnitZ()) * x.q_WB *
+              Eigen::AngleAxisd(e.x(), Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(e.y(), Eigen::Vector3d::UnitY()))
+                 .normalized();
+  }
+  last_vio_ = s;
+  frame_.vio = s;
+}
+
+void SensorSuite::sampleImu(const World& w, std::uint64_t t_us) {
+  const ImuDef& d = def_.imu;
+  const DroneState& x = w.drone();
+  const double dt = 1.0 / d.rate_hz;
+  // Mean acceleration since the last sample (the vehicle starts at rest).
+  const double span_s = (t_us - imu_prev_t_us_) * 1e-6;
+  const Eigen::Vector3d a_W = span_s > 0 ? Eigen::Vector3d((x.v_WB - imu_prev_v_) / span_s) : Eigen::Vector3d::Zero();
+  imu_prev_v_ = x.v_WB;
+  imu_prev_t_us_ = t_us;
+  gyro_bias_ += d.gyro_bias_walk * std::sqrt(dt) * gaussian3(imu_rng_);
+  accel_bias_ += d.accel_bias_walk * std::sqrt(dt) * gaussian3(imu_rng_);
+  autonomy::ImuSample s;
+  s.t_us = t_us;
+  s.accel_B = x.q_WB.conjugate() * (a_W + Eigen::Vector3d(0, 0, kStandardGravity)) + accel_bias_ +
+              d.accel_noise_density * std::sqrt(d.rate_hz) * gaussian3(imu_rng_);
+  s.gyro_B = x.w_WB_B + gyro_bias_ + d.gyro_noise_density * std::sqrt(d.rate_hz) * gaussian3(imu_rng_);
+  frame_.imu = s;
+}
+
+}  // namespace adit

@@ -1,0 +1,131 @@
+#include "engine/video_writer.hpp"
+
+extern "C" {
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+#include <libavutil/log.h>
+#include <libavutil/opt.h>
+#include <libswscale/swscale.h>
+}
+
+#include "engine/errors.hpp"
+
+namespace adit {
+namespace {
+std::string avError(int e) {
+  char buf[AV_ERROR_MAX_STRING_SIZE] = {0};
+  av_strerror(e, buf, sizeof buf);
+  return buf;
+}
+}  // namespace
+
+struct VideoWriter::Impl {
+  AVFormatContext* fmt = nullptr;
+  AVCodecContext* enc = nullptr;
+  AVStream* stream = nullptr;
+  AVFrame* frame = nullptr;
+  AVPacket* packet = nullptr;
+  SwsContext* sws = nullptr;
+  int width = 0, height = 0, count = 0;
+  bool open = false;
+
+  void drain() {
+    while (true) {
+      const int r = avcodec_receive_packet(enc, packet);
+      if (r == AVERROR(EAGAIN) || r == AVERROR_EOF) return;
+      if (r < 0) throw std::runtime_error("video encoding failed: " + avError(r));
+      av_packet_rescale_ts(packet, enc->time_base, stream->time_base);
+      packet->stream_index = stream->index;
+      const int w = av_interleaved_write_frame(fmt, packet);
+      if (w < 0) throw std::runtime_error("writing the video failed: " + avError(w));
+    }
+  }
+
+  ~Impl() {
+    sws_freeContext(sws);
+    av_packet_free(&packet);
+    av_frame_free(&frame);
+    avcodec_free_context(&enc);
+    if (fmt != nullptr) {
+      if (fmt->pb != nullptr) avio_closep(&fmt->pb);
+      avformat_free_context(fmt);
+    }
+  }
+};
+
+VideoWriter::VideoWriter(const std::string& path, int width, int height, int fps) : impl_(std::make_unique<Impl>()) {
+  Impl& v = *impl_;
+  av_log_set_level(AV_LOG_ERROR);  // x264's banner and statistics are not for our users
+  if (width < 16 || height < 16 || width % 2 || height % 2)
+    throw InputError("video size " + std::to_string(width) + "x" + std::to_string(height) +
+                     ": width and height must be even and at least 16");
+  v.width = width;
+  v.height = height;
+  avformat_alloc_output_context2(&v.fmt, nullptr, "mp4", path.c_str());
+  if (v.fmt == nullptr) throw InputError("--video " + path + ": cannot create an MP4 container");
+  const AVCodec* codec = avcodec_find_encoder_by_name("libx264");
+  if (codec == nullptr) codec = avcodec_find_encoder(AV_CODEC_ID_H264);
+  if (codec == nullptr) throw InputError("--video: no H.264 encoder in this libavcodec");
+  v.stream = avformat_new_stream(v.fmt, nullptr);
+  v.enc = avcodec_alloc_context3(codec);
+  v.enc->width = width;
+  v.enc->height = height;
+  v.enc->time_base = AVRational{1, fps};
+  v.enc->framerate = AVRational{fps, 1};
+  v.enc->pix_fmt = AV_PIX_FMT_YUV420P;
+  v.enc->gop_size = 2 * fps;
+  if (v.fmt->oformat->flags & AVFMT_GLOBALHEADER) v.enc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+  av_opt_set(v.enc->priv_data, "preset", "veryfast", 0);
+  av_opt_set(v.enc->priv_data, "crf", "23", 0);
+  int r = avcodec_open2(v.enc, codec, nullptr);
+  if (r < 0) throw InputError("--video: cannot open the H.264 encoder: " + avError(r));
+  avcodec_parameters_from_context(v.stream->codecpar, v.enc);
+  v.stream->time_base = v.enc->time_base;
+  r = avio_open(&v.fmt->pb, path.c_str(), AVIO_FLAG_WRITE);
+  if (r < 0) throw InputError("--video " + path + ": cannot write the file: " + avError(r));
+  r = avformat_write_header(v.fmt, nullptr);
+  if (r < 0) throw InputError("--video " + path + ": cannot write the MP4 header: " + avError(r));
+  v.open = true;
+  v.frame = av_frame_alloc();
+  v.frame->format = AV_PIX_FMT_YUV420P;
+  v.frame->width = width;
+  v.frame->height = height;
+  av_frame_get_buffer(v.frame, 0);
+  v.packet = av_packet_alloc();
+  v.sws = sws_getContext(width, height, AV_PIX_FMT_RGB24, width, height, AV_PIX_FMT_YUV420P, SWS_BILINEAR, nullptr,
+                         nullptr, nullptr);
+}
+
+VideoWriter::~VideoWriter() {
+  try {
+    close();
+  } catch (...) {
+  }
+}
+
+void VideoWriter::addFrame(const std::uint8_t* rgb24) {
+  Impl& v = *impl_;
+  if (!v.open) throw std::logic_error("VideoWriter: frame after close");
+  av_frame_make_writable(v.frame);
+  const std::uint8_t* src[1] = {rgb24};
+  const int stride[1] = {3 * v.width};
+  sws_scale(v.sws, src, stride, 0, v.height, v.frame->data, v.frame->linesize);
+  v.frame->pts = v.count++;
+  const int r = avcodec_send_frame(v.enc, v.frame);
+  if (r < 0) throw std::runtime_error("video encoding failed: " + avError(r));
+  v.drain();
+}
+
+void VideoWriter::close() {
+  Impl& v = *impl_;
+  if (!v.open) return;
+  v.open = false;
+  avcodec_send_frame(v.enc, nullptr);
+  v.drain();
+  av_write_trailer(v.fmt);
+  avio_closep(&v.fmt->pb);
+}
+
+int VideoWriter::frames() const { return impl_->count; }
+
+}  // namespace adit
