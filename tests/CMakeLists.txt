@@ -16,13 +16,14 @@ adit_test(autonomy_tests SOURCES autonomy/flight_controller_test.cpp LIBS adit_a
 adit_test(engine_tests
   SOURCES engine/battery_test.cpp engine/rotor_test.cpp engine/vehicle_def_test.cpp engine/wind_test.cpp
           engine/actors_test.cpp engine/tunnel_test.cpp engine/mesh_test.cpp engine/world_test.cpp
-  LIBS adit_engine)
+          engine/renderer_test.cpp engine/sensors_test.cpp engine/video_writer_test.cpp engine/font_test.cpp
+  LIBS adit_engine PkgConfig::LIBAV)
 
 adit_test(scripting_tests SOURCES scripting/table_reader_test.cpp scripting/scenario_loader_test.cpp
   LIBS adit_scripting lua54)
 
 adit_test(cli_tests SOURCES cli/mission_test.cpp cli/simulation_test.cpp e2e/cli_test.cpp
-  LIBS adit_cli nlohmann_json::nlohmann_json)
+  LIBS adit_cli nlohmann_json::nlohmann_json PkgConfig::LIBAV)
 add_dependencies(cli_tests adit)
 
 # Layering: adit_autonomy must not link or include the engine, Bullet, Lua or OSMesa.

@@ -28,8 +28,46 @@ struct GpuMesh {
 };
 }  // namespace
 
+// Per-pixel headlamp lighting: a light at the camera, falling off with distance, plus some
+// ambient; both sides of a surface are lit (tunnel walls are seen from inside).
+const char* const kVertexShader = R"(#version 120
+varying vec3 n_eye;
+varying vec3 p_eye;
+void main() {
+  p_eye = (gl_ModelViewMatrix * gl_Vertex).xyz;
+  n_eye = gl_NormalMatrix * gl_Normal;
+  gl_Position = ftransform();
+})";
+const char* const kFragmentShader = R"(#version 120
+varying vec3 n_eye;
+varying vec3 p_eye;
+uniform vec3 colour;
+void main() {
+  float d = length(p_eye);
+  vec3 l = -p_eye / max(d, 1e-6);
+  float lambert = abs(dot(normalize(n_eye), l));
+  float lamp = min(1.0, lambert / (0.6 + 0.05 * d + 0.01 * d * d));
+  gl_FragColor = vec4(min(colour * (0.18 + lamp), vec3(1.0)), 1.0);
+})";
+
+GLuint compile(GLenum type, const char* src) {
+  const GLuint s = glCreateShader(type);
+  glShaderSource(s, 1, &src, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[1024];
+    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    throw std::runtime_error(std::string("renderer: shader does not compile: ") + log);
+  }
+  return s;
+}
+
 struct Renderer::Impl {
   OSMesaContext ctx = nullptr;
+  GLuint program = 0;
+  GLint colour_loc = -1;
   // One canvas that only grows: every camera renders into a viewport of it, so switching
   // cameras never makes OSMesa reallocate (and page in) a new framebuffer.
   std::vector<std::uint8_t> canvas;
@@ -56,12 +94,21 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
   impl_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
   if (impl_->ctx == nullptr) throw std::runtime_error("cannot create an OSMesa context");
   impl_->makeCurrent(1, 1);
+  impl_->program = glCreateProgram();
+  glAttachShader(impl_->program, compile(GL_VERTEX_SHADER, kVertexShader));
+  glAttachShader(impl_->program, compile(GL_FRAGMENT_SHADER, kFragmentShader));
+  glLinkProgram(impl_->program);
+  GLint ok = 0;
+  glGetProgramiv(impl_->program, GL_LINK_STATUS, &ok);
+  if (!ok) throw std::runtime_error("renderer: shader program does not link");
+  impl_->colour_loc = glGetUniformLocation(impl_->program, "colour");
 }
 
 Renderer::~Renderer() {
   if (impl_->ctx != nullptr) {
     impl_->makeCurrent(1, 1);
     for (auto& m : impl_->meshes) glDeleteBuffers(1, &m.vbo);
+    glDeleteProgram(impl_->program);
     OSMesaDestroyContext(impl_->ctx);
   }
 }
@@ -120,26 +167,9 @@ void Renderer::render(const Eigen::Isometry3d& T_W_C, const CameraModel& cam, Pa
   glMatrixMode(GL_MODELVIEW);
   glLoadIdentity();
   const bool lit = pass == Pass::Lit;
-  if (lit) {
-    // A headlamp at the camera, as the drone carries in a dark tunnel, plus some ambient.
-    const GLfloat pos[] = {0, 0, 0, 1}, diffuse[] = {1.0f, 1.0f, 0.95f, 1}, ambient[] = {0.18f, 0.18f, 0.2f, 1};
-    glEnable(GL_LIGHTING);
-    glEnable(GL_LIGHT0);
-    glLightfv(GL_LIGHT0, GL_POSITION, pos);
-    glLightfv(GL_LIGHT0, GL_DIFFUSE, diffuse);
-    glLightModelfv(GL_LIGHT_MODEL_AMBIENT, ambient);
-    glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
-    glLightf(GL_LIGHT0, GL_CONSTANT_ATTENUATION, 0.6f);
-    glLightf(GL_LIGHT0, GL_LINEAR_ATTENUATION, 0.05f);
-    glLightf(GL_LIGHT0, GL_QUADRATIC_ATTENUATION, 0.01f);
-    glEnable(GL_COLOR_MATERIAL);
-    glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
-    glEnable(GL_NORMALIZE);
-    glShadeModel(GL_SMOOTH);
-  } else {
-    glDisable(GL_LIGHTING);
-    glShadeModel(GL_FLAT);
-  }
+  glDisable(GL_LIGHTING);
+  glShadeModel(GL_FLAT);
+  glUseProgram(lit ? impl_->program : 0);  // labels: fixed function, exact flat colours
   // GL eye frame from the optical frame: y and z flip.
   Eigen::Matrix4d gl_from_optical = Eigen::Matrix4d::Identity();
   gl_from_optical(1, 1) = -1;
@@ -152,7 +182,7 @@ void Renderer::render(const Eigen::Isometry3d& T_W_C, const CameraModel& cam, Pa
     if (!m.visible) continue;
     const Eigen::Matrix4d mv = view * m.T_W_M;
     glLoadMatrixd(mv.data());
-    if (lit) glColor3f(m.rgb.x(), m.rgb.y(), m.rgb.z());
+    if (lit) glUniform3f(impl_->colour_loc, m.rgb.x(), m.rgb.y(), m.rgb.z());
     else glColor3ub(static_cast<GLubyte>(m.label.cls), m.label.material, m.label.instance);
     glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
     glVertexPointer(3, GL_FLOAT, 6 * sizeof(float), nullptr);
@@ -162,7 +192,7 @@ void Renderer::render(const Eigen::Isometry3d& T_W_C, const CameraModel& cam, Pa
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   glDisableClientState(GL_VERTEX_ARRAY);
   glDisableClientState(GL_NORMAL_ARRAY);
-  if (lit) glDisable(GL_LIGHTING);
+  glUseProgram(0);
 
   // Read back the viewport (GL rows run bottom-up) and flip to top-down.
   auto& raw = impl_->depth_raw;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/mp4_probe.hpp"
 #include "../support/temp_file.hpp"
 
 using namespace adit;
@@ -104,4 +105,49 @@ expect { eventually(altitude():above(0.9)), always(altitude():below(0.5)), alway
   EXPECT_TRUE(find(r, "always(speed() < 5)").passed);
   EXPECT_FALSE(find(r, "eventually(altitude() > 3)").passed);
   EXPECT_EQ(r.verdict, "fail");
+}
+
+TEST(Simulation, VioErrorGrowsWithDistanceFlown) {
+  // The same flight pattern out to 3 m and to 30 m, over a few seeds: the T265 model's
+  // drift (about 1 % of the distance flown) must show.
+  auto meanError = [](double reach) {
+    double sum = 0;
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      ScenarioDef d = loadScenario(adit::test::tempFile("vio_reach.lua", R"(
+local reach = param("reach", 3)
+scenario { name = "vio_reach", duration = 200 }
+drone { vehicle = vehicle "prototype_v1", start = {0, 0, 0} }
+sensors { depth = { enabled = false }, detector = { enabled = false } }
+mission { takeoff(1.0), go_to { reach, 0, 1, speed = 3 }, go_to { 0, 0, 1, speed = 3 }, land() }
+)"), {{"reach", std::to_string(reach)}});
+      RunOptions o;
+      o.seed = seed;
+      const RunResult r = runScenario(d, o);
+      EXPECT_GT(r.sensors.distance_flown_m, 2 * reach);
+      sum += r.sensors.vio_error_m;
+    }
+    return sum / 4;
+  };
+  const double near = meanError(3), far = meanError(30);
+  EXPECT_GT(far, 3 * near);
+  EXPECT_GT(far, 0.1);   // ~1 % of 60 m, give or take the wandering direction
+  EXPECT_LT(far, 1.5);
+}
+
+TEST(Simulation, VideoDoesNotChangeTheRunAndDecodesWithTheExpectedFrames) {
+  const ScenarioDef d = shipped("hover.lua");
+  const RunResult plain = runScenario(d, RunOptions{});
+  RunOptions o;
+  o.video_path = adit::test::tempFile("hover_video.mp4", "");
+  o.video_width = 640;
+  o.video_height = 360;
+  const RunResult filmed = runScenario(d, o);
+  EXPECT_EQ(plain.state_hash, filmed.state_hash);
+  EXPECT_EQ(plain.sim_time_s, filmed.sim_time_s);
+  const adit::test::Mp4Info info = adit::test::probeMp4(o.video_path);
+  EXPECT_EQ(info.codec, "h264");
+  EXPECT_EQ(info.width, 640);
+  EXPECT_EQ(info.height, 360);
+  EXPECT_EQ(info.frames, filmed.video_frames);
+  EXPECT_NEAR(info.frames, 30.0 * filmed.sim_time_s, 1.0);
 }

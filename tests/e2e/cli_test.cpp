@@ -102,6 +102,11 @@ TEST(Cli, BadFlagsAndCommandsExitTwo) {
   EXPECT_EQ(runAdit("run " + kScenarios + "hover.lua --sed 3").code, 2);
   EXPECT_EQ(runAdit("run /nonexistent.lua").code, 2);
   EXPECT_EQ(runAdit("run " + kScenarios + "hover.lua --set nope=1").code, 2);
+  EXPECT_EQ(runAdit("run " + kScenarios + "hover.lua --video out.avi").code, 2);
+  const Result size = runAdit("run " + kScenarios + "hover.lua --video x.mp4 --video-size 1280x719");
+  EXPECT_EQ(size.code, 2);
+  EXPECT_NE(size.out.find("even"), std::string::npos) << size.out;
+  EXPECT_EQ(runAdit("run " + kScenarios + "hover.lua --video /nonexistent/dir/x.mp4 --quiet").code, 2);
 }
 
 TEST(Cli, CheckValidatesWithoutRunning) {

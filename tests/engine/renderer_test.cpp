@@ -1,0 +1,78 @@
+#include "engine/renderer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engine/sensors_def.hpp"
+
+using namespace adit;
+
+namespace {
+// A camera at the origin looking along world +x (as a body at rest looks forward).
+Eigen::Isometry3d lookingForward() { return forwardCamera(Eigen::Vector3d::Zero(), 0.0); }
+}  // namespace
+
+TEST(Renderer, WallAtKnownDistanceGivesThatDepthEverywhere) {
+  Renderer r;
+  r.addMesh(boxMesh(Eigen::Vector3d(0.2, 100, 100), Eigen::Vector3d(3.1, 0, 0)), {1, 1, 1},
+            {SemanticClass::Wall, 0, 0});
+  RenderOutput out;
+  CameraModel cam;
+  r.render(lookingForward(), cam, Renderer::Pass::Labels, out);
+  for (float z : out.depth_m) ASSERT_NEAR(z, 3.0, 1e-3);
+  EXPECT_EQ(out.labelAt(10, 10).cls, SemanticClass::Wall);
+}
+
+TEST(Renderer, FieldOfViewMatchesTheIntrinsics) {
+  // A thin pole 20 deg to the left and a thin bar 15 deg up must land where fx, fy say.
+  Renderer r;
+  const double d = 5.0;
+  r.addMesh(boxMesh(Eigen::Vector3d(0.02, 0.02, 100), Eigen::Vector3d(d, d * std::tan(20 * M_PI / 180), 0)), {1, 1, 1},
+            {SemanticClass::Prop, 0, 1});
+  r.addMesh(boxMesh(Eigen::Vector3d(0.02, 100, 0.02), Eigen::Vector3d(d, 0, d * std::tan(15 * M_PI / 180))), {1, 1, 1},
+            {SemanticClass::Prop, 0, 2});
+  CameraModel cam;
+  cam.width = 640;
+  cam.height = 480;
+  RenderOutput out;
+  r.render(lookingForward(), cam, Renderer::Pass::Labels, out);
+  double sum_u = 0, sum_v = 0;
+  int nu = 0, nv = 0;
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x) {
+      const Label l = out.labelAt(x, y);
+      if (l.cls != SemanticClass::Prop) continue;
+      if (l.instance == 1 && y == cam.height - 1) sum_u += x + 0.5, ++nu;
+      if (l.instance == 2 && x == 0) sum_v += y + 0.5, ++nv;
+    }
+  ASSERT_GT(nu, 0);
+  ASSERT_GT(nv, 0);
+  EXPECT_NEAR(sum_u / nu, cam.cx() - cam.fx() * std::tan(20 * M_PI / 180), 1.0);
+  EXPECT_NEAR(sum_v / nv, cam.cy() - cam.fy() * std::tan(15 * M_PI / 180), 1.0);
+  // The image edges are at half the field of view.
+  EXPECT_NEAR(cam.fx(), 320 / std::tan(35 * M_PI / 180), 1e-9);
+}
+
+TEST(Renderer, NothingInViewIsInfinitelyFar) {
+  Renderer r;
+  RenderOutput out;
+  r.render(lookingForward(), CameraModel{}, Renderer::Pass::Lit, out);
+  for (float z : out.depth_m) ASSERT_TRUE(std::isinf(z));
+}
+
+TEST(Renderer, CamerasOfDifferentSizesShareOneContext) {
+  Renderer r;
+  r.addMesh(boxMesh(Eigen::Vector3d(0.2, 100, 100), Eigen::Vector3d(2.1, 0, 0)), {1, 0, 0}, {SemanticClass::Wall, 0, 0});
+  RenderOutput a, b;
+  CameraModel small, large;
+  large.width = 800;
+  large.height = 600;
+  r.render(lookingForward(), small, Renderer::Pass::Lit, a);
+  r.render(lookingForward(), large, Renderer::Pass::Lit, b);
+  r.render(lookingForward(), small, Renderer::Pass::Lit, b);
+  EXPECT_EQ(a.rgba, b.rgba);
+  const std::size_t centre = 4 * (static_cast<std::size_t>(small.height / 2) * small.width + small.width / 2);
+  EXPECT_GT(a.rgba[centre], 150);  // the headlamp lights the red wall ahead
+  EXPECT_LT(a.rgba[centre + 1], 60);
+}

@@ -1,0 +1,230 @@
+#include "engine/sensors.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+using namespace adit;
+
+namespace {
+
+// The drone parked on the floor at the origin, facing +x; a wall whose front face is
+// `distance` ahead of the depth camera.
+WorldDef wallAhead(double distance, const std::string& material) {
+  WorldDef w;
+  const double cam_x = DepthCameraDef{}.p_BC.x();
+  PropDef wall;
+  wall.name = "wall";
+  wall.material = material;
+  wall.size_m = Eigen::Vector3d(0.2, 20, 6);
+  wall.p_W = Eigen::Vector3d(cam_x + distance + 0.1, 0, 0);
+  w.props.push_back(wall);
+  return w;
+}
+
+struct Rig {
+  explicit Rig(const WorldDef& d, const SensorsDef& s = {}, std::uint64_t seed = 1)
+      : def(d), world(def, seed), scene(def), sensors(s, def, &scene, Rng(seed)) {}
+  // Steps until a depth frame arrives.
+  const autonomy::DepthImage& nextDepth() {
+    while (true) {
+      world.step();
+      if (sensors.sample(world).depth != nullptr) return sensors.lastDepth();
+    }
+  }
+  WorldDef def;
+  World world;
+  Scene scene;
+  SensorSuite sensors;
+};
+
+}  // namespace
+
+TEST(RateSchedule, DeliversExactRatesInWholeMicroseconds) {
+  RateSchedule s(30);
+  int n = 0;
+  for (std::uint64_t t = 1000; t < 10'000'000; t += 1000) n += s.due(t);
+  EXPECT_EQ(n, 300);  // 10 s at 30 Hz; the first sample (t = 0) is taken at the first tick
+  EXPECT_TRUE(s.due(10'000'000));  // the 301st exactly at 10 s
+}
+
+TEST(DepthSensor, WallAtKnownDistanceReadsThatDistanceWithinTheNoiseModel) {
+  Rig rig(wallAhead(3.0, "shotcrete"));
+  const autonomy::DepthImage& d = rig.nextDepth();
+  const RenderOutput& labels = rig.sensors.lastDepthLabels();
+  const DepthCameraDef def;
+  const double sigma = def.noise_base_m + def.noise_quadratic_per_m * 9.0;
+  double sum = 0, sum2 = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < d.depth_m.size(); ++i) {
+    if (labels.rgba[4 * i] != static_cast<std::uint8_t>(SemanticClass::Prop)) continue;
+    ASSERT_FALSE(std::isnan(d.depth_m[i]));
+    ASSERT_NEAR(d.depth_m[i], 3.0, 5 * sigma);
+    sum += d.depth_m[i], sum2 += d.depth_m[i] * d.depth_m[i], ++n;
+  }
+  ASSERT_GT(n, 30000);  // most of the image is wall
+  const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_NEAR(mean, 3.0, 0.002);
+  EXPECT_NEAR(sd, sigma, 0.1 * sigma);
+}
+
+TEST(DepthSensor, BeyondMaximumRangeIsNoReturnNotZero) {
+  Rig rig(wallAhead(12.0, "shotcrete"));
+  const autonomy::DepthImage& d = rig.nextDepth();
+  const RenderOutput& labels = rig.sensors.lastDepthLabels();
+  int walls = 0;
+  for (std::size_t i = 0; i < d.depth_m.size(); ++i)
+    if (labels.rgba[4 * i] == static_cast<std::uint8_t>(SemanticClass::Prop)) {
+      ASSERT_TRUE(std::isnan(d.depth_m[i]));
+      ++walls;
+    }
+  EXPECT_GT(walls, 1000);
+}
+
+TEST(DepthSensor, ReflectiveWallGivesTheConfiguredDropoutAndGarbage) {
+  SensorsDef s;
+  s.depth.reflective_dropout = 0.4;
+  s.depth.reflective_garbage = 0.15;
+  Rig rig(wallAhead(3.0, "steel"), s);
+  int n = 0, dropped = 0, garbage = 0;
+  for (int frame = 0; frame < 3; ++frame) {
+    const autonomy::DepthImage& d = rig.nextDepth();
+    const RenderOutput& labels = rig.sensors.lastDepthLabels();
+    for (std::size_t i = 0; i < d.depth_m.size(); ++i) {
+      if (labels.rgba[4 * i] != static_cast<std::uint8_t>(SemanticClass::Prop)) continue;
+      ++n;
+      if (std::isnan(d.depth_m[i])) ++dropped;
+      else if (std::abs(d.depth_m[i] - 3.0) > 0.2) ++garbage;
+    }
+  }
+  EXPECT_NEAR(static_cast<double>(dropped) / n, 0.4, 0.01);
+  // Garbage is uniform over the range; the part near 3 m is indistinguishable from a return.
+  EXPECT_NEAR(static_cast<double>(garbage) / n, 0.15 * (1 - 0.4 / (9.0 - 0.25)), 0.01);
+}
+
+TEST(DepthSensor, AbsorbingWallMostlyReturnsNothing) {
+  Rig rig(wallAhead(3.0, "membrane"));
+  const autonomy::DepthImage& d = rig.nextDepth();
+  const RenderOutput& labels = rig.sensors.lastDepthLabels();
+  int n = 0, dropped = 0;
+  for (std::size_t i = 0; i < d.depth_m.size(); ++i)
+    if (labels.rgba[4 * i] == static_cast<std::uint8_t>(SemanticClass::Prop)) ++n, dropped += std::isnan(d.depth_m[i]);
+  EXPECT_NEAR(static_cast<double>(dropped) / n, DepthCameraDef{}.absorbing_dropout, 0.01);
+}
+
+TEST(Segmentation, LabelsAPersonAsAPerson) {
+  WorldDef w;
+  PersonDef p;
+  p.path.points = {Eigen::Vector3d(4, 0, 0)};
+  w.persons.push_back(p);
+  SensorsDef s;
+  s.detector.false_positives_per_frame = 0;
+  Rig rig(w, s);
+  while (rig.sensors.lastSegmentation().rgba.empty()) rig.world.step(), rig.sensors.sample(rig.world);
+  const RenderOutput& seg = rig.sensors.lastSegmentation();
+  // The person's body crosses the optical axis (the camera is 8 cm above the floor).
+  const Label centre = seg.labelAt(seg.width / 2, seg.height / 2);
+  EXPECT_EQ(centre.cls, SemanticClass::Person);
+  EXPECT_EQ(centre.instance, 1);
+  EXPECT_EQ(seg.labelAt(2, seg.height - 2).cls, SemanticClass::Floor);
+}
+
+TEST(Detector, RecallOverManyFramesIsNearItsSetting) {
+  WorldDef w;
+  PersonDef p;
+  p.path.points = {Eigen::Vector3d(5, 0.5, 0)};
+  w.persons.push_back(p);
+  SensorsDef s;
+  s.depth.enabled = false;
+  s.detector.recall = 0.7;
+  s.detector.false_positives_per_frame = 0;
+  Rig rig(w, s);
+  int frames = 0, hits = 0;
+  double range_sum = 0, az_sum = 0;
+  while (frames < 400) {
+    rig.world.step();
+    const auto& f = rig.sensors.sample(rig.world);
+    if (!f.detections) continue;
+    ++frames;
+    if (!f.detections->detections.empty()) {
+      ++hits;
+      range_sum += f.detections->detections[0].range_m;
+      az_sum += f.detections->detections[0].azimuth_rad;
+    }
+  }
+  EXPECT_NEAR(static_cast<double>(hits) / frames, 0.7, 0.07);
+  // Bearing and range point at the person: 0.5 m left at 5 m, nearest surface ~0.25 m closer.
+  EXPECT_NEAR(az_sum / hits, std::atan2(0.5, 5.0 - 0.1), 0.03);
+  EXPECT_NEAR(range_sum / hits, 4.7, 0.3);
+}
+
+TEST(Detector, ReportsAfterItsLatency) {
+  WorldDef w;
+  SensorsDef s;
+  s.depth.enabled = false;
+  s.detector.latency_s = 0.25;
+  Rig rig(w, s);
+  for (int i = 0; i < 2000; ++i) {
+    rig.world.step();
+    const auto& f = rig.sensors.sample(rig.world);
+    if (f.detections) {
+      EXPECT_EQ(f.t_us - f.detections->t_us, 250000u);
+    }
+  }
+}
+
+TEST(Imu, AtRestMeasuresGravityUpAndNoRotation) {
+  WorldDef w;
+  SensorsDef s;
+  s.depth.enabled = s.detector.enabled = false;
+  Rig rig(w, s);
+  Eigen::Vector3d acc = Eigen::Vector3d::Zero(), gyro = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (int i = 0; i < 3000; ++i) {
+    rig.world.step();
+    const auto& f = rig.sensors.sample(rig.world);
+    if (f.imu && i > 500) {
+      acc += f.imu->accel_B;
+      gyro += f.imu->gyro_B;
+      ++n;
+    }
+  }
+  EXPECT_EQ(n, 1250);  // 500 Hz
+  EXPECT_NEAR((acc / n).z(), kStandardGravity, 0.05);
+  EXPECT_NEAR((acc / n).head<2>().norm(), 0.0, 0.05);
+  EXPECT_NEAR((gyro / n).norm(), 0.0, 0.01);
+}
+
+TEST(Compass, ReadsTheHeadingWithItsNoise) {
+  WorldDef w;
+  w.drone.start_yaw_deg = 30;
+  SensorsDef s;
+  s.depth.enabled = s.detector.enabled = false;
+  Rig rig(w, s);
+  double sum = 0, sum2 = 0;
+  int n = 0;
+  for (int i = 0; i < 10000; ++i) {
+    rig.world.step();
+    const auto& f = rig.sensors.sample(rig.world);
+    if (f.compass) {
+      sum += f.compass->heading_rad;
+      sum2 += f.compass->heading_rad * f.compass->heading_rad;
+      ++n;
+    }
+  }
+  const double mean = sum / n;
+  EXPECT_NEAR(mean, 30 * M_PI / 180, 0.01);
+  EXPECT_NEAR(std::sqrt(sum2 / n - mean * mean), CompassDef{}.heading_noise_rad, 0.005);
+}
+
+TEST(Sensors, SameSeedSameSamplesOtherSeedOthers) {
+  auto run = [](std::uint64_t seed) {
+    Rig rig(wallAhead(3.0, "steel"), SensorsDef{}, seed);
+    const autonomy::DepthImage& d = rig.nextDepth();
+    return d.depth_m;
+  };
+  const auto a = run(5), b = run(5), c = run(6);
+  EXPECT_EQ(0, std::memcmp(a.data(), b.data(), a.size() * sizeof(float)));  // NaN-safe equality
+  EXPECT_NE(0, std::memcmp(a.data(), c.data(), a.size() * sizeof(float)));
+}
