@@ -11,7 +11,8 @@ endif()
 option(ADIT_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(ADIT_BUILD_TESTS "Build the tests" ON)
 if(ADIT_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # -O1 as ASan recommends: Debug at -O0 makes the rendering tests needlessly slow.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -O1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -1,3 +1,7 @@
 add_executable(bench_hover bench_hover.cpp)
 target_link_libraries(bench_hover PRIVATE adit_cli adit_warnings)
 target_compile_definitions(bench_hover PRIVATE ADIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_render bench_render.cpp)
+target_link_libraries(bench_render PRIVATE adit_cli adit_warnings)
+target_compile_definitions(bench_render PRIVATE ADIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <string>
 #include <stdexcept>
 
 namespace adit {
@@ -21,6 +23,8 @@ namespace {
 struct GpuMesh {
   GLuint vbo = 0;
   GLsizei vertices = 0;
+  Eigen::Vector3d centre_M = Eigen::Vector3d::Zero();  // bounding sphere, model frame
+  double radius = 0.0;
   Eigen::Vector3f rgb;
   Label label;
   Eigen::Matrix4d T_W_M = Eigen::Matrix4d::Identity();
@@ -64,26 +68,46 @@ GLuint compile(GLenum type, const char* src) {
   return s;
 }
 
+struct Fbo {
+  GLuint fb = 0, colour = 0, depth = 0;
+};
+
 struct Renderer::Impl {
   OSMesaContext ctx = nullptr;
   GLuint program = 0;
   GLint colour_loc = -1;
-  // One canvas that only grows: every camera renders into a viewport of it, so switching
-  // cameras never makes OSMesa reallocate (and page in) a new framebuffer.
-  std::vector<std::uint8_t> canvas;
-  int canvas_w = 0, canvas_h = 0;
+  // OSMesa's own buffer stays 1 x 1: cameras render into a framebuffer object of their size,
+  // kept for reuse. (Resizing OSMesa's buffer reallocates it, and OSMesa copies the whole of
+  // it to user memory on every glFinish.)
+  std::vector<std::uint8_t> window = std::vector<std::uint8_t>(4);
+  std::map<std::pair<int, int>, Fbo> fbos;
   std::vector<std::uint8_t> rgba_raw;
   std::vector<float> depth_raw;
   std::vector<GpuMesh> meshes;
+  std::vector<std::pair<double, std::size_t>> order;  // (distance, mesh) of this frame's draws
 
-  void makeCurrent(int w, int h) {
-    if (w > canvas_w || h > canvas_h || OSMesaGetCurrentContext() != ctx) {
-      canvas_w = std::max(w, canvas_w);
-      canvas_h = std::max(h, canvas_h);
-      canvas.resize(static_cast<std::size_t>(canvas_w) * canvas_h * 4);
-      if (!OSMesaMakeCurrent(ctx, canvas.data(), GL_UNSIGNED_BYTE, canvas_w, canvas_h))
-        throw std::runtime_error("OSMesaMakeCurrent failed");
-    }
+  void makeCurrent() {
+    if (OSMesaGetCurrentContext() == ctx) return;
+    if (!OSMesaMakeCurrent(ctx, window.data(), GL_UNSIGNED_BYTE, 1, 1)) throw std::runtime_error("OSMesaMakeCurrent failed");
+  }
+
+  const Fbo& fbo(int w, int h) {
+    auto it = fbos.find({w, h});
+    if (it != fbos.end()) return it->second;
+    Fbo f;
+    glGenFramebuffers(1, &f.fb);
+    glBindFramebuffer(GL_FRAMEBUFFER, f.fb);
+    glGenRenderbuffers(1, &f.colour);
+    glBindRenderbuffer(GL_RENDERBUFFER, f.colour);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, f.colour);
+    glGenRenderbuffers(1, &f.depth);
+    glBindRenderbuffer(GL_RENDERBUFFER, f.depth);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, f.depth);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw std::runtime_error("renderer: incomplete framebuffer " + std::to_string(w) + "x" + std::to_string(h));
+    return fbos.emplace(std::make_pair(w, h), f).first->second;
   }
 };
 
@@ -93,7 +117,7 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
   setenv("LP_NUM_THREADS", "0", 0);
   impl_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
   if (impl_->ctx == nullptr) throw std::runtime_error("cannot create an OSMesa context");
-  impl_->makeCurrent(1, 1);
+  impl_->makeCurrent();
   impl_->program = glCreateProgram();
   glAttachShader(impl_->program, compile(GL_VERTEX_SHADER, kVertexShader));
   glAttachShader(impl_->program, compile(GL_FRAGMENT_SHADER, kFragmentShader));
@@ -106,15 +130,21 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
 
 Renderer::~Renderer() {
   if (impl_->ctx != nullptr) {
-    impl_->makeCurrent(1, 1);
+    impl_->makeCurrent();
     for (auto& m : impl_->meshes) glDeleteBuffers(1, &m.vbo);
+    for (auto& [size, f] : impl_->fbos) {
+      glDeleteFramebuffers(1, &f.fb);
+      glDeleteRenderbuffers(1, &f.colour);
+      glDeleteRenderbuffers(1, &f.depth);
+    }
     glDeleteProgram(impl_->program);
+    OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
     OSMesaDestroyContext(impl_->ctx);
   }
 }
 
 int Renderer::addMesh(const TriangleMesh& m, const Eigen::Vector3f& rgb, Label label) {
-  impl_->makeCurrent(1, 1);
+  impl_->makeCurrent();
   std::vector<float> data;
   data.reserve(m.triangles.size() * 18);
   for (const auto& t : m.triangles) {
@@ -127,6 +157,12 @@ int Renderer::addMesh(const TriangleMesh& m, const Eigen::Vector3f& rgb, Label l
     }
   }
   GpuMesh g;
+  if (!m.vertices.empty()) {
+    Eigen::Vector3d lo = m.vertices[0], hi = lo;
+    for (const auto& v : m.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+    g.centre_M = (lo + hi) / 2;
+    g.radius = (hi - lo).norm() / 2;
+  }
   g.rgb = rgb;
   g.label = label;
   g.vertices = static_cast<GLsizei>(m.triangles.size() * 3);
@@ -141,15 +177,15 @@ int Renderer::addMesh(const TriangleMesh& m, const Eigen::Vector3f& rgb, Label l
 void Renderer::setPose(int handle, const Eigen::Isometry3d& T_W_M) { impl_->meshes.at(handle).T_W_M = T_W_M.matrix(); }
 void Renderer::setVisible(int handle, bool visible) { impl_->meshes.at(handle).visible = visible; }
 
-void Renderer::render(const Eigen::Isometry3d& T_W_C, const CameraModel& cam, Pass pass, RenderOutput& out) {
+void Renderer::render(const Eigen::Isometry3d& T_W_C, const CameraModel& cam, Pass pass, RenderOutput& out,
+                      bool want_depth) {
   const int w = cam.width, h = cam.height;
   out.width = w;
   out.height = h;
   out.rgba.resize(static_cast<std::size_t>(w) * h * 4);
-  impl_->makeCurrent(w, h);
+  impl_->makeCurrent();
+  glBindFramebuffer(GL_FRAMEBUFFER, impl_->fbo(w, h).fb);
   glViewport(0, 0, w, h);
-  glEnable(GL_SCISSOR_TEST);
-  glScissor(0, 0, w, h);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDisable(GL_CULL_FACE);
@@ -176,10 +212,29 @@ void Renderer::render(const Eigen::Isometry3d& T_W_C, const CameraModel& cam, Pa
   gl_from_optical(2, 2) = -1;
   const Eigen::Matrix4d view = gl_from_optical * T_W_C.inverse().matrix();
 
+  // Cull meshes outside the frustum and draw the rest front to back, so the depth test
+  // rejects hidden fragments early (llvmpipe's cost is mostly fill).
+  const Eigen::Isometry3d T_C_W = T_W_C.inverse();
+  const double sx = std::tan(0.5 * cam.hfov_deg * M_PI / 180.0), sy = std::tan(0.5 * cam.vfov_deg * M_PI / 180.0);
+  const double nx = 1.0 / std::sqrt(1 + sx * sx), ny = 1.0 / std::sqrt(1 + sy * sy);
+  auto& order = impl_->order;
+  order.clear();
+  for (std::size_t i = 0; i < impl_->meshes.size(); ++i) {
+    const GpuMesh& m = impl_->meshes[i];
+    if (!m.visible) continue;
+    const Eigen::Vector3d c = T_C_W * (m.T_W_M.topLeftCorner<3, 3>() * m.centre_M + m.T_W_M.topRightCorner<3, 1>());
+    const double r = m.radius;
+    // Signed distances to the four side planes (inside positive) and the near plane.
+    if (c.z() + r < n || (c.z() * sx - c.x()) * nx < -r || (c.z() * sx + c.x()) * nx < -r ||
+        (c.z() * sy - c.y()) * ny < -r || (c.z() * sy + c.y()) * ny < -r)
+      continue;
+    order.emplace_back(std::max(0.0, c.norm() - r), i);
+  }
+  std::sort(order.begin(), order.end());
   glEnableClientState(GL_VERTEX_ARRAY);
   if (lit) glEnableClientState(GL_NORMAL_ARRAY);
-  for (const GpuMesh& m : impl_->meshes) {
-    if (!m.visible) continue;
+  for (const auto& [dist, index] : order) {
+    const GpuMesh& m = impl_->meshes[index];
     const Eigen::Matrix4d mv = view * m.T_W_M;
     glLoadMatrixd(mv.data());
     if (lit) glUniform3f(impl_->colour_loc, m.rgb.x(), m.rgb.y(), m.rgb.z());
@@ -196,14 +251,20 @@ void Renderer::render(const Eigen::Isometry3d& T_W_C, const CameraModel& cam, Pa
 
   // Read back the viewport (GL rows run bottom-up) and flip to top-down.
   auto& raw = impl_->depth_raw;
-  raw.resize(static_cast<std::size_t>(w) * h);
   impl_->rgba_raw.resize(out.rgba.size());
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, impl_->rgba_raw.data());
-  glReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, raw.data());
   const std::size_t row = static_cast<std::size_t>(w) * 4;
   for (int y = 0; y < h; ++y)
     std::copy_n(&impl_->rgba_raw[(h - 1 - y) * row], row, &out.rgba[y * row]);
+  if (!want_depth) {
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    out.depth_m.clear();
+    return;
+  }
+  raw.resize(static_cast<std::size_t>(w) * h);
+  glReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, raw.data());
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
   out.depth_m.resize(raw.size());
   const float inf = std::numeric_limits<float>::infinity();
   for (int y = 0; y < h; ++y) {

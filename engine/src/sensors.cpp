@@ -151,7 +151,7 @@ const autonomy::SensorFrame& SensorSuite::sample(const World& w) {
     if (depth_due) sampleDepth(w, t_us);
     if (rgb_due) {
       const Eigen::Isometry3d T_W_C = bodyPose(w.drone()) * forwardCamera(def_.rgb.p_BC, 0.0);
-      scene_->renderer().render(T_W_C, def_.rgb.camera, Renderer::Pass::Lit, rgb_render_);
+      scene_->renderer().render(T_W_C, def_.rgb.camera, Renderer::Pass::Lit, rgb_render_, false);
     }
     if (det_due) sampleDetections(w, t_us);
     scene_->setDroneVisible(true);

@@ -86,7 +86,7 @@ const Image& VideoComposer::compose(Scene& scene, const World& w, const SensorSu
   T_W_chase.translate(eye);
   T_W_chase.rotate(R);
   scene.setDroneVisible(true);
-  scene.renderer().render(T_W_chase, chase_, Renderer::Pass::Lit, scratch_);
+  scene.renderer().render(T_W_chase, chase_, Renderer::Pass::Lit, scratch_, false);
   blit(scratch_, 0, 0, false);
 
   Eigen::Isometry3d T_W_B = Eigen::Isometry3d::Identity();
@@ -94,10 +94,10 @@ const Image& VideoComposer::compose(Scene& scene, const World& w, const SensorSu
   T_W_B.rotate(d.q_WB);
   const Eigen::Isometry3d T_W_rgb = T_W_B * forwardCamera(rgb_mount_, 0.0);
   scene.setDroneVisible(false);
-  scene.renderer().render(T_W_rgb, rgb_, Renderer::Pass::Lit, scratch_);
+  scene.renderer().render(T_W_rgb, rgb_, Renderer::Pass::Lit, scratch_, false);
   blit(scratch_, main_w_, 0, false);
   blitDepth(s.lastDepth(), main_w_, side_h_, side_w_, side_h_);
-  scene.renderer().render(T_W_rgb, rgb_, Renderer::Pass::Labels, scratch_);
+  scene.renderer().render(T_W_rgb, rgb_, Renderer::Pass::Labels, scratch_, false);
   blit(scratch_, main_w_, 2 * side_h_, true);
   scene.setDroneVisible(true);
 

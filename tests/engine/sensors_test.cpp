@@ -228,3 +228,21 @@ TEST(Sensors, SameSeedSameSamplesOtherSeedOthers) {
   EXPECT_EQ(0, std::memcmp(a.data(), b.data(), a.size() * sizeof(float)));  // NaN-safe equality
   EXPECT_NE(0, std::memcmp(a.data(), c.data(), a.size() * sizeof(float)));
 }
+
+TEST(Vio, LosesTrackingFacingAFeaturelessWallWhenEnabled) {
+  SensorsDef s;
+  s.detector.enabled = false;
+  s.vio.tracking_loss = true;
+  Rig featureless(wallAhead(1.0, "concrete"), s), textured(wallAhead(1.0, "shotcrete"), s);
+  bool lost = false, kept = true;
+  for (int i = 0; i < 300; ++i) {
+    featureless.world.step();
+    textured.world.step();
+    const auto& a = featureless.sensors.sample(featureless.world);
+    const auto& b = textured.sensors.sample(textured.world);
+    if (a.vio && i > 100) lost = lost || !a.vio->tracking;
+    if (b.vio) kept = kept && b.vio->tracking;
+  }
+  EXPECT_TRUE(lost);
+  EXPECT_TRUE(kept);
+}

@@ -51,7 +51,9 @@ class Renderer {
   int addMesh(const TriangleMesh& m, const Eigen::Vector3f& rgb, Label label);
   void setPose(int handle, const Eigen::Isometry3d& T_W_M);
   void setVisible(int handle, bool visible);
-  void render(const Eigen::Isometry3d& T_W_C, const CameraModel& cam, Pass pass, RenderOutput& out);
+  // want_depth = false skips reading back the depth buffer (out.depth_m is left empty).
+  void render(const Eigen::Isometry3d& T_W_C, const CameraModel& cam, Pass pass, RenderOutput& out,
+              bool want_depth = true);
 
  private:
   struct Impl;
