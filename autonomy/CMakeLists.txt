@@ -9,6 +9,7 @@ target_link_libraries(adit_autonomy_interface INTERFACE Eigen3::Eigen)
 # engine, Bullet, Lua or OSMesa; tests/layering_check.cmake fails the tests if it does.
 add_library(adit_autonomy STATIC
   src/flight_controller.cpp
+  src/estimator.cpp
 )
 target_include_directories(adit_autonomy PUBLIC include)
 target_link_libraries(adit_autonomy PUBLIC adit_autonomy_interface PRIVATE adit_warnings)

@@ -97,10 +97,7 @@ int main(int argc, char** argv) {
   adit::SensorSuite sensors(sd, def.world, &scene, adit::Rng(1));
   for (int i = 0; i < 100; ++i) world.step(), sensors.sample(world);
   scene.update(world);
-  Eigen::Isometry3d T_W_B = Eigen::Isometry3d::Identity();
-  T_W_B.translate(world.drone().p_WB);
-  T_W_B.rotate(world.drone().q_WB);
-  const Eigen::Isometry3d T_W_C = T_W_B * adit::forwardCamera(sd.rgb.p_BC, 0.0);
+  const Eigen::Isometry3d T_W_C = world.drone().T_WB() * adit::forwardCamera(sd.rgb.p_BC, 0.0);
   adit::RenderOutput out;
   const double rgbseg = medianMs(frames, [&] {
     scene.renderer().render(T_W_C, sd.rgb.camera, adit::Renderer::Pass::Lit, out);

@@ -63,10 +63,13 @@ std::string reportJson(const ScenarioDef& def, std::uint64_t seed, const RunResu
                   {"detection_samples", st.detection_samples},
                   {"detections", st.detections},
                   {"vio_samples", st.vio_samples},
+                  {"vio_samples_lost", st.vio_lost},
                   {"imu_samples", st.imu_samples},
                   {"vio_error_at_end_m", st.vio_error_m},
                   {"distance_flown_m", st.distance_flown_m},
                   {"render_wall_s", st.render_s}};
+  if (def.controller_state == ControllerState::Estimator)
+    j["estimator"] = {{"max_position_error_m", st.estimate_error_max_m}, {"vio_rejected", st.vio_rejected}};
   if (r.video_frames > 0) j["video"] = {{"frames", r.video_frames}, {"wall_s", r.video_s}};
   return j.dump(2) + "\n";
 }

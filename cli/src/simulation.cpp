@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "autonomy/estimator.hpp"
 #include "cli/mission.hpp"
 #include "engine/sensors.hpp"
 #include "engine/video_frame.hpp"
@@ -82,9 +83,14 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
   auto next_progress = wall0 + std::chrono::duration<double>(opt.progress_every_s);
   bool completed = false;
   autonomy::Setpoint sp;
+  const bool on_ekf = def.controller_state == ControllerState::Estimator;
+  autonomy::Estimator ekf;
   while (true) {
-    const autonomy::StateEstimate x = truthEstimate(world);
+    // The controller flies on the truth or on the EKF fed with the frames up to the last tick.
+    const std::uint64_t t_us = world.tick() * world.dtMicros();
+    const autonomy::StateEstimate x = on_ekf ? ekf.estimate(t_us) : truthEstimate(world);
     sp = mission.update(world.time_s(), x);
+    if (on_ekf && !ekf.initialised()) sp.armed = false;  // never arm before the EKF has a fix
     if (mission.done()) {
       completed = true;
       r.end_reason = "mission completed";
@@ -97,6 +103,12 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
     world.setMotorCommand(fc.update(x, sp).u);
     world.step();
     const autonomy::SensorFrame& frame = sensors.sample(world);
+    if (on_ekf) {
+      ekf.update(frame);
+      if (ekf.initialised())
+        st.estimate_error_max_m =
+            std::max(st.estimate_error_max_m, (ekf.estimate(0).p_WB - world.drone().p_WB).norm());
+    }
     if (frame.depth != nullptr) {
       ++st.depth_frames;
       std::size_t valid = 0;
@@ -106,6 +118,7 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
     if (frame.detections) ++st.detection_samples, st.detections += static_cast<int>(frame.detections->detections.size());
     if (frame.vio) {
       ++st.vio_samples;
+      st.vio_lost += !frame.vio->tracking;
       st.vio_error_m = (frame.vio->p_WB - world.drone().p_WB).norm();
     }
     if (frame.imu) ++st.imu_samples;
@@ -142,6 +155,7 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
   st.depth_valid_fraction = st.depth_frames > 0 ? valid_sum / st.depth_frames : 0.0;
   st.distance_flown_m = sensors.distanceFlown();
   st.render_s = sensors.renderSeconds();
+  st.vio_rejected = ekf.rejectedVio();
   r.state_hash = world.stateHash();
   bool all = true;
   for (const auto& e : r.expectations) all = all && e.passed;

@@ -90,10 +90,7 @@ void Scene::update(const World& w) {
     const ActorPose a = w.forkliftPose(i);
     renderer_.setPose(forklifts_[i], poseYaw(a.p_W, a.yaw_rad));
   }
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translate(w.drone().p_WB);
-  T.rotate(w.drone().q_WB);
-  renderer_.setPose(drone_, T);
+  renderer_.setPose(drone_, w.drone().T_WB());
 }
 
 void Scene::setDroneVisible(bool visible) { renderer_.setVisible(drone_, visible); }

@@ -75,13 +75,6 @@ double yawOf(const Eigen::Quaterniond& q) {
   return std::atan2(x.y(), x.x());
 }
 
-Eigen::Isometry3d bodyPose(const DroneState& d) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translate(d.p_WB);
-  T.rotate(d.q_WB);
-  return T;
-}
-
 }  // namespace
 
 Eigen::Isometry3d forwardCamera(const Eigen::Vector3d& p_BC, double pitch_deg) {
@@ -150,7 +143,7 @@ const autonomy::SensorFrame& SensorSuite::sample(const World& w) {
     scene_->setDroneVisible(false);  // onboard cameras do not see their own frame
     if (depth_due) sampleDepth(w, t_us);
     if (rgb_due) {
-      const Eigen::Isometry3d T_W_C = bodyPose(w.drone()) * forwardCamera(def_.rgb.p_BC, 0.0);
+      const Eigen::Isometry3d T_W_C = w.drone().T_WB() * forwardCamera(def_.rgb.p_BC, 0.0);
       scene_->renderer().render(T_W_C, def_.rgb.camera, Renderer::Pass::Lit, rgb_render_, false);
     }
     if (det_due) sampleDetections(w, t_us);
@@ -179,7 +172,7 @@ const autonomy::SensorFrame& SensorSuite::sample(const World& w) {
 
 void SensorSuite::sampleDepth(const World& w, std::uint64_t t_us) {
   const DepthCameraDef& d = def_.depth;
-  const Eigen::Isometry3d T_W_C = bodyPose(w.drone()) * depth_.T_B_C;
+  const Eigen::Isometry3d T_W_C = w.drone().T_WB() * depth_.T_B_C;
   scene_->renderer().render(T_W_C, d.camera, Renderer::Pass::Labels, depth_render_);
   FastNormals gauss(depth_rng_);
   const auto& mats = materials();
@@ -217,7 +210,7 @@ void SensorSuite::sampleDetections(const World& w, std::uint64_t t_us) {
   const DetectorDef& d = def_.detector;
   const CameraModel& cam = def_.rgb.camera;
   const Eigen::Isometry3d T_B_C = forwardCamera(def_.rgb.p_BC, 0.0);
-  scene_->renderer().render(bodyPose(w.drone()) * T_B_C, cam, Renderer::Pass::Labels, seg_render_);
+  scene_->renderer().render(w.drone().T_WB() * T_B_C, cam, Renderer::Pass::Labels, seg_render_);
   // Group person pixels by instance: count, bounding box, nearest depth.
   struct Blob {
     int count = 0, x0 = 1 << 30, x1 = -1, y0 = 1 << 30, y1 = -1;

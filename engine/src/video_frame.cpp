@@ -89,10 +89,7 @@ const Image& VideoComposer::compose(Scene& scene, const World& w, const SensorSu
   scene.renderer().render(T_W_chase, chase_, Renderer::Pass::Lit, scratch_, false);
   blit(scratch_, 0, 0, false);
 
-  Eigen::Isometry3d T_W_B = Eigen::Isometry3d::Identity();
-  T_W_B.translate(d.p_WB);
-  T_W_B.rotate(d.q_WB);
-  const Eigen::Isometry3d T_W_rgb = T_W_B * forwardCamera(rgb_mount_, 0.0);
+  const Eigen::Isometry3d T_W_rgb = d.T_WB() * forwardCamera(rgb_mount_, 0.0);
   scene.setDroneVisible(false);
   scene.renderer().render(T_W_rgb, rgb_, Renderer::Pass::Lit, scratch_, false);
   blit(scratch_, main_w_, 0, false);

@@ -434,10 +434,10 @@ int lDrone(lua_State* L, Loader& ld) {
   d.start_W = t.vec3("start", d.start_W);
   d.start_yaw_deg = t.number("yaw", 0.0);
   const std::string state = t.string("controller_state", "truth");
-  if (state != "truth")
-    throw InputError("drone.controller_state: \"" + state + "\" is not available; \"truth\" (the true state) is, "
-                     "and \"estimator\" arrives with the onboard estimator");
-  ld.def.controller_state = ControllerState::Truth;
+  if (state != "truth" && state != "estimator")
+    throw InputError("drone.controller_state: expected \"truth\" (fly on the true state) or \"estimator\" (on the "
+                     "onboard EKF), got \"" + state + "\"" + didYouMean(state, {"truth", "estimator"}));
+  ld.def.controller_state = state == "truth" ? ControllerState::Truth : ControllerState::Estimator;
   t.finish();
   ld.def.world.drone = d;
   ld.have_drone = true;

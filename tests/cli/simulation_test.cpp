@@ -151,3 +151,27 @@ TEST(Simulation, VideoDoesNotChangeTheRunAndDecodesWithTheExpectedFrames) {
   EXPECT_EQ(info.frames, filmed.video_frames);
   EXPECT_NEAR(info.frames, 30.0 * filmed.sim_time_s, 1.0);
 }
+
+TEST(Simulation, FlyingOnTheEstimatorHoldsTheHoverAndTracksTheTruth) {
+  ScenarioDef d = shipped("hover.lua");
+  d.controller_state = ControllerState::Estimator;
+  const RunResult r = runScenario(d, RunOptions{});
+  EXPECT_EQ(r.verdict, "pass") << r.end_reason;
+  EXPECT_LT(r.sensors.estimate_error_max_m, 0.1);
+  EXPECT_LT(r.metrics.max_drift_m->head<2>().norm(), 0.05);
+}
+
+TEST(Simulation, EstimatorSurvivesAVioTrackingLossInFrontOfAFeaturelessWall) {
+  const ScenarioDef d = loadScenario(adit::test::tempFile("vio_loss.lua", R"(
+scenario { name = "vio_loss", duration = 40 }
+prop { shape = "box", at = {2.0, 0, 0}, size = {0.2, 8, 5}, material = "concrete" }
+drone { vehicle = vehicle "prototype_v1", start = {0, 0, 0}, yaw = 180, controller_state = "estimator" }
+sensors { vio = { tracking_loss = true } }
+mission { takeoff(1.0), go_to { 0, 0, 1, yaw = 0 }, hold(6), go_to { 0, 0, 1, yaw = 180 }, hold(3), land() }
+expect { no_collision() }
+)"));
+  const RunResult r = runScenario(d, RunOptions{});
+  EXPECT_EQ(r.verdict, "pass") << r.end_reason;
+  EXPECT_GT(r.sensors.vio_lost, 200);  // more than a second without tracking
+  EXPECT_LT(r.sensors.estimate_error_max_m, 0.5);
+}

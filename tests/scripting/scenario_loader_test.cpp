@@ -145,9 +145,15 @@ TEST(ScenarioLoader, MeshFilesResolveNextToTheScenario) {
   EXPECT_EQ(d.world.props[0].scale, Eigen::Vector3d(2, 2, 2));
 }
 
-TEST(ScenarioLoader, OnlyTheTrueStateIsAvailableToTheControllerYet) {
-  const std::string e = loadError("est.lua", "drone { vehicle = 'prototype_v1', controller_state = 'estimator' }\n");
-  EXPECT_NE(e.find("est.lua:1: drone.controller_state"), std::string::npos) << e;
+TEST(ScenarioLoader, ControllerStateIsTruthOrEstimator) {
+  const ScenarioDef d = loadScenario(tempFile("est_ok.lua", std::string(kMinimal) + "\n"));
+  EXPECT_EQ(d.controller_state, ControllerState::Truth);
+  const std::string body = "scenario { name = 'e' }\ndrone { vehicle = 'prototype_v1', controller_state = 'estimator' }\n"
+                           "mission { takeoff(1.0), land() }\n";
+  EXPECT_EQ(loadScenario(tempFile("est.lua", body)).controller_state, ControllerState::Estimator);
+  const std::string e = loadError("est_bad.lua", "drone { vehicle = 'prototype_v1', controller_state = 'estimate' }\n");
+  EXPECT_NE(e.find("est_bad.lua:1: drone.controller_state"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean 'estimator'"), std::string::npos) << e;
 }
 
 TEST(ScenarioLoader, MissingMeshFileIsReported) {

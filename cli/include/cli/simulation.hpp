@@ -22,10 +22,13 @@ struct TrajectoryRow {
 
 struct SensorStats {
   int depth_frames = 0, detection_samples = 0, detections = 0, vio_samples = 0, imu_samples = 0;
+  int vio_lost = 0;  // VIO samples without tracking
   double depth_valid_fraction = 0.0;  // mean share of pixels with a return
   double vio_error_m = 0.0;           // |VIO - truth| at the end
   double distance_flown_m = 0.0;
   double render_s = 0.0;              // wall time spent rendering and post-processing cameras
+  double estimate_error_max_m = 0.0;  // max |estimated - true position| while flying on the EKF
+  int vio_rejected = 0;               // VIO updates the EKF's gate refused
 };
 
 struct RunResult {

@@ -35,6 +35,12 @@ struct DroneState {
   std::array<double, 4> omega_rad_s{};
   std::array<double, 4> command{};
   BatteryState battery;
+  Eigen::Isometry3d T_WB() const {  // pose of the body in the world
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translate(p_WB);
+    T.rotate(q_WB);
+    return T;
+  }
 };
 
 class World {

@@ -44,7 +44,7 @@ struct ExpectDef {
   double tolerance_m = 0.5;  // returned_to_start
 };
 
-enum class ControllerState { Truth };
+enum class ControllerState { Truth, Estimator };  // what the flight controller flies on
 
 struct ScenarioDef {
   std::string name;

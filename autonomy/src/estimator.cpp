@@ -1,0 +1,146 @@
+#include "autonomy/estimator.hpp"
+
+#include <Eigen/LU>
+#include <cmath>
+
+namespace adit::autonomy {
+namespace {
+
+constexpr double kGravity = 9.80665;
+// Error state: dp (0), dv (3), dtheta (6, body frame), dba (9), dbg (12).
+constexpr int P = 0, V = 3, TH = 6, BA = 9, BG = 12;
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+Eigen::Quaterniond expq(const Eigen::Vector3d& th) {
+  const double a = th.norm();
+  if (a < 1e-12) return Eigen::Quaterniond(1, 0.5 * th.x(), 0.5 * th.y(), 0.5 * th.z()).normalized();
+  return Eigen::Quaterniond(Eigen::AngleAxisd(a, th / a));
+}
+
+Eigen::Vector3d logq(const Eigen::Quaterniond& q) {
+  Eigen::AngleAxisd aa(q.w() < 0 ? Eigen::Quaterniond(-q.coeffs()) : q);
+  return aa.angle() * aa.axis();
+}
+
+double yawOf(const Eigen::Quaterniond& q) {
+  const Eigen::Vector3d x = q * Eigen::Vector3d::UnitX();
+  return std::atan2(x.y(), x.x());
+}
+
+}  // namespace
+
+Estimator::Estimator(const EstimatorDef& def) : def_(def) {}
+
+bool Estimator::update(const SensorFrame& f) {
+  if (f.battery) battery_V_ = f.battery->voltage_V;
+  if (!initialised_) {
+    if (f.vio && f.vio->tracking) {
+      p_ = f.vio->p_WB;
+      v_ = f.vio->v_WB;
+      q_ = f.vio->q_WB.normalized();
+      P_.setZero();
+      P_.diagonal() << Eigen::Vector3d::Constant(1e-4), Eigen::Vector3d::Constant(1e-3),
+          Eigen::Vector3d::Constant(1e-4), Eigen::Vector3d::Constant(1e-2), Eigen::Vector3d::Constant(1e-5);
+      initialised_ = true;
+      if (f.imu) last_imu_us_ = f.imu->t_us, w_B_ = f.imu->gyro_B;
+    }
+    return initialised_;
+  }
+  if (f.imu) predict(*f.imu);
+  if (f.vio && f.vio->tracking) fuseVio(*f.vio);
+  if (f.compass) fuseCompass(*f.compass);
+  return true;
+}
+
+void Estimator::predict(const ImuSample& imu) {
+  const double dt = last_imu_us_ == 0 ? 0.0 : (imu.t_us - last_imu_us_) * 1e-6;
+  last_imu_us_ = imu.t_us;
+  const Eigen::Vector3d f = imu.accel_B - ba_;
+  const Eigen::Vector3d w = imu.gyro_B - bg_;
+  w_B_ = w;
+  if (dt <= 0.0 || dt > 0.1) return;
+  const Eigen::Matrix3d R = q_.toRotationMatrix();
+  const Eigen::Vector3d a = R * f + Eigen::Vector3d(0, 0, -kGravity);
+  p_ += v_ * dt + 0.5 * a * dt * dt;
+  v_ += a * dt;
+  q_ = (q_ * expq(w * dt)).normalized();
+
+  Eigen::Matrix<double, 15, 15> F = Eigen::Matrix<double, 15, 15>::Identity();
+  F.block<3, 3>(P, V) = Eigen::Matrix3d::Identity() * dt;
+  F.block<3, 3>(V, TH) = -R * skew(f) * dt;
+  F.block<3, 3>(V, BA) = -R * dt;
+  F.block<3, 3>(TH, TH) = Eigen::Matrix3d::Identity() - skew(w) * dt;
+  F.block<3, 3>(TH, BG) = -Eigen::Matrix3d::Identity() * dt;
+  Eigen::Matrix<double, 15, 1> q;
+  q << Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(def_.accel_noise * def_.accel_noise * dt),
+      Eigen::Vector3d::Constant(def_.gyro_noise * def_.gyro_noise * dt),
+      Eigen::Vector3d::Constant(def_.accel_bias_walk * def_.accel_bias_walk * dt),
+      Eigen::Vector3d::Constant(def_.gyro_bias_walk * def_.gyro_bias_walk * dt);
+  P_ = F * P_ * F.transpose();
+  P_.diagonal() += q;
+}
+
+template <int M>
+void Estimator::correct(const Eigen::Matrix<double, M, 15>& H, const Eigen::Matrix<double, M, 1>& r,
+                        const Eigen::Matrix<double, M, 1>& sigma) {
+  // Fixed sizes throughout: no heap allocation in the loop.
+  const Eigen::Matrix<double, M, M> Rm = sigma.cwiseAbs2().asDiagonal();
+  const Eigen::Matrix<double, M, M> S = H * P_ * H.transpose() + Rm;
+  const Eigen::Matrix<double, 15, M> K = P_ * H.transpose() * S.inverse();
+  const Eigen::Matrix<double, 15, 1> dx = K * r;
+  const Eigen::Matrix<double, 15, 15> I_KH = Eigen::Matrix<double, 15, 15>::Identity() - K * H;
+  // Joseph form keeps P symmetric and positive definite.
+  P_ = I_KH * P_ * I_KH.transpose() + K * Rm * K.transpose();
+  P_ = 0.5 * (P_ + P_.transpose());
+  p_ += dx.segment<3>(P);
+  v_ += dx.segment<3>(V);
+  q_ = (q_ * expq(dx.segment<3>(TH))).normalized();
+  ba_ += dx.segment<3>(BA);
+  bg_ += dx.segment<3>(BG);
+}
+
+void Estimator::fuseVio(const VioSample& s) {
+  // Gate on the position innovation: a jump after a tracking loss must not yank the state.
+  const Eigen::Vector3d rp = s.p_WB - p_;
+  const double sp = std::sqrt(P_.block<3, 3>(P, P).trace() / 3.0 + def_.vio_position_m * def_.vio_position_m);
+  if (rp.norm() > def_.gate_sigma * sp + 0.05) {
+    ++rejected_;
+    if (rejected_ % 50 != 0) return;  // persistent disagreement: accept it eventually (re-anchor)
+  }
+  Eigen::Matrix<double, 9, 15> H = Eigen::Matrix<double, 9, 15>::Zero();
+  H.block<3, 3>(0, P).setIdentity();
+  H.block<3, 3>(3, V).setIdentity();
+  H.block<3, 3>(6, TH).setIdentity();
+  Eigen::Matrix<double, 9, 1> r, sigma;
+  r << rp, s.v_WB - v_, logq(q_.conjugate() * s.q_WB);
+  sigma << Eigen::Vector3d::Constant(def_.vio_position_m), Eigen::Vector3d::Constant(def_.vio_velocity_mps),
+      Eigen::Vector3d::Constant(def_.vio_attitude_rad);
+  correct(H, r, sigma);
+}
+
+void Estimator::fuseCompass(const CompassSample& c) {
+  double r = c.heading_rad - yawOf(q_);
+  r = std::atan2(std::sin(r), std::cos(r));
+  Eigen::Matrix<double, 1, 15> H = Eigen::Matrix<double, 1, 15>::Zero();
+  // yaw changes by (R dtheta)_z for a body-frame attitude error dtheta
+  H.block<1, 3>(0, TH) = q_.toRotationMatrix().row(2);
+  correct<1>(H, Eigen::Matrix<double, 1, 1>(r), Eigen::Matrix<double, 1, 1>(def_.compass_rad));
+}
+
+StateEstimate Estimator::estimate(std::uint64_t t_us) const {
+  StateEstimate x;
+  x.t_us = t_us;
+  x.p_WB = p_;
+  x.v_WB = v_;
+  x.q_WB = q_;
+  x.w_WB_B = w_B_;
+  x.battery_voltage_V = battery_V_;
+  return x;
+}
+
+}  // namespace adit::autonomy

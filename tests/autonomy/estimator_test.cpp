@@ -1,0 +1,75 @@
+#include "autonomy/estimator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace adit::autonomy;
+
+namespace {
+
+constexpr double kG = 9.80665;
+
+// A vehicle at rest at p, heading yaw; feeds the estimator IMU at 500 Hz, VIO at 200 Hz
+// (when `vio`), compass at 50 Hz, for `seconds`, starting at t_us.
+std::uint64_t feedAtRest(Estimator& e, std::uint64_t t_us, double seconds, const Eigen::Vector3d& p, double yaw,
+                         const Eigen::Vector3d& accel_bias, bool vio) {
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+  const std::uint64_t end = t_us + static_cast<std::uint64_t>(seconds * 1e6);
+  for (; t_us < end; t_us += 1000) {
+    SensorFrame f;
+    f.t_us = t_us;
+    if (t_us % 2000 == 0) f.imu = ImuSample{t_us, q.conjugate() * Eigen::Vector3d(0, 0, kG) + accel_bias, {0, 0, 0}};
+    if (vio && t_us % 5000 == 0) f.vio = VioSample{t_us, true, p, Eigen::Vector3d::Zero(), q};
+    if (t_us % 20000 == 0) f.compass = CompassSample{t_us, yaw};
+    e.update(f);
+  }
+  return t_us;
+}
+
+}  // namespace
+
+TEST(Estimator, WaitsForTheFirstTrackedVioSample) {
+  Estimator e;
+  SensorFrame f;
+  f.imu = ImuSample{2000, {0, 0, kG}, {0, 0, 0}};
+  EXPECT_FALSE(e.update(f));
+  f.vio = VioSample{5000, false, {1, 2, 3}, {0, 0, 0}, Eigen::Quaterniond::Identity()};
+  EXPECT_FALSE(e.update(f));
+  f.vio->tracking = true;
+  EXPECT_TRUE(e.update(f));
+  EXPECT_EQ(e.estimate(5000).p_WB, Eigen::Vector3d(1, 2, 3));
+}
+
+TEST(Estimator, HoldsARestingPoseAndLearnsTheAccelerometerBias) {
+  Estimator e;
+  const Eigen::Vector3d p(2, -1, 1), bias(0.05, -0.03, 0.08);
+  feedAtRest(e, 0, 30.0, p, 0.7, bias, true);
+  const StateEstimate x = e.estimate(0);
+  EXPECT_LT((x.p_WB - p).norm(), 0.01);
+  EXPECT_LT(x.v_WB.norm(), 0.01);
+  EXPECT_LT((e.accelBias() - bias).norm(), 0.02);
+  const Eigen::Vector3d fwd = x.q_WB * Eigen::Vector3d::UnitX();
+  EXPECT_NEAR(std::atan2(fwd.y(), fwd.x()), 0.7, 0.01);
+}
+
+TEST(Estimator, DeadReckonsWithoutVioAndStaysBounded) {
+  Estimator e;
+  const Eigen::Vector3d p(0, 0, 1), bias(0.05, 0.0, -0.04);
+  std::uint64_t t = feedAtRest(e, 0, 20.0, p, 0.0, bias, true);  // learn the bias
+  t = feedAtRest(e, t, 3.0, p, 0.0, bias, false);                // tracking lost for 3 s
+  EXPECT_LT((e.estimate(t).p_WB - p).norm(), 0.1);
+  // Its uncertainty grew while it could not see.
+  const double sigma = std::sqrt(e.covariance().block<3, 3>(0, 0).trace());
+  EXPECT_GT(sigma, 0.01);
+  feedAtRest(e, t, 2.0, p, 0.0, bias, true);  // tracking is back
+  EXPECT_LT((e.estimate(0).p_WB - p).norm(), 0.01);
+}
+
+TEST(Estimator, CompassAloneKeepsTheHeading) {
+  Estimator e;
+  std::uint64_t t = feedAtRest(e, 0, 2.0, Eigen::Vector3d::Zero(), 1.0, Eigen::Vector3d::Zero(), true);
+  feedAtRest(e, t, 10.0, Eigen::Vector3d::Zero(), 1.0, Eigen::Vector3d::Zero(), false);
+  const Eigen::Vector3d fwd = e.estimate(0).q_WB * Eigen::Vector3d::UnitX();
+  EXPECT_NEAR(std::atan2(fwd.y(), fwd.x()), 1.0, 0.01);
+}
