@@ -35,6 +35,7 @@ target_compile_definitions(bullet_f64 INTERFACE BT_USE_DOUBLE_PRECISION)
 target_link_libraries(bullet_f64 INTERFACE ${BULLET_DYNAMICS_F64} ${BULLET_COLLISION_F64} ${BULLET_LINEARMATH_F64})
 
 find_package(assimp REQUIRED)
+find_package(octomap REQUIRED)  # Debian's CMake config provides the imported target `octomap`
 
 # Off-screen OpenGL: Debian's libosmesa6 (gallium llvmpipe) exports the GL entry points too.
 find_library(OSMESA_LIBRARY OSMesa REQUIRED)

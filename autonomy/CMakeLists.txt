@@ -10,6 +10,7 @@ target_link_libraries(adit_autonomy_interface INTERFACE Eigen3::Eigen)
 add_library(adit_autonomy STATIC
   src/flight_controller.cpp
   src/estimator.cpp
+  src/mapper.cpp
 )
 target_include_directories(adit_autonomy PUBLIC include)
-target_link_libraries(adit_autonomy PUBLIC adit_autonomy_interface PRIVATE adit_warnings)
+target_link_libraries(adit_autonomy PUBLIC adit_autonomy_interface PRIVATE octomap adit_warnings)

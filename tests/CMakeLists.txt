@@ -12,7 +12,8 @@ function(adit_test name)
 endfunction()
 
 # The autonomy's tests link the autonomy alone: they cannot peek at the world.
-adit_test(autonomy_tests SOURCES autonomy/flight_controller_test.cpp autonomy/estimator_test.cpp LIBS adit_autonomy)
+adit_test(autonomy_tests SOURCES autonomy/flight_controller_test.cpp autonomy/estimator_test.cpp autonomy/mapper_test.cpp
+  LIBS adit_autonomy octomap)
 
 adit_test(engine_tests
   SOURCES engine/battery_test.cpp engine/rotor_test.cpp engine/vehicle_def_test.cpp engine/wind_test.cpp

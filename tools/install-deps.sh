@@ -11,7 +11,7 @@ PACKAGES=(
   # math and dynamics
   libeigen3-dev libbullet-dev
   # autonomy: map, planning, collision checks (OMPL's CMake config needs boost + ode)
-  liboctomap-dev libompl-dev libfcl-dev
+  liboctomap-dev libompl-dev libfcl-dev octomap-tools
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev
   # rendering, meshes, video
   libosmesa6-dev libassimp-dev libavcodec-dev libavformat-dev libswscale-dev libavutil-dev

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "cli/report.hpp"
@@ -111,6 +112,10 @@ int runCommand(const std::vector<std::string>& argv) {
   opt.video_path = a.video;
   opt.video_width = a.video_w;
   opt.video_height = a.video_h;
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec) throw InputError("--out " + out + ": cannot create the directory: " + ec.message());
+  opt.map_path = out + "/map.bt";
   const bool tty = isatty(STDERR_FILENO) != 0;
   if (!a.quiet) {
     opt.progress_every_s = tty ? 0.5 : 10.0;
@@ -130,6 +135,7 @@ int runCommand(const std::vector<std::string>& argv) {
                 r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0, r.end_reason.c_str());
     printExpectations(r);
     std::printf("state_hash %s\nreport: %s/report.json\n", hashHex(r.state_hash).c_str(), out.c_str());
+    if (r.map_frames > 0) std::printf("map: %s/map.bt (%d depth frames)\n", out.c_str(), r.map_frames);
     if (r.video_frames > 0) std::printf("video: %s (%d frames)\n", a.video.c_str(), r.video_frames);
   }
   if (r.verdict == "error") {

@@ -70,6 +70,7 @@ std::string reportJson(const ScenarioDef& def, std::uint64_t seed, const RunResu
                   {"render_wall_s", st.render_s}};
   if (def.controller_state == ControllerState::Estimator)
     j["estimator"] = {{"max_position_error_m", st.estimate_error_max_m}, {"vio_rejected", st.vio_rejected}};
+  j["map"] = {{"frames_inserted", r.map_frames}, {"wall_s", r.map_s}};
   if (r.video_frames > 0) j["video"] = {{"frames", r.video_frames}, {"wall_s", r.video_s}};
   return j.dump(2) + "\n";
 }

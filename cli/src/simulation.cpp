@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "autonomy/estimator.hpp"
+#include "autonomy/mapper.hpp"
 #include "cli/mission.hpp"
 #include "engine/sensors.hpp"
 #include "engine/video_frame.hpp"
@@ -85,10 +86,14 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
   autonomy::Setpoint sp;
   const bool on_ekf = def.controller_state == ControllerState::Estimator;
   autonomy::Estimator ekf;
+  std::unique_ptr<autonomy::Mapper> mapper;
+  if (def.mapping.enabled && sd.depth.enabled) mapper = std::make_unique<autonomy::Mapper>(def.mapping);
+  autonomy::StateEstimate last_x;
   while (true) {
     // The controller flies on the truth or on the EKF fed with the frames up to the last tick.
     const std::uint64_t t_us = world.tick() * world.dtMicros();
     const autonomy::StateEstimate x = on_ekf ? ekf.estimate(t_us) : truthEstimate(world);
+    last_x = x;
     sp = mission.update(world.time_s(), x);
     if (on_ekf && !ekf.initialised()) sp.armed = false;  // never arm before the EKF has a fix
     if (mission.done()) {
@@ -111,6 +116,12 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
     }
     if (frame.depth != nullptr) {
       ++st.depth_frames;
+      // The map is built at the pose the onboard system believes (the controller's input).
+      if (mapper && (!on_ekf || ekf.initialised())) {
+        const auto m0 = Clock::now();
+        mapper->insert(*frame.depth, last_x);
+        r.map_s += std::chrono::duration<double>(Clock::now() - m0).count();
+      }
       std::size_t valid = 0;
       for (float z : frame.depth->depth_m) valid += !std::isnan(z);
       valid_sum += static_cast<double>(valid) / frame.depth->depth_m.size();
@@ -148,6 +159,10 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
     }
   }
   if (writer) writer->close();
+  if (mapper) {
+    r.map_frames = mapper->framesInserted();
+    if (!opt.map_path.empty()) mapper->write(opt.map_path);
+  }
   r.expectations = monitors.finish(world, mission, completed);
   r.metrics = monitors.metrics();
   r.contacts = world.contacts();

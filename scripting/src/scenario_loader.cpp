@@ -551,6 +551,22 @@ int lSensors(lua_State* L, Loader& ld) {
   return 0;
 }
 
+int lMapping(lua_State* L, Loader& ld) {
+  TableReader t(L, 1, "mapping");
+  autonomy::MapperDef& m = ld.def.mapping;
+  m.enabled = t.boolean("enabled", m.enabled);
+  m.resolution_m = t.positive("resolution", m.resolution_m);
+  if (m.resolution_m < 0.02 || m.resolution_m > 1.0) throw InputError(t.keyPath("resolution") + ": expected 0.02..1 m");
+  m.every_nth_frame = t.integer("every_nth_frame", m.every_nth_frame);
+  m.pixel_stride = t.integer("pixel_stride", m.pixel_stride);
+  if (m.every_nth_frame < 1 || m.pixel_stride < 1) throw InputError(t.keyPath("pixel_stride") + ": must be >= 1");
+  m.max_range_m = t.positive("max_range", m.max_range_m);
+  m.free_range_m = t.positive("free_range", m.free_range_m);
+  m.discretize = t.boolean("discretize", m.discretize);
+  t.finish();
+  return 0;
+}
+
 // ---- mission and expectations ----------------------------------------------------------------
 
 int lMission(lua_State* L, Loader& ld) {
@@ -718,6 +734,7 @@ ScenarioDef loadScenario(const std::string& path, const Overrides& overrides) {
                                  {"fan", bound<lFan>},           {"drone", bound<lDrone>},
                                  {"mission", bound<lMission>},   {"expect", bound<lExpect>},
                                  {"matrix", bound<lMatrix>},     {"sensors", bound<lSensors>},
+                                 {"mapping", bound<lMapping>},
                                  {nullptr, nullptr}};
   lua_pushglobaltable(L);
   lua_pushlightuserdata(L, &ld);

@@ -16,8 +16,8 @@ struct Result {
   std::string out;  // stdout and stderr
 };
 
-Result runAdit(const std::string& args) {
-  const std::string cmd = std::string(ADIT_BINARY) + " " + args + " 2>&1";
+Result shell(const std::string& command) {
+  const std::string cmd = command + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf{};
@@ -25,6 +25,8 @@ Result runAdit(const std::string& args) {
   const int status = pclose(p);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
+
+Result runAdit(const std::string& args) { return shell(std::string(ADIT_BINARY) + " " + args); }
 
 nlohmann::json report(const std::string& dir) { return nlohmann::json::parse(std::ifstream(dir + "/report.json")); }
 
@@ -51,6 +53,18 @@ TEST(Cli, HoverPassesAndWritesTheReportContract) {
   std::string header;
   std::getline(csv, header);
   EXPECT_EQ(header.rfind("t_s,x_true,y_true,z_true", 0), 0u);
+}
+
+TEST(Cli, RunWritesAMapThatOctomapsOwnToolReads) {
+  const std::string out = adit::test::tempDir("map_run");
+  ASSERT_EQ(runAdit("run " + kScenarios + "hover.lua --quiet --out " + out).code, 0);
+  EXPECT_GT(report(out)["map"]["frames_inserted"].get<int>(), 10);
+  // bt2vrml (octomap-tools) reads the binary tree and writes its occupied voxels.
+  const Result r = shell("cd " + out + " && bt2vrml map.bt");
+  EXPECT_EQ(r.code, 0) << r.out;
+  const auto at = r.out.find("Finished writing ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  EXPECT_GT(std::stoi(r.out.substr(at + 17)), 100) << r.out;  // the floor under the hover
 }
 
 TEST(Cli, WallCrashExitsOneWithACollisionInTheReport) {

@@ -42,6 +42,8 @@ struct RunResult {
   std::vector<ContactEvent> contacts;
   std::vector<TrajectoryRow> trajectory;
   SensorStats sensors;
+  int map_frames = 0;  // depth frames inserted into the map
+  double map_s = 0.0;  // wall time spent mapping
   int video_frames = 0;
   double video_s = 0.0;  // wall time spent composing and encoding video
 };
@@ -55,6 +57,8 @@ struct RunOptions {
   // Video of the run (empty: none): 30 frames per second of simulated time.
   std::string video_path;
   int video_width = 1280, video_height = 720;
+  // Where the onboard map goes at the end of the run (empty: not written).
+  std::string map_path;
 };
 
 // The airframe configuration the flight controller is set up with, from the vehicle file.

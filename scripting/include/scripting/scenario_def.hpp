@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "autonomy/mapper_def.hpp"
 #include "engine/sensors_def.hpp"
 #include "engine/world_def.hpp"
 
@@ -53,6 +54,7 @@ struct ScenarioDef {
   double duration_s = 60.0;
   WorldDef world;
   SensorsDef sensors;
+  autonomy::MapperDef mapping;
   std::vector<MissionStepDef> mission;
   std::vector<ExpectDef> expects;
   ControllerState controller_state = ControllerState::Truth;
