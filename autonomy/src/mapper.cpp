@@ -3,6 +3,7 @@
 #include <octomap/OcTree.h>
 
 #include <cmath>
+#include <fstream>
 #include <stdexcept>
 
 namespace adit::autonomy {
@@ -52,7 +53,10 @@ int Mapper::occupancy(const Eigen::Vector3d& p) const {
 }
 
 void Mapper::write(const std::string& path) const {
-  if (!const_cast<octomap::OcTree&>(*tree_).writeBinary(path)) throw std::runtime_error("cannot write " + path);
+  // The const stream overload: writeBinary(filename) prints to stdout and turns the live
+  // tree into its maximum-likelihood version first.
+  std::ofstream f(path, std::ios::binary);
+  if (!f || !tree_->writeBinaryConst(f) || !f.flush()) throw std::runtime_error("cannot write " + path);
 }
 
 }  // namespace adit::autonomy
