@@ -1,12 +1,45 @@
 #include "scripting/lua_state.hpp"
 
+#include <chrono>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "scripting/table_reader.hpp"
+
 namespace adit {
 namespace {
 
+// The allocator of the state: counts bytes and refuses to pass the memory budget.
+struct Memory {
+  std::size_t limit = 0, used = 0;
+  bool exceeded = false;
+};
+
 struct Budget {
   std::uint64_t max_instructions;
+  double max_wall_s;
+  const Memory* memory;
   std::uint64_t used = 0;
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
 };
+
+void* budgetAlloc(void* ud, void* ptr, std::size_t old_size, std::size_t new_size) {
+  auto* m = static_cast<Memory*>(ud);
+  if (ptr == nullptr) old_size = 0;
+  if (new_size == 0) {
+    std::free(ptr);
+    m->used -= old_size;
+    return nullptr;
+  }
+  if (new_size > old_size && m->used + (new_size - old_size) > m->limit) {
+    m->exceeded = true;
+    return nullptr;  // Lua raises "not enough memory"
+  }
+  void* p = std::realloc(ptr, new_size);
+  if (p != nullptr) m->used = m->used - old_size + new_size;
+  return p;
+}
 constexpr int kHookEvery = 1000;
 const char kBudgetKey = 0;
 
@@ -22,18 +55,54 @@ void countHook(lua_State* L, lua_Debug*) {
     lua_concat(L, 2);
     lua_error(L);
   }
+  // The hook can name the line; the allocator's hard stop (10 % further) cannot.
+  if (b->memory->used > b->memory->limit / 10 * 9) {
+    luaL_where(L, 0);
+    lua_pushfstring(L, "memory budget exceeded (%d MiB)", static_cast<int>(b->memory->limit >> 20));
+    lua_concat(L, 2);
+    lua_error(L);
+  }
+  if ((b->used / kHookEvery) % 256 == 0 &&
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - b->start).count() > b->max_wall_s) {
+    luaL_where(L, 0);
+    lua_pushfstring(L, "wall-clock budget exceeded (%f s)", b->max_wall_s);
+    lua_concat(L, 2);
+    lua_error(L);
+  }
+}
+
+int unknownGlobal(lua_State* L) {
+  const char* name = lua_tostring(L, 2);
+  if (name == nullptr) return 0;
+  std::vector<std::string> known;
+  lua_pushnil(L);
+  while (lua_next(L, 1) != 0) {
+    lua_pop(L, 1);
+    if (lua_type(L, -1) == LUA_TSTRING) known.emplace_back(lua_tostring(L, -1));
+  }
+  const std::string hint = didYouMean(name, known);
+  return luaL_error(L, "unknown name '%s'%s", name, hint.c_str());
 }
 
 }  // namespace
 
 void LuaStateDeleter::operator()(lua_State* L) const {
-  if (L != nullptr) lua_close(L);
+  if (L == nullptr) return;
+  void* ud = nullptr;
+  lua_getallocf(L, &ud);
+  lua_close(L);
+  delete static_cast<Memory*>(ud);
 }
 
 LuaPtr newSandboxedState(const LuaBudget& budget) {
-  LuaPtr L(luaL_newstate());
-  if (!L) throw std::runtime_error("cannot create a Lua state (out of memory)");
+  auto* mem = new Memory{budget.max_memory_bytes};
+  LuaPtr L(lua_newstate(budgetAlloc, mem));
+  if (!L) {
+    delete mem;
+    throw std::runtime_error("cannot create a Lua state (out of memory)");
+  }
   lua_State* s = L.get();
+  lua_atpanic(s, [](lua_State* p) -> int { throw std::runtime_error(lua_tostring(p, -1)); });
   static const luaL_Reg libs[] = {{LUA_GNAME, luaopen_base},       {LUA_TABLIBNAME, luaopen_table},
                                   {LUA_STRLIBNAME, luaopen_string}, {LUA_MATHLIBNAME, luaopen_math},
                                   {LUA_UTF8LIBNAME, luaopen_utf8},  {nullptr, nullptr}};
@@ -50,10 +119,25 @@ LuaPtr newSandboxedState(const LuaBudget& budget) {
   lua_setfield(s, -2, "dump");
   lua_pop(s, 1);
   auto* b = static_cast<Budget*>(lua_newuserdatauv(s, sizeof(Budget), 0));
-  *b = Budget{budget.max_instructions};
+  *b = Budget{budget.max_instructions, budget.max_wall_s, mem};
   lua_rawsetp(s, LUA_REGISTRYINDEX, &kBudgetKey);
   lua_sethook(s, countHook, LUA_MASKCOUNT, kHookEvery);
   return L;
+}
+
+void lockGlobalReads(lua_State* L) {
+  lua_pushglobaltable(L);
+  lua_newtable(L);
+  lua_pushcfunction(L, unknownGlobal);
+  lua_setfield(L, -2, "__index");
+  lua_setmetatable(L, -2);
+  lua_pop(L, 1);
+}
+
+bool memoryBudgetExceeded(lua_State* L) {
+  void* ud = nullptr;
+  lua_getallocf(L, &ud);
+  return static_cast<Memory*>(ud)->exceeded;
 }
 
 }  // namespace adit

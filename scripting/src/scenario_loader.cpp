@@ -743,9 +743,13 @@ ScenarioDef loadScenario(const std::string& path, const Overrides& overrides) {
   // math.random draws from a fixed seed so a scenario file always builds the same world;
   // sampled distributions take the run's seed (scripting issue).
   luaL_dostring(L, "math.randomseed(0)");
+  lockGlobalReads(L);  // a misspelt function or variable is an error with a suggestion
 
   if (luaL_loadfilex(L, path.c_str(), "t") != LUA_OK) throw InputError(lua_tostring(L, -1));
   if (lua_pcall(L, 0, 0, 0) != LUA_OK) {
+    if (memoryBudgetExceeded(L))
+      throw InputError(path + ": memory budget exceeded (" + std::to_string(LuaBudget{}.max_memory_bytes >> 20) +
+                       " MiB) while loading the scenario");
     const char* msg = lua_tostring(L, -1);
     throw InputError(msg != nullptr ? msg : path + ": error object is not a string");
   }

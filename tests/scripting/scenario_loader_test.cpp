@@ -125,7 +125,7 @@ TEST(ScenarioLoader, MissingDroneOrMissionIsReported) {
 TEST(ScenarioLoader, SandboxHasNoIoOsOrLoaders) {
   for (const char* g : {"io", "os", "package", "debug", "dofile", "loadfile", "load", "require"}) {
     const std::string e = loadError(std::string("sb_") + g + ".lua", std::string("local x = ") + g + ".x\n");
-    EXPECT_NE(e.find("attempt to index a nil value"), std::string::npos) << g << ": " << e;
+    EXPECT_NE(e.find(std::string("sb_") + g + ".lua:1: unknown name '" + g + "'"), std::string::npos) << g << ": " << e;
   }
   EXPECT_NE(loadError("dump.lua", "string.dump(print)\n").find("nil"), std::string::npos);
 }
@@ -154,6 +154,18 @@ TEST(ScenarioLoader, ControllerStateIsTruthOrEstimator) {
   const std::string e = loadError("est_bad.lua", "drone { vehicle = 'prototype_v1', controller_state = 'estimate' }\n");
   EXPECT_NE(e.find("est_bad.lua:1: drone.controller_state"), std::string::npos) << e;
   EXPECT_NE(e.find("did you mean 'estimator'"), std::string::npos) << e;
+}
+
+TEST(ScenarioLoader, MisspeltNamesAreReportedWithASuggestion) {
+  const std::string e = loadError("misspelt.lua", "scenario { name = 'x' }\nlocal s = straigt(20)\n");
+  EXPECT_NE(e.find("misspelt.lua:2: unknown name 'straigt' (did you mean 'straight'?)"), std::string::npos) << e;
+}
+
+TEST(ScenarioLoader, MemoryBombHitsTheMemoryBudget) {
+  const std::string e =
+      loadError("bomb.lua", "local t = {}\nfor i = 1, 1e9 do\n  t[i] = string.rep('x', 1000) .. i\nend\n");
+  EXPECT_NE(e.find("memory budget exceeded"), std::string::npos) << e;
+  EXPECT_NE(e.find("bomb.lua:"), std::string::npos) << e;
 }
 
 TEST(ScenarioLoader, MissingMeshFileIsReported) {
