@@ -56,7 +56,7 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
   const bool video = !opt.video_path.empty();
   if (video || sd.depth.enabled || sd.rgb.enabled || sd.detector.enabled) scene = std::make_unique<Scene>(def.world);
   // The sensors draw from their own stream, apart from the world's.
-  SensorSuite sensors(sd, def.world, scene.get(), Rng(opt.seed ^ 0x53454e534f5253ull));
+  SensorSuite sensors(sd, scene.get(), Rng(opt.seed ^ 0x53454e534f5253ull));
   std::unique_ptr<VideoWriter> writer;
   std::unique_ptr<VideoComposer> composer;
   RateSchedule video_sched(30);

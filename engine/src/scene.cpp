@@ -23,7 +23,7 @@ TriangleMesh meshOr(const std::string& file, TriangleMesh fallback) {
 
 }  // namespace
 
-Scene::Scene(const WorldDef& def) : def_(def) {
+Scene::Scene(const WorldDef& def) {
   if (def.tunnel) {
     const TunnelMesh tm = buildTunnel(*def.tunnel);
     const std::uint8_t mat = materialId(def.tunnel->material);

@@ -94,7 +94,7 @@ bool RateSchedule::due(std::uint64_t t_us) {
   return true;
 }
 
-SensorSuite::SensorSuite(const SensorsDef& def, const WorldDef& world, Scene* scene, Rng rng)
+SensorSuite::SensorSuite(const SensorsDef& def, Scene* scene, Rng rng)
     : def_(def),
       scene_(scene),
       depth_rng_(rng.split()),
@@ -122,7 +122,6 @@ SensorSuite::SensorSuite(const SensorsDef& def, const WorldDef& world, Scene* sc
   depth_.T_B_C = forwardCamera(def.depth.p_BC, def.depth.pitch_deg);
   depth_.depth_m.assign(static_cast<std::size_t>(c.width) * c.height, std::numeric_limits<float>::quiet_NaN());
   drift_dir_ = gaussian3(vio_rng_) / std::sqrt(3.0);
-  (void)world;
 }
 
 const autonomy::SensorFrame& SensorSuite::sample(const World& w) {

@@ -16,7 +16,6 @@ class Scene {
   Renderer& renderer() { return renderer_; }
 
  private:
-  const WorldDef& def_;
   Renderer renderer_;
   int drone_ = -1;
   std::vector<int> persons_, forklifts_;

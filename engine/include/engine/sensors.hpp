@@ -23,7 +23,7 @@ class RateSchedule {
 
 class SensorSuite {
  public:
-  SensorSuite(const SensorsDef& def, const WorldDef& world, Scene* scene, Rng rng);
+  SensorSuite(const SensorsDef& def, Scene* scene, Rng rng);
   // Samples what is due after the world's latest step. scene may be null when no camera is on.
   const autonomy::SensorFrame& sample(const World& w);
 
@@ -34,7 +34,7 @@ class SensorSuite {
   const SensorsDef& def() const { return def_; }
   double distanceFlown() const { return distance_m_; }
   const Eigen::Vector3d& vioDrift() const { return drift_; }
-  // Milliseconds spent rendering and post-processing camera images, for benchmarks.
+  // Wall seconds spent rendering and post-processing camera images, for benchmarks.
   double renderSeconds() const { return render_s_; }
 
  private:
