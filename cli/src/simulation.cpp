@@ -39,6 +39,26 @@ autonomy::StateEstimate truthEstimate(const World& w) {
   x.battery_voltage_V = d.battery.voltage_V;
   return x;
 }
+// Counts what the sensors delivered, for the report.
+void tally(SensorStats& st, const autonomy::SensorFrame& frame, const World& world, double& valid_sum) {
+  if (frame.depth != nullptr) {
+    ++st.depth_frames;
+    std::size_t valid = 0;
+    for (float z : frame.depth->depth_m) valid += !std::isnan(z);
+    valid_sum += static_cast<double>(valid) / frame.depth->depth_m.size();
+  }
+  if (frame.detections) {
+    ++st.detection_samples;
+    st.detections += static_cast<int>(frame.detections->detections.size());
+  }
+  if (frame.vio) {
+    ++st.vio_samples;
+    st.vio_lost += !frame.vio->tracking;
+    st.vio_error_m = (frame.vio->p_WB - world.drone().p_WB).norm();
+  }
+  if (frame.imu) ++st.imu_samples;
+}
+
 }  // namespace
 
 RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
@@ -88,12 +108,10 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
   autonomy::Estimator ekf;
   std::unique_ptr<autonomy::Mapper> mapper;
   if (def.mapping.enabled && sd.depth.enabled) mapper = std::make_unique<autonomy::Mapper>(def.mapping);
-  autonomy::StateEstimate last_x;
   while (true) {
     // The controller flies on the truth or on the EKF fed with the frames up to the last tick.
     const std::uint64_t t_us = world.tick() * world.dtMicros();
     const autonomy::StateEstimate x = on_ekf ? ekf.estimate(t_us) : truthEstimate(world);
-    last_x = x;
     sp = mission.update(world.time_s(), x);
     if (on_ekf && !ekf.initialised()) sp.armed = false;  // never arm before the EKF has a fix
     if (mission.done()) {
@@ -114,25 +132,13 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
         st.estimate_error_max_m =
             std::max(st.estimate_error_max_m, (ekf.estimate(0).p_WB - world.drone().p_WB).norm());
     }
-    if (frame.depth != nullptr) {
-      ++st.depth_frames;
-      // The map is built at the pose the onboard system believes (the controller's input).
-      if (mapper && (!on_ekf || ekf.initialised())) {
-        const auto m0 = Clock::now();
-        mapper->insert(*frame.depth, last_x);
-        r.map_s += std::chrono::duration<double>(Clock::now() - m0).count();
-      }
-      std::size_t valid = 0;
-      for (float z : frame.depth->depth_m) valid += !std::isnan(z);
-      valid_sum += static_cast<double>(valid) / frame.depth->depth_m.size();
+    // The map is built at the pose the onboard system believes (the controller's input).
+    if (frame.depth != nullptr && mapper && (!on_ekf || ekf.initialised())) {
+      const auto m0 = Clock::now();
+      mapper->insert(*frame.depth, x);
+      r.map_s += std::chrono::duration<double>(Clock::now() - m0).count();
     }
-    if (frame.detections) ++st.detection_samples, st.detections += static_cast<int>(frame.detections->detections.size());
-    if (frame.vio) {
-      ++st.vio_samples;
-      st.vio_lost += !frame.vio->tracking;
-      st.vio_error_m = (frame.vio->p_WB - world.drone().p_WB).norm();
-    }
-    if (frame.imu) ++st.imu_samples;
+    tally(st, frame, world, valid_sum);
     if (video && video_sched.due(world.tick() * world.dtMicros())) videoFrame();
     monitors.update(world, mission);
     if (world.tick() % log_every == 0) {
