@@ -20,7 +20,7 @@ const char* const kUsage =
     "usage:\n"
     "  adit run SCENARIO.lua [--seed N] [--set key=value]... [--out DIR] [--quiet]\n"
     "                        [--video FILE.mp4] [--video-size WxH]\n"
-    "  adit check SCENARIO.lua [--set key=value]...\n"
+    "  adit check SCENARIO.lua [--seed N] [--set key=value]...\n"
     "\n"
     "exit codes: 0 every expectation held, 1 an expectation failed, 2 bad input, 3 internal error\n";
 
@@ -58,7 +58,7 @@ std::uint64_t parseSeed(const std::string& s) {
 Args parseArgs(const std::vector<std::string>& a, bool allow_run_flags) {
   Args out;
   static const std::vector<std::string> kRunFlags = {"--seed", "--set", "--out", "--quiet", "--video", "--video-size"};
-  static const std::vector<std::string> kCheckFlags = {"--set"};
+  static const std::vector<std::string> kCheckFlags = {"--set", "--seed"};
   const auto& flags = allow_run_flags ? kRunFlags : kCheckFlags;
   for (std::size_t i = 0; i < a.size(); ++i) {
     const std::string& f = a[i];
@@ -105,7 +105,7 @@ void printExpectations(const RunResult& r) {
 
 int runCommand(const std::vector<std::string>& argv) {
   const Args a = parseArgs(argv, true);
-  const ScenarioDef def = loadScenario(a.scenario, a.sets);
+  const ScenarioDef def = loadScenario(a.scenario, a.sets, a.seed);
   const std::string out = a.out.empty() ? "runs/" + def.name + "-" + std::to_string(a.seed) : a.out;
   RunOptions opt;
   opt.seed = a.seed;
@@ -147,14 +147,16 @@ int runCommand(const std::vector<std::string>& argv) {
 
 int checkCommand(const std::vector<std::string>& argv) {
   const Args a = parseArgs(argv, false);
-  const ScenarioDef def = loadScenario(a.scenario, a.sets);
+  const ScenarioDef def = loadScenario(a.scenario, a.sets, a.seed);
   std::printf("%s: ok\n  scenario %s, %.1f s, vehicle %s (%.0f g)\n", a.scenario.c_str(), def.name.c_str(),
               def.duration_s, def.world.drone.vehicle.name.c_str(), def.world.drone.vehicle.mass_kg * 1000.0);
   std::printf("  world: %s, %zu props, %zu people, %zu forklifts, %zu fans\n",
               def.world.tunnel ? "tunnel" : "open floor", def.world.props.size(), def.world.persons.size(),
               def.world.forklifts.size(), def.world.fans.size());
   std::printf("  mission: %zu steps; %zu expectations\n", def.mission.size(), def.expects.size());
-  for (const auto& [k, v] : def.parameters) std::printf("  param %s = %s\n", k.c_str(), v.c_str());
+  for (const auto& [k, v] : def.parameters)
+    std::printf("  param %s = %s\n", k.c_str(), v.c_str());
+  if (!def.parameters.empty()) std::printf("  (sampled values are for --seed %llu)\n", static_cast<unsigned long long>(a.seed));
   for (const auto& [axis, values] : def.matrix) {
     std::printf("  matrix %s:", axis.c_str());
     for (const auto& v : values) std::printf(" %s", v.c_str());

@@ -6,11 +6,51 @@ local function need_table(t, what)
   if type(t) ~= "table" then error(what .. ": expected a table {...}, got " .. type(t), 3) end
   return t
 end
+local function is_dist(v) return type(v) == "table" and v.__kind == "distribution" end
 local function need_number(v, what)
-  if type(v) ~= "number" then
+  if type(v) ~= "number" and not is_dist(v) then
     error(what .. ": expected a number, got " .. type(v) .. (type(v) == "string" and (' "' .. v .. '"') or ""), 3)
   end
   return v
+end
+
+-- distributions: any number may be one; it is sampled from the run's seed when read
+local function dist(t) t.__kind = "distribution"; return t end
+local function plain(v, what)  -- a distribution's own arguments are plain numbers
+  if type(v) ~= "number" then error(what .. ": expected numbers, got " .. type(v), 3) end
+  return v
+end
+function uniform(a, b)
+  plain(a, "uniform(a, b)"); plain(b, "uniform(a, b)")
+  if b < a then error("uniform(a, b): needs a <= b, got " .. a .. ", " .. b, 2) end
+  return dist { dist = "uniform", a = a, b = b }
+end
+function integer(a, b)
+  plain(a, "integer(a, b)"); plain(b, "integer(a, b)")
+  if b < a or a ~= math.floor(a) or b ~= math.floor(b) then error("integer(a, b): needs whole a <= b", 2) end
+  return dist { dist = "integer", a = a, b = b }
+end
+function normal(mean, sd)
+  plain(mean, "normal(mean, sd)"); plain(sd, "normal(mean, sd)")
+  if sd < 0 then error("normal(mean, sd): sd must be >= 0", 2) end
+  return dist { dist = "normal", mean = mean, sd = sd }
+end
+function truncnormal(mean, sd, lo, hi)
+  for _, v in ipairs { mean, sd, lo, hi } do plain(v, "truncnormal(mean, sd, lo, hi)") end
+  if sd < 0 or hi <= lo then error("truncnormal(mean, sd, lo, hi): needs sd >= 0 and lo < hi", 2) end
+  return dist { dist = "truncnormal", mean = mean, sd = sd, lo = lo, hi = hi }
+end
+function choice(t)
+  t = need_table(t, "choice")
+  local values, weights = {}, {}
+  for i, v in ipairs(t) do values[i] = plain(v, "choice{...}[" .. i .. "]") end
+  if #values == 0 then error("choice{...}: needs at least one value", 2) end
+  for i = 1, #values do
+    local w = t.weights and t.weights[i] or 1
+    if type(w) ~= "number" or w < 0 then error("choice{...}.weights[" .. i .. "]: expected a number >= 0", 2) end
+    weights[i] = w
+  end
+  return dist { dist = "choice", values = values, weights = weights }
 end
 
 -- tunnel profiles and segments
@@ -23,7 +63,7 @@ function slope(t) return tag("slope", need_table(t, "slope")) end
 
 -- mission steps
 function takeoff(h)
-  if type(h) == "table" then return tag("takeoff", h) end
+  if type(h) == "table" and not is_dist(h) then return tag("takeoff", h) end
   return tag("takeoff", { height = need_number(h or 1.0, "takeoff(height)") })
 end
 function go_to(t)
@@ -32,7 +72,7 @@ function go_to(t)
   return tag("go_to", t)
 end
 function hold(d)
-  if type(d) == "table" then return tag("hold", d) end
+  if type(d) == "table" and not is_dist(d) then return tag("hold", d) end
   return tag("hold", { duration = need_number(d, "hold(duration)") })
 end
 function land(t) return tag("land", need_table(t or {}, "land")) end
@@ -43,7 +83,7 @@ local Signal = {}
 Signal.__index = Signal
 local function signal(id, label) return setmetatable({ __kind = "signal", id = id, label = label }, Signal) end
 local function predicate(s, op, v, what)
-  need_number(v, s.label .. ":" .. what)
+  if type(v) ~= "number" then error(s.label .. ":" .. what .. ": expected a number", 3) end
   return tag("predicate", { signal = s.id, op = op, value = v, name = s.label .. " " .. op .. " " .. tostring(v) })
 end
 function Signal:below(v) return predicate(self, "<", v, "below") end
@@ -76,7 +116,8 @@ function always(p) need_predicate(p, "always"); return tag("always", { pred = p,
 function eventually(p) need_predicate(p, "eventually"); return tag("eventually", { pred = p, name = "eventually(" .. p.name .. ")" }) end
 function no_collision() return tag("no_collision", { name = "no_collision()" }) end
 function returned_to_start(tol)
-  tol = need_number(tol or 0.5, "returned_to_start(tolerance)")
+  tol = tol or 0.5
+  if type(tol) ~= "number" then error("returned_to_start(tolerance): expected a number", 2) end
   return tag("returned_to_start", { tolerance = tol, name = "returned_to_start(" .. tostring(tol) .. ")" })
 end
 

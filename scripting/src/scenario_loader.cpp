@@ -6,6 +6,7 @@
 #include <set>
 
 #include "engine/materials.hpp"
+#include "scripting/distributions.hpp"
 #include "scripting/lua_state.hpp"
 #include "scripting/scenario_def.hpp"
 #include "scripting/table_reader.hpp"
@@ -117,9 +118,17 @@ int lParam(lua_State* L, Loader& ld) {
   const std::string name = luaL_checkstring(L, 1);
   if (ld.declared_params.count(name)) throw InputError("param \"" + name + "\" declared twice");
   ld.declared_params.insert(name);
-  const int t = lua_type(L, 2);
+  int t = lua_type(L, 2);
+  bool overridden_here = false;
+  for (const auto& kv : ld.overrides) overridden_here = overridden_here || kv.first == name;
+  double sampled = 0.0;
+  if (!overridden_here && sampleIfDistribution(L, 2, name, sampled)) {  // recorded by the sampler
+    lua_pushnumber(L, sampled);
+    return 1;
+  }
+  if (t == LUA_TTABLE) t = LUA_TNUMBER;  // an overridden distribution: the override is a number
   if (t != LUA_TNUMBER && t != LUA_TSTRING && t != LUA_TBOOLEAN)
-    throw InputError("param \"" + name + "\": the default must be a number, string or boolean");
+    throw InputError("param \"" + name + "\": the default must be a number, string, boolean or distribution");
   std::string value;
   bool overridden = false;
   for (const auto& [k, v] : ld.overrides)
@@ -716,7 +725,7 @@ std::string assetsDir() {
   return ADIT_SOURCE_DIR "/assets";
 }
 
-ScenarioDef loadScenario(const std::string& path, const Overrides& overrides) {
+ScenarioDef loadScenario(const std::string& path, const Overrides& overrides, std::uint64_t seed) {
   if (!fs::is_regular_file(path)) throw InputError(path + ": no such scenario file");
   Loader ld;
   ld.def.file = path;
@@ -743,6 +752,9 @@ ScenarioDef loadScenario(const std::string& path, const Overrides& overrides) {
   // math.random draws from a fixed seed so a scenario file always builds the same world;
   // sampled distributions take the run's seed (scripting issue).
   luaL_dostring(L, "math.randomseed(0)");
+  // Distributions draw from the run's seed, apart from the world's streams.
+  Sampler sampler{seed ^ 0x5343454e4152494full, &ld.def.parameters};
+  installSampler(L, &sampler);
   lockGlobalReads(L);  // a misspelt function or variable is an error with a suggestion
 
   if (luaL_loadfilex(L, path.c_str(), "t") != LUA_OK) throw InputError(lua_tostring(L, -1));

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "engine/errors.hpp"
+#include "scripting/distributions.hpp"
 
 namespace adit {
 
@@ -89,8 +90,9 @@ double TableReader::number(const char* key, double fallback) {
     lua_pop(L_, 1);
     return fallback;
   }
-  if (t != LUA_TNUMBER) typeError(key, "a number");
-  const double v = lua_tonumber(L_, -1);
+  double v = 0.0;
+  if (t == LUA_TNUMBER) v = lua_tonumber(L_, -1);
+  else if (!sampleIfDistribution(L_, -1, keyPath(key), v)) typeError(key, "a number or a distribution");
   lua_pop(L_, 1);
   if (!std::isfinite(v)) throw InputError(keyPath(key) + ": expected a finite number, got " + std::to_string(v));
   return v;
@@ -146,12 +148,14 @@ Eigen::Vector3d readVec3(lua_State* L, int index, const std::string& path, bool 
     throw InputError(path + ": expected " + std::string(expected) + ", got a table of " + std::to_string(n) + " values");
   Eigen::Vector3d v = Eigen::Vector3d::Zero();
   for (int i = 1; i <= n; ++i) {
-    if (lua_rawgeti(L, index, i) != LUA_TNUMBER) {
+    const std::string item = path + "[" + std::to_string(i) + "]";
+    if (lua_rawgeti(L, index, i) == LUA_TNUMBER) {
+      v[i - 1] = lua_tonumber(L, -1);
+    } else if (!sampleIfDistribution(L, -1, item, v[i - 1])) {
       const std::string got = luaTypeAndValue(L, -1);
       lua_pop(L, 1);
-      throw InputError(path + "[" + std::to_string(i) + "]: expected a number, got " + got);
+      throw InputError(item + ": expected a number or a distribution, got " + got);
     }
-    v[i - 1] = lua_tonumber(L, -1);
     lua_pop(L, 1);
     if (!std::isfinite(v[i - 1])) throw InputError(path + "[" + std::to_string(i) + "]: expected a finite number");
   }

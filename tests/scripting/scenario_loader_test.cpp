@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "../support/temp_file.hpp"
 #include "engine/errors.hpp"
 
@@ -81,7 +83,7 @@ TEST(ScenarioLoader, UnknownOverrideIsRefusedWithASuggestion) {
 
 TEST(ScenarioLoader, WrongTypeNamesFileLineAndKey) {
   const std::string e = loadError("bad_speed.lua", std::string(kMinimal) + "person { path = {{0,0},{1,0}}, speed = \"fast\" }\n");
-  EXPECT_NE(e.find("bad_speed.lua:4: person[1].speed: expected a number, got string \"fast\""), std::string::npos) << e;
+  EXPECT_NE(e.find("bad_speed.lua:4: person[1].speed: expected a number or a distribution, got string \"fast\""), std::string::npos) << e;
 }
 
 TEST(ScenarioLoader, UnknownKeyGetsDidYouMean) {
@@ -166,6 +168,68 @@ TEST(ScenarioLoader, MemoryBombHitsTheMemoryBudget) {
       loadError("bomb.lua", "local t = {}\nfor i = 1, 1e9 do\n  t[i] = string.rep('x', 1000) .. i\nend\n");
   EXPECT_NE(e.find("memory budget exceeded"), std::string::npos) << e;
   EXPECT_NE(e.find("bomb.lua:"), std::string::npos) << e;
+}
+
+namespace {
+const char* kSampled = R"(scenario { name = "sampled", duration = 20 }
+local wind = param("wind", choice { 2.30, 2.71, 3.24, weights = { 1, 1, 2 } })
+person { path = { {5, uniform(1.0, 1.8)}, {25, 1.5} }, speed = truncnormal(1.1, 0.2, 0.8, 1.4) }
+fan { at = {-2, 0, 1}, toward = {1, 0, 0}, speed = wind, turbulence = normal(0.1, 0.02) }
+drone { vehicle = vehicle "prototype_v1", start = {0, 0, 0} }
+mission { takeoff(1.0), hold(integer(2, 4)), land() }
+)";
+
+std::string paramOf(const ScenarioDef& d, const std::string& name) {
+  for (const auto& [k, v] : d.parameters)
+    if (k == name) return v;
+  return "";
+}
+}  // namespace
+
+TEST(Distributions, AreSampledFromTheSeedWithinTheirBoundsAndRecorded) {
+  const std::string f = tempFile("sampled.lua", kSampled);
+  int heavy = 0;
+  std::set<double> speeds;
+  for (std::uint64_t seed = 1; seed <= 400; ++seed) {
+    const ScenarioDef d = loadScenario(f, {}, seed);
+    const double y = d.world.persons[0].path.points[0].y(), v = d.world.persons[0].path.speed_mps;
+    ASSERT_GE(y, 1.0);
+    ASSERT_LE(y, 1.8);
+    ASSERT_GE(v, 0.8);
+    ASSERT_LE(v, 1.4);
+    const double hold = d.mission[1].duration_s;
+    ASSERT_TRUE(hold == 2 || hold == 3 || hold == 4) << hold;
+    heavy += d.world.fans[0].speed_mps == 3.24;
+    speeds.insert(v);
+    EXPECT_NEAR(std::stod(paramOf(d, "person[1].speed")), v, 1e-8);  // recorded as sampled
+  }
+  EXPECT_NEAR(heavy / 400.0, 0.5, 0.08);  // weight 2 of 4
+  EXPECT_GT(speeds.size(), 390u);
+  const ScenarioDef a = loadScenario(f, {}, 7), b = loadScenario(f, {}, 7);
+  EXPECT_EQ(a.parameters, b.parameters);
+  EXPECT_FALSE(paramOf(a, "wind").empty());
+  EXPECT_FALSE(paramOf(a, "person[1].path[1][2]").empty());
+  EXPECT_FALSE(paramOf(a, "fan[1].turbulence").empty());
+}
+
+TEST(Distributions, AnOverrideDoesNotShiftTheOtherSamples) {
+  const std::string f = tempFile("sampled2.lua", kSampled);
+  const ScenarioDef a = loadScenario(f, {}, 3), b = loadScenario(f, {{"wind", "3.0"}}, 3);
+  EXPECT_EQ(paramOf(b, "wind"), "3.0");
+  EXPECT_EQ(paramOf(a, "person[1].speed"), paramOf(b, "person[1].speed"));
+  EXPECT_EQ(a.world.persons[0].path.points[0], b.world.persons[0].path.points[0]);
+}
+
+TEST(Distributions, BadParametersNameTheLine) {
+  EXPECT_NE(loadError("d1.lua", "person { path = {{0,0},{1,0}}, speed = uniform(2, 1) }\n")
+                .find("d1.lua:1: uniform(a, b): needs a <= b"),
+            std::string::npos);
+  EXPECT_NE(loadError("d2.lua", "local c = choice {}\n").find("d2.lua:1: choice{...}: needs at least one value"),
+            std::string::npos);
+  EXPECT_NE(loadError("d3.lua", "local n = normal(1, uniform(0, 1))\n").find("d3.lua:1: normal(mean, sd): expected numbers"),
+            std::string::npos);
+  const std::string e = loadError("d4.lua", "scenario { name = uniform(1, 2) }\n");
+  EXPECT_NE(e.find("scenario.name: expected a string"), std::string::npos) << e;
 }
 
 TEST(ScenarioLoader, MissingMeshFileIsReported) {

@@ -2,6 +2,7 @@
 // What a scenario file turns into: the world to build, the mission, what must hold, and the
 // named parameters of this run. Plain data.
 #include <Eigen/Core>
+#include <cstdint>
 #include <limits>
 #include <map>
 #include <string>
@@ -64,9 +65,10 @@ struct ScenarioDef {
 
 using Overrides = std::vector<std::pair<std::string, std::string>>;
 
-// Runs the scenario file in a fresh, sandboxed Lua state. Throws InputError whose message
-// starts with file:line for anything wrong in the scenario or the assets it names.
-ScenarioDef loadScenario(const std::string& path, const Overrides& overrides = {});
+// Runs the scenario file in a fresh, sandboxed Lua state; distributions in it are sampled
+// from `seed`. Throws InputError whose message starts with file:line for anything wrong in
+// the scenario or the assets it names.
+ScenarioDef loadScenario(const std::string& path, const Overrides& overrides = {}, std::uint64_t seed = 1);
 
 // Where vehicles and meshes are looked up: $ADIT_ASSETS, else the source tree's assets/.
 std::string assetsDir();

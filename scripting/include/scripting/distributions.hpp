@@ -1,0 +1,28 @@
+#pragma once
+// Distributions in scenario values: uniform, normal, truncnormal, choice, integer. A value
+// that is a distribution is sampled when it is read and recorded (by its key path) among the
+// run's parameters. Each sample depends only on the run's seed and its key path, so one
+// override or an added value never shifts the others.
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/rng.hpp"
+
+struct lua_State;
+
+namespace adit {
+
+struct Sampler {
+  std::uint64_t seed = 1;
+  std::vector<std::pair<std::string, std::string>>* record = nullptr;  // name, sampled value
+};
+
+// Makes `s` the sampler of the state (it must outlive the state's use).
+void installSampler(lua_State* L, Sampler* s);
+// If the value at `index` is a distribution, samples it, records it as `name` and returns
+// true; otherwise returns false and leaves v alone.
+bool sampleIfDistribution(lua_State* L, int index, const std::string& name, double& v);
+
+}  // namespace adit
