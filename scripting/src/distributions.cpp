@@ -3,9 +3,9 @@
 #include <lua.hpp>
 
 #include <cmath>
-#include <cstdio>
 
 #include "engine/errors.hpp"
+#include "scripting/table_reader.hpp"
 
 namespace adit {
 namespace {
@@ -19,12 +19,6 @@ double field(lua_State* L, int index, const char* key) {
   return v;
 }
 
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
-
 }  // namespace
 
 void installSampler(lua_State* L, Sampler* s) {
@@ -34,11 +28,7 @@ void installSampler(lua_State* L, Sampler* s) {
 
 bool sampleIfDistribution(lua_State* L, int index, const std::string& name, double& v) {
   index = lua_absindex(L, index);
-  if (!lua_istable(L, index)) return false;
-  lua_getfield(L, index, "__kind");
-  const bool is_dist = lua_isstring(L, -1) && std::string(lua_tostring(L, -1)) == "distribution";
-  lua_pop(L, 1);
-  if (!is_dist) return false;
+  if (kindOf(L, index) != "distribution") return false;
   lua_rawgetp(L, LUA_REGISTRYINDEX, &kSamplerKey);
   auto* s = static_cast<Sampler*>(lua_touserdata(L, -1));
   lua_pop(L, 1);
@@ -89,7 +79,7 @@ bool sampleIfDistribution(lua_State* L, int index, const std::string& name, doub
   } else {
     throw InputError(name + ": unknown distribution '" + kind + "'");
   }
-  if (s->record != nullptr) s->record->emplace_back(name, fmt(v));
+  if (s->record != nullptr) s->record->emplace_back(name, formatNumber(v));
   return true;
 }
 

@@ -31,20 +31,6 @@ struct Loader {
 
 Loader& loaderOf(lua_State* L) { return *static_cast<Loader*>(lua_touserdata(L, lua_upvalueindex(1))); }
 
-std::string kindOf(lua_State* L, int index) {
-  if (!lua_istable(L, index)) return "";
-  lua_getfield(L, index, "__kind");
-  std::string k = lua_isstring(L, -1) ? lua_tostring(L, -1) : "";
-  lua_pop(L, 1);
-  return k;
-}
-
-std::string fmtNumber(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
-
 PathMode readMode(TableReader& t, PathMode fallback) {
   if (t.has("loop") && t.has("mode")) throw InputError(t.keyPath("loop") + ": give either loop or mode, not both");
   if (t.has("loop")) return t.boolean("loop", false) ? PathMode::Loop : PathMode::Once;
@@ -134,7 +120,7 @@ int lParam(lua_State* L, Loader& ld) {
   for (const auto& [k, v] : ld.overrides)
     if (k == name) value = v, overridden = true;
   if (!overridden) {
-    value = t == LUA_TNUMBER ? fmtNumber(lua_tonumber(L, 2)) : t == LUA_TBOOLEAN ? (lua_toboolean(L, 2) ? "true" : "false")
+    value = t == LUA_TNUMBER ? formatNumber(lua_tonumber(L, 2)) : t == LUA_TBOOLEAN ? (lua_toboolean(L, 2) ? "true" : "false")
                                                                                  : lua_tostring(L, 2);
     lua_pushvalue(L, 2);
   } else if (t == LUA_TNUMBER) {
@@ -701,7 +687,7 @@ int lMatrix(lua_State* L, Loader& ld) {
     const lua_Integer n = luaL_len(L, -1);
     for (lua_Integer i = 1; i <= n; ++i) {
       lua_rawgeti(L, -1, i);
-      if (lua_type(L, -1) == LUA_TNUMBER) values.push_back(fmtNumber(lua_tonumber(L, -1)));
+      if (lua_type(L, -1) == LUA_TNUMBER) values.push_back(formatNumber(lua_tonumber(L, -1)));
       else if (lua_type(L, -1) == LUA_TSTRING || lua_type(L, -1) == LUA_TBOOLEAN) values.push_back(luaL_tolstring(L, -1, nullptr)), lua_pop(L, 1);
       else throw InputError("matrix." + axis + "[" + std::to_string(i) + "]: expected a number, string or boolean");
       lua_pop(L, 1);

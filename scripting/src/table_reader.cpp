@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "engine/errors.hpp"
 #include "scripting/distributions.hpp"
@@ -46,6 +47,20 @@ std::string luaTypeAndValue(lua_State* L, int index) {
   if (t == LUA_TSTRING) s += " \"" + std::string(lua_tostring(L, index)) + "\"";
   if (t == LUA_TNUMBER || t == LUA_TBOOLEAN) s += " " + std::string(luaL_tolstring(L, index, nullptr)), lua_pop(L, 1);
   return s;
+}
+
+std::string kindOf(lua_State* L, int index) {
+  if (!lua_istable(L, index)) return "";
+  lua_getfield(L, index, "__kind");
+  std::string k = lua_isstring(L, -1) ? lua_tostring(L, -1) : "";
+  lua_pop(L, 1);
+  return k;
+}
+
+std::string formatNumber(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
 }
 
 TableReader::TableReader(lua_State* L, int index, std::string path)

@@ -43,5 +43,10 @@ class TableReader {
 // Reads {x, y, z} (or {x, y} when allow_2d) at the stack index.
 Eigen::Vector3d readVec3(lua_State* L, int index, const std::string& path, bool allow_2d);
 std::string luaTypeAndValue(lua_State* L, int index);
+// The __kind tag of the table at index ("" for anything else): what the prelude's
+// constructors (straight, takeoff, uniform, ...) made it.
+std::string kindOf(lua_State* L, int index);
+// A number as scenarios and reports show it (%.10g).
+std::string formatNumber(double v);
 
 }  // namespace adit
