@@ -52,13 +52,20 @@ target_include_directories(lua54 SYSTEM INTERFACE ${LUA54_INCLUDE_DIR})
 target_link_libraries(lua54 INTERFACE ${LUA54_CXX})
 
 find_package(nlohmann_json 3 REQUIRED)
+# Planning: OMPL and FCL through their CMake configs (their .pc files force old -std= flags).
+# OMPL's config gives variables, not a target; wrap them in one.
+find_package(ompl REQUIRED)
+add_library(ompl_lib INTERFACE)
+target_include_directories(ompl_lib SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(ompl_lib INTERFACE ${OMPL_LIBRARIES})
+find_package(fcl 0.7 REQUIRED)  # imported target `fcl`, built with OctoMap support
 
 # Video: Debian's FFmpeg libraries (libavcodec carries libx264). They have no CMake config.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil libswscale)
 
 # ---- our targets: the layering is the link graph -----------------------------------------
-add_subdirectory(autonomy)   # Eigen only (later OctoMap, OMPL, FCL); nothing of ours
+add_subdirectory(autonomy)   # Eigen, OctoMap, OMPL, FCL; nothing of ours
 add_subdirectory(engine)     # Bullet, assimp, Eigen; nothing of Lua or the autonomy
 add_subdirectory(scripting)  # Lua -> plain *Def structs of the engine
 add_subdirectory(cli)        # wires them together

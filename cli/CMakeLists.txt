@@ -2,6 +2,7 @@
 add_library(adit_cli STATIC
   src/mission.cpp
   src/monitors.cpp
+  src/face_coverage.cpp
   src/simulation.cpp
   src/report.cpp
   src/commands.cpp

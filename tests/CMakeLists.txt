@@ -12,7 +12,10 @@ function(adit_test name)
 endfunction()
 
 # The autonomy's tests link the autonomy alone: they cannot peek at the world.
-adit_test(autonomy_tests SOURCES autonomy/flight_controller_test.cpp autonomy/estimator_test.cpp autonomy/mapper_test.cpp
+adit_test(autonomy_tests
+  SOURCES autonomy/flight_controller_test.cpp autonomy/estimator_test.cpp autonomy/mapper_test.cpp
+          autonomy/map_checker_test.cpp autonomy/rrt_planner_test.cpp autonomy/people_tracker_test.cpp
+          autonomy/path_follower_test.cpp autonomy/inspection_planner_test.cpp
   LIBS adit_autonomy octomap)
 
 adit_test(engine_tests

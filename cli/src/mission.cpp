@@ -1,6 +1,7 @@
 #include "cli/mission.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace adit {
 namespace {
@@ -39,6 +40,7 @@ const char* stepName(StepKind k) {
     case StepKind::GoTo: return "GoTo";
     case StepKind::Hold: return "Hold";
     case StepKind::Land: return "Land";
+    case StepKind::Autonomy: return "Autonomy";
   }
   return "?";
 }
@@ -54,6 +56,7 @@ MissionExecutor::MissionExecutor(std::vector<MissionStepDef> steps, const Eigen:
 std::string MissionExecutor::currentState() const {
   if (landed_) return "Landed";
   if (done()) return "Done";
+  if (steps_[index_].kind == StepKind::Autonomy && !states_.empty() && planner_states_ > 0) return states_.back();
   return stepName(steps_[index_].kind);
 }
 
@@ -66,6 +69,11 @@ void MissionExecutor::enter(double t_s, const autonomy::StateEstimate& x) {
   p0_ = s.kind == StepKind::Takeoff && !sp_.armed ? x.p_WB : sp_.p_WB;
   if (!std::isnan(s.yaw_deg)) sp_.yaw_rad = s.yaw_deg * 3.14159265358979323846 / 180.0;
   states_.push_back(stepName(s.kind));
+  if (s.kind == StepKind::Autonomy) {
+    if (!link_.begin) throw std::logic_error("mission: autonomy step without an attached planner");
+    link_.begin(t_s, x, ground_start_W_);
+    planner_states_ = 0;
+  }
 }
 
 autonomy::Setpoint MissionExecutor::update(double t_s, const autonomy::StateEstimate& x) {
@@ -99,6 +107,17 @@ autonomy::Setpoint MissionExecutor::update(double t_s, const autonomy::StateEsti
         sp_.p_WB = p0_ + dir * a.s;
         sp_.v_ff_WB = dir * a.v;
         finished = a.s >= len && (x.p_WB - s.target_W).norm() < s.tolerance_m;
+        break;
+      }
+      case StepKind::Autonomy: {
+        const autonomy::Setpoint p = link_.update(t_s, x);
+        sp_.armed = true;
+        sp_.p_WB = p.p_WB;
+        sp_.v_ff_WB = p.v_ff_WB;
+        sp_.yaw_rad = p.yaw_rad;
+        for (const std::size_t n = link_.state_count(); planner_states_ < n; ++planner_states_)
+          states_.push_back(link_.state_name(planner_states_));
+        finished = link_.finished();
         break;
       }
       case StepKind::Hold:

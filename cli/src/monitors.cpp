@@ -65,6 +65,7 @@ double Monitors::signal(Signal s, const World& w) const {
     case Signal::Altitude: return w.drone().p_WB.z() - w.def().drone.start_W.z();
     case Signal::Speed: return w.drone().v_WB.norm();
     case Signal::SimTime: return w.time_s();
+    case Signal::FaceCoverage: return m_.face_coverage.value_or(0.0);
   }
   return 0.0;
 }
@@ -136,6 +137,18 @@ std::vector<ExpectationResult> Monitors::finish(const World& w, const MissionExe
           r.actual = "did not land";
         }
         break;
+      case ExpectDef::Kind::StatesInOrder: {
+        // The states must appear in this order; others may come between them.
+        std::size_t k = 0;
+        for (const std::string& s : m_.mission_states)
+          if (k < e.states.size() && s == e.states[k]) ++k;
+        for (const std::string& s : e.states) r.expected += (r.expected.empty() ? "" : " -> ") + s;
+        r.expected = "entered in order: " + r.expected;
+        r.passed = k == e.states.size();
+        for (const std::string& s : m_.mission_states) r.actual += (r.actual.empty() ? "" : " -> ") + s;
+        if (!r.passed) r.actual = "missing '" + e.states[k] + "' after the first " + std::to_string(k) + ": " + r.actual;
+        break;
+      }
       case ExpectDef::Kind::MissionCompleted:
         r.expected = "every mission step completed";
         r.passed = completed;

@@ -47,6 +47,7 @@ std::string reportJson(const ScenarioDef& def, std::uint64_t seed, const RunResu
                                                 {"z", m.max_drift_m->z()}}
                                          : json(nullptr);
   metrics["max_speed_mps"] = m.max_speed_mps;
+  if (m.face_coverage) metrics["face_coverage"] = *m.face_coverage;
   metrics["contacts"] = json::array();
   for (const ContactEvent& c : r.contacts)
     metrics["contacts"].push_back({{"other", c.other},
@@ -71,6 +72,22 @@ std::string reportJson(const ScenarioDef& def, std::uint64_t seed, const RunResu
   if (def.controller_state == ControllerState::Estimator)
     j["estimator"] = {{"max_position_error_m", st.estimate_error_max_m}, {"vio_rejected", st.vio_rejected}};
   j["map"] = {{"frames_inserted", r.map_frames}, {"wall_s", r.map_s}};
+  if (r.planner.ran) {
+    const PlannerReport& p = r.planner;
+    j["planner"] = {{"final_state", p.final_state}, {"stop_reason", p.stop_reason},
+                    {"mission_time_s", p.mission_time_s}, {"path_length_m", p.path_length_m},
+                    {"ticks", p.ticks}, {"tick_median_ms", 1e3 * p.tick_median_s}, {"tick_max_ms", 1e3 * p.tick_max_s},
+                    {"rrt_calls", p.rrt_calls}, {"rrt_failures", p.rrt_failures},
+                    {"rrt_median_ms", 1e3 * p.rrt_median_s}, {"rrt_max_ms", 1e3 * p.rrt_max_s},
+                    {"rrt_raw_length_m", p.rrt_raw_length_m}, {"rrt_cleaned_length_m", p.rrt_cleaned_length_m},
+                    {"replans", p.replans}, {"person_holds", p.person_holds}, {"person_retreats", p.person_retreats},
+                    {"zigzag_waypoints", p.zigzag_waypoints}, {"zigzag_skipped", p.zigzag_skipped},
+                    {"zigzag_rows", p.zigzag_rows},
+                    {"face", {{"distance_m", p.face_distance_m}, {"width_m", p.face_width_m},
+                              {"bottom_m", p.face_bottom_m}, {"top_m", p.face_top_m}}},
+                    {"people_tracks", p.people_tracks}, {"person_points_masked", p.person_points_masked},
+                    {"wall_s", r.planner_s}};
+  }
   if (r.video_frames > 0) j["video"] = {{"frames", r.video_frames}, {"wall_s", r.video_s}};
   return j.dump(2) + "\n";
 }

@@ -3,8 +3,13 @@
 #include <chrono>
 #include <cmath>
 
+#include <algorithm>
+
 #include "autonomy/estimator.hpp"
+#include "autonomy/inspection_planner.hpp"
 #include "autonomy/mapper.hpp"
+#include "autonomy/people_tracker.hpp"
+#include "cli/face_coverage.hpp"
 #include "cli/mission.hpp"
 #include "engine/sensors.hpp"
 #include "engine/video_frame.hpp"
@@ -59,6 +64,18 @@ void tally(SensorStats& st, const autonomy::SensorFrame& frame, const World& wor
   if (frame.imu) ++st.imu_samples;
 }
 
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+bool hasAutonomy(const ScenarioDef& def) {
+  for (const MissionStepDef& m : def.mission)
+    if (m.kind == StepKind::Autonomy) return true;
+  return false;
+}
+
 }  // namespace
 
 RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
@@ -107,7 +124,36 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
   const bool on_ekf = def.controller_state == ControllerState::Estimator;
   autonomy::Estimator ekf;
   std::unique_ptr<autonomy::Mapper> mapper;
-  if (def.mapping.enabled && sd.depth.enabled) mapper = std::make_unique<autonomy::Mapper>(def.mapping);
+  const bool autonomous = hasAutonomy(def);
+  if ((def.mapping.enabled || autonomous) && sd.depth.enabled) mapper = std::make_unique<autonomy::Mapper>(def.mapping);
+  // The onboard autonomy: people tracker and inspection planner over the map.
+  autonomy::PeopleTracker tracker(def.tracker);
+  std::unique_ptr<autonomy::InspectionPlanner> planner;
+  std::vector<Eigen::Vector3d> people_W;
+  double autonomy_t0 = -1.0, autonomy_t1 = -1.0;
+  if (autonomous && mapper) {
+    planner = std::make_unique<autonomy::InspectionPlanner>(def.planner, mapper->sharedTree(),
+                                                            static_cast<std::uint32_t>(opt.seed * 2654435761u + 17u));
+    AutonomyLink link;
+    link.begin = [&](double t_s, const autonomy::StateEstimate& x, const Eigen::Vector3d& start) {
+      autonomy_t0 = t_s;
+      planner->begin(static_cast<std::uint64_t>(std::llround(t_s * 1e6)), x, start);
+    };
+    link.update = [&](double t_s, const autonomy::StateEstimate& x) {
+      const auto t_us = static_cast<std::uint64_t>(std::llround(t_s * 1e6));
+      const auto p0 = Clock::now();
+      const autonomy::Setpoint out = planner->update(t_us, x, tracker, mapper->framesInserted());
+      r.planner_s += std::chrono::duration<double>(Clock::now() - p0).count();
+      if (planner->finished() && autonomy_t1 < 0) autonomy_t1 = t_s;
+      return out;
+    };
+    link.finished = [&] { return planner->finished(); };
+    link.state_count = [&] { return planner->statesEntered().size(); };
+    link.state_name = [&](std::size_t i) { return autonomy::plannerStateName(planner->statesEntered()[i]); };
+    mission.attach(std::move(link));
+  }
+  FaceCoverage coverage(def.world);
+  const Eigen::Vector3d body_half = 0.5 * def.planner.collision_box_m;
   while (true) {
     // The controller flies on the truth or on the EKF fed with the frames up to the last tick.
     const std::uint64_t t_us = world.tick() * world.dtMicros();
@@ -132,12 +178,26 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
         st.estimate_error_max_m =
             std::max(st.estimate_error_max_m, (ekf.estimate(0).p_WB - world.drone().p_WB).norm());
     }
-    // The map is built at the pose the onboard system believes (the controller's input).
-    if (frame.depth != nullptr && mapper && (!on_ekf || ekf.initialised())) {
+    const bool have_fix = !on_ekf || ekf.initialised();
+    if (frame.detections && have_fix) {
+      const auto p0 = Clock::now();
+      tracker.update(*frame.detections, x);
+      r.planner_s += std::chrono::duration<double>(Clock::now() - p0).count();
+    }
+    // The map is built at the pose the onboard system believes (the controller's input),
+    // without the people the tracker follows.
+    if (frame.depth != nullptr && mapper && have_fix) {
       const auto m0 = Clock::now();
-      mapper->insert(*frame.depth, x);
+      people_W.clear();
+      if (planner)
+        for (const autonomy::PersonTrack& p : tracker.people(frame.depth->t_us)) people_W.push_back(p.p_W);
+      if (mapper->insert(*frame.depth, x, people_W, def.planner.person_radius_m) && planner && sp.armed &&
+          x.p_WB.z() - def.world.drone.start_W.z() > 0.3)
+        mapper->markFree(x.p_WB, body_half);  // where the vehicle is, nothing else can be
       r.map_s += std::chrono::duration<double>(Clock::now() - m0).count();
     }
+    if (frame.depth != nullptr && coverage.active())
+      coverage.observe(world.drone().T_WB() * frame.depth->T_B_C, *frame.depth);
     tally(st, frame, world, valid_sum);
     if (video && video_sched.due(world.tick() * world.dtMicros())) videoFrame();
     monitors.update(world, mission);
@@ -168,6 +228,37 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
   if (mapper) {
     r.map_frames = mapper->framesInserted();
     if (!opt.map_path.empty()) mapper->write(opt.map_path);
+  }
+  if (coverage.active()) monitors.setFaceCoverage(coverage.fraction());
+  if (planner) {
+    const autonomy::PlannerStats& ps = planner->stats();
+    PlannerReport& pr = r.planner;
+    pr.ran = !planner->statesEntered().empty();
+    pr.ticks = ps.ticks;
+    pr.tick_median_s = median(ps.tick_s);
+    pr.tick_max_s = ps.tick_s.empty() ? 0.0 : *std::max_element(ps.tick_s.begin(), ps.tick_s.end());
+    pr.rrt_calls = ps.rrt_calls;
+    pr.rrt_failures = ps.rrt_failures;
+    pr.rrt_median_s = median(ps.rrt_solve_s);
+    pr.rrt_max_s = ps.rrt_solve_s.empty() ? 0.0 : *std::max_element(ps.rrt_solve_s.begin(), ps.rrt_solve_s.end());
+    pr.rrt_raw_length_m = ps.rrt_raw_length_m;
+    pr.rrt_cleaned_length_m = ps.rrt_cleaned_length_m;
+    pr.replans = ps.replans;
+    pr.person_holds = ps.person_holds;
+    pr.person_retreats = ps.person_retreats;
+    pr.zigzag_waypoints = ps.zigzag_waypoints;
+    pr.zigzag_skipped = ps.zigzag_skipped;
+    pr.zigzag_rows = ps.zigzag_rows;
+    pr.face_distance_m = ps.face_distance_m;
+    pr.face_width_m = ps.face_width_m;
+    pr.face_bottom_m = ps.face_bottom_m;
+    pr.face_top_m = ps.face_top_m;
+    pr.people_tracks = tracker.tracksStarted();
+    pr.person_points_masked = mapper->personPointsMasked();
+    pr.path_length_m = planner->distanceFlown();
+    if (autonomy_t0 >= 0) pr.mission_time_s = (autonomy_t1 >= 0 ? autonomy_t1 : world.time_s()) - autonomy_t0;
+    pr.stop_reason = ps.stop_reason;
+    if (pr.ran) pr.final_state = autonomy::plannerStateName(planner->state());
   }
   r.expectations = monitors.finish(world, mission, completed);
   r.metrics = monitors.metrics();

@@ -76,6 +76,12 @@ function hold(d)
   return tag("hold", { duration = need_number(d, "hold(duration)") })
 end
 function land(t) return tag("land", need_table(t or {}, "land")) end
+function autonomy(behaviour)
+  if type(behaviour) ~= "string" then
+    error('autonomy(behaviour): expected a name such as "tunnel_inspection", got ' .. type(behaviour), 2)
+  end
+  return tag("autonomy", { behaviour = behaviour })
+end
 
 -- expectations. Lua 5.4 turns the results of < and > into booleans, so comparisons are
 -- methods: max_drift("x"):below(0.05), separation_to_people():above(1.0).
@@ -105,6 +111,7 @@ function battery_used() return signal("battery_used_pct", "battery_used()") end
 function altitude() return signal("altitude", "altitude()") end
 function speed() return signal("speed", "speed()") end
 function sim_time() return signal("sim_time", "sim_time()") end
+function face_coverage() return signal("face_coverage", "face_coverage()") end
 
 local function need_predicate(p, what)
   if type(p) ~= "table" or p.__kind ~= "predicate" then
@@ -114,6 +121,16 @@ local function need_predicate(p, what)
 end
 function always(p) need_predicate(p, "always"); return tag("always", { pred = p, name = "always(" .. p.name .. ")" }) end
 function eventually(p) need_predicate(p, "eventually"); return tag("eventually", { pred = p, name = "eventually(" .. p.name .. ")" }) end
+function states_in_order(t)
+  t = need_table(t, "states_in_order")
+  local names = {}
+  for i, v in ipairs(t) do
+    if type(v) ~= "string" then error("states_in_order{...}[" .. i .. "]: expected a state name", 2) end
+    names[i] = v
+  end
+  if #names == 0 then error("states_in_order{...}: needs at least one state name", 2) end
+  return tag("states_in_order", { states = names, name = "states_in_order{" .. table.concat(names, ", ") .. "}" })
+end
 function no_collision() return tag("no_collision", { name = "no_collision()" }) end
 function returned_to_start(tol)
   tol = tol or 0.5

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstring>
@@ -562,6 +563,33 @@ int lMapping(lua_State* L, Loader& ld) {
   return 0;
 }
 
+int lPlanner(lua_State* L, Loader& ld) {
+  TableReader t(L, 1, "planner");
+  autonomy::PlannerDef& p = ld.def.planner;
+  p.cruise_speed_mps = t.positive("cruise_speed", p.cruise_speed_mps);
+  p.yaw_rate_radps = t.positive("yaw_rate", p.yaw_rate_radps);
+  p.takeoff_height_m = t.positive("takeoff_height", p.takeoff_height_m);
+  p.collision_box_m = t.vec3("collision_box", p.collision_box_m);
+  if ((p.collision_box_m.array() <= 0).any()) throw InputError(t.keyPath("collision_box") + ": sizes must be > 0");
+  p.front_safe_m = t.positive("front_safe", p.front_safe_m);
+  p.side_safe_m = t.positive("side_safe", p.side_safe_m);
+  p.start_box_m = t.positive("start_box", p.start_box_m);
+  p.new_path_m = t.positive("new_path", p.new_path_m);
+  p.standoff_m = t.positive("standoff", p.standoff_m);
+  if (p.standoff_m > 3.0) throw InputError(t.keyPath("standoff") + ": at most 3 m (the depth camera's accurate range)");
+  p.row_overlap = t.number("row_overlap", p.row_overlap);
+  if (p.row_overlap < 0 || p.row_overlap >= 0.9) throw InputError(t.keyPath("row_overlap") + ": expected 0..0.9");
+  p.rrt_iterations = t.integer("rrt_iterations", p.rrt_iterations);
+  if (p.rrt_iterations < 1) throw InputError(t.keyPath("rrt_iterations") + ": must be >= 1");
+  p.reduce_vertices_steps = t.integer("reduce_vertices_steps", p.reduce_vertices_steps);
+  p.backward_max_m = t.positive("backward_max", p.backward_max_m);
+  p.stop_hover_s = t.positive("stop_hover", p.stop_hover_s);
+  p.person_keepout_m = t.positive("person_keepout", p.person_keepout_m);
+  p.person_retreat_m = t.positive("person_retreat", p.person_retreat_m);
+  t.finish();
+  return 0;
+}
+
 // ---- mission and expectations ----------------------------------------------------------------
 
 int lMission(lua_State* L, Loader& ld) {
@@ -573,7 +601,7 @@ int lMission(lua_State* L, Loader& ld) {
     const std::string key = "mission[" + std::to_string(i) + "]";
     const std::string kind = kindOf(L, -1);
     if (kind.empty())
-      throw InputError(key + ": expected a mission step (takeoff, go_to, hold, land), got " + luaTypeAndValue(L, -1));
+      throw InputError(key + ": expected a mission step (takeoff, go_to, hold, land, autonomy), got " + luaTypeAndValue(L, -1));
     TableReader s(L, -1, key + " " + kind);
     MissionStepDef m;
     m.yaw_deg = s.number("yaw", m.yaw_deg);
@@ -592,8 +620,14 @@ int lMission(lua_State* L, Loader& ld) {
     } else if (kind == "land") {
       m.kind = StepKind::Land;
       m.speed_mps = s.positive("speed", 0.4);
+    } else if (kind == "autonomy") {
+      m.kind = StepKind::Autonomy;
+      m.behaviour = s.string("behaviour", "");
+      if (m.behaviour != "tunnel_inspection")
+        throw InputError(key + ": autonomy \"" + m.behaviour + "\": unknown behaviour" +
+                         didYouMean(m.behaviour, {"tunnel_inspection"}) + "; there is \"tunnel_inspection\"");
     } else {
-      throw InputError(key + ": \"" + kind + "\" is not a mission step (takeoff, go_to, hold, land)");
+      throw InputError(key + ": \"" + kind + "\" is not a mission step (takeoff, go_to, hold, land, autonomy)");
     }
     s.finish();
     ld.def.mission.push_back(m);
@@ -616,7 +650,8 @@ Signal signalFromId(const std::string& id, const std::string& key) {
       {"battery_used_pct", Signal::BatteryUsedPct},
       {"altitude", Signal::Altitude},
       {"speed", Signal::Speed},
-      {"sim_time", Signal::SimTime}};
+      {"sim_time", Signal::SimTime},
+      {"face_coverage", Signal::FaceCoverage}};
   for (const auto& [name, s] : kSignals)
     if (name == id) return s;
   throw InputError(key + ": unknown signal '" + id + "'");
@@ -654,6 +689,25 @@ int lExpect(lua_State* L, Loader& ld) {
       lua_pop(L, 1);
       lua_getfield(L, -1, "name");
       e.name = lua_tostring(L, -1);
+      lua_pop(L, 1);
+    } else if (kind == "states_in_order") {
+      e.kind = ExpectDef::Kind::StatesInOrder;
+      lua_getfield(L, -1, "name");
+      e.name = lua_tostring(L, -1);
+      lua_pop(L, 1);
+      lua_getfield(L, -1, "states");
+      static const std::vector<std::string> kStates = {"Init", "Forward", "AfterInfoGatherForward", "PreInspection",
+                                                       "Inspection", "Backward", "AfterInfoGatherBackward", "Stop",
+                                                       "Takeoff", "GoTo", "Hold", "Land", "Landed", "Autonomy"};
+      const lua_Integer m = luaL_len(L, -1);
+      for (lua_Integer j = 1; j <= m; ++j) {
+        lua_rawgeti(L, -1, j);
+        const std::string st = lua_tostring(L, -1);
+        lua_pop(L, 1);
+        if (std::find(kStates.begin(), kStates.end(), st) == kStates.end())
+          throw InputError(key + ".states[" + std::to_string(j) + "]: unknown state '" + st + "'" + didYouMean(st, kStates));
+        e.states.push_back(st);
+      }
       lua_pop(L, 1);
     } else if (kind == "predicate") {
       e.temporal = Temporal::AtEnd;
@@ -729,7 +783,7 @@ ScenarioDef loadScenario(const std::string& path, const Overrides& overrides, st
                                  {"fan", bound<lFan>},           {"drone", bound<lDrone>},
                                  {"mission", bound<lMission>},   {"expect", bound<lExpect>},
                                  {"matrix", bound<lMatrix>},     {"sensors", bound<lSensors>},
-                                 {"mapping", bound<lMapping>},
+                                 {"mapping", bound<lMapping>},   {"planner", bound<lPlanner>},
                                  {nullptr, nullptr}};
   lua_pushglobaltable(L);
   lua_pushlightuserdata(L, &ld);
@@ -764,6 +818,13 @@ ScenarioDef loadScenario(const std::string& path, const Overrides& overrides, st
   const std::string meshes = assetsDir() + "/meshes/";
   ld.def.world.appearance = {meshes + "person.obj", meshes + "forklift.obj", meshes + "drone.obj", meshes + "fan.obj"};
   if (!ld.have_mission) throw InputError(path + ": no mission { ... } in the scenario");
+  for (const MissionStepDef& m : ld.def.mission)
+    if (m.kind == StepKind::Autonomy && !ld.def.sensors.depth.enabled)
+      throw InputError(path + ": mission step autonomy \"" + m.behaviour +
+                       "\" maps with the depth camera, which sensors { depth = { enabled = false } } turns off");
+  // The planner's zigzag spacing follows the depth camera's field of view.
+  ld.def.planner.camera_hfov_deg = ld.def.sensors.depth.camera.hfov_deg;
+  ld.def.planner.camera_vfov_deg = ld.def.sensors.depth.camera.vfov_deg;
   ExpectDef done;
   done.kind = ExpectDef::Kind::MissionCompleted;
   done.name = "mission_completed";

@@ -4,6 +4,7 @@
 // through leave no ghosts behind. Inner nodes are kept current for collision queries.
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "autonomy/mapper_def.hpp"
 #include "autonomy/sensor_frame.hpp"
@@ -20,9 +21,16 @@ class Mapper {
  public:
   explicit Mapper(const MapperDef& def = {});
   ~Mapper();
-  // Inserts the frame if it is one of every_nth_frame; returns true if it did.
-  bool insert(const DepthImage& depth, const StateEstimate& x);
+  // Inserts the frame if it is one of every_nth_frame; returns true if it did. Returns
+  // within person_radius_m (horizontally) of a point in `people` are the person's, not the
+  // tunnel's: their rays carve free space up to the person and mark nothing occupied.
+  bool insert(const DepthImage& depth, const StateEstimate& x, const std::vector<Eigen::Vector3d>& people = {},
+              double person_radius_m = 0.45);
+  // Space the vehicle itself occupies is free: marks the box around c_W.
+  void markFree(const Eigen::Vector3d& c_W, const Eigen::Vector3d& half_extent_m);
   const octomap::OcTree& tree() const;
+  std::shared_ptr<const octomap::OcTree> sharedTree() const { return tree_; }
+  int personPointsMasked() const { return masked_; }
   int framesInserted() const { return inserted_; }
   // Occupancy at a world point: 1 occupied, 0 free, -1 unknown.
   int occupancy(const Eigen::Vector3d& p_W) const;
@@ -30,8 +38,8 @@ class Mapper {
 
  private:
   MapperDef def_;
-  std::unique_ptr<octomap::OcTree> tree_;
-  int seen_ = 0, inserted_ = 0;
+  std::shared_ptr<octomap::OcTree> tree_;
+  int seen_ = 0, inserted_ = 0, masked_ = 0;
 };
 
 }  // namespace adit::autonomy

@@ -26,6 +26,7 @@ struct RunMetrics {
   std::optional<double> distance_from_start_at_land_m;
   std::optional<Eigen::Vector3d> max_drift_m;  // from the hold point, over all holds
   double max_speed_mps = 0.0;
+  std::optional<double> face_coverage;  // fraction of the dead-end face seen from within 3 m
 };
 
 class Monitors {
@@ -35,6 +36,7 @@ class Monitors {
   // completed: the mission ran to its end.
   std::vector<ExpectationResult> finish(const World& world, const MissionExecutor& mission, bool completed);
   const RunMetrics& metrics() const { return m_; }
+  void setFaceCoverage(double fraction) { m_.face_coverage = fraction; }
 
  private:
   double signal(Signal s, const World& w) const;

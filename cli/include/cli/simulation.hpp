@@ -31,6 +31,23 @@ struct SensorStats {
   int vio_rejected = 0;               // VIO updates the EKF's gate refused
 };
 
+struct PlannerReport {
+  bool ran = false;
+  int ticks = 0;
+  double tick_median_s = 0.0, tick_max_s = 0.0;  // wall time per FSM tick
+  int rrt_calls = 0, rrt_failures = 0;
+  double rrt_median_s = 0.0, rrt_max_s = 0.0;
+  double rrt_raw_length_m = 0.0, rrt_cleaned_length_m = 0.0;
+  int replans = 0, person_holds = 0, person_retreats = 0;
+  int zigzag_waypoints = 0, zigzag_skipped = 0, zigzag_rows = 0;
+  double face_distance_m = 0.0, face_width_m = 0.0, face_bottom_m = 0.0, face_top_m = 0.0;
+  int people_tracks = 0, person_points_masked = 0;
+  double path_length_m = 0.0;      // flown by the follower's setpoint
+  double mission_time_s = 0.0;     // from the autonomy step's start to its end
+  std::string stop_reason;
+  std::string final_state;
+};
+
 struct RunResult {
   std::string verdict;     // "pass" | "fail" | "error"
   std::string end_reason;
@@ -44,6 +61,8 @@ struct RunResult {
   SensorStats sensors;
   int map_frames = 0;  // depth frames inserted into the map
   double map_s = 0.0;  // wall time spent mapping
+  PlannerReport planner;
+  double planner_s = 0.0;  // wall time in the planner (FSM, RRT, tracker)
   int video_frames = 0;
   double video_s = 0.0;  // wall time spent composing and encoding video
 };

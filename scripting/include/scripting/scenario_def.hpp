@@ -10,12 +10,13 @@
 #include <vector>
 
 #include "autonomy/mapper_def.hpp"
+#include "autonomy/planner_def.hpp"
 #include "engine/sensors_def.hpp"
 #include "engine/world_def.hpp"
 
 namespace adit {
 
-enum class StepKind { Takeoff, GoTo, Hold, Land };
+enum class StepKind { Takeoff, GoTo, Hold, Land, Autonomy };
 
 struct MissionStepDef {
   StepKind kind = StepKind::Hold;
@@ -25,17 +26,19 @@ struct MissionStepDef {
   double duration_s = 0.0;                        // hold
   double yaw_deg = std::numeric_limits<double>::quiet_NaN();  // NaN: keep the current heading
   double tolerance_m = 0.05;                      // goto/takeoff: arrival radius
+  std::string behaviour;                          // autonomy: "tunnel_inspection"
 };
 
 enum class Signal {
   MaxDriftX, MaxDriftY, MaxDriftZ, MaxDriftXY,  // from the hold point, over all holds
-  Collisions, SeparationToPeople, DistanceFromStart, BatteryUsedPct, Altitude, Speed, SimTime
+  Collisions, SeparationToPeople, DistanceFromStart, BatteryUsedPct, Altitude, Speed, SimTime,
+  FaceCoverage  // fraction of the dead-end face seen by the depth camera from within 3 m
 };
 enum class CompareOp { Less, LessEq, Greater, GreaterEq };
 enum class Temporal { AtEnd, Always, Eventually };
 
 struct ExpectDef {
-  enum class Kind { NoCollision, Predicate, ReturnedToStart, MissionCompleted };
+  enum class Kind { NoCollision, Predicate, ReturnedToStart, MissionCompleted, StatesInOrder };
   Kind kind = Kind::Predicate;
   std::string name;     // as written, for the report
   std::string where;    // file:line of the expect block
@@ -44,6 +47,7 @@ struct ExpectDef {
   double threshold = 0.0;
   Temporal temporal = Temporal::AtEnd;
   double tolerance_m = 0.5;  // returned_to_start
+  std::vector<std::string> states;  // states_in_order: entered in this order (others may come between)
 };
 
 enum class ControllerState { Truth, Estimator };  // what the flight controller flies on
@@ -56,6 +60,8 @@ struct ScenarioDef {
   WorldDef world;
   SensorsDef sensors;
   autonomy::MapperDef mapping;
+  autonomy::PlannerDef planner;
+  autonomy::TrackerDef tracker;
   std::vector<MissionStepDef> mission;
   std::vector<ExpectDef> expects;
   ControllerState controller_state = ControllerState::Truth;

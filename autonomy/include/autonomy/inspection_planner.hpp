@@ -1,0 +1,103 @@
+#pragma once
+// The tunnel-inspection planner of DESIGN.md section 1: a finite-state machine over the
+// onboard map (Init, Forward, AfterInfoGatherForward, PreInspection, Inspection, Backward,
+// AfterInfoGatherBackward, Stop) that ticks at 30 Hz and hands setpoints to the flight
+// controller through a PathFollower. Tracked people are moving obstacles: it holds, backs
+// away and resumes. Every decision is a function of the estimate, the map and the tracks,
+// with iteration budgets only, so a run is reproducible.
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "autonomy/map_checker.hpp"
+#include "autonomy/path_follower.hpp"
+#include "autonomy/people_tracker.hpp"
+#include "autonomy/planner_def.hpp"
+#include "autonomy/state_estimate.hpp"
+
+namespace octomap {
+class OcTree;
+}
+
+namespace adit::autonomy {
+
+enum class PlannerState { Init, Forward, AfterInfoGatherForward, PreInspection, Inspection, Backward,
+                          AfterInfoGatherBackward, Stop };
+const char* plannerStateName(PlannerState s);
+
+struct PlannerStats {
+  int ticks = 0;
+  std::vector<double> tick_s;      // wall time per tick (reports only)
+  int rrt_calls = 0, rrt_failures = 0;
+  std::vector<double> rrt_solve_s;
+  double rrt_raw_length_m = 0.0, rrt_cleaned_length_m = 0.0;
+  int replans = 0;
+  int person_holds = 0, person_retreats = 0;
+  int zigzag_waypoints = 0, zigzag_skipped = 0;
+  double face_distance_m = 0.0;    // from where PreInspection started
+  double face_width_m = 0.0, face_bottom_m = 0.0, face_top_m = 0.0;  // extent found in the map
+  int zigzag_rows = 0;
+  std::string stop_reason;
+};
+
+class InspectionPlanner {
+ public:
+  InspectionPlanner(const PlannerDef& def, std::shared_ptr<const octomap::OcTree> map, std::uint32_t seed);
+  ~InspectionPlanner();
+  // Starts the mission from the current estimate: the start is below the vehicle.
+  void begin(std::uint64_t t_us, const StateEstimate& x, const Eigen::Vector3d& start_W);
+  // Called every control tick; the FSM steps at def.tick_hz with the tracker's confirmed
+  // people. map_version changes whenever the map did.
+  Setpoint update(std::uint64_t t_us, const StateEstimate& x, const PeopleTracker& people, int map_version);
+  PlannerState state() const { return state_; }
+  bool finished() const { return finished_; }
+  const std::vector<PlannerState>& statesEntered() const { return entered_; }
+  const PlannerStats& stats() const { return stats_; }
+  const MapChecker& checker() const { return *checker_; }
+  double distanceFlown() const { return follower_.distanceFlown(); }
+  // The zigzag waypoints planned over the dead-end face (empty before PreInspection).
+  const std::vector<Eigen::Vector3d>& zigzag() const { return zigzag_; }
+
+ private:
+  void enter(PlannerState s, const StateEstimate& x);
+  void step(const StateEstimate& x, int map_version);
+  bool planForward(const StateEstimate& x, double search_deg);
+  bool planFace(const StateEstimate& x);
+  bool planHomeLeg(const StateEstimate& x);
+  // Moves a path's end sideways, away from people near it; false if nobody is near.
+  bool avoidPeople(const Eigen::Vector3d& from, Eigen::Vector3d& end, double heading) const;
+  bool rrtTo(const Eigen::Vector3d& from, const Eigen::Vector3d& goal, std::vector<Eigen::Vector3d>& path);
+  void lookAround(const StateEstimate& x);
+  void handlePeople(const StateEstimate& x, const std::vector<PersonTrack>& people);
+  bool pathStillFree() const;
+  double heightAboveStart(const Eigen::Vector3d& p) const { return p.z() - start_W_.z(); }
+
+  PlannerDef def_;
+  std::shared_ptr<const octomap::OcTree> map_;
+  std::unique_ptr<MapChecker> checker_;
+  PathFollower follower_;
+  std::uint32_t seed_;
+  PlannerState state_ = PlannerState::Init;
+  std::vector<PlannerState> entered_;
+  bool finished_ = false;
+  int phase_ = 0;                  // step within the current state
+  std::uint64_t tick_period_us_ = 33333, next_tick_us_ = 0;
+  double t_s_ = 0.0;
+  Eigen::Vector3d start_W_ = Eigen::Vector3d::Zero(), home_W_ = Eigen::Vector3d::Zero();
+  double heading_ = 0.0;           // the way forward
+  double cruise_z_ = 1.0;
+  Eigen::Vector3d face_point_W_ = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> zigzag_;
+  bool leg_reaches_home_ = false;
+  std::vector<Eigen::Vector3d> trail_;  // ends of the Forward paths: known free, mid-tunnel
+  std::vector<PersonTrack> people_;     // confirmed tracks at the last tick
+  int last_map_version_ = -1;
+  // people
+  bool person_hold_ = false;
+  double clear_since_ = -1.0;
+  PlannerStats stats_;
+};
+
+}  // namespace adit::autonomy

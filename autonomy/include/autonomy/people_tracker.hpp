@@ -1,0 +1,41 @@
+#pragma once
+// Tracks the people the onboard detector reports: each detection becomes a world point (from
+// its bearing, range and the estimated camera pose), is associated with the nearest
+// predicted track within a gate, and updates it with an alpha-beta filter (position and
+// velocity on the floor plane). Tracks that are not seen again are forgotten.
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "autonomy/planner_def.hpp"
+#include "autonomy/sensor_frame.hpp"
+#include "autonomy/state_estimate.hpp"
+
+namespace adit::autonomy {
+
+struct PersonTrack {
+  int id = 0;
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  // centre of the body at t_us
+  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();  // horizontal
+  std::uint64_t t_us = 0;                         // last update
+  int hits = 0;
+};
+
+class PeopleTracker {
+ public:
+  explicit PeopleTracker(const TrackerDef& def = {});
+  void update(const DetectionSample& s, const StateEstimate& x);
+  // Confirmed tracks, predicted to t_us.
+  std::vector<PersonTrack> people(std::uint64_t t_us) const;
+  int tracksStarted() const { return next_id_ - 1; }
+
+ private:
+  TrackerDef def_;
+  std::vector<PersonTrack> tracks_;
+  int next_id_ = 1;
+};
+
+// The world point a detection stands for, seen from camera pose T_W_C.
+Eigen::Vector3d detectionPoint(const Detection& d, const Eigen::Isometry3d& T_W_C, double body_depth_m);
+
+}  // namespace adit::autonomy

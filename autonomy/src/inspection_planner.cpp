@@ -1,0 +1,427 @@
+#include "autonomy/inspection_planner.hpp"
+
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "autonomy/rrt_planner.hpp"
+
+namespace adit::autonomy {
+
+const char* plannerStateName(PlannerState s) {
+  switch (s) {
+    case PlannerState::Init: return "Init";
+    case PlannerState::Forward: return "Forward";
+    case PlannerState::AfterInfoGatherForward: return "AfterInfoGatherForward";
+    case PlannerState::PreInspection: return "PreInspection";
+    case PlannerState::Inspection: return "Inspection";
+    case PlannerState::Backward: return "Backward";
+    case PlannerState::AfterInfoGatherBackward: return "AfterInfoGatherBackward";
+    case PlannerState::Stop: return "Stop";
+  }
+  return "?";
+}
+
+namespace {
+double yawOf(const Eigen::Quaterniond& q) {
+  const Eigen::Vector3d x = q * Eigen::Vector3d::UnitX();
+  return std::atan2(x.y(), x.x());
+}
+Eigen::Vector3d horizontal(double yaw) { return {std::cos(yaw), std::sin(yaw), 0.0}; }
+Eigen::Vector3d leftOf(double yaw) { return {-std::sin(yaw), std::cos(yaw), 0.0}; }
+constexpr double kDeg = M_PI / 180.0;
+}  // namespace
+
+InspectionPlanner::InspectionPlanner(const PlannerDef& def, std::shared_ptr<const octomap::OcTree> map,
+                                     std::uint32_t seed)
+    : def_(def),
+      map_(std::move(map)),
+      checker_(std::make_unique<MapChecker>(def, map_)),
+      follower_(def.cruise_speed_mps, def.yaw_rate_radps),
+      seed_(seed) {
+  tick_period_us_ = static_cast<std::uint64_t>(std::llround(1e6 / std::max(1.0, def.tick_hz)));
+}
+
+InspectionPlanner::~InspectionPlanner() = default;
+
+void InspectionPlanner::begin(std::uint64_t t_us, const StateEstimate& x, const Eigen::Vector3d& start_W) {
+  start_W_ = start_W;
+  home_W_ = start_W + Eigen::Vector3d(0, 0, def_.takeoff_height_m);
+  cruise_z_ = home_W_.z();
+  heading_ = yawOf(x.q_WB);
+  checker_->setStartBox(home_W_);
+  follower_.setYaw(heading_);
+  next_tick_us_ = t_us;
+  t_s_ = t_us * 1e-6;
+  enter(PlannerState::Init, x);
+}
+
+void InspectionPlanner::enter(PlannerState s, const StateEstimate& x) {
+  state_ = s;
+  entered_.push_back(s);
+  phase_ = 0;
+  switch (s) {
+    case PlannerState::Init:
+      follower_.followPath({x.p_WB, home_W_}, false, heading_);  // settle at the hover point
+      break;
+    case PlannerState::AfterInfoGatherForward:
+    case PlannerState::AfterInfoGatherBackward:
+      lookAround(x);
+      break;
+    case PlannerState::Inspection: {
+      std::vector<Eigen::Vector3d> pts{follower_.target()};
+      pts.insert(pts.end(), zigzag_.begin(), zigzag_.end());
+      follower_.followPath(pts, false, heading_);  // facing the face all along
+      break;
+    }
+    case PlannerState::Stop:
+      follower_.hover(follower_.target(), follower_.yaw(), def_.stop_hover_s);
+      break;
+    default:
+      break;  // Forward, PreInspection, Backward: the caller has planned their path
+  }
+}
+
+void InspectionPlanner::lookAround(const StateEstimate& x) {
+  // 90 deg clockwise, 180 deg anticlockwise, 90 deg clockwise: back to the heading it had.
+  follower_.turn(follower_.target(), follower_.yaw(), {-M_PI / 2, M_PI, -M_PI / 2});
+}
+
+bool InspectionPlanner::planForward(const StateEstimate& x, double search_deg) {
+  Eigen::Vector3d p0 = follower_.target();
+  p0.z() = cruise_z_;
+  const double reach = def_.new_path_m + def_.front_safe_m;
+  double best_score = -1e9, best_psi = heading_;
+  Eigen::Vector3d best_end = p0;
+  bool found = false;
+  for (int k = 0; k * 5.0 <= search_deg + 1e-9; ++k)
+    for (int sign : {1, -1}) {
+      if (k == 0 && sign < 0) continue;
+      const double dpsi = sign * k * 5.0 * kDeg;
+      const double psi = heading_ + dpsi;
+      const Eigen::Vector3d dir = horizontal(psi);
+      if (!checker_->segmentFree(p0, p0 + dir * reach)) continue;
+      Eigen::Vector3d end = p0 + dir * def_.new_path_m;
+      const double l = checker_->rayClearance(end, leftOf(psi), 3.0);
+      const double r = checker_->rayClearance(end, -leftOf(psi), 3.0);
+      const double score = std::min({l, r, def_.side_safe_m}) - 0.01 * std::abs(dpsi / kDeg);
+      if (score <= best_score) continue;
+      // Drift toward the middle when a wall is closer than the side safe distance.
+      if (std::min(l, r) < def_.side_safe_m) {
+        const Eigen::Vector3d shifted = end + leftOf(psi) * std::clamp(0.5 * (l - r), -0.25, 0.25);
+        if (checker_->segmentFree(p0, shifted)) end = shifted;
+      }
+      best_score = score, best_psi = psi, best_end = end, found = true;
+    }
+  if (!found) return false;
+  avoidPeople(p0, best_end, best_psi);
+  heading_ = std::atan2(best_end.y() - p0.y(), best_end.x() - p0.x());
+  follower_.followPath({p0, best_end}, true, heading_);
+  trail_.push_back(best_end);
+  return true;
+}
+
+bool InspectionPlanner::avoidPeople(const Eigen::Vector3d& from, Eigen::Vector3d& end, double heading) const {
+  const Eigen::Vector3d fwd = horizontal(heading), left = leftOf(heading);
+  double shift = 0.0;
+  for (const PersonTrack& p : people_) {
+    const Eigen::Vector3d rel = p.p_W - end;
+    const double ahead = rel.dot(fwd), side = rel.dot(left);
+    if (ahead < -1.5 || ahead > 4.0 || std::abs(side) >= def_.person_pass_m) continue;
+    // Step to the other side of the person's line, as far as the map allows.
+    const double want = (side >= 0 ? -1.0 : 1.0) * (def_.person_pass_m - std::abs(side));
+    if (std::abs(want) > std::abs(shift)) shift = want;
+  }
+  if (shift == 0.0) return false;
+  shift = std::clamp(shift, -0.8, 0.8);
+  for (double f : {1.0, 0.75, 0.5, 0.25}) {
+    const Eigen::Vector3d moved = end + left * (shift * f);
+    if (checker_->segmentFree(from, moved)) {
+      end = moved;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool InspectionPlanner::planFace(const StateEstimate& x) {
+  const double res = map_->getResolution();
+  Eigen::Vector3d p0 = follower_.target();
+  auto occupied = [&](const Eigen::Vector3d& q) {
+    const octomap::OcTreeNode* n = map_->search(q.x(), q.y(), q.z());
+    return n != nullptr && map_->isNodeOccupied(n);
+  };
+  // The first occupied voxel along a ray, probed 0.5 m across: far walls are mapped by
+  // sparse rays, with holes between them.
+  auto firstHitWide = [&](const Eigen::Vector3d& from, const Eigen::Vector3d& dir, double max_m) {
+    Eigen::Vector3d e1 = dir.cross(Eigen::Vector3d::UnitZ());
+    if (e1.norm() < 1e-6) e1 = Eigen::Vector3d::UnitX();
+    e1.normalize();
+    const Eigen::Vector3d e2 = dir.cross(e1);
+    for (double s = 0.0; s <= max_m; s += 0.5 * res)
+      for (int i = -2; i <= 2; ++i)
+        for (int j = -2; j <= 2; ++j)
+          if (occupied(from + dir * s + (e1 * i + e2 * j) * res)) return s;
+    return -1.0;
+  };
+  // The face is square to the tunnel: face along the way the last Forward paths went.
+  if (trail_.size() >= 2) {
+    const Eigen::Vector3d along = trail_.back() - trail_[trail_.size() - std::min<std::size_t>(trail_.size(), 5)];
+    if (along.head<2>().norm() > 0.5) heading_ = std::atan2(along.y(), along.x());
+  }
+  const Eigen::Vector3d dir = horizontal(heading_), left = leftOf(heading_);
+  // The face: the first occupied voxel straight ahead.
+  const double D = firstHitWide(p0, dir, 10.0);
+  if (D < 0) return false;
+  stats_.face_distance_m = D;
+  face_point_W_ = p0 + dir * D;
+  // Its extent: the tunnel's cross-section just before it, from the first occupied voxels
+  // to either side, below and above (the walls there were seen while looking around).
+  const double d = std::min(def_.standoff_m, 3.0);
+  const Eigen::Vector3d probe = p0 + dir * std::max(0.0, D - 0.5 * d);
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  const double l_left = firstHitWide(probe, left, 6.0), l_right = firstHitWide(probe, -left, 6.0);
+  const double h_down = firstHitWide(probe, -up, 4.0), h_up = firstHitWide(probe, up, 8.0);
+  if (l_left < 0 || l_right < 0 || h_down < 0 || h_up < 0) return false;
+  const double lmin = -l_right, lmax = l_left, zmin = probe.z() - h_down, zmax = probe.z() + h_up;
+  if (lmax < lmin) return false;
+  stats_.face_width_m = lmax - lmin;
+  stats_.face_bottom_m = zmin;
+  stats_.face_top_m = zmax;
+  const double vfp = 2 * d * std::tan(0.5 * def_.camera_vfov_deg * kDeg);
+  const double spacing = std::max(0.2, (1.0 - def_.row_overlap) * vfp);
+  const double z_lo = std::max(start_W_.z() + def_.min_height_m, zmin + 0.5 * vfp);
+  const double z_hi = std::max(z_lo, std::min(zmax - def_.ceiling_margin_m, zmax - 0.5 * vfp));
+  std::vector<double> rows;
+  for (double z = z_lo; z < z_hi - 0.1; z += spacing) rows.push_back(z);
+  rows.push_back(z_hi);
+  stats_.zigzag_rows = static_cast<int>(rows.size());
+  double a = lmin + def_.side_safe_m, b = lmax - def_.side_safe_m;
+  if (a > b) a = b = 0.5 * (lmin + lmax);
+  const Eigen::Vector3d c = face_point_W_ - dir * d;
+  zigzag_.clear();
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const double first = i % 2 == 0 ? b : a, second = i % 2 == 0 ? a : b;
+    for (double l : {first, second}) {
+      Eigen::Vector3d w = c + left * l;
+      w.z() = rows[i];
+      if (!zigzag_.empty() && (w - zigzag_.back()).norm() < 0.05) continue;
+      ++stats_.zigzag_waypoints;
+      if (!checker_->poseFree(w, heading_) || (!zigzag_.empty() && !checker_->segmentFree(zigzag_.back(), w))) {
+        ++stats_.zigzag_skipped;
+        continue;
+      }
+      zigzag_.push_back(w);
+    }
+  }
+  return !zigzag_.empty();
+}
+
+bool InspectionPlanner::rrtTo(const Eigen::Vector3d& from, const Eigen::Vector3d& goal, std::vector<Eigen::Vector3d>& path) {
+  const Eigen::Vector3d margin(6.0, 6.0, 0.0);
+  Eigen::Vector3d lo = from.cwiseMin(goal) - margin, hi = from.cwiseMax(goal) + margin;
+  lo.z() = start_W_.z() + 0.4;
+  hi.z() = std::max(from.z(), goal.z()) + 1.0;
+  ++stats_.rrt_calls;
+  const RrtResult r = planRrt(*checker_, def_, from, goal, lo, hi, seed_ + 7919u * static_cast<std::uint32_t>(stats_.rrt_calls));
+  stats_.rrt_solve_s.push_back(r.solve_s);
+  if (!r.solved) {
+    ++stats_.rrt_failures;
+    return false;
+  }
+  stats_.rrt_raw_length_m += r.raw_length_m;
+  stats_.rrt_cleaned_length_m += r.cleaned_length_m;
+  path = r.cleaned;
+  return true;
+}
+
+bool InspectionPlanner::planHomeLeg(const StateEstimate& x) {
+  const Eigen::Vector3d p0 = follower_.target();
+  const Eigen::Vector3d d = home_W_ - p0;
+  const double dist = d.norm();
+  if (dist < def_.home_tolerance_m) {
+    follower_.followPath({p0, home_W_}, false, follower_.yaw());
+    leg_reaches_home_ = true;
+    return true;
+  }
+  // Straight towards the start while it is free: to the start itself, or else to the point
+  // of the way in (the Forward paths' ends, mid-tunnel at cruise height) nearest the start
+  // that a straight, free leg of at most backward_max_m reaches.
+  if (dist <= def_.backward_max_m && checker_->segmentFree(p0, home_W_)) {
+    follower_.followPath({p0, home_W_}, true, 0.0);
+    leg_reaches_home_ = true;
+    return true;
+  }
+  for (std::size_t i = 0; i < trail_.size(); ++i) {
+    const Eigen::Vector3d& b = trail_[i];
+    if ((b - home_W_).norm() >= dist - 0.5) break;  // no nearer the start than we are
+    if ((b - p0).norm() > def_.backward_max_m || !checker_->segmentFree(p0, b)) continue;
+    follower_.followPath({p0, b}, true, 0.0);
+    leg_reaches_home_ = false;
+    return true;
+  }
+  // No straight way: RRT to the start on the map built so far.
+  std::vector<Eigen::Vector3d> path;
+  if (!rrtTo(p0, home_W_, path)) return false;
+  follower_.followPath(path, true, 0.0);
+  leg_reaches_home_ = true;
+  return true;
+}
+
+bool InspectionPlanner::pathStillFree() const {
+  const std::vector<Eigen::Vector3d> rest = follower_.remaining();
+  double checked = 0.0;
+  for (std::size_t i = 1; i < rest.size() && checked < 4.0; ++i) {
+    if (!checker_->segmentFree(rest[i - 1], rest[i])) return false;
+    checked += (rest[i] - rest[i - 1]).norm();
+  }
+  return true;
+}
+
+void InspectionPlanner::handlePeople(const StateEstimate& x, const std::vector<PersonTrack>& people) {
+  const std::vector<Eigen::Vector3d> rest = follower_.remaining();
+  Eigen::Vector3d v_plan = Eigen::Vector3d::Zero();
+  if (!person_hold_ && rest.size() >= 2 && (rest[1] - rest[0]).norm() > 1e-6)
+    v_plan = (rest[1] - rest[0]).normalized() * def_.cruise_speed_mps;
+  bool threat = false;
+  Eigen::Vector3d away = Eigen::Vector3d::Zero();
+  for (const PersonTrack& p : people) {
+    const Eigen::Vector3d rel = x.p_WB - p.p_W;
+    const double d0 = rel.head<2>().norm();
+    if (d0 < def_.person_retreat_m) away += Eigen::Vector3d(rel.x(), rel.y(), 0.0) / std::max(d0, 0.1);
+    for (double tau = 0.0; tau <= def_.person_lookahead_s + 1e-9; tau += 0.25) {
+      const Eigen::Vector3d dp = (p.p_W + p.v_W * tau) - (x.p_WB + v_plan * tau);
+      if (dp.head<2>().norm() < def_.person_keepout_m) {
+        threat = true;
+        break;
+      }
+    }
+  }
+  if (threat) {
+    if (!person_hold_) {
+      person_hold_ = true;
+      ++stats_.person_holds;
+      follower_.pause(x.p_WB);
+    }
+    clear_since_ = -1.0;
+    if (away.norm() > 1e-6) {
+      Eigen::Vector3d target = x.p_WB + away.normalized() * 0.5;
+      target.z() = follower_.target().z();
+      if (checker_->segmentFree(x.p_WB, target)) {
+        follower_.pause(target);
+        ++stats_.person_retreats;
+      }
+    }
+  } else if (person_hold_) {
+    if (clear_since_ < 0) clear_since_ = t_s_;
+    if (t_s_ - clear_since_ >= def_.person_clear_s) {
+      person_hold_ = false;
+      follower_.resume(x.p_WB);
+    }
+  }
+}
+
+void InspectionPlanner::step(const StateEstimate& x, int map_version) {
+  const bool map_changed = map_version != last_map_version_;
+  last_map_version_ = map_version;
+  if (map_changed && !person_hold_ && !follower_.done() && !pathStillFree()) {
+    ++stats_.replans;
+    switch (state_) {
+      case PlannerState::Forward:
+        follower_.hover(x.p_WB, follower_.yaw(), 0.0);
+        if (!planForward(x, def_.forward_search_deg)) enter(PlannerState::AfterInfoGatherForward, x);
+        return;
+      case PlannerState::PreInspection: {
+        std::vector<Eigen::Vector3d> path;
+        follower_.hover(x.p_WB, follower_.yaw(), 0.0);
+        if (!zigzag_.empty() && rrtTo(x.p_WB, zigzag_.front(), path)) follower_.followPath(path, true, 0.0);
+        return;
+      }
+      case PlannerState::Backward:
+        follower_.hover(x.p_WB, follower_.yaw(), 0.0);
+        if (!planHomeLeg(x)) {
+          stats_.stop_reason = "no path to the start";
+          enter(PlannerState::Stop, x);
+        }
+        return;
+      default:
+        break;  // look-arounds and the zigzag hold their ground
+    }
+  }
+  if (person_hold_ || !follower_.done()) return;
+  switch (state_) {
+    case PlannerState::Init:
+      if (phase_ == 0) {
+        lookAround(x);  // build the first map
+        phase_ = 1;
+      } else if (planForward(x, def_.forward_search_deg)) {
+        enter(PlannerState::Forward, x);
+      } else {
+        enter(PlannerState::AfterInfoGatherForward, x);
+      }
+      break;
+    case PlannerState::Forward:
+      if (!planForward(x, def_.forward_search_deg)) enter(PlannerState::AfterInfoGatherForward, x);
+      break;
+    case PlannerState::AfterInfoGatherForward:
+      if (planForward(x, def_.gather_search_deg)) {
+        enter(PlannerState::Forward, x);
+        break;
+      }
+      enter(PlannerState::PreInspection, x);
+      {
+        std::vector<Eigen::Vector3d> path;
+        if (planFace(x) && rrtTo(follower_.target(), zigzag_.front(), path)) {
+          follower_.followPath(path, true, 0.0);
+          break;
+        }
+      }
+      stats_.stop_reason = zigzag_.empty() ? "no dead-end face found" : "no path to the face";
+      if (planHomeLeg(x)) enter(PlannerState::Backward, x);
+      else enter(PlannerState::Stop, x);
+      break;
+    case PlannerState::PreInspection:
+      enter(PlannerState::Inspection, x);
+      break;
+    case PlannerState::Inspection:
+      if (planHomeLeg(x)) enter(PlannerState::Backward, x);
+      else {
+        stats_.stop_reason = "no path to the start";
+        enter(PlannerState::Stop, x);
+      }
+      break;
+    case PlannerState::Backward:
+      if (leg_reaches_home_ && (x.p_WB - home_W_).norm() < 2 * def_.home_tolerance_m) enter(PlannerState::Stop, x);
+      else enter(PlannerState::AfterInfoGatherBackward, x);
+      break;
+    case PlannerState::AfterInfoGatherBackward:
+      if (planHomeLeg(x)) enter(PlannerState::Backward, x);
+      else {
+        stats_.stop_reason = "no path to the start";
+        enter(PlannerState::Stop, x);
+      }
+      break;
+    case PlannerState::Stop:
+      finished_ = true;
+      break;
+  }
+}
+
+Setpoint InspectionPlanner::update(std::uint64_t t_us, const StateEstimate& x, const PeopleTracker& people,
+                                   int map_version) {
+  t_s_ = t_us * 1e-6;
+  if (t_us >= next_tick_us_ && !finished_) {
+    next_tick_us_ += tick_period_us_;
+    const auto w0 = std::chrono::steady_clock::now();
+    people_ = people.people(t_us);
+    handlePeople(x, people_);
+    step(x, map_version);
+    ++stats_.ticks;
+    stats_.tick_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count());
+  }
+  return follower_.update(t_s_, x);
+}
+
+}  // namespace adit::autonomy

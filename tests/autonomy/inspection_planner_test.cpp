@@ -1,0 +1,216 @@
+// The planner's state machine on small synthetic maps, flown by a perfect controller (the
+// vehicle is where the setpoint says), so every transition of DESIGN.md section 1 is seen.
+#include "autonomy/inspection_planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "synthetic_map.hpp"
+
+using namespace adit::autonomy;
+using adit::test::Corridor;
+using adit::test::makeCorridor;
+using adit::test::setBox;
+
+namespace {
+
+struct Flight {
+  std::shared_ptr<octomap::OcTree> map;
+  PlannerDef def;
+  PeopleTracker tracker;
+  std::unique_ptr<InspectionPlanner> planner;
+  StateEstimate x;
+  std::uint64_t t_us = 0;
+  int map_version = 0;
+
+  explicit Flight(std::shared_ptr<octomap::OcTree> m, PlannerDef d = {}) : map(std::move(m)), def(d) {
+    planner = std::make_unique<InspectionPlanner>(def, map, 1);
+    x.p_WB = {0, 0, 1};
+    planner->begin(t_us, x, {0, 0, 0});
+  }
+  void step() {
+    const Setpoint sp = planner->update(t_us, x, tracker, map_version);
+    x.p_WB = sp.p_WB;
+    x.q_WB = Eigen::AngleAxisd(sp.yaw_rad, Eigen::Vector3d::UnitZ());
+    t_us += 10000;  // 100 Hz
+  }
+  // Flies until the planner enters `s` (true) or the time runs out (false).
+  bool until(PlannerState s, double max_s = 600) {
+    const std::uint64_t end = t_us + static_cast<std::uint64_t>(max_s * 1e6);
+    while (t_us < end && !planner->finished()) {
+      step();
+      if (planner->state() == s) return true;
+    }
+    return planner->state() == s;
+  }
+  void finish(double max_s = 900) {
+    const std::uint64_t end = t_us + static_cast<std::uint64_t>(max_s * 1e6);
+    while (t_us < end && !planner->finished()) step();
+  }
+  std::vector<std::string> names() const {
+    std::vector<std::string> out;
+    for (PlannerState s : planner->statesEntered()) out.push_back(plannerStateName(s));
+    return out;
+  }
+};
+
+bool inOrder(const std::vector<std::string>& seen, const std::vector<std::string>& want) {
+  std::size_t k = 0;
+  for (const auto& s : seen)
+    if (k < want.size() && s == want[k]) ++k;
+  return k == want.size();
+}
+
+}  // namespace
+
+TEST(InspectionPlanner, InitClimbsLooksAroundThenGoesForward) {
+  Flight f(makeCorridor({}));
+  EXPECT_EQ(f.planner->state(), PlannerState::Init);
+  double yaw_min = 0, yaw_max = 0;
+  while (f.planner->state() == PlannerState::Init && f.t_us < 60000000) {
+    f.step();
+    const Eigen::Vector3d fwd = f.x.q_WB * Eigen::Vector3d::UnitX();
+    const double yaw = std::atan2(fwd.y(), fwd.x());
+    yaw_min = std::min(yaw_min, yaw), yaw_max = std::max(yaw_max, yaw);
+  }
+  EXPECT_EQ(f.planner->state(), PlannerState::Forward);
+  EXPECT_NEAR(f.x.p_WB.z(), 1.0, 1e-6);
+  EXPECT_NEAR(yaw_min, -M_PI / 2, 1e-6);  // 90 deg clockwise
+  EXPECT_NEAR(yaw_max, M_PI / 2, 1e-6);   // then 180 anticlockwise
+  EXPECT_GT(f.t_us * 1e-6, 2 * M_PI / 0.3);
+}
+
+TEST(InspectionPlanner, ForwardAddsOneMetrePathsWhileFreeAndGathersInfoAtTheDeadEnd) {
+  Flight f(makeCorridor({20.0}));
+  ASSERT_TRUE(f.until(PlannerState::Forward));
+  ASSERT_TRUE(f.until(PlannerState::AfterInfoGatherForward));
+  // It stopped where a new metre plus the front safe distance no longer fits before the wall.
+  const double wall = -1.0 + 20.0;
+  EXPECT_LT(f.x.p_WB.x(), wall - f.def.front_safe_m);
+  EXPECT_GT(f.x.p_WB.x(), wall - f.def.front_safe_m - f.def.new_path_m - 0.5);
+  EXPECT_NEAR(f.x.p_WB.y(), 0.0, 0.3);
+}
+
+TEST(InspectionPlanner, AfterInfoGatherForwardGoesBackToForwardWhenAWayOpens) {
+  auto map = makeCorridor({20.0});
+  setBox(*map, {8.0, -2.0, 0.0}, {8.2, 2.0, 4.0}, true);  // a wall across the corridor
+  Flight f(map);
+  ASSERT_TRUE(f.until(PlannerState::AfterInfoGatherForward));
+  EXPECT_LT(f.x.p_WB.x(), 8.0 - f.def.front_safe_m);
+  // While it looks around, the wall turns out to be gone (the map says so).
+  setBox(*map, {8.0, -2.0, 0.0}, {8.2, 2.0, 4.0}, false);
+  ++f.map_version;
+  ASSERT_TRUE(f.until(PlannerState::Forward));
+  ASSERT_TRUE(f.until(PlannerState::AfterInfoGatherForward));
+  EXPECT_GT(f.x.p_WB.x(), 12.0);  // on to the real dead end
+}
+
+TEST(InspectionPlanner, DeadEndLeadsToPreInspectionInspectionBackwardAndStop) {
+  Flight f(makeCorridor({16.0}));
+  f.finish();
+  ASSERT_TRUE(f.planner->finished());
+  const auto seen = f.names();
+  EXPECT_TRUE(inOrder(seen, {"Init", "Forward", "AfterInfoGatherForward", "PreInspection", "Inspection", "Backward",
+                             "Stop"}));
+  EXPECT_EQ(seen.back(), "Stop");
+  EXPECT_LT((f.x.p_WB - Eigen::Vector3d(0, 0, 1)).norm(), f.def.home_tolerance_m * 2);  // home
+  EXPECT_GE(f.planner->stats().rrt_calls, 1);
+  EXPECT_EQ(f.planner->stats().stop_reason, "");
+}
+
+TEST(InspectionPlanner, ZigzagCoversTheDeadEndFaceFromWithinThreeMetres) {
+  Corridor c{16.0};
+  Flight f(makeCorridor(c));
+  ASSERT_TRUE(f.until(PlannerState::Inspection));
+  const auto& zz = f.planner->zigzag();
+  ASSERT_GE(zz.size(), 4u);
+  // Every waypoint faces the face at the standoff.
+  const double face_x = c.x0_m + c.length_m;
+  for (const auto& w : zz) EXPECT_NEAR(face_x - w.x(), f.def.standoff_m, 0.15);
+  // The camera's footprints along the zigzag (sampled every 0.1 m) cover the face.
+  std::vector<Eigen::Vector3d> poses;
+  for (std::size_t i = 1; i < zz.size(); ++i)
+    for (double s = 0; s <= 1.0; s += 0.02) poses.push_back(zz[i - 1] + s * (zz[i] - zz[i - 1]));
+  const double th = std::tan(0.5 * f.def.camera_hfov_deg * M_PI / 180), tv = std::tan(0.5 * f.def.camera_vfov_deg * M_PI / 180);
+  int covered = 0, total = 0;
+  for (double y = -c.width_m / 2 + 0.1; y < c.width_m / 2; y += 0.2)
+    for (double z = 0.1; z < c.height_m; z += 0.2) {
+      ++total;
+      for (const auto& p : poses) {
+        const double d = face_x - p.x();
+        if (d <= 3.0 && std::abs(y - p.y()) <= d * th && std::abs(z - p.z()) <= d * tv &&
+            std::hypot(d, std::hypot(y - p.y(), z - p.z())) <= 3.0) {
+          ++covered;
+          break;
+        }
+      }
+    }
+  EXPECT_GE(static_cast<double>(covered) / total, 0.9) << covered << " of " << total;
+}
+
+TEST(InspectionPlanner, LongWayHomeAlternatesBackwardWithLookingAround) {
+  PlannerDef def;
+  def.backward_max_m = 6.0;
+  Flight f(makeCorridor({18.0}), def);
+  ASSERT_TRUE(f.until(PlannerState::Backward));
+  ASSERT_TRUE(f.until(PlannerState::AfterInfoGatherBackward));
+  ASSERT_TRUE(f.until(PlannerState::Backward));
+  f.finish();
+  EXPECT_EQ(f.names().back(), "Stop");
+  EXPECT_LT((f.x.p_WB - Eigen::Vector3d(0, 0, 1)).norm(), 0.6);
+}
+
+TEST(InspectionPlanner, StopsWhenNoPathLeadsBackToTheStart) {
+  auto map = makeCorridor({16.0});
+  PlannerDef def;
+  def.rrt_iterations = 3000;
+  Flight f(map, def);
+  ASSERT_TRUE(f.until(PlannerState::Inspection));
+  setBox(*map, {4.0, -2.0, 0.0}, {4.3, 2.0, 4.0}, true);  // the way back is walled off
+  ++f.map_version;
+  f.finish();
+  EXPECT_EQ(f.names().back(), "Stop");
+  EXPECT_EQ(f.planner->stats().stop_reason, "no path to the start");
+  EXPECT_GT(f.x.p_WB.x(), 4.3);
+}
+
+TEST(InspectionPlanner, BacksAwayFromAPersonAndHoldsUntilTheWayIsClear) {
+  Flight f(makeCorridor({20.0}));
+  ASSERT_TRUE(f.until(PlannerState::Forward));
+  while (f.x.p_WB.x() < 4.0) f.step();
+  // A person appears 1.2 m ahead and stands there for 5 s, then is gone.
+  const Eigen::Vector3d person = f.x.p_WB + Eigen::Vector3d(1.2, 0, -0.1);
+  Eigen::Matrix3d R;
+  R.col(0) = Eigen::Vector3d(0, -1, 0), R.col(1) = Eigen::Vector3d(0, 0, -1), R.col(2) = Eigen::Vector3d(1, 0, 0);
+  Eigen::Isometry3d T_B_C = Eigen::Isometry3d::Identity();
+  T_B_C.linear() = R;
+  const double x_seen = f.x.p_WB.x();
+  double min_d = 1e9;
+  const std::uint64_t t_gone = f.t_us + 5000000;
+  while (f.t_us < t_gone) {
+    if (f.t_us % 100000 == 0) {
+      DetectionSample s;
+      s.t_us = f.t_us;
+      s.T_B_C = T_B_C;
+      const Eigen::Vector3d c = (f.x.q_WB * T_B_C.linear()).transpose() * (person - f.x.p_WB);
+      Detection d;
+      d.azimuth_rad = -std::atan(c.x() / c.z());
+      d.elevation_rad = -std::atan(c.y() / c.z());
+      d.range_m = c.norm() - TrackerDef{}.body_depth_m;
+      s.detections.push_back(d);
+      f.tracker.update(s, f.x);
+    }
+    f.step();
+    min_d = std::min(min_d, (f.x.p_WB - person).head<2>().norm());
+  }
+  EXPECT_GE(f.planner->stats().person_holds, 1);
+  EXPECT_GE(f.planner->stats().person_retreats, 1);
+  EXPECT_LT(f.x.p_WB.x(), x_seen);  // it backed away
+  EXPECT_GT(min_d, 1.0);
+  // Gone: the track is forgotten and the flight resumes.
+  ASSERT_TRUE(f.until(PlannerState::AfterInfoGatherForward, 200));
+  EXPECT_GT(f.x.p_WB.x(), 14.0);
+}
