@@ -285,40 +285,55 @@ void InspectionPlanner::handlePeople(const StateEstimate& x, const std::vector<P
   Eigen::Vector3d v_plan = Eigen::Vector3d::Zero();
   if (!person_hold_ && rest.size() >= 2 && (rest[1] - rest[0]).norm() > 1e-6)
     v_plan = (rest[1] - rest[0]).normalized() * def_.cruise_speed_mps;
-  bool threat = false;
-  Eigen::Vector3d away = Eigen::Vector3d::Zero();
-  for (const PersonTrack& p : people) {
-    const Eigen::Vector3d rel = x.p_WB - p.p_W;
-    const double d0 = rel.head<2>().norm();
-    if (d0 < def_.person_retreat_m) away += Eigen::Vector3d(rel.x(), rel.y(), 0.0) / std::max(d0, 0.1);
+  // The person predicted to come closest while the vehicle goes on as planned.
+  const PersonTrack* worst = nullptr;
+  double worst_d = def_.person_keepout_m;
+  for (const PersonTrack& p : people)
     for (double tau = 0.0; tau <= def_.person_lookahead_s + 1e-9; tau += 0.25) {
-      const Eigen::Vector3d dp = (p.p_W + p.v_W * tau) - (x.p_WB + v_plan * tau);
-      if (dp.head<2>().norm() < def_.person_keepout_m) {
-        threat = true;
-        break;
+      const double d = ((p.p_W + p.v_W * tau) - (x.p_WB + v_plan * tau)).head<2>().norm();
+      if (d < worst_d) worst_d = d, worst = &p;
+    }
+  if (worst == nullptr) {
+    if (person_hold_) {
+      if (clear_since_ < 0) clear_since_ = t_s_;
+      if (t_s_ - clear_since_ >= def_.person_clear_s) {
+        person_hold_ = false;
+        follower_.resume(x.p_WB);
       }
     }
+    return;
   }
-  if (threat) {
-    if (!person_hold_) {
-      person_hold_ = true;
-      ++stats_.person_holds;
-      follower_.pause(x.p_WB);
-    }
-    clear_since_ = -1.0;
-    if (away.norm() > 1e-6) {
-      Eigen::Vector3d target = x.p_WB + away.normalized() * 0.5;
-      target.z() = follower_.target().z();
-      if (checker_->segmentFree(x.p_WB, target)) {
-        follower_.pause(target);
-        ++stats_.person_retreats;
-      }
-    }
-  } else if (person_hold_) {
-    if (clear_since_ < 0) clear_since_ = t_s_;
-    if (t_s_ - clear_since_ >= def_.person_clear_s) {
-      person_hold_ = false;
-      follower_.resume(x.p_WB);
+  if (!person_hold_) {
+    person_hold_ = true;
+    ++stats_.person_holds;
+    follower_.pause(x.p_WB);
+  }
+  clear_since_ = -1.0;
+  // Get out of the way across the tunnel: to the side away from the person (the side with
+  // more room when it is dead ahead) until passing distance, and back off along the way
+  // when it is closer than the retreat distance.
+  double along = follower_.yaw();
+  if (rest.size() >= 2 && (rest[1] - rest[0]).head<2>().norm() > 1e-3) along = std::atan2(rest[1].y() - rest[0].y(), rest[1].x() - rest[0].x());
+  const Eigen::Vector3d fwd = horizontal(along), side = leftOf(along);
+  Eigen::Vector3d rel = x.p_WB - worst->p_W;
+  rel.z() = 0.0;
+  const double lateral = rel.dot(side), ahead = -rel.dot(fwd);  // person ahead: > 0
+  Eigen::Vector3d step = Eigen::Vector3d::Zero();
+  if (std::abs(lateral) < def_.person_pass_m) {
+    double dir = lateral >= 0 ? 1.0 : -1.0;
+    if (std::abs(lateral) < 0.2)
+      dir = checker_->rayClearance(x.p_WB, side, 3.0) >= checker_->rayClearance(x.p_WB, -side, 3.0) ? 1.0 : -1.0;
+    step += side * (dir * std::min(0.6, def_.person_pass_m - std::abs(lateral)));
+  }
+  if (rel.norm() < def_.person_retreat_m && ahead > 0) step -= fwd * std::min(0.6, def_.person_retreat_m - rel.norm() + 0.2);
+  if (step.norm() < 1e-6) return;
+  for (double f : {1.0, 0.5, 0.25}) {
+    Eigen::Vector3d target = x.p_WB + step * f;
+    target.z() = follower_.target().z();
+    if (checker_->segmentFree(x.p_WB, target)) {
+      follower_.pause(target);
+      ++stats_.person_retreats;
+      return;
     }
   }
 }

@@ -51,6 +51,14 @@ Monitors::Monitors(const ScenarioDef& def)
   }
 }
 
+double Monitors::signal(const ExpectDef& e, const World& w) const {
+  if (e.signal == Signal::MappedFraction) {
+    const auto it = m_.mapped_fraction.find(e.target);
+    return it == m_.mapped_fraction.end() ? 0.0 : it->second;
+  }
+  return signal(e.signal, w);
+}
+
 double Monitors::signal(Signal s, const World& w) const {
   switch (s) {
     case Signal::MaxDriftX: return drift_.x();
@@ -66,6 +74,7 @@ double Monitors::signal(Signal s, const World& w) const {
     case Signal::Speed: return w.drone().v_WB.norm();
     case Signal::SimTime: return w.time_s();
     case Signal::FaceCoverage: return m_.face_coverage.value_or(0.0);
+    case Signal::MappedFraction: return 0.0;  // per prop: see signal(ExpectDef)
   }
   return 0.0;
 }
@@ -86,7 +95,7 @@ void Monitors::update(const World& w, const MissionExecutor& mission) {
   for (std::size_t i = 0; i < def_.expects.size(); ++i) {
     const ExpectDef& e = def_.expects[i];
     if (e.kind != ExpectDef::Kind::Predicate || e.temporal == Temporal::AtEnd || state_[i] != 0) continue;
-    const double v = signal(e.signal, w);
+    const double v = signal(e, w);
     const bool ok = compare(e.op, v, e.threshold);
     if (e.temporal == Temporal::Always) {
       const bool upper = e.op == CompareOp::Less || e.op == CompareOp::LessEq;
@@ -157,7 +166,7 @@ std::vector<ExpectationResult> Monitors::finish(const World& w, const MissionExe
       case ExpectDef::Kind::Predicate: {
         const std::string cond = std::string(opText(e.op)) + " " + fmt(e.threshold);
         if (e.temporal == Temporal::AtEnd) {
-          const double v = signal(e.signal, w);
+          const double v = signal(e, w);
           r.expected = cond + " at the end";
           r.passed = compare(e.op, v, e.threshold);
           r.actual = fmt(v);

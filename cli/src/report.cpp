@@ -48,6 +48,7 @@ std::string reportJson(const ScenarioDef& def, std::uint64_t seed, const RunResu
                                          : json(nullptr);
   metrics["max_speed_mps"] = m.max_speed_mps;
   if (m.face_coverage) metrics["face_coverage"] = *m.face_coverage;
+  if (!m.mapped_fraction.empty()) metrics["mapped_fraction"] = m.mapped_fraction;
   metrics["contacts"] = json::array();
   for (const ContactEvent& c : r.contacts)
     metrics["contacts"].push_back({{"other", c.other},

@@ -70,6 +70,32 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// Share of a box prop's surface the onboard map holds as occupied: its mid-plane across the
+// thinnest extent, sampled every 0.1 m (0.1 m in from the edges); a sample counts when a
+// voxel of its 3 x 3 x 3 neighbourhood is occupied (rays at grazing angles nick single voxels).
+double mappedFraction(const PropDef& p, const autonomy::Mapper& map) {
+  int thin = 0;
+  p.size_m.minCoeff(&thin);
+  const int a = (thin + 1) % 3, b = (thin + 2) % 3;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(p.yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d centre = p.p_W + Eigen::Vector3d(0, 0, 0.5 * p.size_m.z());
+  const double res = map.resolution();
+  int total = 0, hit = 0;
+  for (double u = -0.5 * p.size_m[a] + 0.1; u <= 0.5 * p.size_m[a] - 0.1 + 1e-9; u += 0.1)
+    for (double v = -0.5 * p.size_m[b] + 0.1; v <= 0.5 * p.size_m[b] - 0.1 + 1e-9; v += 0.1) {
+      Eigen::Vector3d q = Eigen::Vector3d::Zero();
+      q[a] = u, q[b] = v;
+      ++total;
+      bool found = false;
+      for (int i = -1; i <= 1 && !found; ++i)
+        for (int j = -1; j <= 1 && !found; ++j)
+          for (int k = -1; k <= 1 && !found; ++k)
+            found = map.occupancy(centre + R * (q + Eigen::Vector3d(i, j, k) * res)) == 1;
+      hit += found;
+    }
+  return total > 0 ? static_cast<double>(hit) / total : 0.0;
+}
+
 bool hasAutonomy(const ScenarioDef& def) {
   for (const MissionStepDef& m : def.mission)
     if (m.kind == StepKind::Autonomy) return true;
@@ -230,6 +256,10 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
     if (!opt.map_path.empty()) mapper->write(opt.map_path);
   }
   if (coverage.active()) monitors.setFaceCoverage(coverage.fraction());
+  for (const ExpectDef& e : def.expects)
+    if (e.signal == Signal::MappedFraction && mapper)
+      for (const PropDef& p : def.world.props)
+        if (p.name == e.target) monitors.setMappedFraction(p.name, mappedFraction(p, *mapper));
   if (planner) {
     const autonomy::PlannerStats& ps = planner->stats();
     PlannerReport& pr = r.planner;

@@ -177,6 +177,25 @@ void SensorSuite::sampleDepth(const World& w, std::uint64_t t_us) {
   const auto& mats = materials();
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const std::size_t n = depth_render_.depth_m.size();
+  const int W = depth_render_.width, H = depth_render_.height;
+  const CameraModel& cam = d.camera;
+  const double fx = cam.fx(), fy = cam.fy(), cx = cam.cx(), cy = cam.cy();
+  const double cos_specular = std::cos(d.reflective_specular_deg * M_PI / 180.0);
+  // Back-projection of pixel (u, v) at its rendered depth, in the camera frame.
+  auto point = [&](int u, int v) {
+    const double zz = depth_render_.depth_m[static_cast<std::size_t>(v) * W + u];
+    return Eigen::Vector3d((u + 0.5 - cx) / fx * zz, (v + 0.5 - cy) / fy * zz, zz);
+  };
+  // Cosine of the incidence angle at pixel i, from the surface normal of its neighbours.
+  auto incidenceCos = [&](std::size_t i) {
+    const int u = static_cast<int>(i % static_cast<std::size_t>(W)), v = static_cast<int>(i / static_cast<std::size_t>(W));
+    const Eigen::Vector3d p = point(u, v);
+    const Eigen::Vector3d du = u + 1 < W ? point(u + 1, v) - p : p - point(u - 1, v);
+    const Eigen::Vector3d dv = v + 1 < H ? point(u, v + 1) - p : p - point(u, v - 1);
+    const Eigen::Vector3d nrm = du.cross(dv);
+    const double den = nrm.norm() * p.norm();
+    return den > 0 ? std::abs(nrm.dot(p)) / den : 0.0;
+  };
   for (std::size_t i = 0; i < n; ++i) {
     const float z = depth_render_.depth_m[i];
     float out = nan;
@@ -184,11 +203,12 @@ void SensorSuite::sampleDepth(const World& w, std::uint64_t t_us) {
       const std::uint8_t m = depth_render_.rgba[4 * i + 1];
       const MaterialClass cls = m < mats.size() ? mats[m].cls : MaterialClass::Matte;
       bool keep = true;
-      if (cls == MaterialClass::Reflective) {
+      if (cls == MaterialClass::Reflective && incidenceCos(i) < cos_specular) {
         const double u = depth_rng_.uniform();
         if (u < d.reflective_dropout) keep = false;
         else if (u < d.reflective_dropout + d.reflective_garbage) {
-          out = static_cast<float>(depth_rng_.uniform(d.min_range_m, d.max_range_m));  // multipath garbage
+          // Multipath: the beam bounces off the mirror and returns from further away.
+          out = static_cast<float>(std::min<double>(d.max_range_m, z * depth_rng_.uniform(1.2, 2.5)));
           keep = false;
         }
       } else if (cls == MaterialClass::Absorbing) {

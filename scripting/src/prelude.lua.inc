@@ -87,10 +87,12 @@ end
 -- methods: max_drift("x"):below(0.05), separation_to_people():above(1.0).
 local Signal = {}
 Signal.__index = Signal
-local function signal(id, label) return setmetatable({ __kind = "signal", id = id, label = label }, Signal) end
+local function signal(id, label, arg)
+  return setmetatable({ __kind = "signal", id = id, label = label, arg = arg }, Signal)
+end
 local function predicate(s, op, v, what)
   if type(v) ~= "number" then error(s.label .. ":" .. what .. ": expected a number", 3) end
-  return tag("predicate", { signal = s.id, op = op, value = v, name = s.label .. " " .. op .. " " .. tostring(v) })
+  return tag("predicate", { signal = s.id, arg = s.arg, op = op, value = v, name = s.label .. " " .. op .. " " .. tostring(v) })
 end
 function Signal:below(v) return predicate(self, "<", v, "below") end
 function Signal:at_most(v) return predicate(self, "<=", v, "at_most") end
@@ -112,6 +114,10 @@ function altitude() return signal("altitude", "altitude()") end
 function speed() return signal("speed", "speed()") end
 function sim_time() return signal("sim_time", "sim_time()") end
 function face_coverage() return signal("face_coverage", "face_coverage()") end
+function mapped_fraction(name)
+  if type(name) ~= "string" then error("mapped_fraction(name): expected the name of a prop, got " .. type(name), 2) end
+  return signal("mapped_fraction", 'mapped_fraction("' .. name .. '")', name)
+end
 
 local function need_predicate(p, what)
   if type(p) ~= "table" or p.__kind ~= "predicate" then

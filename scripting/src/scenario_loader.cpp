@@ -651,7 +651,8 @@ Signal signalFromId(const std::string& id, const std::string& key) {
       {"altitude", Signal::Altitude},
       {"speed", Signal::Speed},
       {"sim_time", Signal::SimTime},
-      {"face_coverage", Signal::FaceCoverage}};
+      {"face_coverage", Signal::FaceCoverage},
+      {"mapped_fraction", Signal::MappedFraction}};
   for (const auto& [name, s] : kSignals)
     if (name == id) return s;
   throw InputError(key + ": unknown signal '" + id + "'");
@@ -663,6 +664,7 @@ void readPredicate(lua_State* L, int index, const std::string& key, ExpectDef& e
   const std::string op = p.string("op", "<");
   e.op = op == "<" ? CompareOp::Less : op == "<=" ? CompareOp::LessEq : op == ">" ? CompareOp::Greater : CompareOp::GreaterEq;
   e.threshold = p.number("value");
+  e.target = p.string("arg", "");
   if (e.name.empty()) e.name = p.string("name", "");
   p.finish({"name"});
 }
@@ -720,6 +722,9 @@ int lExpect(lua_State* L, Loader& ld) {
       lua_getfield(L, -1, "pred");
       readPredicate(L, -1, key + ".pred", e);
       lua_pop(L, 1);
+      if (e.signal == Signal::MappedFraction)
+        throw InputError(where + ": " + key + ": " + e.name + ": the map is judged at the end of the run; write " +
+                         "the comparison without " + kind + "()");
     } else {
       throw InputError(key + ": expected an expectation such as no_collision(), max_drift(\"x\"):below(0.05) or "
                              "always(separation_to_people():above(1.0)), got " + luaTypeAndValue(L, -1));
@@ -822,6 +827,17 @@ ScenarioDef loadScenario(const std::string& path, const Overrides& overrides, st
     if (m.kind == StepKind::Autonomy && !ld.def.sensors.depth.enabled)
       throw InputError(path + ": mission step autonomy \"" + m.behaviour +
                        "\" maps with the depth camera, which sensors { depth = { enabled = false } } turns off");
+  for (const ExpectDef& e : ld.def.expects) {
+    if (e.signal != Signal::MappedFraction || e.kind != ExpectDef::Kind::Predicate) continue;
+    std::vector<std::string> names;
+    for (const PropDef& p : ld.def.world.props) names.push_back(p.name);
+    if (std::find(names.begin(), names.end(), e.target) == names.end())
+      throw InputError(e.where + ": " + e.name + ": no prop named '" + e.target + "'" + didYouMean(e.target, names));
+    const PropDef& p = ld.def.world.props[static_cast<std::size_t>(std::find(names.begin(), names.end(), e.target) - names.begin())];
+    if (p.shape != PropShape::Box) throw InputError(e.where + ": " + e.name + ": only box props can be judged");
+    if (!ld.def.sensors.depth.enabled || !ld.def.mapping.enabled)
+      throw InputError(e.where + ": " + e.name + ": needs the depth camera and mapping on");
+  }
   // The planner's zigzag spacing follows the depth camera's field of view.
   ld.def.planner.camera_hfov_deg = ld.def.sensors.depth.camera.hfov_deg;
   ld.def.planner.camera_vfov_deg = ld.def.sensors.depth.camera.vfov_deg;

@@ -84,6 +84,7 @@ TEST(DepthSensor, BeyondMaximumRangeIsNoReturnNotZero) {
 
 TEST(DepthSensor, ReflectiveWallGivesTheConfiguredDropoutAndGarbage) {
   SensorsDef s;
+  s.depth.reflective_specular_deg = 0.0;  // no glints: every pixel is off the normal
   s.depth.reflective_dropout = 0.4;
   s.depth.reflective_garbage = 0.15;
   Rig rig(wallAhead(3.0, "steel"), s);
@@ -99,8 +100,30 @@ TEST(DepthSensor, ReflectiveWallGivesTheConfiguredDropoutAndGarbage) {
     }
   }
   EXPECT_NEAR(static_cast<double>(dropped) / n, 0.4, 0.01);
-  // Garbage is uniform over the range; the part near 3 m is indistinguishable from a return.
-  EXPECT_NEAR(static_cast<double>(garbage) / n, 0.15 * (1 - 0.4 / (9.0 - 0.25)), 0.01);
+  // Garbage is a multipath phantom behind the wall (1.2 to 2.5 times as far).
+  EXPECT_NEAR(static_cast<double>(garbage) / n, 0.15, 0.01);
+}
+
+TEST(DepthSensor, ReflectiveWallReturnsOnlyNearNormalIncidence) {
+  Rig rig(wallAhead(3.0, "steel"));
+  const autonomy::DepthImage& d = rig.nextDepth();
+  const RenderOutput& labels = rig.sensors.lastDepthLabels();
+  const double spec = std::tan(DepthCameraDef{}.reflective_specular_deg * M_PI / 180.0);
+  int centre = 0, centre_ok = 0, edge = 0, edge_ok = 0;
+  for (int v = 0; v < d.height; ++v)
+    for (int u = 0; u < d.width; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * d.width + u;
+      if (labels.rgba[4 * i] != static_cast<std::uint8_t>(SemanticClass::Prop)) continue;
+      const double r = std::hypot((u + 0.5 - d.cx) / d.fx, (v + 0.5 - d.cy) / d.fy);  // tan of the incidence
+      const bool ok = !std::isnan(d.depth_m[i]) && std::abs(d.depth_m[i] - 3.0) < 0.2;
+      if (r < 0.8 * spec) ++centre, centre_ok += ok;
+      if (r > 1.2 * spec) ++edge, edge_ok += ok;
+    }
+  ASSERT_GT(centre, 100);
+  ASSERT_GT(edge, 1000);
+  EXPECT_GT(static_cast<double>(centre_ok) / centre, 0.95);  // the glint in the middle
+  const DepthCameraDef def;
+  EXPECT_NEAR(static_cast<double>(edge_ok) / edge, 1.0 - def.reflective_dropout - def.reflective_garbage, 0.02);
 }
 
 TEST(DepthSensor, AbsorbingWallMostlyReturnsNothing) {

@@ -32,6 +32,7 @@ class Mapper {
   std::shared_ptr<const octomap::OcTree> sharedTree() const { return tree_; }
   int personPointsMasked() const { return masked_; }
   int framesInserted() const { return inserted_; }
+  double resolution() const { return def_.resolution_m; }
   // Occupancy at a world point: 1 occupied, 0 free, -1 unknown.
   int occupancy(const Eigen::Vector3d& p_W) const;
   void write(const std::string& path) const;  // binary .bt, readable by OctoMap's tools

@@ -1,6 +1,7 @@
 #pragma once
 // Ground-truth monitors: metrics of the run and the scenario's expectations. The autonomy
 // never sees any of this.
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,6 +28,7 @@ struct RunMetrics {
   std::optional<Eigen::Vector3d> max_drift_m;  // from the hold point, over all holds
   double max_speed_mps = 0.0;
   std::optional<double> face_coverage;  // fraction of the dead-end face seen from within 3 m
+  std::map<std::string, double> mapped_fraction;  // per judged prop: surface occupied in the final map
 };
 
 class Monitors {
@@ -37,9 +39,11 @@ class Monitors {
   std::vector<ExpectationResult> finish(const World& world, const MissionExecutor& mission, bool completed);
   const RunMetrics& metrics() const { return m_; }
   void setFaceCoverage(double fraction) { m_.face_coverage = fraction; }
+  void setMappedFraction(const std::string& prop, double fraction) { m_.mapped_fraction[prop] = fraction; }
 
  private:
   double signal(Signal s, const World& w) const;
+  double signal(const ExpectDef& e, const World& w) const;
   const ScenarioDef& def_;
   RunMetrics m_;
   Eigen::Vector3d drift_ = Eigen::Vector3d::Zero();

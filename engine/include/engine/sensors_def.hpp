@@ -13,7 +13,11 @@ struct DepthCameraDef {  // Intel RealSense L515
   CameraModel camera{320, 240, 70.0, 55.0, 0.05, 60.0};
   double min_range_m = 0.25, max_range_m = 9.0;
   double noise_base_m = 0.002, noise_quadratic_per_m = 0.0025;  // sigma(r) = base + k r^2
-  double reflective_dropout = 0.5, reflective_garbage = 0.1;  // per pixel on reflective surfaces
+  // Reflective surfaces return only near normal incidence (a glint within reflective_specular_deg);
+  // elsewhere a pixel returns nothing (dropout) or a multipath phantom behind the surface
+  // (garbage), else a true return.
+  double reflective_specular_deg = 12.0;
+  double reflective_dropout = 0.8, reflective_garbage = 0.15;
   double absorbing_dropout = 0.9;
   Eigen::Vector3d p_BC = Eigen::Vector3d(0.10, 0.0, 0.0);  // mounted at the front, looking forward
   double pitch_deg = 0.0;                                   // + looks down

@@ -32,7 +32,8 @@ struct MissionStepDef {
 enum class Signal {
   MaxDriftX, MaxDriftY, MaxDriftZ, MaxDriftXY,  // from the hold point, over all holds
   Collisions, SeparationToPeople, DistanceFromStart, BatteryUsedPct, Altitude, Speed, SimTime,
-  FaceCoverage  // fraction of the dead-end face seen by the depth camera from within 3 m
+  FaceCoverage,   // fraction of the dead-end face seen by the depth camera from within 3 m
+  MappedFraction  // fraction of a named prop's surface occupied in the final onboard map
 };
 enum class CompareOp { Less, LessEq, Greater, GreaterEq };
 enum class Temporal { AtEnd, Always, Eventually };
@@ -43,6 +44,7 @@ struct ExpectDef {
   std::string name;     // as written, for the report
   std::string where;    // file:line of the expect block
   Signal signal = Signal::SimTime;
+  std::string target;  // mapped_fraction: the prop's name
   CompareOp op = CompareOp::Less;
   double threshold = 0.0;
   Temporal temporal = Temporal::AtEnd;
