@@ -24,5 +24,8 @@ expect   {
   states_in_order { "Init", "Forward", "AfterInfoGatherForward", "PreInspection", "Inspection",
                     "Backward", "Stop" },
   face_coverage():at_least(0.9),
-  returned_to_start(0.5),
+  -- The drone lands where its estimate says the start is. VIO drifts ~1 % of the ~90 m flown;
+  -- back home the planner corrects the drift across the tunnel and in height against the map
+  -- it built at the start, but along a straight tunnel nothing pins the drift down.
+  returned_to_start(1.0),
 }

@@ -50,7 +50,7 @@ void InspectionPlanner::begin(std::uint64_t t_us, const StateEstimate& x, const 
   start_W_ = start_W;
   home_W_ = start_W + Eigen::Vector3d(0, 0, def_.takeoff_height_m);
   cruise_z_ = home_W_.z();
-  heading_ = yawOf(x.q_WB);
+  heading_ = start_heading_ = yawOf(x.q_WB);
   checker_->setStartBox(home_W_);
   follower_.setYaw(heading_);
   next_tick_us_ = t_us;
@@ -77,7 +77,7 @@ void InspectionPlanner::enter(PlannerState s, const StateEstimate& x) {
       break;
     }
     case PlannerState::Stop:
-      follower_.hover(follower_.target(), follower_.yaw(), def_.stop_hover_s);
+      follower_.hover(follower_.target(), follower_.yaw(), 0.5);  // settle first
       break;
     default:
       break;  // Forward, PreInspection, Backward: the caller has planned their path
@@ -93,34 +93,51 @@ bool InspectionPlanner::planForward(const StateEstimate& x, double search_deg) {
   Eigen::Vector3d p0 = follower_.target();
   p0.z() = cruise_z_;
   const double reach = def_.new_path_m + def_.front_safe_m;
-  double best_score = -1e9, best_psi = heading_;
-  Eigen::Vector3d best_end = p0;
-  bool found = false;
-  for (int k = 0; k * 5.0 <= search_deg + 1e-9; ++k)
-    for (int sign : {1, -1}) {
-      if (k == 0 && sign < 0) continue;
-      const double dpsi = sign * k * 5.0 * kDeg;
-      const double psi = heading_ + dpsi;
-      const Eigen::Vector3d dir = horizontal(psi);
-      if (!checker_->segmentFree(p0, p0 + dir * reach)) continue;
-      Eigen::Vector3d end = p0 + dir * def_.new_path_m;
-      const double l = checker_->rayClearance(end, leftOf(psi), 3.0);
-      const double r = checker_->rayClearance(end, -leftOf(psi), 3.0);
-      const double score = std::min({l, r, def_.side_safe_m}) - 0.01 * std::abs(dpsi / kDeg);
-      if (score <= best_score) continue;
-      // Drift toward the middle when a wall is closer than the side safe distance.
-      if (std::min(l, r) < def_.side_safe_m) {
-        const Eigen::Vector3d shifted = end + leftOf(psi) * std::clamp(0.5 * (l - r), -0.25, 0.25);
-        if (checker_->segmentFree(p0, shifted)) end = shifted;
+  // From where it is, then (after looking around) from points to either side of it, as an
+  // obstacle such as a parked forklift may leave the way free beside it.
+  std::vector<Eigen::Vector3d> starts{p0};
+  if (search_deg > def_.forward_search_deg)
+    for (double o = 0.5; o <= def_.gather_sidestep_m + 1e-9; o += 0.5)
+      for (double sign : {1.0, -1.0}) {
+        const Eigen::Vector3d q = p0 + leftOf(heading_) * (sign * o);
+        if (checker_->segmentFree(p0, q)) starts.push_back(q);
       }
-      best_score = score, best_psi = psi, best_end = end, found = true;
-    }
-  if (!found) return false;
-  avoidPeople(p0, best_end, best_psi);
-  heading_ = std::atan2(best_end.y() - p0.y(), best_end.x() - p0.x());
-  follower_.followPath({p0, best_end}, true, heading_);
-  trail_.push_back(best_end);
-  return true;
+  for (const Eigen::Vector3d& from : starts) {
+    double best_score = -1e9, best_psi = heading_;
+    Eigen::Vector3d best_end = from;
+    bool found = false;
+    // Beside the vehicle, only headings that make headway along the tunnel count.
+    const double deg = &from == &starts.front() ? search_deg : def_.forward_search_deg;
+    for (int k = 0; k * 5.0 <= deg + 1e-9; ++k)
+      for (int sign : {1, -1}) {
+        if (k == 0 && sign < 0) continue;
+        const double dpsi = sign * k * 5.0 * kDeg;
+        const double psi = heading_ + dpsi;
+        const Eigen::Vector3d dir = horizontal(psi);
+        if (!checker_->segmentFree(from, from + dir * reach)) continue;
+        Eigen::Vector3d end = from + dir * def_.new_path_m;
+        const double l = checker_->rayClearance(end, leftOf(psi), 3.0);
+        const double r = checker_->rayClearance(end, -leftOf(psi), 3.0);
+        const double score = std::min({l, r, def_.side_safe_m}) - 0.01 * std::abs(dpsi / kDeg);
+        if (score <= best_score) continue;
+        // Drift toward the middle when a wall is closer than the side safe distance.
+        if (std::min(l, r) < def_.side_safe_m) {
+          const Eigen::Vector3d shifted = end + leftOf(psi) * std::clamp(0.5 * (l - r), -0.25, 0.25);
+          if (checker_->segmentFree(from, shifted)) end = shifted;
+        }
+        best_score = score, best_psi = psi, best_end = end, found = true;
+      }
+    if (!found) continue;
+    avoidPeople(from, best_end, best_psi);
+    heading_ = std::atan2(best_end.y() - from.y(), best_end.x() - from.x());
+    std::vector<Eigen::Vector3d> path{p0};
+    if ((from - p0).norm() > 1e-6) path.push_back(from);
+    path.push_back(best_end);
+    follower_.followPath(path, true, heading_);
+    trail_.push_back(best_end);
+    return true;
+  }
+  return false;
 }
 
 bool InspectionPlanner::avoidPeople(const Eigen::Vector3d& from, Eigen::Vector3d& end, double heading) const {
@@ -219,7 +236,20 @@ bool InspectionPlanner::planFace(const StateEstimate& x) {
   return !zigzag_.empty();
 }
 
-bool InspectionPlanner::rrtTo(const Eigen::Vector3d& from, const Eigen::Vector3d& goal, std::vector<Eigen::Vector3d>& path) {
+bool InspectionPlanner::rrtTo(const Eigen::Vector3d& from_W, const Eigen::Vector3d& goal, std::vector<Eigen::Vector3d>& path) {
+  // A vehicle that stepped aside for someone may sit where its box touches unknown space:
+  // plan from the nearest free point it can reach in a straight line.
+  Eigen::Vector3d from = from_W;
+  if (!checker_->poseFree(from)) {
+    bool found = false;
+    for (double r = 0.1; r <= 0.6 + 1e-9 && !found; r += 0.1)
+      for (int k = 0; k < 16 && !found; ++k) {
+        const double a = k * M_PI / 8;
+        const Eigen::Vector3d q = from_W + Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0);
+        if (checker_->poseFree(q)) from = q, found = true;
+      }
+    if (!found) return false;
+  }
   const Eigen::Vector3d margin(6.0, 6.0, 0.0);
   Eigen::Vector3d lo = from.cwiseMin(goal) - margin, hi = from.cwiseMax(goal) + margin;
   lo.z() = start_W_.z() + 0.4;
@@ -234,6 +264,7 @@ bool InspectionPlanner::rrtTo(const Eigen::Vector3d& from, const Eigen::Vector3d
   stats_.rrt_raw_length_m += r.raw_length_m;
   stats_.rrt_cleaned_length_m += r.cleaned_length_m;
   path = r.cleaned;
+  if ((from - from_W).norm() > 1e-9) path.insert(path.begin(), from_W);
   return true;
 }
 
@@ -309,6 +340,7 @@ void InspectionPlanner::handlePeople(const StateEstimate& x, const std::vector<P
     follower_.pause(x.p_WB);
   }
   clear_since_ = -1.0;
+  if (state_ == PlannerState::Stop) return;  // at home, about to land: hold, do not wander off
   // Get out of the way across the tunnel: to the side away from the person (the side with
   // more room when it is dead ahead) until passing distance, and back off along the way
   // when it is closer than the retreat distance.
@@ -371,10 +403,10 @@ void InspectionPlanner::step(const StateEstimate& x, int map_version) {
       if (phase_ == 0) {
         lookAround(x);  // build the first map
         phase_ = 1;
-      } else if (planForward(x, def_.forward_search_deg)) {
-        enter(PlannerState::Forward, x);
       } else {
-        enter(PlannerState::AfterInfoGatherForward, x);
+        start_map_ = std::make_unique<octomap::OcTree>(*map_);  // for localising back home
+        if (planForward(x, def_.forward_search_deg)) enter(PlannerState::Forward, x);
+        else enter(PlannerState::AfterInfoGatherForward, x);
       }
       break;
     case PlannerState::Forward:
@@ -419,9 +451,81 @@ void InspectionPlanner::step(const StateEstimate& x, int map_version) {
       }
       break;
     case PlannerState::Stop:
-      finished_ = true;
+      // Back home: face into the tunnel as at the start, localise against the start map
+      // (a depth frame matched to it), fly the correction, hover, done.
+      if (phase_ == 0) {
+        if (leg_reaches_home_ && start_map_) {
+          follower_.turn(follower_.target(), follower_.yaw(), {wrapAngle(start_heading_ - follower_.yaw())});
+          phase_ = 1;
+        } else {
+          follower_.hover(follower_.target(), follower_.yaw(), def_.stop_hover_s);
+          phase_ = 3;
+        }
+      } else if (phase_ == 1) {
+        want_depth_ = true;
+        want_depth_since_ = t_s_;
+        phase_ = 2;
+      } else if (phase_ == 2) {
+        if (want_depth_ && t_s_ - want_depth_since_ < 2.0) break;  // waiting for a frame
+        want_depth_ = false;
+        follower_.hover(follower_.target(), follower_.yaw(), def_.stop_hover_s);
+        phase_ = 3;
+      } else {
+        finished_ = true;
+      }
       break;
   }
+}
+
+void InspectionPlanner::observeDepth(const DepthImage& d, const StateEstimate& x) {
+  if (!want_depth_ || !start_map_) return;
+  want_depth_ = false;
+  Eigen::Isometry3d T_W_B = Eigen::Isometry3d::Identity();
+  T_W_B.translate(x.p_WB);
+  T_W_B.rotate(x.q_WB);
+  const Eigen::Isometry3d T_W_C = T_W_B * d.T_B_C;
+  std::vector<Eigen::Vector3d> pts;
+  for (int v = 4; v < d.height; v += 8)
+    for (int u = 4; u < d.width; u += 8) {
+      const float z = d.depth_m[static_cast<std::size_t>(v) * d.width + u];
+      if (std::isnan(z) || z > 6.0f) continue;
+      pts.push_back(T_W_C * Eigen::Vector3d((u + 0.5 - d.cx) / d.fx * z, (v + 0.5 - d.cy) / d.fy * z, z));
+    }
+  if (pts.size() < 50) return;
+  auto score = [&](const Eigen::Vector3d& o) {
+    int n = 0;
+    for (const Eigen::Vector3d& p : pts) {
+      const Eigen::Vector3d q = p + o;
+      const octomap::OcTreeNode* node = start_map_->search(q.x(), q.y(), q.z());
+      n += node != nullptr && start_map_->isNodeOccupied(node);
+    }
+    return n;
+  };
+  // A translation across the tunnel and in height (the compass holds the heading; along the
+  // tunnel, uniform walls pin nothing down and the start map's extent would bias it):
+  // coarse, then fine; among near-ties the smallest correction wins.
+  const Eigen::Vector3d across = leftOf(start_heading_);
+  Eigen::Vector3d best = Eigen::Vector3d::Zero();
+  const int s0 = score(best);
+  for (const auto& [step, span] : {std::pair{0.2, 1.0}, std::pair{0.05, 0.2}}) {
+    const Eigen::Vector3d c = best;
+    std::vector<std::pair<Eigen::Vector3d, int>> scored;
+    int top = 0;
+    for (double dl = -span; dl <= span + 1e-9; dl += step)
+      for (double dz = -span; dz <= span + 1e-9; dz += step) {
+        const Eigen::Vector3d o = c + across * dl + Eigen::Vector3d(0, 0, dz);
+        scored.emplace_back(o, score(o));
+        top = std::max(top, scored.back().second);
+      }
+    for (const auto& [o, sc] : scored)
+      if (sc >= 0.97 * top && (o.norm() < best.norm() || score(best) < 0.97 * top)) best = o;
+  }
+  if (score(best) < 1.15 * s0 + 5 || best.norm() < 0.03) return;  // no clear improvement
+  // The points sit at +drift from where the start map has them: the true start is at home + drift.
+  stats_.relocalised = true;
+  stats_.relocalisation_m = -best;
+  Eigen::Vector3d target = follower_.target() - best;
+  if (checker_->segmentFree(follower_.target(), target)) follower_.followPath({follower_.target(), target}, false, follower_.yaw());
 }
 
 Setpoint InspectionPlanner::update(std::uint64_t t_us, const StateEstimate& x, const PeopleTracker& people,

@@ -14,7 +14,21 @@ Eigen::Vector3d detectionPoint(const Detection& d, const Eigen::Isometry3d& T_W_
 
 PeopleTracker::PeopleTracker(const TrackerDef& def) : def_(def) {}
 
-void PeopleTracker::update(const DetectionSample& s, const StateEstimate& x) {
+void PeopleTracker::recordPose(const StateEstimate& x) {
+  if (pose_count_ > 0 && x.t_us < poses_[(pose_count_ - 1) % poses_.size()].t_us + 20000) return;
+  poses_[pose_count_++ % poses_.size()] = x;
+}
+
+void PeopleTracker::update(const DetectionSample& s, const StateEstimate& now) {
+  // The recorded pose nearest the capture time (else the current one).
+  const StateEstimate* at = &now;
+  std::uint64_t nearest = now.t_us > s.t_us ? now.t_us - s.t_us : s.t_us - now.t_us;
+  for (std::size_t i = 0; i < std::min(pose_count_, poses_.size()); ++i) {
+    const StateEstimate& p = poses_[i];
+    const std::uint64_t d = p.t_us > s.t_us ? p.t_us - s.t_us : s.t_us - p.t_us;
+    if (d < nearest) nearest = d, at = &p;
+  }
+  const StateEstimate& x = *at;
   Eigen::Isometry3d T_W_B = Eigen::Isometry3d::Identity();
   T_W_B.translate(x.p_WB);
   T_W_B.rotate(x.q_WB);
@@ -66,6 +80,7 @@ std::vector<PersonTrack> PeopleTracker::people(std::uint64_t t_us) const {
   for (const PersonTrack& t : tracks_) {
     if (t.hits < def_.confirm_hits || t_us > t.t_us + forget) continue;
     PersonTrack p = t;
+    if (p.hits < PersonTrack::kVelocityHits) p.v_W.setZero();
     const double dt = std::max(0.0, (static_cast<double>(t_us) - static_cast<double>(t.t_us)) * 1e-6);
     // Walkers keep going; extrapolate at most a second so a stale track does not run off.
     p.p_W += p.v_W * std::min(dt, 1.0);

@@ -84,6 +84,8 @@ std::string reportJson(const ScenarioDef& def, std::uint64_t seed, const RunResu
                     {"replans", p.replans}, {"person_holds", p.person_holds}, {"person_retreats", p.person_retreats},
                     {"zigzag_waypoints", p.zigzag_waypoints}, {"zigzag_skipped", p.zigzag_skipped},
                     {"zigzag_rows", p.zigzag_rows},
+                    {"relocalisation_m", p.relocalised ? json{{"x", p.relocalisation_m.x()}, {"y", p.relocalisation_m.y()}, {"z", p.relocalisation_m.z()}}
+                                                       : json(nullptr)},
                     {"face", {{"distance_m", p.face_distance_m}, {"width_m", p.face_width_m},
                               {"bottom_m", p.face_bottom_m}, {"top_m", p.face_top_m}}},
                     {"people_tracks", p.people_tracks}, {"person_points_masked", p.person_points_masked},

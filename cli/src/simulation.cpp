@@ -205,6 +205,7 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
             std::max(st.estimate_error_max_m, (ekf.estimate(0).p_WB - world.drone().p_WB).norm());
     }
     const bool have_fix = !on_ekf || ekf.initialised();
+    if (planner && have_fix) tracker.recordPose(x);
     if (frame.detections && have_fix) {
       const auto p0 = Clock::now();
       tracker.update(*frame.detections, x);
@@ -222,6 +223,7 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
         mapper->markFree(x.p_WB, body_half);  // where the vehicle is, nothing else can be
       r.map_s += std::chrono::duration<double>(Clock::now() - m0).count();
     }
+    if (frame.depth != nullptr && planner && have_fix) planner->observeDepth(*frame.depth, x);
     if (frame.depth != nullptr && coverage.active())
       coverage.observe(world.drone().T_WB() * frame.depth->T_B_C, *frame.depth);
     tally(st, frame, world, valid_sum);
@@ -279,6 +281,8 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
     pr.zigzag_waypoints = ps.zigzag_waypoints;
     pr.zigzag_skipped = ps.zigzag_skipped;
     pr.zigzag_rows = ps.zigzag_rows;
+    pr.relocalised = ps.relocalised;
+    pr.relocalisation_m = ps.relocalisation_m;
     pr.face_distance_m = ps.face_distance_m;
     pr.face_width_m = ps.face_width_m;
     pr.face_bottom_m = ps.face_bottom_m;

@@ -15,6 +15,7 @@
 #include "autonomy/path_follower.hpp"
 #include "autonomy/people_tracker.hpp"
 #include "autonomy/planner_def.hpp"
+#include "autonomy/sensor_frame.hpp"
 #include "autonomy/state_estimate.hpp"
 
 namespace octomap {
@@ -39,6 +40,8 @@ struct PlannerStats {
   double face_distance_m = 0.0;    // from where PreInspection started
   double face_width_m = 0.0, face_bottom_m = 0.0, face_top_m = 0.0;  // extent found in the map
   int zigzag_rows = 0;
+  bool relocalised = false;
+  Eigen::Vector3d relocalisation_m = Eigen::Vector3d::Zero();  // correction applied at home
   std::string stop_reason;
 };
 
@@ -54,6 +57,10 @@ class InspectionPlanner {
   PlannerState state() const { return state_; }
   bool finished() const { return finished_; }
   const std::vector<PlannerState>& statesEntered() const { return entered_; }
+  // The latest depth frame at the estimate it was taken with. Back home, the planner aligns
+  // one with the map it built at the start (before VIO drift grew) and corrects where it
+  // lands: the "localization" of their Formula 3.
+  void observeDepth(const DepthImage& depth, const StateEstimate& x);
   const PlannerStats& stats() const { return stats_; }
   const MapChecker& checker() const { return *checker_; }
   double distanceFlown() const { return follower_.distanceFlown(); }
@@ -87,12 +94,16 @@ class InspectionPlanner {
   double t_s_ = 0.0;
   Eigen::Vector3d start_W_ = Eigen::Vector3d::Zero(), home_W_ = Eigen::Vector3d::Zero();
   double heading_ = 0.0;           // the way forward
+  double start_heading_ = 0.0;
   double cruise_z_ = 1.0;
   Eigen::Vector3d face_point_W_ = Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector3d> zigzag_;
   bool leg_reaches_home_ = false;
   std::vector<Eigen::Vector3d> trail_;  // ends of the Forward paths: known free, mid-tunnel
   std::vector<PersonTrack> people_;     // confirmed tracks at the last tick
+  std::unique_ptr<octomap::OcTree> start_map_;  // the map as it was when Init ended
+  bool want_depth_ = false;
+  double want_depth_since_ = 0.0;
   int last_map_version_ = -1;
   // people
   bool person_hold_ = false;

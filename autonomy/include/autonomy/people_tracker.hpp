@@ -4,6 +4,7 @@
 // predicted track within a gate, and updates it with an alpha-beta filter (position and
 // velocity on the floor plane). Tracks that are not seen again are forgotten.
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -19,11 +20,16 @@ struct PersonTrack {
   Eigen::Vector3d v_W = Eigen::Vector3d::Zero();  // horizontal
   std::uint64_t t_us = 0;                         // last update
   int hits = 0;
+  // Velocity is trusted after this many detections; before, the person counts as standing.
+  static constexpr int kVelocityHits = 5;
 };
 
 class PeopleTracker {
  public:
   explicit PeopleTracker(const TrackerDef& def = {});
+  // The estimates of the last second: detections arrive late (the detector's latency) and
+  // are placed with the pose the camera had when it took the image.
+  void recordPose(const StateEstimate& x);
   void update(const DetectionSample& s, const StateEstimate& x);
   // Confirmed tracks, predicted to t_us.
   std::vector<PersonTrack> people(std::uint64_t t_us) const;
@@ -33,6 +39,8 @@ class PeopleTracker {
   TrackerDef def_;
   std::vector<PersonTrack> tracks_;
   int next_id_ = 1;
+  std::array<StateEstimate, 64> poses_{};  // ring buffer, one every 20 ms
+  std::size_t pose_count_ = 0;
 };
 
 // The world point a detection stands for, seen from camera pose T_W_C.

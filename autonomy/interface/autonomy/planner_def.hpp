@@ -17,6 +17,7 @@ struct PlannerDef {
   double new_path_m = 1.0;               // Forward: length of one "new path" segment
   double forward_search_deg = 30.0;      // Forward: headings tried either side of the current one
   double gather_search_deg = 75.0;       // AfterInfoGatherForward: wider search after looking around
+  double gather_sidestep_m = 1.5;        // ... and from points up to this far to either side
   double unknown_cell_m = 0.2;           // unknown space is judged on cells of this size
   // RRT (OMPL), stopped on iteration counts, never on wall time
   int rrt_iterations = 20000;
@@ -38,9 +39,10 @@ struct PlannerDef {
   double stop_hover_s = 3.0;
   // people
   // Distances between the vehicle's centre and a person's centre, on the floor plane.
-  double person_keepout_m = 1.6;         // hold when a tracked person is predicted this close
-  double person_retreat_m = 1.3;         // back away when one is closer than this
-  double person_pass_m = 2.0;            // new paths keep this far to the side of people ahead
+  // 1.0 m of separation to the body (radius ~0.25 m) plus the tracker's error.
+  double person_keepout_m = 1.45;        // hold when a tracked person is predicted this close
+  double person_retreat_m = 1.25;        // back away when one is closer than this
+  double person_pass_m = 1.7;            // new paths keep this far to the side of people ahead
   double person_lookahead_s = 2.0;
   double person_clear_s = 1.5;           // resume after the way has been clear this long
   double person_radius_m = 0.45;         // depth points this close to a track are the person's

@@ -40,6 +40,8 @@ struct PlannerReport {
   double rrt_raw_length_m = 0.0, rrt_cleaned_length_m = 0.0;
   int replans = 0, person_holds = 0, person_retreats = 0;
   int zigzag_waypoints = 0, zigzag_skipped = 0, zigzag_rows = 0;
+  bool relocalised = false;
+  Eigen::Vector3d relocalisation_m = Eigen::Vector3d::Zero();
   double face_distance_m = 0.0, face_width_m = 0.0, face_bottom_m = 0.0, face_top_m = 0.0;
   int people_tracks = 0, person_points_masked = 0;
   double path_length_m = 0.0;      // flown by the follower's setpoint
