@@ -5,3 +5,7 @@ target_compile_definitions(bench_hover PRIVATE ADIT_SOURCE_DIR="${PROJECT_SOURCE
 add_executable(bench_render bench_render.cpp)
 target_link_libraries(bench_render PRIVATE adit_cli adit_warnings)
 target_compile_definitions(bench_render PRIVATE ADIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_mission bench_mission.cpp)
+target_link_libraries(bench_mission PRIVATE adit_cli adit_warnings)
+target_compile_definitions(bench_mission PRIVATE ADIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
