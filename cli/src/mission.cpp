@@ -53,10 +53,12 @@ MissionExecutor::MissionExecutor(std::vector<MissionStepDef> steps, const Eigen:
   sp_.yaw_rad = start_yaw_rad;
 }
 
-std::string MissionExecutor::currentState() const {
+std::string MissionExecutor::currentState() const { return currentStateName(); }
+
+const char* MissionExecutor::currentStateName() const {
   if (landed_) return "Landed";
   if (done()) return "Done";
-  if (steps_[index_].kind == StepKind::Autonomy && !states_.empty() && planner_states_ > 0) return states_.back();
+  if (steps_[index_].kind == StepKind::Autonomy && planner_states_ > 0) return link_.state_name(planner_states_ - 1);
   return stepName(steps_[index_].kind);
 }
 

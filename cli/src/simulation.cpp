@@ -231,7 +231,8 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
     monitors.update(world, mission);
     if (world.tick() % log_every == 0) {
       const DroneState& d = world.drone();
-      r.trajectory.push_back({world.time_s(), d.p_WB, x.p_WB, sp.p_WB, d.q_WB, x.q_WB, sp.yaw_rad});
+      r.trajectory.push_back(
+          {world.time_s(), d.p_WB, x.p_WB, sp.p_WB, d.q_WB, x.q_WB, sp.yaw_rad, mission.currentStateName()});
     }
     if (!world.failure().empty()) {
       r.end_reason = world.failure();

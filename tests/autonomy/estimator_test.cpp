@@ -73,3 +73,33 @@ TEST(Estimator, CompassAloneKeepsTheHeading) {
   const Eigen::Vector3d fwd = e.estimate(0).q_WB * Eigen::Vector3d::UnitX();
   EXPECT_NEAR(std::atan2(fwd.y(), fwd.x()), 1.0, 0.01);
 }
+
+TEST(Estimator, FollowsADriftingVioWithoutDivergingOrLaggingBehind) {
+  // Cruising at 0.5 m/s for 120 s while VIO drifts 1 % of the distance flown, sideways and
+  // up: the EKF cannot know the drift, so it must follow the VIO closely, keep the true
+  // velocity, and keep its covariance bounded.
+  Estimator e;
+  const Eigen::Vector3d v(0.5, 0, 0), drift_dir = Eigen::Vector3d(0, 1, 0.3).normalized();
+  double worst_vio = 0.0, worst_v = 0.0;
+  for (std::uint64_t t = 0; t <= 120000000; t += 1000) {
+    const double ts = t * 1e-6;
+    const Eigen::Vector3d p = Eigen::Vector3d(0, 0, 1) + v * ts;
+    const Eigen::Vector3d p_vio = p + drift_dir * (0.01 * v.norm() * ts);
+    SensorFrame f;
+    f.t_us = t;
+    if (t % 2000 == 0) f.imu = ImuSample{t, {0, 0, kG}, {0, 0, 0}};
+    if (t % 5000 == 0) f.vio = VioSample{t, true, p_vio, v, Eigen::Quaterniond::Identity()};
+    if (t % 20000 == 0) f.compass = CompassSample{t, 0.0};
+    e.update(f);
+    if (ts > 5.0) {
+      const StateEstimate x = e.estimate(t);
+      worst_vio = std::max(worst_vio, (x.p_WB - p_vio).norm());
+      worst_v = std::max(worst_v, (x.v_WB - v).norm());
+    }
+  }
+  EXPECT_LT(worst_vio, 0.03);
+  EXPECT_LT(worst_v, 0.05);
+  const double sigma = std::sqrt(e.covariance().block<3, 3>(0, 0).trace());
+  EXPECT_LT(sigma, 0.05);
+  EXPECT_TRUE(e.covariance().allFinite());
+}

@@ -5,6 +5,8 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <set>
+#include <string>
 #include <nlohmann/json.hpp>
 
 #include "../support/temp_file.hpp"
@@ -53,6 +55,10 @@ TEST(Cli, HoverPassesAndWritesTheReportContract) {
   std::string header;
   std::getline(csv, header);
   EXPECT_EQ(header.rfind("t_s,x_true,y_true,z_true", 0), 0u);
+  EXPECT_EQ(header.substr(header.size() - 6), ",state");
+  std::set<std::string> states;
+  for (std::string line; std::getline(csv, line);) states.insert(line.substr(line.rfind(',') + 1));
+  EXPECT_TRUE(states.count("Takeoff") && states.count("Hold") && states.count("Land")) << states.size();
 }
 
 TEST(Cli, RunWritesAMapThatOctomapsOwnToolReads) {

@@ -12,6 +12,7 @@
 
 namespace octomap {
 class OcTree;
+class KeyRay;
 }
 
 namespace adit::autonomy {
@@ -39,7 +40,10 @@ class Mapper {
 
  private:
   MapperDef def_;
+  class KeyTable;
   std::shared_ptr<octomap::OcTree> tree_;
+  std::unique_ptr<KeyTable> free_, occupied_;
+  std::unique_ptr<octomap::KeyRay> ray_;
   int seen_ = 0, inserted_ = 0, masked_ = 0;
 };
 

@@ -32,6 +32,7 @@ class MissionExecutor {
   const Eigen::Vector3d& holdPoint() const { return sp_.p_WB; }
   const std::vector<std::string>& statesEntered() const { return states_; }
   std::string currentState() const;
+  const char* currentStateName() const;  // static storage: safe to keep per trajectory row
 
  private:
   void enter(double t_s, const autonomy::StateEstimate& x);

@@ -18,6 +18,7 @@ struct TrajectoryRow {
   Eigen::Vector3d p_true, p_est, p_sp;
   Eigen::Quaterniond q_true, q_est;
   double yaw_sp;
+  const char* state;  // the mission step, or the planner's state during an autonomy step
 };
 
 struct SensorStats {
