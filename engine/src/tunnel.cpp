@@ -112,6 +112,7 @@ TunnelMesh buildTunnel(const TunnelDef& t) {
   Station st{t.entrance_W, t.yaw_deg * kPi / 180.0};
   out.centreline.push_back(st);
   std::vector<double> arc{0.0};
+  std::vector<int> seg_of;  // segment index of each interval between stations
   for (const SegmentDef& s : t.segments) {
     const double len = s.kind == SegmentKind::Bend ? s.radius_m * std::abs(s.angle_deg) * kPi / 180.0 : s.length_m;
     const int n = std::max(1, static_cast<int>(std::ceil(len / t.station_spacing_m)));
@@ -128,6 +129,7 @@ TunnelMesh buildTunnel(const TunnelDef& t) {
       }
       out.centreline.push_back(st);
       arc.push_back(arc.back() + ds);
+      seg_of.push_back(static_cast<int>(&s - t.segments.data()));
     }
   }
   out.length_m = arc.back();
@@ -155,9 +157,15 @@ TunnelMesh buildTunnel(const TunnelDef& t) {
       m.vertices.insert(m.vertices.end(), {a, b, c});
       addTriangle(m, i, i + 1, i + 2);
     };
-    for (int k = k0; k < k1; ++k) {
+    for (int k = k0; k < k1;) {
+      // Intervals of one straight or slope segment are coplanar: one quad spans them all
+      // (a tenth of the triangles to render and collide with); bends keep every station.
+      int k2 = k + 1;
+      if (t.segments[static_cast<std::size_t>(seg_of[k])].kind != SegmentKind::Bend)
+        while (k2 < k1 && seg_of[k2] == seg_of[k]) ++k2;
       const Station& s0 = out.centreline[k];
-      const Station& s1 = out.centreline[k + 1];
+      const Station& s1 = out.centreline[k2];
+      k = k2;
       for (int j = 0; j < np; ++j) {
         const int jn = (j + 1) % np;
         const Eigen::Vector3d a = ringPoint(s0, prof[j]), b = ringPoint(s0, prof[jn]);
