@@ -238,7 +238,7 @@ bool InspectionPlanner::planFace(const StateEstimate& x) {
 
 bool InspectionPlanner::rrtTo(const Eigen::Vector3d& from_W, const Eigen::Vector3d& goal, std::vector<Eigen::Vector3d>& path) {
   // A vehicle that stepped aside for someone may sit where its box touches unknown space:
-  // plan from the nearest free point it can reach in a straight line.
+  // plan from the nearest free point within 0.6 m at the same height.
   Eigen::Vector3d from = from_W;
   if (!checker_->poseFree(from)) {
     bool found = false;
