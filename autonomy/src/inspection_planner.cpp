@@ -196,13 +196,22 @@ bool InspectionPlanner::planFace(const StateEstimate& x) {
   face_point_W_ = p0 + dir * D;
   // Its extent: the tunnel's cross-section just before it, from the first occupied voxels
   // to either side, below and above (the walls there were seen while looking around).
+  // Sparse rays leave holes, so each direction is probed at a few places before the face;
+  // an unseen floor is taken to be at the start's height.
   const double d = std::min(def_.standoff_m, 3.0);
-  const Eigen::Vector3d probe = p0 + dir * std::max(0.0, D - 0.5 * d);
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-  const double l_left = firstHitWide(probe, left, 6.0), l_right = firstHitWide(probe, -left, 6.0);
-  const double h_down = firstHitWide(probe, -up, 4.0), h_up = firstHitWide(probe, up, 8.0);
-  if (l_left < 0 || l_right < 0 || h_down < 0 || h_up < 0) return false;
-  const double lmin = -l_right, lmax = l_left, zmin = probe.z() - h_down, zmax = probe.z() + h_up;
+  auto across = [&](const Eigen::Vector3d& dir_W, double max_m) {
+    for (double back : {0.5, 0.25, 0.75, 1.0, 1.5}) {
+      const double h = firstHitWide(p0 + dir * std::max(0.0, D - back * d), dir_W, max_m);
+      if (h >= 0) return h;
+    }
+    return -1.0;
+  };
+  const double l_left = across(left, 6.0), l_right = across(-left, 6.0), h_up = across(up, 8.0);
+  double h_down = across(-up, 4.0);
+  if (h_down < 0) h_down = p0.z() - start_W_.z();
+  if (l_left < 0 || l_right < 0 || h_up < 0) return false;
+  const double lmin = -l_right, lmax = l_left, zmin = p0.z() - h_down, zmax = p0.z() + h_up;
   if (lmax < lmin) return false;
   stats_.face_width_m = lmax - lmin;
   stats_.face_bottom_m = zmin;
@@ -359,10 +368,19 @@ void InspectionPlanner::handlePeople(const StateEstimate& x, const std::vector<P
   }
   if (rel.norm() < def_.person_retreat_m && ahead > 0) step -= fwd * std::min(0.6, def_.person_retreat_m - rel.norm() + 0.2);
   if (step.norm() < 1e-6) return;
+  // Never step toward anyone else: no one may end up nearer than they are now, or nearer
+  // than the passing distance.
+  auto clearOfOthers = [&](const Eigen::Vector3d& target) {
+    for (const PersonTrack& p : people) {
+      const double now = (x.p_WB - p.p_W).head<2>().norm(), then = (target - p.p_W).head<2>().norm();
+      if (then < std::min(now, def_.person_pass_m) - 1e-6) return false;
+    }
+    return true;
+  };
   for (double f : {1.0, 0.5, 0.25}) {
     Eigen::Vector3d target = x.p_WB + step * f;
     target.z() = follower_.target().z();
-    if (checker_->segmentFree(x.p_WB, target)) {
+    if (clearOfOthers(target) && checker_->segmentFree(x.p_WB, target)) {
       follower_.pause(target);
       ++stats_.person_retreats;
       return;
