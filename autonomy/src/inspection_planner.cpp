@@ -310,6 +310,15 @@ bool InspectionPlanner::planHomeLeg(const StateEstimate& x) {
   return true;
 }
 
+void InspectionPlanner::headHome(const StateEstimate& x) {
+  if (planHomeLeg(x)) {
+    enter(PlannerState::Backward, x);
+    return;
+  }
+  if (stats_.stop_reason.empty()) stats_.stop_reason = "no path to the start";
+  enter(PlannerState::Stop, x);
+}
+
 bool InspectionPlanner::pathStillFree() const {
   const std::vector<Eigen::Vector3d> rest = follower_.remaining();
   double checked = 0.0;
@@ -401,15 +410,17 @@ void InspectionPlanner::step(const StateEstimate& x, int map_version) {
       case PlannerState::PreInspection: {
         std::vector<Eigen::Vector3d> path;
         follower_.hover(x.p_WB, follower_.yaw(), 0.0);
-        if (!zigzag_.empty() && rrtTo(x.p_WB, zigzag_.front(), path)) follower_.followPath(path, true, 0.0);
+        if (!zigzag_.empty() && rrtTo(x.p_WB, zigzag_.front(), path)) {
+          follower_.followPath(path, true, 0.0);
+        } else {
+          stats_.stop_reason = "no path to the face";
+          headHome(x);
+        }
         return;
       }
       case PlannerState::Backward:
         follower_.hover(x.p_WB, follower_.yaw(), 0.0);
-        if (!planHomeLeg(x)) {
-          stats_.stop_reason = "no path to the start";
-          enter(PlannerState::Stop, x);
-        }
+        headHome(x);
         return;
       default:
         break;  // look-arounds and the zigzag hold their ground
@@ -444,29 +455,20 @@ void InspectionPlanner::step(const StateEstimate& x, int map_version) {
         }
       }
       stats_.stop_reason = zigzag_.empty() ? "no dead-end face found" : "no path to the face";
-      if (planHomeLeg(x)) enter(PlannerState::Backward, x);
-      else enter(PlannerState::Stop, x);
+      headHome(x);
       break;
     case PlannerState::PreInspection:
       enter(PlannerState::Inspection, x);
       break;
     case PlannerState::Inspection:
-      if (planHomeLeg(x)) enter(PlannerState::Backward, x);
-      else {
-        stats_.stop_reason = "no path to the start";
-        enter(PlannerState::Stop, x);
-      }
+      headHome(x);
       break;
     case PlannerState::Backward:
       if (leg_reaches_home_ && (x.p_WB - home_W_).norm() < 2 * def_.home_tolerance_m) enter(PlannerState::Stop, x);
       else enter(PlannerState::AfterInfoGatherBackward, x);
       break;
     case PlannerState::AfterInfoGatherBackward:
-      if (planHomeLeg(x)) enter(PlannerState::Backward, x);
-      else {
-        stats_.stop_reason = "no path to the start";
-        enter(PlannerState::Stop, x);
-      }
+      headHome(x);
       break;
     case PlannerState::Stop:
       // Back home: face into the tunnel as at the start, localise against the start map

@@ -73,6 +73,9 @@ class InspectionPlanner {
   bool planForward(const StateEstimate& x, double search_deg);
   bool planFace(const StateEstimate& x);
   bool planHomeLeg(const StateEstimate& x);
+  // Backward on the next leg home, else Stop (with "no path to the start" unless a reason
+  // was given already).
+  void headHome(const StateEstimate& x);
   // Moves a path's end sideways, away from people near it; false if nobody is near.
   bool avoidPeople(const Eigen::Vector3d& from, Eigen::Vector3d& end, double heading) const;
   bool rrtTo(const Eigen::Vector3d& from, const Eigen::Vector3d& goal, std::vector<Eigen::Vector3d>& path);
