@@ -30,10 +30,11 @@ std::string loadError(const std::string& name, const std::string& body, const Ov
 }  // namespace
 
 TEST(ScenarioLoader, LoadsTheShippedScenarios) {
-  for (const char* f : {"hover.lua", "wind_hover.lua", "wall_crash.lua"}) {
+  for (const char* f : {"hover.lua", "wind_hover.lua", "wall_crash.lua", "tunnel_inspection.lua", "forklift_tunnel.lua",
+                        "reflective_mapping.lua", "position_mode.lua"}) {
     const ScenarioDef d = loadScenario(std::string(ADIT_SOURCE_DIR) + "/scenarios/" + f);
     EXPECT_FALSE(d.mission.empty()) << f;
-    EXPECT_EQ(d.world.drone.vehicle.name, "prototype_v1") << f;
+    EXPECT_EQ(d.world.drone.vehicle.name.rfind("prototype_v", 0), 0u) << f;
   }
 }
 
@@ -235,4 +236,46 @@ TEST(Distributions, BadParametersNameTheLine) {
 TEST(ScenarioLoader, MissingMeshFileIsReported) {
   const std::string e = loadError("mesh.lua", "mesh { file = 'nope.obj', at = {0,0,0} }\n");
   EXPECT_NE(e.find("mesh.lua:1: mesh[1].file: no such file"), std::string::npos) << e;
+}
+
+TEST(ScenarioLoader, AutonomyStepAndItsJudgesAreReadAndChecked) {
+  const char* head = R"(scenario { name = "auto", duration = 10 }
+drone { vehicle = vehicle "prototype_v1", start = {0, 0, 0} }
+prop { name = "panel", at = {3, 0, 0}, size = {2, 0.05, 2}, material = "steel" }
+)";
+  const ScenarioDef d = loadScenario(tempFile("auto.lua", std::string(head) +
+                                                           "mission { takeoff(1), autonomy \"tunnel_inspection\", land() }\n"
+                                                           "planner { cruise_speed = 0.4, standoff = 2.5 }\n"
+                                                           "expect { states_in_order { \"Init\", \"Stop\" }, "
+                                                           "mapped_fraction(\"panel\"):below(0.5), face_coverage():at_least(0.9) }\n"));
+  ASSERT_EQ(d.mission.size(), 3u);
+  EXPECT_EQ(d.mission[1].kind, StepKind::Autonomy);
+  EXPECT_EQ(d.mission[1].behaviour, "tunnel_inspection");
+  EXPECT_DOUBLE_EQ(d.planner.cruise_speed_mps, 0.4);
+  EXPECT_DOUBLE_EQ(d.planner.standoff_m, 2.5);
+  EXPECT_DOUBLE_EQ(d.planner.camera_vfov_deg, d.sensors.depth.camera.vfov_deg);
+  ASSERT_GE(d.expects.size(), 3u);
+  EXPECT_EQ(d.expects[0].kind, ExpectDef::Kind::StatesInOrder);
+  EXPECT_EQ(d.expects[0].states, (std::vector<std::string>{"Init", "Stop"}));
+  EXPECT_EQ(d.expects[1].signal, Signal::MappedFraction);
+  EXPECT_EQ(d.expects[1].target, "panel");
+  EXPECT_EQ(d.expects[2].signal, Signal::FaceCoverage);
+
+  auto err = [&](const std::string& name, const std::string& tail) { return loadError(name, std::string(head) + tail); };
+  std::string e = err("behaviour.lua", "mission { autonomy \"tunnel_inspektion\" }\n");
+  EXPECT_NE(e.find("behaviour.lua:4: mission[1]: autonomy \"tunnel_inspektion\": unknown behaviour (did you mean "
+                   "'tunnel_inspection'?)"), std::string::npos) << e;
+  e = err("state.lua", "mission { autonomy \"tunnel_inspection\" }\nexpect { states_in_order { \"Inspektion\" } }\n");
+  EXPECT_NE(e.find("state.lua:5: expect[1].states[1]: unknown state 'Inspektion' (did you mean 'Inspection'?)"),
+            std::string::npos) << e;
+  e = err("prop.lua", "mission { hold(1) }\nexpect { mapped_fraction(\"panle\"):above(0.5) }\n");
+  EXPECT_NE(e.find("no prop named 'panle' (did you mean 'panel'?)"), std::string::npos) << e;
+  e = err("always.lua", "mission { hold(1) }\nexpect { always(mapped_fraction(\"panel\"):above(0.5)) }\n");
+  EXPECT_NE(e.find("judged at the end of the run"), std::string::npos) << e;
+  e = err("nodepth.lua", "sensors { depth = { enabled = false } }\nmission { autonomy \"tunnel_inspection\" }\n");
+  EXPECT_NE(e.find("maps with the depth camera"), std::string::npos) << e;
+  e = err("standoff.lua", "mission { hold(1) }\nplanner { standoff = 4 }\n");
+  EXPECT_NE(e.find("planner.standoff: at most 3 m"), std::string::npos) << e;
+  e = err("plannerkey.lua", "mission { hold(1) }\nplanner { cruise_sped = 0.3 }\n");
+  EXPECT_NE(e.find("did you mean 'cruise_speed'"), std::string::npos) << e;
 }
