@@ -216,7 +216,7 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
     if (frame.depth != nullptr && mapper && have_fix) {
       const auto m0 = Clock::now();
       people_W.clear();
-      if (planner)
+      if (planner && mapper->takesNextFrame())  // the tracks only matter to frames it inserts
         for (const autonomy::PersonTrack& p : tracker.people(frame.depth->t_us)) people_W.push_back(p.p_W);
       if (mapper->insert(*frame.depth, x, people_W, def.planner.person_radius_m) && planner && sp.armed &&
           x.p_WB.z() - def.world.drone.start_W.z() > 0.3)

@@ -2,6 +2,7 @@
 // The onboard 3D map: an OctoMap occupancy tree built from depth frames at the estimated
 // sensor pose. Pixels with no return carve free space up to a range, so people who walked
 // through leave no ghosts behind. Inner nodes are kept current for collision queries.
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -27,6 +28,8 @@ class Mapper {
   // tunnel's: their rays carve free space up to the person and mark nothing occupied.
   bool insert(const DepthImage& depth, const StateEstimate& x, const std::vector<Eigen::Vector3d>& people = {},
               double person_radius_m = 0.45);
+  // Whether the next frame offered to insert() will be inserted.
+  bool takesNextFrame() const { return seen_ % std::max(1, def_.every_nth_frame) == 0; }
   // Space the vehicle itself occupies is free: marks the box around c_W.
   void markFree(const Eigen::Vector3d& c_W, const Eigen::Vector3d& half_extent_m);
   const octomap::OcTree& tree() const;
