@@ -3,6 +3,7 @@ add_library(adit_scripting STATIC
   src/table_reader.cpp
   src/scenario_loader.cpp
   src/distributions.cpp
+  src/script.cpp
 )
 target_include_directories(adit_scripting PUBLIC include)
 target_link_libraries(adit_scripting PUBLIC adit_engine PRIVATE lua54 adit_warnings)

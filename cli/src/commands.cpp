@@ -138,6 +138,10 @@ int runCommand(const std::vector<std::string>& argv) {
     if (r.map_frames > 0) std::printf("map: %s/map.bt (%d depth frames)\n", out.c_str(), r.map_frames);
     if (r.video_frames > 0) std::printf("video: %s (%d frames)\n", a.video.c_str(), r.video_frames);
   }
+  if (r.input_error) {
+    std::fprintf(stderr, "adit: error: %s\n", r.end_reason.c_str());
+    return 2;
+  }
   if (r.verdict == "error") {
     std::fprintf(stderr, "adit: run ended in error: %s\n", r.end_reason.c_str());
     return 3;

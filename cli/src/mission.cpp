@@ -8,6 +8,7 @@ namespace {
 
 constexpr double kAccel_mps2 = 1.0;  // profile acceleration for takeoff, go_to and land
 constexpr double kSpoolUp_s = 0.5;   // motors spin up on the ground before the climb
+constexpr double kPi = 3.14159265358979323846;
 
 struct Along {
   double s, v;
@@ -32,6 +33,58 @@ Along trapezoid(double len, double v_max, double t) {
   return {len, 0};
 }
 
+
+double yawOf(const Eigen::Quaterniond& q) {
+  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
+}
+double wrap(double a) { return std::remainder(a, 2.0 * kPi); }
+
+// The look-around of DESIGN.md section 1: 90 deg clockwise, 180 anticlockwise, 90 clockwise.
+// Yaw offset from the start heading after t seconds at rate w, and the total duration.
+double lookAroundOffset(double t, double w, double* total) {
+  const double q = 0.5 * kPi / w;
+  *total = 4.0 * q;
+  if (t <= q) return -w * t;
+  if (t <= 3.0 * q) return -0.5 * kPi + w * (t - q);
+  return std::max(0.0, 0.5 * kPi - w * (t - 3.0 * q));
+}
+
+class ListSource : public StepSource {
+ public:
+  explicit ListSource(std::vector<MissionStepDef> steps) : steps_(std::move(steps)) {}
+  bool due(double, bool step_done) const override { return step_done || next_ == 0; }
+  ScriptTick tick(double, bool) override {
+    ScriptTick k;
+    if (next_ < static_cast<int>(steps_.size())) k.start_step = next_++;
+    else k.finished = true;
+    return k;
+  }
+  const MissionStepDef& step(int i) const override { return steps_[static_cast<std::size_t>(i)]; }
+
+ private:
+  std::vector<MissionStepDef> steps_;
+  int next_ = 0;
+};
+
+class ScriptSource : public StepSource {
+ public:
+  ScriptSource(ScenarioScript& s, std::function<ScriptView()> view, std::function<void(const WorldEvent&)> apply)
+      : s_(s), view_(std::move(view)), apply_(std::move(apply)) {}
+  void begin() override { s_.begin(); }
+  bool due(double t_s, bool step_done) const override { return s_.due(t_s, step_done); }
+  ScriptTick tick(double, bool step_done) override {
+    ScriptTick k = s_.tick(view_(), step_done);
+    for (const WorldEvent& e : k.events) apply_(e);
+    return k;
+  }
+  const MissionStepDef& step(int i) const override { return s_.step(i); }
+
+ private:
+  ScenarioScript& s_;
+  std::function<ScriptView()> view_;
+  std::function<void(const WorldEvent&)> apply_;
+};
+
 }  // namespace
 
 const char* stepName(StepKind k) {
@@ -41,13 +94,25 @@ const char* stepName(StepKind k) {
     case StepKind::Hold: return "Hold";
     case StepKind::Land: return "Land";
     case StepKind::Autonomy: return "Autonomy";
+    case StepKind::Yaw: return "Yaw";
+    case StepKind::LookAround: return "LookAround";
   }
   return "?";
 }
 
 MissionExecutor::MissionExecutor(std::vector<MissionStepDef> steps, const Eigen::Vector3d& ground_start_W,
                                  double start_yaw_rad)
-    : steps_(std::move(steps)), ground_start_W_(ground_start_W) {
+    : source_(std::make_unique<ListSource>(std::move(steps))), ground_start_W_(ground_start_W) {
+  sp_.armed = false;
+  sp_.p_WB = ground_start_W;
+  sp_.yaw_rad = start_yaw_rad;
+}
+
+MissionExecutor::MissionExecutor(ScenarioScript& script, std::function<ScriptView()> view,
+                                 std::function<void(const WorldEvent&)> apply, const Eigen::Vector3d& ground_start_W,
+                                 double start_yaw_rad)
+    : source_(std::make_unique<ScriptSource>(script, std::move(view), std::move(apply))),
+      ground_start_W_(ground_start_W) {
   sp_.armed = false;
   sp_.p_WB = ground_start_W;
   sp_.yaw_rad = start_yaw_rad;
@@ -56,20 +121,22 @@ MissionExecutor::MissionExecutor(std::vector<MissionStepDef> steps, const Eigen:
 std::string MissionExecutor::currentState() const { return currentStateName(); }
 
 const char* MissionExecutor::currentStateName() const {
-  if (landed_) return "Landed";
-  if (done()) return "Done";
-  if (steps_[index_].kind == StepKind::Autonomy && planner_states_ > 0) return link_.state_name(planner_states_ - 1);
-  return stepName(steps_[index_].kind);
+  if (landed_ && cur_ == nullptr) return "Landed";
+  if (done_) return "Done";
+  if (cur_ == nullptr) return "Wait";
+  if (cur_->kind == StepKind::Autonomy && planner_states_ > 0) return link_.state_name(planner_states_ - 1);
+  return stepName(cur_->kind);
 }
 
-void MissionExecutor::enter(double t_s, const autonomy::StateEstimate& x) {
-  const MissionStepDef& s = steps_[index_];
-  entered_ = true;
+void MissionExecutor::start(const MissionStepDef& s, double t_s, const autonomy::StateEstimate& x) {
+  cur_ = &s;
   holding_ = false;
   t0_ = t_s;
   still_since_ = -1.0;
   p0_ = s.kind == StepKind::Takeoff && !sp_.armed ? x.p_WB : sp_.p_WB;
-  if (!std::isnan(s.yaw_deg)) sp_.yaw_rad = s.yaw_deg * 3.14159265358979323846 / 180.0;
+  if (s.kind == StepKind::Takeoff) landed_ = false;
+  if (!std::isnan(s.yaw_deg) && s.kind != StepKind::Yaw) sp_.yaw_rad = s.yaw_deg * kPi / 180.0;
+  yaw0_ = sp_.yaw_rad;
   states_.push_back(stepName(s.kind));
   if (s.kind == StepKind::Autonomy) {
     if (!link_.begin) throw std::logic_error("mission: autonomy step without an attached planner");
@@ -79,79 +146,115 @@ void MissionExecutor::enter(double t_s, const autonomy::StateEstimate& x) {
 }
 
 autonomy::Setpoint MissionExecutor::update(double t_s, const autonomy::StateEstimate& x) {
-  while (!done()) {
-    if (!entered_) enter(t_s, x);
-    const MissionStepDef& s = steps_[index_];
-    const double dt = t_s - t0_;
-    bool finished = false;
-    sp_.v_ff_WB.setZero();
-    switch (s.kind) {
-      case StepKind::Takeoff: {
-        sp_.armed = true;
-        landed_ = false;
-        const double target_z = ground_start_W_.z() + s.height_m;
-        const double climb = std::max(0.0, target_z - p0_.z());
-        const Along a = trapezoid(climb, s.speed_mps, dt - kSpoolUp_s);
-        sp_.p_WB = Eigen::Vector3d(p0_.x(), p0_.y(), p0_.z() + a.s);
-        sp_.v_ff_WB.z() = a.v;
-        // Done once settled: within tolerance and slow for a continuous second.
-        const bool settled = a.s >= climb && std::abs(x.p_WB.z() - target_z) < s.tolerance_m && x.v_WB.norm() < 0.1;
-        if (settled && still_since_ < 0) still_since_ = t_s;
-        if (!settled) still_since_ = -1.0;
-        finished = still_since_ >= 0 && t_s - still_since_ >= 1.0;
-        break;
-      }
-      case StepKind::GoTo: {
-        const Eigen::Vector3d d = s.target_W - p0_;
-        const double len = d.norm();
-        const Along a = trapezoid(len, s.speed_mps, dt);
-        const Eigen::Vector3d dir = len > 1e-9 ? Eigen::Vector3d(d / len) : Eigen::Vector3d::Zero();
-        sp_.p_WB = p0_ + dir * a.s;
-        sp_.v_ff_WB = dir * a.v;
-        finished = a.s >= len && (x.p_WB - s.target_W).norm() < s.tolerance_m;
-        break;
-      }
-      case StepKind::Autonomy: {
-        const autonomy::Setpoint p = link_.update(t_s, x);
-        sp_.armed = true;
-        sp_.p_WB = p.p_WB;
-        sp_.v_ff_WB = p.v_ff_WB;
-        sp_.yaw_rad = p.yaw_rad;
-        for (const std::size_t n = link_.state_count(); planner_states_ < n; ++planner_states_)
-          states_.push_back(link_.state_name(planner_states_));
-        finished = link_.finished();
-        break;
-      }
-      case StepKind::Hold:
-        holding_ = true;
-        finished = dt >= s.duration_s;
-        break;
-      case StepKind::Land: {
-        const double v = std::min(s.speed_mps, kAccel_mps2 * dt);
-        sp_.p_WB.z() = p0_.z() - (v < s.speed_mps ? 0.5 * kAccel_mps2 * dt * dt
-                                                  : s.speed_mps * dt - 0.5 * s.speed_mps * s.speed_mps / kAccel_mps2);
-        sp_.v_ff_WB.z() = -v;
-        // Land detector: commanded well below the vehicle, which no longer moves down.
-        const bool still = std::abs(x.v_WB.z()) < 0.05 && x.p_WB.z() - sp_.p_WB.z() > 0.3;
-        if (still && still_since_ < 0) still_since_ = t_s;
-        if (!still) still_since_ = -1.0;
-        if (still_since_ >= 0 && t_s - still_since_ > 1.0) {
-          landed_ = true;
-          sp_.armed = false;
-          sp_.p_WB = x.p_WB;
-          sp_.v_ff_WB.setZero();
-          states_.push_back("Landed");
-          finished = true;
-        }
-        break;
-      }
+  if (!begun_) {
+    source_->begin();
+    begun_ = true;
+  }
+  bool step_done = unreported_done_ || (cur_ != nullptr && fly(t_s, x));
+  unreported_done_ = false;
+  // A step that ends at once hands straight on to the next; a bounded number per tick, so a
+  // script that loops over instant steps still lets simulated time pass.
+  for (int i = 0; i < 64 && !done_ && source_->due(t_s, step_done); ++i) {
+    if (step_done) cur_ = nullptr;
+    const ScriptTick k = source_->tick(t_s, step_done);
+    step_done = false;
+    if (k.start_step >= 0) {
+      start(source_->step(k.start_step), t_s, x);
+      step_done = fly(t_s, x);
     }
-    if (!finished) return sp_;
-    ++index_;
-    entered_ = false;
-    if (s.kind != StepKind::Land) sp_.v_ff_WB.setZero();
+    if (k.finished) done_ = true;
+  }
+  if (step_done) {  // reported to the source on the next tick
+    cur_ = nullptr;
+    unreported_done_ = true;
   }
   return sp_;
+}
+
+bool MissionExecutor::fly(double t_s, const autonomy::StateEstimate& x) {
+  const MissionStepDef& s = *cur_;
+  const double dt = t_s - t0_;
+  bool finished = false;
+  sp_.v_ff_WB.setZero();
+  switch (s.kind) {
+    case StepKind::Takeoff: {
+      sp_.armed = true;
+      landed_ = false;
+      const double target_z = ground_start_W_.z() + s.height_m;
+      const double climb = std::max(0.0, target_z - p0_.z());
+      const Along a = trapezoid(climb, s.speed_mps, dt - kSpoolUp_s);
+      sp_.p_WB = Eigen::Vector3d(p0_.x(), p0_.y(), p0_.z() + a.s);
+      sp_.v_ff_WB.z() = a.v;
+      // Done once settled: within tolerance and slow for a continuous second.
+      const bool settled = a.s >= climb && std::abs(x.p_WB.z() - target_z) < s.tolerance_m && x.v_WB.norm() < 0.1;
+      if (settled && still_since_ < 0) still_since_ = t_s;
+      if (!settled) still_since_ = -1.0;
+      finished = still_since_ >= 0 && t_s - still_since_ >= 1.0;
+      break;
+    }
+    case StepKind::GoTo: {
+      const Eigen::Vector3d d = s.target_W - p0_;
+      const double len = d.norm();
+      const Along a = trapezoid(len, s.speed_mps, dt);
+      const Eigen::Vector3d dir = len > 1e-9 ? Eigen::Vector3d(d / len) : Eigen::Vector3d::Zero();
+      sp_.p_WB = p0_ + dir * a.s;
+      sp_.v_ff_WB = dir * a.v;
+      finished = a.s >= len && (x.p_WB - s.target_W).norm() < s.tolerance_m;
+      break;
+    }
+    case StepKind::Autonomy: {
+      const autonomy::Setpoint p = link_.update(t_s, x);
+      sp_.armed = true;
+      sp_.p_WB = p.p_WB;
+      sp_.v_ff_WB = p.v_ff_WB;
+      sp_.yaw_rad = p.yaw_rad;
+      for (const std::size_t n = link_.state_count(); planner_states_ < n; ++planner_states_)
+        states_.push_back(link_.state_name(planner_states_));
+      finished = link_.finished();
+      break;
+    }
+    case StepKind::Hold:
+      holding_ = true;
+      finished = dt >= s.duration_s;
+      break;
+    case StepKind::Yaw: {
+      const double w = s.yaw_rate_dps * kPi / 180.0;
+      const double target = s.yaw_deg * kPi / 180.0;
+      const double delta = wrap(target - yaw0_);
+      const double turned = std::min(std::abs(delta), w * dt);
+      sp_.yaw_rad = wrap(yaw0_ + std::copysign(turned, delta));
+      finished = turned >= std::abs(delta) && std::abs(wrap(yawOf(x.q_WB) - target)) < 5.0 * kPi / 180.0;
+      break;
+    }
+    case StepKind::LookAround: {
+      double total = 0.0;
+      const double off = lookAroundOffset(dt, s.yaw_rate_dps * kPi / 180.0, &total);
+      sp_.yaw_rad = wrap(yaw0_ + off);
+      finished = dt >= total && std::abs(wrap(yawOf(x.q_WB) - yaw0_)) < 5.0 * kPi / 180.0;
+      break;
+    }
+    case StepKind::Land: {
+      const double v = std::min(s.speed_mps, kAccel_mps2 * dt);
+      sp_.p_WB.z() = p0_.z() - (v < s.speed_mps ? 0.5 * kAccel_mps2 * dt * dt
+                                                : s.speed_mps * dt - 0.5 * s.speed_mps * s.speed_mps / kAccel_mps2);
+      sp_.v_ff_WB.z() = -v;
+      // Land detector: commanded well below the vehicle, which no longer moves down.
+      const bool still = std::abs(x.v_WB.z()) < 0.05 && x.p_WB.z() - sp_.p_WB.z() > 0.3;
+      if (still && still_since_ < 0) still_since_ = t_s;
+      if (!still) still_since_ = -1.0;
+      if (still_since_ >= 0 && t_s - still_since_ > 1.0) {
+        landed_ = true;
+        sp_.armed = false;
+        sp_.p_WB = x.p_WB;
+        sp_.v_ff_WB.setZero();
+        states_.push_back("Landed");
+        finished = true;
+      }
+      break;
+    }
+  }
+  if (finished && s.kind != StepKind::Land) sp_.v_ff_WB.setZero();
+  return finished;
 }
 
 }  // namespace adit

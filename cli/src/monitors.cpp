@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <stdexcept>
 
 namespace adit {
 namespace {
@@ -40,10 +41,12 @@ double groundDistance(const World& w) {
 
 }  // namespace
 
-Monitors::Monitors(const ScenarioDef& def)
-    : def_(def), state_(def.expects.size(), 0), witness_(def.expects.size(), 0.0), when_(def.expects.size(), -1.0) {
+Monitors::Monitors(const ScenarioDef& def, std::function<ScriptView()> view)
+    : def_(def), view_(std::move(view)), state_(def.expects.size(), 0), witness_(def.expects.size(), 0.0),
+      when_(def.expects.size(), -1.0), actual_(def.expects.size()) {
   for (std::size_t i = 0; i < def.expects.size(); ++i) {
     const ExpectDef& e = def.expects[i];
+    if (e.kind == ExpectDef::Kind::UserCheck && !view_) throw std::logic_error("Monitors: user checks need a view");
     if (e.kind == ExpectDef::Kind::Predicate && e.temporal == Temporal::Always) {
       const bool upper = e.op == CompareOp::Less || e.op == CompareOp::LessEq;
       witness_[i] = upper ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
@@ -75,8 +78,30 @@ double Monitors::signal(Signal s, const World& w) const {
     case Signal::SimTime: return w.time_s();
     case Signal::FaceCoverage: return m_.face_coverage.value_or(0.0);
     case Signal::MappedFraction: return 0.0;  // per prop: see signal(ExpectDef)
+    case Signal::BatteryLeftPct: return 100.0 * w.drone().battery.soc;
+    case Signal::State: return 0.0;  // needs the mission: see evaluate()
   }
   return 0.0;
+}
+
+Monitors::Eval Monitors::evaluate(std::size_t i, const World& w, const MissionExecutor& m) {
+  const ExpectDef& e = def_.expects[i];
+  Eval r;
+  if (e.kind == ExpectDef::Kind::UserCheck) {
+    auto [ok, actual] = def_.script->check(e.check, view_());
+    r.ok = ok;
+    r.actual = actual;
+    return r;
+  }
+  if (e.signal == Signal::State) {  // in the state now, or passed through it since the last look
+    bool in = e.target == m.currentStateName();
+    for (const std::string& s : new_states_) in = in || s == e.target;
+    r.v = in ? 1.0 : 0.0;
+  } else {
+    r.v = signal(e, w);
+  }
+  r.ok = compare(e.op, r.v, e.threshold);
+  return r;
 }
 
 void Monitors::update(const World& w, const MissionExecutor& mission) {
@@ -92,22 +117,33 @@ void Monitors::update(const World& w, const MissionExecutor& mission) {
     m_.min_separation_to_people_m = std::min(m_.min_separation_to_people_m.value_or(s), s);
   }
   m_.max_speed_mps = std::max(m_.max_speed_mps, d.v_WB.norm());
+  new_states_.clear();
+  for (; states_seen_ < mission.statesEntered().size(); ++states_seen_) new_states_.push_back(mission.statesEntered()[states_seen_]);
+  const double t = w.time_s();
+  const bool checks_due = t >= next_check_s_ - 1e-9;
+  if (checks_due) next_check_s_ = t + kScriptPollPeriod_s;
   for (std::size_t i = 0; i < def_.expects.size(); ++i) {
     const ExpectDef& e = def_.expects[i];
-    if (e.kind != ExpectDef::Kind::Predicate || e.temporal == Temporal::AtEnd || state_[i] != 0) continue;
-    const double v = signal(e, w);
-    const bool ok = compare(e.op, v, e.threshold);
+    const bool user = e.kind == ExpectDef::Kind::UserCheck;
+    if ((e.kind != ExpectDef::Kind::Predicate && !user) || e.temporal == Temporal::AtEnd || state_[i] != 0) continue;
+    if (user && !checks_due) continue;
+    if (e.temporal == Temporal::Within && t > e.within_s + 1e-9) {  // too late
+      state_[i] = -1;
+      when_[i] = t;
+      continue;
+    }
+    const Eval ev = evaluate(i, w, mission);
     if (e.temporal == Temporal::Always) {
       const bool upper = e.op == CompareOp::Less || e.op == CompareOp::LessEq;
-      witness_[i] = upper ? std::max(witness_[i], v) : std::min(witness_[i], v);
-      if (!ok) {
-        state_[i] = -1;
-        when_[i] = w.time_s();
-      }
-    } else if (ok) {
+      if (!user) witness_[i] = upper ? std::max(witness_[i], ev.v) : std::min(witness_[i], ev.v);
+      if (!ev.ok) state_[i] = -1, when_[i] = t, actual_[i] = ev.actual;
+    } else if (e.temporal == Temporal::Never) {
+      if (ev.ok) state_[i] = -1, when_[i] = t, witness_[i] = ev.v, actual_[i] = ev.actual;
+    } else if (ev.ok) {  // eventually, within
       state_[i] = 1;
-      witness_[i] = v;
-      when_[i] = w.time_s();
+      witness_[i] = ev.v;
+      when_[i] = t;
+      actual_[i] = ev.actual;
     }
   }
 }
@@ -163,25 +199,44 @@ std::vector<ExpectationResult> Monitors::finish(const World& w, const MissionExe
         r.passed = completed;
         r.actual = completed ? "completed" : "stopped in " + mission.currentState();
         break;
-      case ExpectDef::Kind::Predicate: {
-        const std::string cond = std::string(opText(e.op)) + " " + fmt(e.threshold);
+      case ExpectDef::Kind::Predicate:
+      case ExpectDef::Kind::UserCheck: {
+        const bool user = e.kind == ExpectDef::Kind::UserCheck;
+        const bool is_state = !user && e.signal == Signal::State;
+        const std::string cond = user ? "true" : is_state ? "in state " + e.target
+                                                          : std::string(opText(e.op)) + " " + fmt(e.threshold);
+        auto shown = [&](double v, const std::string& a) { return user ? (a.empty() ? std::string("") : " (" + a + ")") : is_state ? "" : " (" + fmt(v) + ")"; };
         if (e.temporal == Temporal::AtEnd) {
-          const double v = signal(e, w);
           r.expected = cond + " at the end";
-          r.passed = compare(e.op, v, e.threshold);
-          r.actual = fmt(v);
+          if (user) {
+            const auto [ok, a] = def_.script->check(e.check, view_());
+            r.passed = ok;
+            r.actual = std::string(ok ? "true" : "false") + shown(0, a);
+          } else if (is_state) {
+            r.passed = e.target == mission.currentStateName();
+            r.actual = std::string("in state ") + mission.currentStateName();
+          } else {
+            const double v = signal(e, w);
+            r.passed = compare(e.op, v, e.threshold);
+            r.actual = fmt(v);
+          }
         } else if (e.temporal == Temporal::Always) {
           r.expected = cond + " at all times";
           r.passed = state_[i] != -1;
-          r.actual = r.passed ? "worst " + fmt(witness_[i]) : "violated at t=" + fmt(when_[i]) + " s";
-          if (!r.passed) {
-            const double v = witness_[i];
-            r.actual += " (" + fmt(v) + ")";
-          }
+          r.actual = r.passed ? (user || is_state ? "held throughout" : "worst " + fmt(witness_[i]))
+                              : "violated at t=" + fmt(when_[i]) + " s" + shown(witness_[i], actual_[i]);
+        } else if (e.temporal == Temporal::Never) {
+          r.expected = "never " + cond;
+          r.passed = state_[i] != -1;
+          r.actual = r.passed ? "never happened" : "happened at t=" + fmt(when_[i]) + " s" + shown(witness_[i], actual_[i]);
+        } else if (e.temporal == Temporal::Within) {
+          r.expected = cond + " by t=" + fmt(e.within_s) + " s";
+          r.passed = state_[i] == 1;
+          r.actual = r.passed ? "at t=" + fmt(when_[i]) + " s" + shown(witness_[i], actual_[i]) : "not by t=" + fmt(e.within_s) + " s";
         } else {
           r.expected = cond + " at some time";
           r.passed = state_[i] == 1;
-          r.actual = r.passed ? fmt(witness_[i]) + " at t=" + fmt(when_[i]) + " s" : "never";
+          r.actual = r.passed ? "at t=" + fmt(when_[i]) + " s" + shown(witness_[i], actual_[i]) : "never";
         }
         break;
       }

@@ -4,6 +4,9 @@
 #include <cmath>
 
 #include <algorithm>
+#include <limits>
+
+#include "engine/errors.hpp"
 
 #include "autonomy/estimator.hpp"
 #include "autonomy/inspection_planner.hpp"
@@ -112,8 +115,37 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
   autonomy::FlightControllerDef fc_def;
   fc_def.airframe = airframeFor(def.world.drone.vehicle);
   autonomy::FlightController fc(fc_def);
-  MissionExecutor mission(def.mission, def.world.drone.start_W, def.world.drone.start_yaw_deg * M_PI / 180.0);
-  Monitors monitors(def);
+  // The scenario's functions (truth(), conditions, user checks) see the ground truth.
+  const MissionExecutor* mission_seen = nullptr;
+  auto view = [&]() {
+    ScriptView v;
+    const DroneState& d = world.drone();
+    v.t_s = world.time_s();
+    v.p_W = d.p_WB;
+    v.v_W = d.v_WB;
+    const Eigen::Quaterniond& q = d.q_WB;
+    v.yaw_deg = std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z())) * 180.0 / M_PI;
+    v.battery_left_pct = 100.0 * d.battery.soc;
+    v.separation_m = world.personCount() > 0 ? world.separationToPeople() : std::numeric_limits<double>::infinity();
+    v.collisions = world.collisionCount();
+    v.state = mission_seen != nullptr ? mission_seen->currentStateName() : "Wait";
+    v.landed = mission_seen != nullptr && mission_seen->landed();
+    v.distance_from_start_m = (d.p_WB - def.world.drone.start_W).head<2>().norm();
+    v.altitude_m = d.p_WB.z() - def.world.drone.start_W.z();
+    return v;
+  };
+  auto apply = [&](const WorldEvent& e) {
+    const bool found = e.kind == WorldEvent::Kind::Start  ? world.startActor(e.name)
+                       : e.kind == WorldEvent::Kind::Stop ? world.stopActor(e.name)
+                                                          : world.setFan(e.name, e.on, e.speed_mps);
+    if (!found) throw std::logic_error("world event for unknown '" + e.name + "'");  // the prelude checks names
+  };
+  const double start_yaw = def.world.drone.start_yaw_deg * M_PI / 180.0;
+  auto mission_owner = def.script ? std::make_unique<MissionExecutor>(*def.script, view, apply, def.world.drone.start_W, start_yaw)
+                                  : std::make_unique<MissionExecutor>(def.mission, def.world.drone.start_W, start_yaw);
+  MissionExecutor& mission = *mission_owner;
+  mission_seen = &mission;
+  Monitors monitors(def, view);
   const SensorsDef& sd = def.sensors;
   std::unique_ptr<Scene> scene;
   const bool video = !opt.video_path.empty();
@@ -184,7 +216,13 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
     // The controller flies on the truth or on the EKF fed with the frames up to the last tick.
     const std::uint64_t t_us = world.tick() * world.dtMicros();
     const autonomy::StateEstimate x = on_ekf ? ekf.estimate(t_us) : truthEstimate(world);
-    sp = mission.update(world.time_s(), x);
+    try {
+      sp = mission.update(world.time_s(), x);
+    } catch (const InputError& e) {  // the scenario's own code failed: end the run, keep what it made
+      r.input_error = true;
+      r.end_reason = std::string("scenario error: ") + e.what();
+      break;
+    }
     if (on_ekf && !ekf.initialised()) sp.armed = false;  // never arm before the EKF has a fix
     if (mission.done()) {
       completed = true;
@@ -228,7 +266,13 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
       coverage.observe(world.drone().T_WB() * frame.depth->T_B_C, *frame.depth);
     tally(st, frame, world, valid_sum);
     if (video && video_sched.due(world.tick() * world.dtMicros())) videoFrame();
-    monitors.update(world, mission);
+    try {
+      monitors.update(world, mission);
+    } catch (const InputError& e) {
+      r.input_error = true;
+      r.end_reason = std::string("scenario error: ") + e.what();
+      break;
+    }
     if (world.tick() % log_every == 0) {
       const DroneState& d = world.drone();
       r.trajectory.push_back(
@@ -295,7 +339,12 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
     pr.stop_reason = ps.stop_reason;
     if (pr.ran) pr.final_state = autonomy::plannerStateName(planner->state());
   }
-  r.expectations = monitors.finish(world, mission, completed);
+  try {
+    r.expectations = monitors.finish(world, mission, completed);
+  } catch (const InputError& e) {  // a user check failed at the end: the run's files still get written
+    r.input_error = true;
+    r.end_reason = std::string("scenario error: ") + e.what();
+  }
   r.metrics = monitors.metrics();
   r.contacts = world.contacts();
   r.sim_time_s = world.time_s();
@@ -306,7 +355,7 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
   r.state_hash = world.stateHash();
   bool all = true;
   for (const auto& e : r.expectations) all = all && e.passed;
-  r.verdict = !world.failure().empty() ? "error" : all ? "pass" : "fail";
+  r.verdict = !world.failure().empty() || r.input_error ? "error" : all ? "pass" : "fail";
   r.wall_time_s = std::chrono::duration<double>(Clock::now() - wall0).count();
   return r;
 }

@@ -72,6 +72,7 @@ struct World::Impl {
   std::vector<std::unique_ptr<btRigidBody>> bodies;
   std::vector<BodyInfo> infos;
   std::vector<btRigidBody*> person_bodies, forklift_bodies;
+  std::vector<ActorClock> person_clocks, forklift_clocks;
 
   btRigidBody* drone_body = nullptr;
   std::array<RotorDef, 4> rotors{};
@@ -173,21 +174,31 @@ struct World::Impl {
     for (const PersonDef& p : def.persons) {
       const double cyl = std::max(0.0, p.height_m - 2.0 * p.radius_m);
       person_bodies.push_back(addKinematic(makeShape<btCapsuleShapeZ>(p.radius_m, cyl), {p.name, BodyKind::Person}));
+      person_clocks.push_back(ActorClock{!p.path.wait_for_start});
     }
     for (const ForkliftDef& f : def.forklifts)
+    {
       forklift_bodies.push_back(addKinematic(makeShape<btBoxShape>(bt(f.size_m / 2)), {f.name, BodyKind::Forklift}));
+      forklift_clocks.push_back(ActorClock{!f.path.wait_for_start});
+    }
     placeActors(0.0);
   }
 
   ActorPose forkliftPose(std::size_t i, double t) const {
     const ForkliftDef& f = def.forklifts[i];
     if (f.path.points.empty()) return ActorPose{f.p_W, f.yaw_deg * kPi / 180.0, Eigen::Vector3d::Zero()};
-    return poseOnPath(f.path, t);
+    return onClock(f.path, forklift_clocks[i], t);
+  }
+  ActorPose personPose(std::size_t i, double t) const { return onClock(def.persons[i].path, person_clocks[i], t); }
+  static ActorPose onClock(const PathDef& path, const ActorClock& c, double t) {
+    ActorPose a = poseOnPath(path, c.at(t));
+    if (!c.running) a.v_W.setZero();
+    return a;
   }
 
   void placeActors(double t) {
     for (std::size_t i = 0; i < person_bodies.size(); ++i) {
-      const ActorPose a = poseOnPath(def.persons[i].path, t);
+      const ActorPose a = personPose(i, t);
       const btTransform tr = poseYaw(a.p_W + Eigen::Vector3d(0, 0, def.persons[i].height_m / 2), a.yaw_rad);
       person_bodies[i]->getMotionState()->setWorldTransform(tr);
       person_bodies[i]->setWorldTransform(tr);
@@ -439,7 +450,39 @@ int World::collisionCount() const { return impl_->collisions; }
 bool World::crashed() const { return impl_->crashed; }
 const std::string& World::failure() const { return impl_->failure; }
 std::size_t World::personCount() const { return impl_->def.persons.size(); }
-ActorPose World::personPose(std::size_t i) const { return poseOnPath(impl_->def.persons[i].path, time_s()); }
+ActorPose World::personPose(std::size_t i) const { return impl_->personPose(i, time_s()); }
+
+bool World::startActor(const std::string& name) {
+  Impl& w = *impl_;
+  bool found = false;
+  for (std::size_t i = 0; i < w.def.persons.size(); ++i)
+    if (w.def.persons[i].name == name) w.person_clocks[i].start(time_s()), found = true;
+  for (std::size_t i = 0; i < w.def.forklifts.size(); ++i)
+    if (w.def.forklifts[i].name == name) w.forklift_clocks[i].start(time_s()), found = true;
+  return found;
+}
+
+bool World::stopActor(const std::string& name) {
+  Impl& w = *impl_;
+  bool found = false;
+  for (std::size_t i = 0; i < w.def.persons.size(); ++i)
+    if (w.def.persons[i].name == name) w.person_clocks[i].stop(time_s()), found = true;
+  for (std::size_t i = 0; i < w.def.forklifts.size(); ++i)
+    if (w.def.forklifts[i].name == name) w.forklift_clocks[i].stop(time_s()), found = true;
+  return found;
+}
+
+bool World::setFan(const std::string& name, bool on, double speed_mps) {
+  Impl& w = *impl_;
+  bool found = false;
+  for (std::size_t i = 0; i < w.wind.fans().size(); ++i) {
+    if (w.wind.fans()[i].name != name) continue;
+    found = true;
+    w.wind.switchFan(i, on, time_s());
+    if (std::isfinite(speed_mps)) w.wind.setFanSpeed(i, speed_mps);
+  }
+  return found;
+}
 ActorPose World::forkliftPose(std::size_t i) const { return impl_->forkliftPose(i, time_s()); }
 
 double World::separationToPeople() const {

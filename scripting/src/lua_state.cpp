@@ -16,13 +16,27 @@ struct Memory {
   bool exceeded = false;
 };
 
+constexpr int kHookEvery = 1000;
+const char kBudgetKey = 0;
+
 struct Budget {
   std::uint64_t max_instructions;
   double max_wall_s;
   const Memory* memory;
   std::uint64_t used = 0;
-  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+  double spent_s = 0.0;  // inside Lua, before the current entry
+  std::chrono::steady_clock::time_point entered = std::chrono::steady_clock::now();
+  double inside() const {
+    return spent_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - entered).count();
+  }
 };
+
+Budget& budgetOf(lua_State* L) {
+  lua_rawgetp(L, LUA_REGISTRYINDEX, &kBudgetKey);
+  auto* b = static_cast<Budget*>(lua_touserdata(L, -1));
+  lua_pop(L, 1);
+  return *b;
+}
 
 void* budgetAlloc(void* ud, void* ptr, std::size_t old_size, std::size_t new_size) {
   auto* m = static_cast<Memory*>(ud);
@@ -40,8 +54,6 @@ void* budgetAlloc(void* ud, void* ptr, std::size_t old_size, std::size_t new_siz
   if (p != nullptr) m->used = m->used - old_size + new_size;
   return p;
 }
-constexpr int kHookEvery = 1000;
-const char kBudgetKey = 0;
 
 void countHook(lua_State* L, lua_Debug*) {
   lua_rawgetp(L, LUA_REGISTRYINDEX, &kBudgetKey);
@@ -62,8 +74,7 @@ void countHook(lua_State* L, lua_Debug*) {
     lua_concat(L, 2);
     lua_error(L);
   }
-  if ((b->used / kHookEvery) % 256 == 0 &&
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - b->start).count() > b->max_wall_s) {
+  if (b->inside() > b->max_wall_s) {
     luaL_where(L, 0);
     lua_pushfstring(L, "wall-clock budget exceeded (%f s)", b->max_wall_s);
     lua_concat(L, 2);
@@ -82,6 +93,13 @@ int unknownGlobal(lua_State* L) {
   }
   const std::string hint = didYouMean(name, known);
   return luaL_error(L, "unknown name '%s'%s", name, hint.c_str());
+}
+
+int newGlobal(lua_State* L) {
+  const char* name = lua_tostring(L, 2);
+  return luaL_error(L, "assignment to unknown global '%s' while the mission runs (globals are fixed once the "
+                    "scenario has loaded; use a local, or give the global a value at the top of the file)",
+                    name != nullptr ? name : "?");
 }
 
 }  // namespace
@@ -105,12 +123,13 @@ LuaPtr newSandboxedState(const LuaBudget& budget) {
   lua_atpanic(s, [](lua_State* p) -> int { throw std::runtime_error(lua_tostring(p, -1)); });
   static const luaL_Reg libs[] = {{LUA_GNAME, luaopen_base},       {LUA_TABLIBNAME, luaopen_table},
                                   {LUA_STRLIBNAME, luaopen_string}, {LUA_MATHLIBNAME, luaopen_math},
-                                  {LUA_UTF8LIBNAME, luaopen_utf8},  {nullptr, nullptr}};
+                                  {LUA_UTF8LIBNAME, luaopen_utf8},  {LUA_COLIBNAME, luaopen_coroutine},
+                                  {nullptr, nullptr}};
   for (const luaL_Reg* lib = libs; lib->func != nullptr; ++lib) {
     luaL_requiref(s, lib->name, lib->func, 1);
     lua_pop(s, 1);
   }
-  for (const char* name : {"dofile", "loadfile", "load", "require", "collectgarbage"}) {
+  for (const char* name : {"dofile", "loadfile", "load", "require", "collectgarbage", "rawset", "rawget"}) {
     lua_pushnil(s);
     lua_setglobal(s, name);
   }
@@ -130,8 +149,55 @@ void lockGlobalReads(lua_State* L) {
   lua_newtable(L);
   lua_pushcfunction(L, unknownGlobal);
   lua_setfield(L, -2, "__index");
+  lua_pushstring(L, "the global table is locked");  // getmetatable/setmetatable cannot undo the lock
+  lua_setfield(L, -2, "__metatable");
   lua_setmetatable(L, -2);
   lua_pop(L, 1);
+}
+
+void lockGlobalWrites(lua_State* L) {
+  lua_pushglobaltable(L);
+  if (lua_getmetatable(L, -1) == 0) lua_newtable(L);
+  lua_pushcfunction(L, newGlobal);
+  lua_setfield(L, -2, "__newindex");
+  lua_setmetatable(L, -2);
+  lua_pop(L, 1);
+}
+
+void luaWhereUser(lua_State* L) {
+  lua_Debug ar;
+  for (int level = 1; lua_getstack(L, level, &ar) != 0; ++level) {
+    if (lua_getinfo(L, "Sl", &ar) == 0 || ar.currentline <= 0) continue;
+    if (std::string(ar.source) == "=adit") continue;  // the prelude: the user's line is further out
+    lua_pushfstring(L, "%s:%d: ", ar.short_src, ar.currentline);
+    return;
+  }
+  luaL_where(L, 1);
+}
+
+void budgetEnter(lua_State* L) { budgetOf(L).entered = std::chrono::steady_clock::now(); }
+
+void budgetLeave(lua_State* L) {
+  Budget& b = budgetOf(L);
+  b.spent_s = b.inside();
+}
+
+void resetBudget(lua_State* L, const LuaBudget& budget) {
+  Budget& b = budgetOf(L);
+  b.max_instructions = budget.max_instructions;
+  b.max_wall_s = budget.max_wall_s;
+  b.used = 0;
+  b.spent_s = 0.0;
+}
+
+std::string luaFailure(lua_State* L, int index) {
+  if (memoryBudgetExceeded(L)) {
+    void* ud = nullptr;
+    lua_getallocf(L, &ud);
+    return "memory budget exceeded (" + std::to_string(static_cast<Memory*>(ud)->limit >> 20) + " MiB)";
+  }
+  const char* msg = lua_tostring(L, index);
+  return msg != nullptr ? msg : "error object is not a string";
 }
 
 bool memoryBudgetExceeded(lua_State* L) {

@@ -10,7 +10,9 @@
 #include "scripting/distributions.hpp"
 #include "scripting/lua_state.hpp"
 #include "scripting/scenario_def.hpp"
+#include "scripting/script.hpp"
 #include "scripting/table_reader.hpp"
+#include "script_state.hpp"
 
 namespace adit {
 namespace fs = std::filesystem;
@@ -21,16 +23,23 @@ const char* const kPrelude =
 #include "prelude.lua.inc"
     ;
 
+}  // namespace
+
 struct Loader {
   ScenarioDef def;
   Overrides overrides;
   std::set<std::string> declared_params;
   std::vector<VehicleDef> vehicles;
   fs::path dir;
+  ScriptState* st = nullptr;
+  KeyOverrides keys;
+  int max_draws = 1000;
   bool have_scenario = false, have_drone = false, have_mission = false, have_tunnel = false;
 };
 
-Loader& loaderOf(lua_State* L) { return *static_cast<Loader*>(lua_touserdata(L, lua_upvalueindex(1))); }
+namespace {
+
+ScriptState& stateOf(lua_State* L) { return *static_cast<ScriptState*>(lua_touserdata(L, lua_upvalueindex(1))); }
 
 PathMode readMode(TableReader& t, PathMode fallback) {
   if (t.has("loop") && t.has("mode")) throw InputError(t.keyPath("loop") + ": give either loop or mode, not both");
@@ -73,6 +82,7 @@ PathDef readPathDef(lua_State* L, TableReader& t, PathMode fallback) {
   p.mode = readMode(t, fallback);
   p.start_delay_s = t.number("start_delay", 0.0);
   if (p.start_delay_s < 0) throw InputError(t.keyPath("start_delay") + ": must be >= 0");
+  p.wait_for_start = t.boolean("wait_for_start", false);
   return p;
 }
 
@@ -96,6 +106,8 @@ int lScenario(lua_State* L, Loader& ld) {
   ld.def.description = t.string("description", "");
   ld.def.duration_s = t.positive("duration", ld.def.duration_s);
   ld.def.world.physics_rate_hz = t.positive("physics_rate", ld.def.world.physics_rate_hz);
+  ld.max_draws = t.integer("max_draws", ld.max_draws);
+  if (ld.max_draws < 1 || ld.max_draws > 1000000) throw InputError(t.keyPath("max_draws") + ": expected 1..1000000");
   t.finish();
   ld.have_scenario = true;
   return 0;
@@ -217,7 +229,7 @@ int lVehicle(lua_State* L, Loader& ld) {
     lua_pushvalue(L, 2);
     lua_call(L, 2, 1);
   }
-  VehicleDef v = readVehicle(L, -1, "vehicle \"" + name + "\"");
+  VehicleDef v = readVehicle(L, -1, "vehicle");
   lua_pop(L, 1);
   validateVehicle(v);
   ld.vehicles.push_back(v);
@@ -592,48 +604,123 @@ int lPlanner(lua_State* L, Loader& ld) {
 
 // ---- mission and expectations ----------------------------------------------------------------
 
+// A step as its constructor made it (takeoff(1), go_to{...}): checked here, at the line that
+// made it, and kept by index.
+MissionStepDef readStep(lua_State* L, int index, const std::string& kind, const std::string& key) {
+  TableReader s(L, index, key);
+  MissionStepDef m;
+  if (kind != "yaw") m.yaw_deg = s.number("yaw", m.yaw_deg);
+  if (kind == "takeoff") {
+    m.kind = StepKind::Takeoff;
+    m.height_m = s.positive("height", m.height_m);
+    m.speed_mps = s.positive("speed", 0.5);
+  } else if (kind == "go_to") {
+    m.kind = StepKind::GoTo;
+    m.target_W = s.vec3("at");
+    m.speed_mps = s.positive("speed", m.speed_mps);
+    m.tolerance_m = s.positive("tolerance", m.tolerance_m);
+  } else if (kind == "hold") {
+    m.kind = StepKind::Hold;
+    m.duration_s = s.positive("duration", 1.0);
+  } else if (kind == "land") {
+    m.kind = StepKind::Land;
+    m.speed_mps = s.positive("speed", 0.4);
+  } else if (kind == "yaw") {
+    m.kind = StepKind::Yaw;
+    m.yaw_deg = s.number("to");
+    m.yaw_rate_dps = s.positive("rate", m.yaw_rate_dps);
+  } else if (kind == "look_around") {
+    m.kind = StepKind::LookAround;
+    m.yaw_rate_dps = s.positive("rate", m.yaw_rate_dps);
+  } else if (kind == "autonomy") {
+    m.kind = StepKind::Autonomy;
+    m.behaviour = s.string("behaviour", "");
+    if (m.behaviour != "tunnel_inspection")
+      throw InputError("autonomy \"" + m.behaviour + "\": unknown behaviour" +
+                       didYouMean(m.behaviour, {"tunnel_inspection"}) + "; there is \"tunnel_inspection\"");
+  } else {
+    throw std::logic_error("readStep: unknown kind " + kind);
+  }
+  s.finish({"__name", "__step", "__where"});
+  return m;
+}
+
+// __adit_step(kind, table): the prelude's step constructors end here.
+int lStep(lua_State* L) {
+  ScriptState& st = stateOf(L);
+  return guardedCall(L, [&st](lua_State* s) {
+    const std::string kind = luaL_checkstring(s, 1);
+    luaL_checktype(s, 2, LUA_TTABLE);
+    const int n = static_cast<int>(st.steps.size());
+    MissionStepDef m = readStep(s, 2, kind, kind + "#" + std::to_string(n + 1));
+    luaWhereUser(s);
+    std::string where = lua_tostring(s, -1);
+    lua_pop(s, 1);
+    if (where.size() >= 2) where.resize(where.size() - 2);  // "file:line: " -> "file:line"
+    m.where = where;
+    if (m.kind == StepKind::Autonomy) {
+      if (st.loader == nullptr && !st.autonomy_planned)
+        throw InputError("autonomy \"" + m.behaviour + "\" made inside a mission function: make it while the scenario "
+                         "loads (e.g. local inspect = autonomy \"" + m.behaviour + "\" at the top of the file) so the "
+                         "planner and the map are set up for the run");
+      st.autonomy_planned = true;
+    }
+    st.steps.push_back(m);
+    lua_pushinteger(s, n);
+    lua_setfield(s, 2, "__step");
+    lua_pushstring(s, where.c_str());
+    lua_setfield(s, 2, "__where");
+    lua_pushvalue(s, 2);
+    return 1;
+  });
+}
+
+// Checks a mission tree (steps, sequence, parallel, wait, wait_until, functions).
+void checkMissionTree(lua_State* L, int index, const std::string& key, Loader& ld, int depth) {
+  index = lua_absindex(L, index);
+  if (depth > 64) throw InputError(key + ": steps nested deeper than 64 (a sequence inside itself?)");
+  if (lua_type(L, index) == LUA_TFUNCTION) return;
+  const std::string kind = kindOf(L, index);
+  lua_getfield(L, index, "__step");
+  const bool is_step = lua_isinteger(L, -1);
+  lua_pop(L, 1);
+  if (is_step) return;
+  if (kind == "wait") {
+    TableReader w(L, index, key + " wait");
+    const double d = w.number("duration");
+    if (!(d >= 0)) throw InputError(key + ": wait(seconds): expected a duration >= 0");
+    lua_pushnumber(L, d);  // a sampled duration is fixed for the run
+    lua_setfield(L, index, "duration");
+    return;
+  }
+  if (kind == "wait_until") return;
+  if (kind == "sequence" || kind == "parallel" || (depth == 0 && kind.empty() && lua_istable(L, index))) {
+    const lua_Integer n = luaL_len(L, index);
+    for (lua_Integer i = 1; i <= n; ++i) {
+      lua_rawgeti(L, index, i);
+      const std::string sub = depth == 0 ? key + "[" + std::to_string(i) + "]" : key + "." + kind + "[" + std::to_string(i) + "]";
+      if (lua_type(L, -1) != LUA_TFUNCTION && !lua_istable(L, -1))
+        throw InputError(sub + ": expected a mission step (takeoff, go_to, hold, yaw, look_around, wait, land, "
+                               "autonomy, sequence, parallel) or a function, got " + luaTypeAndValue(L, -1));
+      checkMissionTree(L, -1, sub, ld, depth + 1);
+      lua_pop(L, 1);
+    }
+    if (depth == 0 && n == 0) throw InputError("mission { }: at least one step is needed");
+    return;
+  }
+  throw InputError(key + ": expected a mission step (takeoff, go_to, hold, yaw, look_around, wait, land, autonomy, "
+                         "sequence, parallel) or a function, got " + luaTypeAndValue(L, index));
+}
+
 int lMission(lua_State* L, Loader& ld) {
   if (ld.have_mission) throw InputError("mission { } given twice");
-  luaL_checktype(L, 1, LUA_TTABLE);
-  const lua_Integer n = luaL_len(L, 1);
-  for (lua_Integer i = 1; i <= n; ++i) {
-    lua_rawgeti(L, 1, i);
-    const std::string key = "mission[" + std::to_string(i) + "]";
-    const std::string kind = kindOf(L, -1);
-    if (kind.empty())
-      throw InputError(key + ": expected a mission step (takeoff, go_to, hold, land, autonomy), got " + luaTypeAndValue(L, -1));
-    TableReader s(L, -1, key + " " + kind);
-    MissionStepDef m;
-    m.yaw_deg = s.number("yaw", m.yaw_deg);
-    if (kind == "takeoff") {
-      m.kind = StepKind::Takeoff;
-      m.height_m = s.positive("height", m.height_m);
-      m.speed_mps = s.positive("speed", 0.5);
-    } else if (kind == "go_to") {
-      m.kind = StepKind::GoTo;
-      m.target_W = s.vec3("at");
-      m.speed_mps = s.positive("speed", m.speed_mps);
-      m.tolerance_m = s.positive("tolerance", m.tolerance_m);
-    } else if (kind == "hold") {
-      m.kind = StepKind::Hold;
-      m.duration_s = s.positive("duration", 1.0);
-    } else if (kind == "land") {
-      m.kind = StepKind::Land;
-      m.speed_mps = s.positive("speed", 0.4);
-    } else if (kind == "autonomy") {
-      m.kind = StepKind::Autonomy;
-      m.behaviour = s.string("behaviour", "");
-      if (m.behaviour != "tunnel_inspection")
-        throw InputError(key + ": autonomy \"" + m.behaviour + "\": unknown behaviour" +
-                         didYouMean(m.behaviour, {"tunnel_inspection"}) + "; there is \"tunnel_inspection\"");
-    } else {
-      throw InputError(key + ": \"" + kind + "\" is not a mission step (takeoff, go_to, hold, land, autonomy)");
-    }
-    s.finish();
-    ld.def.mission.push_back(m);
-    lua_pop(L, 1);
-  }
-  if (ld.def.mission.empty()) throw InputError("mission { }: at least one step is needed");
+  if (!lua_istable(L, 1) || !kindOf(L, 1).empty())
+    throw InputError("mission { ... }: expected a list of steps, e.g. mission { takeoff(1), hold(5), land() }");
+  checkMissionTree(L, 1, "mission", ld, 0);
+  lua_pushstring(L, "sequence");
+  lua_setfield(L, 1, "__kind");
+  lua_pushvalue(L, 1);
+  ld.st->mission_ref = luaL_ref(L, LUA_REGISTRYINDEX);
   ld.have_mission = true;
   return 0;
 }
@@ -652,14 +739,31 @@ Signal signalFromId(const std::string& id, const std::string& key) {
       {"speed", Signal::Speed},
       {"sim_time", Signal::SimTime},
       {"face_coverage", Signal::FaceCoverage},
-      {"mapped_fraction", Signal::MappedFraction}};
+      {"mapped_fraction", Signal::MappedFraction},
+      {"battery_left_pct", Signal::BatteryLeftPct},
+      {"state", Signal::State}};
   for (const auto& [name, s] : kSignals)
     if (name == id) return s;
   throw InputError(key + ": unknown signal '" + id + "'");
 }
 
+const std::vector<std::string>& stateNames() {
+  static const std::vector<std::string> kStates = {"Init", "Forward", "AfterInfoGatherForward", "PreInspection",
+                                                   "Inspection", "Backward", "AfterInfoGatherBackward", "Stop",
+                                                   "Takeoff", "GoTo", "Hold", "Land", "Landed", "Autonomy",
+                                                   "Yaw", "LookAround", "Wait"};
+  return kStates;
+}
+
 void readPredicate(lua_State* L, int index, const std::string& key, ExpectDef& e) {
   TableReader p(L, index, key);
+  if (p.has("check")) {  // a user function
+    e.kind = ExpectDef::Kind::UserCheck;
+    e.check = p.integer("check", -1);
+    if (e.name.empty()) e.name = p.string("name", "");
+    p.finish({"name"});
+    return;
+  }
   e.signal = signalFromId(p.string("signal", ""), key);
   const std::string op = p.string("op", "<");
   e.op = op == "<" ? CompareOp::Less : op == "<=" ? CompareOp::LessEq : op == ">" ? CompareOp::Greater : CompareOp::GreaterEq;
@@ -667,6 +771,8 @@ void readPredicate(lua_State* L, int index, const std::string& key, ExpectDef& e
   e.target = p.string("arg", "");
   if (e.name.empty()) e.name = p.string("name", "");
   p.finish({"name"});
+  if (e.signal == Signal::State && std::find(stateNames().begin(), stateNames().end(), e.target) == stateNames().end())
+    throw InputError(key + ": state \"" + e.target + "\": no such state" + didYouMean(e.target, stateNames()));
 }
 
 int lExpect(lua_State* L, Loader& ld) {
@@ -698,9 +804,7 @@ int lExpect(lua_State* L, Loader& ld) {
       e.name = lua_tostring(L, -1);
       lua_pop(L, 1);
       lua_getfield(L, -1, "states");
-      static const std::vector<std::string> kStates = {"Init", "Forward", "AfterInfoGatherForward", "PreInspection",
-                                                       "Inspection", "Backward", "AfterInfoGatherBackward", "Stop",
-                                                       "Takeoff", "GoTo", "Hold", "Land", "Landed", "Autonomy"};
+      const std::vector<std::string>& kStates = stateNames();
       const lua_Integer m = luaL_len(L, -1);
       for (lua_Integer j = 1; j <= m; ++j) {
         lua_rawgeti(L, -1, j);
@@ -714,10 +818,14 @@ int lExpect(lua_State* L, Loader& ld) {
     } else if (kind == "predicate") {
       e.temporal = Temporal::AtEnd;
       readPredicate(L, -1, key, e);
-    } else if (kind == "always" || kind == "eventually") {
-      e.temporal = kind == "always" ? Temporal::Always : Temporal::Eventually;
+    } else if (kind == "always" || kind == "eventually" || kind == "never" || kind == "within") {
+      e.temporal = kind == "always" ? Temporal::Always : kind == "eventually" ? Temporal::Eventually
+                 : kind == "never" ? Temporal::Never : Temporal::Within;
       lua_getfield(L, -1, "name");
       e.name = lua_tostring(L, -1);
+      lua_pop(L, 1);
+      lua_getfield(L, -1, "seconds");
+      e.within_s = lua_tonumber(L, -1);
       lua_pop(L, 1);
       lua_getfield(L, -1, "pred");
       readPredicate(L, -1, key + ".pred", e);
@@ -726,8 +834,9 @@ int lExpect(lua_State* L, Loader& ld) {
         throw InputError(where + ": " + key + ": " + e.name + ": the map is judged at the end of the run; write " +
                          "the comparison without " + kind + "()");
     } else {
-      throw InputError(key + ": expected an expectation such as no_collision(), max_drift(\"x\"):below(0.05) or "
-                             "always(separation_to_people():above(1.0)), got " + luaTypeAndValue(L, -1));
+      throw InputError(key + ": expected an expectation such as no_collision(), max_drift(\"x\"):below(0.05), "
+                             "always(separation_to_people():above(1.0)) or check(name, function), got " +
+                       luaTypeAndValue(L, -1));
     }
     ld.def.expects.push_back(e);
     lua_pop(L, 1);
@@ -735,50 +844,174 @@ int lExpect(lua_State* L, Loader& ld) {
   return 0;
 }
 
+std::string matrixValue(lua_State* L, int index, const std::string& key) {
+  if (lua_type(L, index) == LUA_TNUMBER) return formatNumber(lua_tonumber(L, index));
+  if (lua_type(L, index) == LUA_TSTRING) return lua_tostring(L, index);
+  if (lua_type(L, index) == LUA_TBOOLEAN) return lua_toboolean(L, index) ? "true" : "false";
+  throw InputError(key + ": expected a number, string or boolean, got " + luaTypeAndValue(L, index));
+}
+
 int lMatrix(lua_State* L, Loader& ld) {
+  if (!ld.def.matrix.empty()) throw InputError("matrix { } given twice");
   TableReader t(L, 1, "matrix");
   lua_pushnil(L);
   while (lua_next(L, 1) != 0) {
     if (lua_type(L, -2) != LUA_TSTRING) throw InputError("matrix: axes are named, e.g. matrix { wind = {0, 2.3} }");
     const std::string axis = lua_tostring(L, -2);
+    if (axis == "exclude") {
+      lua_pop(L, 1);
+      continue;
+    }
     if (!lua_istable(L, -1)) throw InputError("matrix." + axis + ": expected a list of values");
     std::vector<std::string> values;
     const lua_Integer n = luaL_len(L, -1);
     for (lua_Integer i = 1; i <= n; ++i) {
       lua_rawgeti(L, -1, i);
-      if (lua_type(L, -1) == LUA_TNUMBER) values.push_back(formatNumber(lua_tonumber(L, -1)));
-      else if (lua_type(L, -1) == LUA_TSTRING || lua_type(L, -1) == LUA_TBOOLEAN) values.push_back(luaL_tolstring(L, -1, nullptr)), lua_pop(L, 1);
-      else throw InputError("matrix." + axis + "[" + std::to_string(i) + "]: expected a number, string or boolean");
+      const std::string v = matrixValue(L, -1, "matrix." + axis + "[" + std::to_string(i) + "]");
+      if (std::find(values.begin(), values.end(), v) != values.end())
+        throw InputError("matrix." + axis + "[" + std::to_string(i) + "]: " + v + " is listed twice");
+      values.push_back(v);
       lua_pop(L, 1);
     }
     if (values.empty()) throw InputError("matrix." + axis + ": needs at least one value");
     ld.def.matrix[axis] = values;
     lua_pop(L, 1);
   }
+  if (ld.def.matrix.empty()) throw InputError("matrix { }: needs at least one axis, e.g. matrix { wind = {0, 2.3} }");
+  if (lua_getfield(L, 1, "exclude") != LUA_TNIL) {
+    if (!lua_istable(L, -1)) throw InputError("matrix.exclude: expected a list of combinations, e.g. {{wind = 0, fan = \"off\"}}");
+    const lua_Integer n = luaL_len(L, -1);
+    for (lua_Integer i = 1; i <= n; ++i) {
+      const std::string key = "matrix.exclude[" + std::to_string(i) + "]";
+      lua_rawgeti(L, -1, i);
+      if (!lua_istable(L, -1)) throw InputError(key + ": expected a table of axis = value");
+      std::map<std::string, std::string> combo;
+      lua_pushnil(L);
+      while (lua_next(L, -2) != 0) {
+        if (lua_type(L, -2) != LUA_TSTRING) throw InputError(key + ": expected axis = value pairs");
+        const std::string axis = lua_tostring(L, -2);
+        std::vector<std::string> axes;
+        for (const auto& kv : ld.def.matrix) axes.push_back(kv.first);
+        const auto it = ld.def.matrix.find(axis);
+        if (it == ld.def.matrix.end()) throw InputError(key + ": no axis '" + axis + "'" + didYouMean(axis, axes));
+        const std::string v = matrixValue(L, -1, key + "." + axis);
+        if (std::find(it->second.begin(), it->second.end(), v) == it->second.end())
+          throw InputError(key + "." + axis + ": " + v + " is not one of the axis' values");
+        combo[axis] = v;
+        lua_pop(L, 1);
+      }
+      if (combo.empty()) throw InputError(key + ": an empty combination would exclude everything");
+      ld.def.matrix_exclude.push_back(combo);
+      lua_pop(L, 1);
+    }
+  }
+  lua_pop(L, 1);
   return 0;
 }
 
 template <int (*F)(lua_State*, Loader&)>
 int bound(lua_State* L) {
-  return guardedCall(L, [](lua_State* s) { return F(s, loaderOf(s)); });
+  ScriptState& st = stateOf(L);
+  return guardedCall(L, [&st](lua_State* s) {
+    if (st.loader == nullptr)
+      throw InputError("this function builds the scenario while it loads; it cannot be called from a mission function");
+    return F(s, *st.loader);
+  });
 }
 
-}  // namespace
-
-std::string assetsDir() {
-  if (const char* env = std::getenv("ADIT_ASSETS"); env != nullptr && *env != '\0') return env;
-  return ADIT_SOURCE_DIR "/assets";
+// __adit_reject(reason): a require(condition, reason) failed; the loader redraws.
+int lReject(lua_State* L) {
+  ScriptState& st = stateOf(L);
+  const char* reason = luaL_checkstring(L, 1);
+  if (st.loader == nullptr) return luaL_error(L, "require(condition, reason) is checked while the scenario loads");
+  st.rejected = true;
+  st.reject_reason = reason;
+  luaWhereUser(L);
+  st.reject_where = lua_tostring(L, -1);
+  lua_pop(L, 1);
+  if (st.reject_where.size() >= 2) st.reject_where.resize(st.reject_where.size() - 2);
+  return luaL_error(L, "sample rejected: %s", reason);
 }
 
-ScenarioDef loadScenario(const std::string& path, const Overrides& overrides, std::uint64_t seed) {
-  if (!fs::is_regular_file(path)) throw InputError(path + ": no such scenario file");
+// __adit_module(name): require("name") of a Lua module next to the scenario or in assets/.
+int lModule(lua_State* L) {
+  ScriptState& st = stateOf(L);
+  return guardedCall(L, [&st](lua_State* s) {
+    const std::string name = luaL_checkstring(s, 1);
+    if (st.loader == nullptr) throw InputError("require(\"" + name + "\"): modules are loaded while the scenario loads");
+    bool ok = !name.empty() && name.front() != '.' && name.back() != '.';
+    for (char c : name) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' || c == '-');
+    if (!ok || name.find("..") != std::string::npos)
+      throw InputError("require(\"" + name + "\"): a module name has letters, digits, '_', '-' and dots between "
+                       "folders (no paths)");
+    std::string rel = name;
+    std::replace(rel.begin(), rel.end(), '.', '/');
+    rel += ".lua";
+    lua_getfield(s, LUA_REGISTRYINDEX, "adit.modules");
+    if (lua_getfield(s, -1, name.c_str()) != LUA_TNIL) return 1;  // loaded before: the same value
+    lua_pop(s, 1);
+    const fs::path here = st.loader->dir / rel, shared = fs::path(assetsDir()) / rel;
+    const fs::path file = fs::is_regular_file(here) ? here : shared;
+    if (!fs::is_regular_file(file))
+      throw InputError("require(\"" + name + "\"): no module " + here.string() + " (next to the scenario) or " +
+                       shared.string() + " (assets)");
+    lua_pushboolean(s, 1);  // a module that requires itself sees true, not a loop
+    lua_setfield(s, -2, name.c_str());
+    if (luaL_loadfilex(s, file.string().c_str(), "t") != LUA_OK) throw InputError(lua_tostring(s, -1));
+    lua_call(s, 0, 1);
+    if (lua_isnil(s, -1)) {
+      lua_pop(s, 1);
+      lua_pushboolean(s, 1);
+    }
+    lua_pushvalue(s, -1);
+    lua_setfield(s, -3, name.c_str());
+    return 1;
+  });
+}
+
+int lDidYouMean(lua_State* L) {
+  const std::string word = luaL_checkstring(L, 1);
+  std::vector<std::string> list;
+  if (lua_istable(L, 2))
+    for (lua_Integer i = 1; i <= luaL_len(L, 2); ++i) {
+      lua_rawgeti(L, 2, i);
+      if (lua_type(L, -1) == LUA_TSTRING) list.emplace_back(lua_tostring(L, -1));
+      lua_pop(L, 1);
+    }
+  lua_pushstring(L, didYouMean(word, list).c_str());
+  return 1;
+}
+
+void setNameSet(lua_State* L, const char* field, const std::vector<std::string>& names) {
+  lua_newtable(L);
+  for (const auto& n : names) {
+    lua_pushboolean(L, 1);
+    lua_setfield(L, -2, n.c_str());
+  }
+  lua_setfield(L, -2, field);
+}
+
+struct Draw {
+  std::unique_ptr<ScriptState> st;
+  ScenarioDef def;
+};
+
+// One load of the scenario file with the samples of draw `draw`. A failed require() leaves
+// st->rejected set and def empty.
+Draw loadOnce(const std::string& path, const Overrides& overrides, std::uint64_t seed, int draw, const LuaBudget& budget,
+              int* max_draws) {
   Loader ld;
   ld.def.file = path;
   ld.def.name = fs::path(path).stem().string();
   ld.overrides = overrides;
   ld.dir = fs::path(path).parent_path();
-  LuaPtr state = newSandboxedState();
-  lua_State* L = state.get();
+  auto st = std::make_unique<ScriptState>();
+  st->file = path;
+  st->budget = budget;
+  st->loader = &ld;
+  ld.st = st.get();
+  st->L = newSandboxedState(budget);
+  lua_State* L = st->L.get();
   if (luaL_loadbufferx(L, kPrelude, std::strlen(kPrelude), "=adit", "t") != LUA_OK || lua_pcall(L, 0, 0, 0) != LUA_OK)
     throw std::logic_error(std::string("scenario prelude: ") + lua_tostring(L, -1));
   static const luaL_Reg api[] = {{"scenario", bound<lScenario>}, {"param", bound<lParam>},
@@ -789,43 +1022,62 @@ ScenarioDef loadScenario(const std::string& path, const Overrides& overrides, st
                                  {"mission", bound<lMission>},   {"expect", bound<lExpect>},
                                  {"matrix", bound<lMatrix>},     {"sensors", bound<lSensors>},
                                  {"mapping", bound<lMapping>},   {"planner", bound<lPlanner>},
+                                 {"__adit_step", lStep},         {"__adit_reject", lReject},
+                                 {"__adit_module", lModule},     {"__adit_did_you_mean", lDidYouMean},
                                  {nullptr, nullptr}};
   lua_pushglobaltable(L);
-  lua_pushlightuserdata(L, &ld);
+  lua_pushlightuserdata(L, st.get());
   luaL_setfuncs(L, api, 1);
   lua_pop(L, 1);
+  lua_newtable(L);
+  lua_setfield(L, LUA_REGISTRYINDEX, "adit.modules");
+  lua_newtable(L);  // filled in once the world is known
+  lua_setglobal(L, "__adit_names");
   // math.random draws from a fixed seed so a scenario file always builds the same world;
-  // sampled distributions take the run's seed (scripting issue).
+  // distributions draw from the run's seed (and the draw), apart from the world's streams.
   luaL_dostring(L, "math.randomseed(0)");
-  // Distributions draw from the run's seed, apart from the world's streams.
-  Sampler sampler{seed ^ 0x5343454e4152494full, &ld.def.parameters};
-  installSampler(L, &sampler);
+  st->sampler = Sampler{seed ^ 0x5343454e4152494full ^ (static_cast<std::uint64_t>(draw) * 0x9e3779b97f4a7c15ull),
+                        &ld.def.parameters};
+  installSampler(L, &st->sampler);
+  ld.keys.values = &ld.overrides;
+  installOverrides(L, &ld.keys);
   lockGlobalReads(L);  // a misspelt function or variable is an error with a suggestion
 
   if (luaL_loadfilex(L, path.c_str(), "t") != LUA_OK) throw InputError(lua_tostring(L, -1));
-  if (lua_pcall(L, 0, 0, 0) != LUA_OK) {
-    if (memoryBudgetExceeded(L))
-      throw InputError(path + ": memory budget exceeded (" + std::to_string(LuaBudget{}.max_memory_bytes >> 20) +
-                       " MiB) while loading the scenario");
-    const char* msg = lua_tostring(L, -1);
-    throw InputError(msg != nullptr ? msg : path + ": error object is not a string");
+  budgetEnter(L);
+  const int rc = lua_pcall(L, 0, 0, 0);
+  budgetLeave(L);
+  *max_draws = ld.max_draws;
+  if (st->rejected) return Draw{std::move(st), {}};  // even if the scenario caught the error
+  if (rc != LUA_OK) {
+    const std::string msg = luaFailure(L, -1);
+    throw InputError(memoryBudgetExceeded(L) ? path + ": " + msg + " while loading the scenario" : msg);
   }
   for (const auto& [k, v] : overrides) {
-    if (!ld.declared_params.count(k)) {
-      std::vector<std::string> names(ld.declared_params.begin(), ld.declared_params.end());
-      std::string list;
-      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-      throw InputError(path + ": --set " + k + "=" + v + ": the scenario has no parameter '" + k + "'" +
-                       didYouMean(k, names) + (list.empty() ? "; it declares none" : "; its parameters: " + list));
-    }
+    if (ld.declared_params.count(k) || ld.keys.used(k)) continue;
+    std::vector<std::string> names(ld.declared_params.begin(), ld.declared_params.end());
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    for (const auto& n : ld.keys.paths) names.push_back(n);
+    throw InputError(path + ": --set " + k + "=" + v + ": the scenario has no parameter or key '" + k + "'" +
+                     didYouMean(k, names) + (list.empty() ? "; it declares no param()" : "; its parameters: " + list) +
+                     " (any key it sets can be overridden by its path, e.g. tunnel.profile.width)");
   }
+  for (const auto& [axis, values] : ld.def.matrix) {
+    if (ld.declared_params.count(axis) || ld.keys.paths.count(axis)) continue;
+    std::vector<std::string> names(ld.declared_params.begin(), ld.declared_params.end());
+    throw InputError(path + ": matrix." + axis + ": the scenario has no parameter or key '" + axis + "' for this axis" +
+                     didYouMean(axis, names) + " (declare it with param(\"" + axis + "\", default))");
+  }
+  for (const auto& [k, v] : ld.keys.applied) ld.def.parameters.emplace_back(k, v);
   if (!ld.have_drone) throw InputError(path + ": no drone { vehicle = ..., start = {...} } in the scenario");
   const std::string meshes = assetsDir() + "/meshes/";
   ld.def.world.appearance = {meshes + "person.obj", meshes + "forklift.obj", meshes + "drone.obj", meshes + "fan.obj"};
   if (!ld.have_mission) throw InputError(path + ": no mission { ... } in the scenario");
+  ld.def.mission = st->steps;
   for (const MissionStepDef& m : ld.def.mission)
     if (m.kind == StepKind::Autonomy && !ld.def.sensors.depth.enabled)
-      throw InputError(path + ": mission step autonomy \"" + m.behaviour +
+      throw InputError(m.where + ": autonomy \"" + m.behaviour +
                        "\" maps with the depth camera, which sensors { depth = { enabled = false } } turns off");
   for (const ExpectDef& e : ld.def.expects) {
     if (e.signal != Signal::MappedFraction || e.kind != ExpectDef::Kind::Predicate) continue;
@@ -846,7 +1098,62 @@ ScenarioDef loadScenario(const std::string& path, const Overrides& overrides, st
   done.name = "mission_completed";
   done.where = path;
   ld.def.expects.push_back(done);
-  return std::move(ld.def);
+  // The world's names, for start(), stop(), fan_on() while the mission runs.
+  std::vector<std::string> actors, fans;
+  for (const PersonDef& p : ld.def.world.persons) actors.push_back(p.name);
+  for (const ForkliftDef& f : ld.def.world.forklifts) actors.push_back(f.name);
+  for (const FanDef& f : ld.def.world.fans) fans.push_back(f.name);
+  lua_getglobal(L, "__adit_names");
+  setNameSet(L, "actors", actors);
+  setNameSet(L, "fans", fans);
+  lua_pop(L, 1);
+  lockGlobalWrites(L);
+  st->loader = nullptr;
+  st->sampler.record = nullptr;  // steps made during the run sample but are not parameters
+  installOverrides(L, nullptr);
+  return Draw{std::move(st), std::move(ld.def)};
+}
+
+}  // namespace
+
+std::string assetsDir() {
+  if (const char* env = std::getenv("ADIT_ASSETS"); env != nullptr && *env != '\0') return env;
+  return ADIT_SOURCE_DIR "/assets";
+}
+
+ScenarioDef loadScenario(const std::string& path, const Overrides& overrides, std::uint64_t seed) {
+  return loadScenario(path, overrides, seed, LuaBudget{});
+}
+
+ScenarioDef loadScenario(const std::string& path, const Overrides& overrides, std::uint64_t seed,
+                         const LuaBudget& budget) {
+  if (!fs::is_regular_file(path)) throw InputError(path + ": no such scenario file");
+  // require(condition, reason) rejects a draw of the sampled values; redraw within the budget.
+  std::map<std::string, int> rejected;  // "where: reason" -> draws it rejected
+  int max_draws = 1000;
+  for (int draw = 0;; ++draw) {
+    Draw d = loadOnce(path, overrides, seed, draw, budget, &max_draws);
+    if (!d.st->rejected) {
+      d.def.draws = draw + 1;
+      auto reload = [path, overrides, seed, draw, budget]() {
+        int unused = 0;
+        return loadOnce(path, overrides, seed, draw, budget, &unused).st;
+      };
+      d.def.script = std::make_shared<ScenarioScript>(std::move(d.st), reload);
+      return std::move(d.def);
+    }
+    ++rejected[d.st->reject_where + ": require(..., \"" + d.st->reject_reason + "\")"];
+    if (draw + 1 >= max_draws) {
+      auto worst = std::max_element(rejected.begin(), rejected.end(),
+                                    [](const auto& a, const auto& b) { return a.second < b.second; });
+      std::string msg = worst->first + " rejected " + std::to_string(worst->second) + " of " +
+                        std::to_string(draw + 1) + " draws of the sampled values";
+      if (rejected.size() > 1) msg += " (other requirements rejected the rest)";
+      msg += "; no draw satisfied every require() within the budget (scenario { max_draws = " +
+             std::to_string(max_draws) + " }): widen the distributions or relax the requirement";
+      throw InputError(msg);
+    }
+  }
 }
 
 }  // namespace adit

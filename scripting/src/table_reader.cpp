@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "engine/errors.hpp"
 #include "scripting/distributions.hpp"
@@ -63,6 +64,38 @@ std::string formatNumber(double v) {
   return buf;
 }
 
+namespace {
+const char kOverridesKey = 0;
+
+double parseNumber(const std::string& path, const std::string& v) {
+  char* end = nullptr;
+  const double d = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0' || !std::isfinite(d)) throw InputError("--set " + path + "=" + v + ": expected a number");
+  return d;
+}
+}  // namespace
+
+void installOverrides(lua_State* L, KeyOverrides* k) {
+  lua_pushlightuserdata(L, k);
+  lua_rawsetp(L, LUA_REGISTRYINDEX, &kOverridesKey);
+}
+
+const std::string* TableReader::override(const char* key) {
+  lua_rawgetp(L_, LUA_REGISTRYINDEX, &kOverridesKey);
+  auto* k = static_cast<KeyOverrides*>(lua_touserdata(L_, -1));
+  lua_pop(L_, 1);
+  if (k == nullptr || k->values == nullptr) return nullptr;
+  const std::string path = keyPath(key);
+  k->paths.insert(path);
+  for (const auto& [name, value] : *k->values) {
+    if (name != path) continue;
+    known_.insert(key);
+    if (!k->used(path)) k->applied.emplace_back(path, value);
+    return &value;
+  }
+  return nullptr;
+}
+
 TableReader::TableReader(lua_State* L, int index, std::string path)
     : L_(L), index_(lua_absindex(L, index)), path_(std::move(path)) {
   if (!lua_istable(L_, index_)) throw InputError(path_ + ": expected a table, got " + luaTypeAndValue(L_, index_));
@@ -100,6 +133,7 @@ bool TableReader::has(const char* key) {
 }
 
 double TableReader::number(const char* key, double fallback) {
+  if (const std::string* o = override(key)) return parseNumber(keyPath(key), *o);
   const int t = push(key);
   if (t == LUA_TNIL) {
     lua_pop(L_, 1);
@@ -114,6 +148,7 @@ double TableReader::number(const char* key, double fallback) {
 }
 
 double TableReader::number(const char* key) {
+  if (const std::string* o = override(key)) return parseNumber(keyPath(key), *o);
   if (!has(key)) missing(key, "a number");
   return number(key, 0.0);
 }
@@ -131,6 +166,10 @@ int TableReader::integer(const char* key, int fallback) {
 }
 
 bool TableReader::boolean(const char* key, bool fallback) {
+  if (const std::string* o = override(key)) {
+    if (*o != "true" && *o != "false") throw InputError("--set " + keyPath(key) + "=" + *o + ": expected true or false");
+    return *o == "true";
+  }
   const int t = push(key);
   if (t == LUA_TNIL) {
     lua_pop(L_, 1);
@@ -143,6 +182,7 @@ bool TableReader::boolean(const char* key, bool fallback) {
 }
 
 std::string TableReader::string(const char* key, const std::string& fallback) {
+  if (const std::string* o = override(key)) return *o;
   const int t = push(key);
   if (t == LUA_TNIL) {
     lua_pop(L_, 1);
@@ -178,6 +218,18 @@ Eigen::Vector3d readVec3(lua_State* L, int index, const std::string& path, bool 
 }
 
 Eigen::Vector3d TableReader::vec3(const char* key, const Eigen::Vector3d& fallback, bool allow_2d) {
+  if (const std::string* o = override(key)) {  // "x,y,z" (or "x,y")
+    std::vector<double> xs;
+    std::size_t at = 0;
+    while (at <= o->size()) {
+      const std::size_t comma = std::min(o->find(',', at), o->size());
+      xs.push_back(parseNumber(keyPath(key), o->substr(at, comma - at)));
+      at = comma + 1;
+    }
+    if (xs.size() != 3 && !(allow_2d && xs.size() == 2))
+      throw InputError("--set " + keyPath(key) + "=" + *o + ": expected x,y,z");
+    return Eigen::Vector3d(xs[0], xs[1], xs.size() == 3 ? xs[2] : 0.0);
+  }
   if (push(key) == LUA_TNIL) {
     lua_pop(L_, 1);
     return fallback;
@@ -188,6 +240,7 @@ Eigen::Vector3d TableReader::vec3(const char* key, const Eigen::Vector3d& fallba
 }
 
 Eigen::Vector3d TableReader::vec3(const char* key, bool allow_2d) {
+  if (override(key) != nullptr) return vec3(key, Eigen::Vector3d::Zero(), allow_2d);
   if (!has(key)) missing(key, "a vector");
   return vec3(key, Eigen::Vector3d::Zero(), allow_2d);
 }

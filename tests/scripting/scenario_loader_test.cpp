@@ -78,7 +78,7 @@ TEST(ScenarioLoader, ParametersTakeDefaultsOrOverridesAndAreRecorded) {
 TEST(ScenarioLoader, UnknownOverrideIsRefusedWithASuggestion) {
   const std::string body = std::string("param('wind', 2.3)\n") + kMinimal;
   const std::string e = loadError("u.lua", body, {{"wnd", "1"}});
-  EXPECT_NE(e.find("no parameter 'wnd' (did you mean 'wind'?)"), std::string::npos) << e;
+  EXPECT_NE(e.find("no parameter or key 'wnd' (did you mean 'wind'?)"), std::string::npos) << e;
   EXPECT_NE(loadError("u2.lua", body, {{"wind", "fast"}}).find("expected a number"), std::string::npos);
 }
 
@@ -126,11 +126,16 @@ TEST(ScenarioLoader, MissingDroneOrMissionIsReported) {
 }
 
 TEST(ScenarioLoader, SandboxHasNoIoOsOrLoaders) {
-  for (const char* g : {"io", "os", "package", "debug", "dofile", "loadfile", "load", "require"}) {
+  for (const char* g : {"io", "os", "package", "debug", "dofile", "loadfile", "load", "rawset", "rawget"}) {
     const std::string e = loadError(std::string("sb_") + g + ".lua", std::string("local x = ") + g + ".x\n");
     EXPECT_NE(e.find(std::string("sb_") + g + ".lua:1: unknown name '" + g + "'"), std::string::npos) << g << ": " << e;
   }
   EXPECT_NE(loadError("dump.lua", "string.dump(print)\n").find("nil"), std::string::npos);
+  // require() only finds Lua modules next to the scenario or in assets/, never the system's
+  EXPECT_NE(loadError("req_os.lua", "local m = require('os')\n").find("no module"), std::string::npos);
+  EXPECT_NE(loadError("req_up.lua", "local m = require('../etc/passwd')\n").find("no paths"), std::string::npos);
+  // the global table's lock cannot be taken off
+  EXPECT_NE(loadError("meta.lua", "setmetatable(_G, nil)\n").find("protected metatable"), std::string::npos);
 }
 
 TEST(ScenarioLoader, EndlessLoopHitsTheInstructionBudget) {
@@ -263,7 +268,7 @@ prop { name = "panel", at = {3, 0, 0}, size = {2, 0.05, 2}, material = "steel" }
 
   auto err = [&](const std::string& name, const std::string& tail) { return loadError(name, std::string(head) + tail); };
   std::string e = err("behaviour.lua", "mission { autonomy \"tunnel_inspektion\" }\n");
-  EXPECT_NE(e.find("behaviour.lua:4: mission[1]: autonomy \"tunnel_inspektion\": unknown behaviour (did you mean "
+  EXPECT_NE(e.find("behaviour.lua:4: autonomy \"tunnel_inspektion\": unknown behaviour (did you mean "
                    "'tunnel_inspection'?)"), std::string::npos) << e;
   e = err("state.lua", "mission { autonomy \"tunnel_inspection\" }\nexpect { states_in_order { \"Inspektion\" } }\n");
   EXPECT_NE(e.find("state.lua:5: expect[1].states[1]: unknown state 'Inspektion' (did you mean 'Inspection'?)"),

@@ -1,6 +1,7 @@
 #pragma once
 // Ground-truth monitors: metrics of the run and the scenario's expectations. The autonomy
 // never sees any of this.
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -33,7 +34,8 @@ struct RunMetrics {
 
 class Monitors {
  public:
-  explicit Monitors(const ScenarioDef& def);
+  // view: the ground truth user checks see (needed when the scenario has any).
+  explicit Monitors(const ScenarioDef& def, std::function<ScriptView()> view = {});
   void update(const World& world, const MissionExecutor& mission);
   // completed: the mission ran to its end.
   std::vector<ExpectationResult> finish(const World& world, const MissionExecutor& mission, bool completed);
@@ -44,6 +46,16 @@ class Monitors {
  private:
   double signal(Signal s, const World& w) const;
   double signal(const ExpectDef& e, const World& w) const;
+  struct Eval {
+    bool ok = false;
+    double v = 0.0;
+    std::string actual;  // user checks: what the function gave
+  };
+  Eval evaluate(std::size_t i, const World& w, const MissionExecutor& m);
+  std::function<ScriptView()> view_;
+  double next_check_s_ = 0.0;           // user checks run every kScriptPollPeriod_s
+  std::size_t states_seen_ = 0;         // mission states already looked at by state "Name"
+  std::vector<std::string> new_states_; // entered since the last update
   const ScenarioDef& def_;
   RunMetrics m_;
   Eigen::Vector3d drift_ = Eigen::Vector3d::Zero();
@@ -52,6 +64,7 @@ class Monitors {
   std::vector<int> state_;      // per expectation: 0 undecided, 1 decided pass, -1 decided fail
   std::vector<double> witness_;  // value at the deciding moment (or worst so far)
   std::vector<double> when_;
+  std::vector<std::string> actual_;  // user checks: actual at the deciding moment
 };
 
 }  // namespace adit

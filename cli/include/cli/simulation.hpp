@@ -54,6 +54,7 @@ struct PlannerReport {
 struct RunResult {
   std::string verdict;     // "pass" | "fail" | "error"
   std::string end_reason;
+  bool input_error = false;  // the scenario's own code failed mid-run (exit 2): end_reason says where
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
   std::uint64_t state_hash = 0;

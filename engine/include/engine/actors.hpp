@@ -14,6 +14,21 @@ struct PathDef {
   double speed_mps = 1.2;
   PathMode mode = PathMode::Loop;
   double start_delay_s = 0.0;
+  bool wait_for_start = false;  // stands at its first point until a scenario event starts it
+};
+
+// An actor's own clock: its path time runs only while it is started. Scenario events start
+// and stop it; a path is a pure function of this time.
+struct ActorClock {
+  bool running = true;
+  double tau0_s = 0.0, t_resume_s = 0.0;
+  double at(double t_s) const { return running ? tau0_s + (t_s - t_resume_s) : tau0_s; }
+  void start(double t_s) {
+    if (!running) running = true, t_resume_s = t_s;
+  }
+  void stop(double t_s) {
+    if (running) tau0_s = at(t_s), running = false;
+  }
 };
 
 struct PersonDef {

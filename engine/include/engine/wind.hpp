@@ -2,6 +2,7 @@
 // Ventilation fans as axisymmetric round jets plus seeded turbulence. The air velocity at a
 // point is the sum over all fans.
 #include <Eigen/Core>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,9 @@ class WindField {
   void step(double t_s, double dt);  // advances the turbulence
   Eigen::Vector3d airVelocity(const Eigen::Vector3d& p_W) const;
   const std::vector<FanDef>& fans() const { return fans_; }
+  // Scenario events: switch fan i on or off from time t, or change its speed.
+  void switchFan(std::size_t i, bool on, double t_s) { fans_[i].on_at_s = on ? t_s : std::numeric_limits<double>::infinity(); }
+  void setFanSpeed(std::size_t i, double speed_mps) { fans_[i].speed_mps = speed_mps; }
 
  private:
   std::vector<FanDef> fans_;

@@ -71,6 +71,13 @@ class World {
   ActorPose forkliftPose(std::size_t i) const;
   double separationToPeople() const;  // drone centre to the nearest person's capsule surface
 
+  // Scenario events (from the mission script; the autonomy never calls these). A started
+  // actor's path clock runs, a stopped one stands where it is. False: no such name.
+  bool startActor(const std::string& name);
+  bool stopActor(const std::string& name);
+  // on: switch on (true) or off (false) now; speed_mps: new centreline speed (NaN: keep).
+  bool setFan(const std::string& name, bool on, double speed_mps);
+
   std::uint64_t stateHash() const;
 
  private:

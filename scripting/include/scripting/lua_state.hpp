@@ -7,14 +7,10 @@
 #include <string>
 
 #include "engine/errors.hpp"
+#include "scripting/budget.hpp"
 
 namespace adit {
 
-struct LuaBudget {
-  std::uint64_t max_instructions = 200'000'000;
-  std::size_t max_memory_bytes = 256u << 20;  // 256 MiB
-  double max_wall_s = 10.0;                   // loading a scenario never takes longer
-};
 
 // Only the safe standard library: base (without dofile, loadfile, load, require),
 // string (without dump), table, math, utf8. Instruction, memory and wall-clock budgets end
@@ -32,7 +28,20 @@ void lockGlobalReads(lua_State* L);
 // True once an allocation was refused for the memory budget.
 bool memoryBudgetExceeded(lua_State* L);
 
-// Runs body(L); an exception it throws becomes a Lua error prefixed with the caller's
+// The wall-clock budget counts only time inside Lua: call enter before handing control to
+// Lua and leave after. resetBudget starts a new phase (the run after the load).
+void budgetEnter(lua_State* L);
+void budgetLeave(lua_State* L);
+void resetBudget(lua_State* L, const LuaBudget& budget);
+// From now on assigning a global that does not exist is an error naming it.
+void lockGlobalWrites(lua_State* L);
+// The message for a failed pcall/resume: the memory budget's own words when it was that.
+std::string luaFailure(lua_State* L, int index);
+
+// Pushes "file:line: " of the innermost frame in the user's files (the prelude skipped).
+void luaWhereUser(lua_State* L);
+
+// Runs body(L); an exception it throws becomes a Lua error prefixed with the user's
 // file:line. Lua's own errors pass through untouched (this Lua is built as C++).
 template <class F>
 int guardedCall(lua_State* L, F&& body) {
@@ -44,7 +53,7 @@ int guardedCall(lua_State* L, F&& body) {
   } catch (const std::exception& e) {
     msg = std::string("internal error: ") + e.what();
   }
-  luaL_where(L, 1);
+  luaWhereUser(L);
   lua_pushstring(L, msg.c_str());
   lua_concat(L, 2);
   return lua_error(L);

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,7 +17,7 @@
 
 namespace adit {
 
-enum class StepKind { Takeoff, GoTo, Hold, Land, Autonomy };
+enum class StepKind { Takeoff, GoTo, Hold, Land, Autonomy, Yaw, LookAround };
 
 struct MissionStepDef {
   StepKind kind = StepKind::Hold;
@@ -27,19 +28,23 @@ struct MissionStepDef {
   double yaw_deg = std::numeric_limits<double>::quiet_NaN();  // NaN: keep the current heading
   double tolerance_m = 0.05;                      // goto/takeoff: arrival radius
   std::string behaviour;                          // autonomy: "tunnel_inspection"
+  double yaw_rate_dps = 30.0;                     // yaw, look_around
+  std::string where;                              // file:line where the step was made
 };
 
 enum class Signal {
   MaxDriftX, MaxDriftY, MaxDriftZ, MaxDriftXY,  // from the hold point, over all holds
   Collisions, SeparationToPeople, DistanceFromStart, BatteryUsedPct, Altitude, Speed, SimTime,
   FaceCoverage,   // fraction of the dead-end face seen by the depth camera from within 3 m
-  MappedFraction  // fraction of a named prop's surface occupied in the final onboard map
+  MappedFraction, // fraction of a named prop's surface occupied in the final onboard map
+  BatteryLeftPct, // state of charge, percent
+  State           // 1 while the mission (or planner) is in the named state, else 0
 };
 enum class CompareOp { Less, LessEq, Greater, GreaterEq };
-enum class Temporal { AtEnd, Always, Eventually };
+enum class Temporal { AtEnd, Always, Eventually, Never, Within };
 
 struct ExpectDef {
-  enum class Kind { NoCollision, Predicate, ReturnedToStart, MissionCompleted, StatesInOrder };
+  enum class Kind { NoCollision, Predicate, ReturnedToStart, MissionCompleted, StatesInOrder, UserCheck };
   Kind kind = Kind::Predicate;
   std::string name;     // as written, for the report
   std::string where;    // file:line of the expect block
@@ -50,7 +55,11 @@ struct ExpectDef {
   Temporal temporal = Temporal::AtEnd;
   double tolerance_m = 0.5;  // returned_to_start
   std::vector<std::string> states;  // states_in_order: entered in this order (others may come between)
+  double within_s = 0.0;            // within(t, ...): must hold by this sim time
+  int check = -1;                   // user check: index of the Lua function in the scenario's script
 };
+
+class ScenarioScript;  // the scenario's Lua state, kept for the mission's functions and user checks
 
 enum class ControllerState { Truth, Estimator };  // what the flight controller flies on
 
@@ -64,11 +73,16 @@ struct ScenarioDef {
   autonomy::MapperDef mapping;
   autonomy::PlannerDef planner;
   autonomy::TrackerDef tracker;
-  std::vector<MissionStepDef> mission;
+  std::vector<MissionStepDef> mission;  // every step the scenario made while loading
   std::vector<ExpectDef> expects;
   ControllerState controller_state = ControllerState::Truth;
   std::vector<std::pair<std::string, std::string>> parameters;  // every param() and --set of this run
   std::map<std::string, std::vector<std::string>> matrix;       // axes, for `adit matrix`
+  std::vector<std::map<std::string, std::string>> matrix_exclude;  // combinations left out
+  int draws = 1;  // how many samplings it took to satisfy the scenario's require()s
+  // The mission as the scenario wrote it (sequence, parallel, functions, events), run by the
+  // scenario's own Lua state; shared so copies of the definition run the same script.
+  std::shared_ptr<ScenarioScript> script;
 };
 
 using Overrides = std::vector<std::pair<std::string, std::string>>;
@@ -76,7 +90,9 @@ using Overrides = std::vector<std::pair<std::string, std::string>>;
 // Runs the scenario file in a fresh, sandboxed Lua state; distributions in it are sampled
 // from `seed`. Throws InputError whose message starts with file:line for anything wrong in
 // the scenario or the assets it names.
+struct LuaBudget;
 ScenarioDef loadScenario(const std::string& path, const Overrides& overrides = {}, std::uint64_t seed = 1);
+ScenarioDef loadScenario(const std::string& path, const Overrides& overrides, std::uint64_t seed, const LuaBudget& budget);
 
 // Where vehicles and meshes are looked up: $ADIT_ASSETS, else the source tree's assets/.
 std::string assetsDir();

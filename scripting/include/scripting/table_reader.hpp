@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 struct lua_State;
@@ -11,6 +12,21 @@ struct lua_State;
 namespace adit {
 
 std::string didYouMean(const std::string& word, const std::vector<std::string>& candidates);
+
+// --set key=value for any key a scenario sets, by its path (tunnel.profile.width,
+// person[2].speed, sensors.depth.noise): TableReader takes the override instead of the
+// scenario's value and records every path it reads, so unknown names can be refused.
+struct KeyOverrides {
+  const std::vector<std::pair<std::string, std::string>>* values = nullptr;
+  std::set<std::string> paths;                               // every key path read
+  std::vector<std::pair<std::string, std::string>> applied;  // overrides taken, in order
+  bool used(const std::string& path) const {
+    for (const auto& kv : applied)
+      if (kv.first == path) return true;
+    return false;
+  }
+};
+void installOverrides(lua_State* L, KeyOverrides* k);  // nullptr: none from now on
 
 class TableReader {
  public:
@@ -32,6 +48,7 @@ class TableReader {
   int index() const { return index_; }
 
  private:
+  const std::string* override(const char* key);
   [[noreturn]] void typeError(const char* key, const char* expected);
   [[noreturn]] void missing(const char* key, const char* expected);
   lua_State* L_;
