@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "cli/mission.hpp"
 #include "cli/report.hpp"
 #include "engine/errors.hpp"
 #include "engine/state_hash.hpp"
@@ -157,15 +158,27 @@ int checkCommand(const std::vector<std::string>& argv) {
   std::printf("  world: %s, %zu props, %zu people, %zu forklifts, %zu fans\n",
               def.world.tunnel ? "tunnel" : "open floor", def.world.props.size(), def.world.persons.size(),
               def.world.forklifts.size(), def.world.fans.size());
-  std::printf("  mission: %zu steps; %zu expectations\n", def.mission.size(), def.expects.size());
+  std::printf("  mission: %zu steps made while loading; %zu expectations\n", def.mission.size(), def.expects.size());
+  for (const MissionStepDef& m : def.mission) std::printf("    %-10s %s\n", stepName(m.kind), m.where.c_str());
+  for (const ExpectDef& e : def.expects) std::printf("  expect %s\n", e.name.c_str());
   for (const auto& [k, v] : def.parameters)
     std::printf("  param %s = %s\n", k.c_str(), v.c_str());
-  if (!def.parameters.empty()) std::printf("  (sampled values are for --seed %llu)\n", static_cast<unsigned long long>(a.seed));
+  if (!def.parameters.empty())
+    std::printf("  (values for --seed %llu; draw %d: %d rejected by require())\n", static_cast<unsigned long long>(a.seed),
+                def.draws, def.draws - 1);
+  std::size_t combos = def.matrix.empty() ? 0 : 1;
   for (const auto& [axis, values] : def.matrix) {
+    combos *= values.size();
     std::printf("  matrix %s:", axis.c_str());
     for (const auto& v : values) std::printf(" %s", v.c_str());
     std::printf("\n");
   }
+  for (const auto& ex : def.matrix_exclude) {
+    std::printf("  matrix exclude:");
+    for (const auto& [k, v] : ex) std::printf(" %s=%s", k.c_str(), v.c_str());
+    std::printf("\n");
+  }
+  if (combos > 0) std::printf("  matrix: %zu combinations before exclusions\n", combos);
   return 0;
 }
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "engine/errors.hpp"
 #include "engine/rotor.hpp"
@@ -227,4 +228,56 @@ TEST(World, SameSeedGivesTheSameStateHashAndAnotherSeedDoesNot) {
   };
   EXPECT_EQ(run(3), run(3));
   EXPECT_NE(run(3), run(4));
+}
+
+TEST(World, ScenarioEventsStartAndStopActorsOnTheirOwnClock) {
+  WorldDef d = airborne();
+  PersonDef p;
+  p.name = "worker";
+  p.path.points = {Eigen::Vector3d(10, 0, 0), Eigen::Vector3d(30, 0, 0)};
+  p.path.speed_mps = 1.0;
+  p.path.mode = PathMode::Once;
+  p.path.wait_for_start = true;
+  d.persons.push_back(p);
+  World w(d, 1);
+  for (int i = 0; i < 2000; ++i) w.step();  // 2 s: it waits at its first point
+  EXPECT_NEAR(w.personPose(0).p_W.x(), 10.0, 1e-12);
+  EXPECT_EQ(w.personPose(0).v_W.norm(), 0.0);
+  EXPECT_TRUE(w.startActor("worker"));
+  for (int i = 0; i < 3000; ++i) w.step();  // walks 3 m
+  EXPECT_NEAR(w.personPose(0).p_W.x(), 13.0, 1e-6);
+  EXPECT_TRUE(w.stopActor("worker"));
+  for (int i = 0; i < 1000; ++i) w.step();  // stands where it stopped
+  EXPECT_NEAR(w.personPose(0).p_W.x(), 13.0, 1e-6);
+  EXPECT_EQ(w.personPose(0).v_W.norm(), 0.0);
+  EXPECT_TRUE(w.startActor("worker"));
+  for (int i = 0; i < 1000; ++i) w.step();  // and goes on from there
+  EXPECT_NEAR(w.personPose(0).p_W.x(), 14.0, 1e-6);
+  EXPECT_FALSE(w.startActor("nobody"));
+}
+
+TEST(World, ScenarioEventsSwitchFansAndChangeTheirSpeed) {
+  WorldDef d = airborne();
+  FanDef f;
+  f.name = "vent";
+  f.p_W = Eigen::Vector3d(-3, 0, 20);
+  f.dir_W = Eigen::Vector3d::UnitX();
+  f.turbulence_intensity = 0.0;
+  f.on_at_s = std::numeric_limits<double>::infinity();
+  d.fans.push_back(f);
+  World w(d, 1);
+  w.step();
+  const Eigen::Vector3d at(0, 0, 20);
+  EXPECT_EQ(w.airVelocityAt(at).norm(), 0.0);
+  EXPECT_TRUE(w.setFan("vent", true, std::numeric_limits<double>::quiet_NaN()));
+  w.step();
+  const double v1 = w.airVelocityAt(at).x();
+  EXPECT_GT(v1, 1.0);
+  EXPECT_TRUE(w.setFan("vent", true, 2.0 * f.speed_mps));
+  w.step();
+  EXPECT_NEAR(w.airVelocityAt(at).x(), 2.0 * v1, 1e-9);
+  EXPECT_TRUE(w.setFan("vent", false, std::numeric_limits<double>::quiet_NaN()));
+  w.step();
+  EXPECT_EQ(w.airVelocityAt(at).norm(), 0.0);
+  EXPECT_FALSE(w.setFan("nope", true, 1.0));
 }

@@ -284,3 +284,89 @@ prop { name = "panel", at = {3, 0, 0}, size = {2, 0.05, 2}, material = "steel" }
   e = err("plannerkey.lua", "mission { hold(1) }\nplanner { cruise_sped = 0.3 }\n");
   EXPECT_NE(e.find("did you mean 'cruise_speed'"), std::string::npos) << e;
 }
+
+TEST(ScenarioLoader, RequireRedrawsUntilTheSamplesSatisfyIt) {
+  const std::string body = std::string(R"(
+local a = param("a", uniform(0, 1))
+local b = param("b", uniform(0, 1))
+require(a > b + 0.5, "a well above b")
+)") + kMinimal;
+  const std::string f = tempFile("redraw.lua", body);
+  const ScenarioDef d = loadScenario(f, {}, 5), again = loadScenario(f, {}, 5);
+  ASSERT_EQ(d.parameters.size(), 2u);
+  EXPECT_GT(std::stod(d.parameters[0].second), std::stod(d.parameters[1].second) + 0.5);
+  EXPECT_GE(d.draws, 1);
+  EXPECT_EQ(d.parameters, again.parameters);  // the redraws follow the seed
+  EXPECT_EQ(d.draws, again.draws);
+  const std::string e = loadError("never.lua", std::string("scenario { max_draws = 50 }\nlocal a = param('a', uniform(0, 1))\n"
+                                                           "require(a > 2, 'a above 2')\n") +
+                                                   "drone { vehicle = vehicle 'prototype_v1' }\nmission { takeoff(1), land() }\n");
+  EXPECT_NE(e.find("never.lua:3: require(..., \"a above 2\") rejected 50 of 50 draws"), std::string::npos) << e;
+  EXPECT_NE(loadError("noreason.lua", std::string("require(true)\n") + kMinimal).find("give the reason"), std::string::npos);
+}
+
+TEST(ScenarioLoader, ModulesComeFromTheScenarioFolderOnly) {
+  tempFile("lib_walkers.lua", "local M = {}\nfunction M.speed() return 1.25 end\nreturn M\n");
+  const ScenarioDef d = loadScenario(tempFile("usesmod.lua", std::string(R"(
+local w = require "lib_walkers"
+assert(require "lib_walkers" == w, "a module is loaded once")
+person { at = {5, 1}, speed = w.speed() }
+)") + kMinimal));
+  EXPECT_NEAR(d.world.persons[0].path.speed_mps, 1.25, 1e-12);
+  EXPECT_NE(loadError("nomod.lua", std::string("local w = require 'no_such_module'\n") + kMinimal).find("nomod.lua:1: require(\"no_such_module\"): no module"),
+            std::string::npos);
+}
+
+TEST(ScenarioLoader, SetOverridesAnyKeyByItsPath) {
+  const std::string body = std::string(R"(
+tunnel { profile = rectangle { width = 4, height = 4 }, segments = { straight(20) } }
+person { at = {5, 1}, speed = uniform(0.5, 1.5) }
+)") + kMinimal;
+  const std::string f = tempFile("paths.lua", body);
+  const ScenarioDef d = loadScenario(f, {{"tunnel.profile.width", "5.5"}, {"person[1].speed", "2"}, {"drone.start", "1,0,0"}});
+  EXPECT_EQ(d.world.tunnel->profile.width_m, 5.5);
+  EXPECT_EQ(d.world.persons[0].path.speed_mps, 2.0);
+  EXPECT_EQ(d.world.drone.start_W, Eigen::Vector3d(1, 0, 0));
+  bool recorded = false;
+  for (const auto& [k, v] : d.parameters) recorded = recorded || (k == "tunnel.profile.width" && v == "5.5");
+  EXPECT_TRUE(recorded);
+  EXPECT_NE(loadError("paths2.lua", body, {{"tunnel.profile.widht", "5"}}).find("did you mean 'tunnel.profile.width'"),
+            std::string::npos);
+  EXPECT_NE(loadError("paths3.lua", body, {{"tunnel.profile.width", "wide"}}).find("expected a number"), std::string::npos);
+}
+
+TEST(ScenarioLoader, MatrixAxesNeedAParameterAndExclusionsNeedKnownValues) {
+  const std::string head = std::string("param('wind', 0)\nparam('fan', 'off')\n") + kMinimal;
+  const ScenarioDef d = loadScenario(tempFile("mx.lua", head + "matrix { wind = {0, 2.3}, fan = {'off', 'on'}, "
+                                                                "exclude = { { wind = 0, fan = 'on' } } }\n"));
+  ASSERT_EQ(d.matrix_exclude.size(), 1u);
+  EXPECT_EQ(d.matrix_exclude[0].at("fan"), "on");
+  EXPECT_NE(loadError("mx2.lua", head + "matrix { wnd = {0, 1} }\n").find("matrix.wnd: the scenario has no parameter"),
+            std::string::npos);
+  EXPECT_NE(loadError("mx3.lua", head + "matrix { wind = {0, 1}, exclude = { { wind = 5 } } }\n").find("not one of the axis' values"),
+            std::string::npos);
+  EXPECT_NE(loadError("mx4.lua", head + "matrix { wind = {0, 1}, exclude = { { fan = 'on' } } }\n").find("no axis 'fan'"),
+            std::string::npos);
+}
+
+TEST(ScenarioLoader, TemporalChecksAndStatesAreRead) {
+  const ScenarioDef d = loadScenario(tempFile("temporal.lua", std::string(kMinimal) + R"(
+expect { never(state "Land"), within(12, state "Hold"), battery_left():above(20),
+         always(function(s) return s.z < 3 end, "low"), check("named", function() return true end) }
+)"));
+  ASSERT_GE(d.expects.size(), 5u);
+  EXPECT_EQ(d.expects[0].temporal, Temporal::Never);
+  EXPECT_EQ(d.expects[0].signal, Signal::State);
+  EXPECT_EQ(d.expects[0].target, "Land");
+  EXPECT_EQ(d.expects[1].temporal, Temporal::Within);
+  EXPECT_EQ(d.expects[1].within_s, 12.0);
+  EXPECT_EQ(d.expects[2].signal, Signal::BatteryLeftPct);
+  EXPECT_EQ(d.expects[3].kind, ExpectDef::Kind::UserCheck);
+  EXPECT_EQ(d.expects[3].name, "always(low)");
+  EXPECT_EQ(d.expects[4].kind, ExpectDef::Kind::UserCheck);
+  EXPECT_EQ(d.expects[4].temporal, Temporal::AtEnd);
+  EXPECT_NE(loadError("st.lua", std::string(kMinimal) + "expect { eventually(state 'Inspektion') }\n").find("did you mean 'Inspection'"),
+            std::string::npos);
+  EXPECT_NE(loadError("uc.lua", std::string(kMinimal) + "expect { always(function() return true end) }\n").find("needs a name"),
+            std::string::npos);
+}
