@@ -10,6 +10,6 @@ tunnel {
 local v1 = vehicle "prototype_v1"
 drone    { vehicle = v1, start = {1, 0, 0} }
 
-mission  { takeoff(1.0), go_to { 20, 0, 1.0, speed = 2.0 }, land() }
+mission  { takeoff(1.0), go_to { 20, 0, 1.0, speed = 2.0, through_walls = true }, land() }
 
 expect   { no_collision() }

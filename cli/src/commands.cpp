@@ -10,6 +10,7 @@
 #include "cli/mission.hpp"
 #include "cli/report.hpp"
 #include "engine/errors.hpp"
+#include "engine/world.hpp"
 #include "engine/state_hash.hpp"
 #include "scripting/scenario_def.hpp"
 #include "scripting/table_reader.hpp"
@@ -153,6 +154,11 @@ int runCommand(const std::vector<std::string>& argv) {
 int checkCommand(const std::vector<std::string>& argv) {
   const Args a = parseArgs(argv, false);
   const ScenarioDef def = loadScenario(a.scenario, a.sets, a.seed);
+  try {
+    World world(def.world, a.seed);  // the start, the paths of people and forklifts, the meshes
+  } catch (const InputError& e) {
+    throw InputError(def.file + ": " + e.what());
+  }
   std::printf("%s: ok\n  scenario %s, %.1f s, vehicle %s (%.0f g)\n", a.scenario.c_str(), def.name.c_str(),
               def.duration_s, def.world.drone.vehicle.name.c_str(), def.world.drone.vehicle.mass_kg * 1000.0);
   std::printf("  world: %s, %zu props, %zu people, %zu forklifts, %zu fans\n",

@@ -129,6 +129,7 @@ const char* MissionExecutor::currentStateName() const {
 }
 
 void MissionExecutor::start(const MissionStepDef& s, double t_s, const autonomy::StateEstimate& x) {
+  if (check_) check_(s, sp_.p_WB);
   cur_ = &s;
   holding_ = false;
   t0_ = t_s;

@@ -42,7 +42,7 @@ double groundDistance(const World& w) {
 }  // namespace
 
 Monitors::Monitors(const ScenarioDef& def, std::function<ScriptView()> view)
-    : def_(def), view_(std::move(view)), state_(def.expects.size(), 0), witness_(def.expects.size(), 0.0),
+    : view_(std::move(view)), def_(def), state_(def.expects.size(), 0), witness_(def.expects.size(), 0.0),
       when_(def.expects.size(), -1.0), actual_(def.expects.size()) {
   for (std::size_t i = 0; i < def.expects.size(); ++i) {
     const ExpectDef& e = def.expects[i];

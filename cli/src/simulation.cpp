@@ -1,6 +1,7 @@
 #include "cli/simulation.hpp"
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 
 #include <algorithm>
@@ -111,7 +112,13 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
   using Clock = std::chrono::steady_clock;
   const auto wall0 = Clock::now();
   RunResult r;
-  World world(def.world, opt.seed);
+  std::unique_ptr<World> world_owner;
+  try {
+    world_owner = std::make_unique<World>(def.world, opt.seed);
+  } catch (const InputError& e) {  // the world the scenario describes cannot be built
+    throw InputError(def.file + ": " + e.what());
+  }
+  World& world = *world_owner;
   autonomy::FlightControllerDef fc_def;
   fc_def.airframe = airframeFor(def.world.drone.vehicle);
   autonomy::FlightController fc(fc_def);
@@ -145,6 +152,17 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
                                   : std::make_unique<MissionExecutor>(def.mission, def.world.drone.start_W, start_yaw);
   MissionExecutor& mission = *mission_owner;
   mission_seen = &mission;
+  mission.setStepCheck([&world](const MissionStepDef& s, const Eigen::Vector3d& from) {
+    if (s.kind != StepKind::GoTo || s.through_walls) return;
+    if (const auto hit = world.firstStaticHit(from, s.target_W)) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf, "go_to{%g, %g, %g}: the straight line from (%.2f, %.2f, %.2f) passes through '%s' at (%.2f, %.2f, %.2f)",
+                    s.target_W.x(), s.target_W.y(), s.target_W.z(), from.x(), from.y(), from.z(), hit->name.c_str(),
+                    hit->p_W.x(), hit->p_W.y(), hit->p_W.z());
+      throw InputError((s.where.empty() ? std::string() : s.where + ": ") + buf +
+                       " (if flying into it is the point, write go_to{..., through_walls = true})");
+    }
+  });
   Monitors monitors(def, view);
   const SensorsDef& sd = def.sensors;
   std::unique_ptr<Scene> scene;

@@ -1,6 +1,8 @@
 #include "engine/tunnel.hpp"
 
+#include <algorithm>
 #include <array>
+#include <limits>
 #include <cmath>
 #include <sstream>
 
@@ -199,6 +201,33 @@ TunnelMesh buildTunnel(const TunnelDef& t) {
     k0 = k1;
   }
   return out;
+}
+
+bool insideTunnel(const TunnelDef& t, const TunnelMesh& m, const Eigen::Vector3d& p_W, double margin_m) {
+  if (m.centreline.empty()) return false;
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < m.centreline.size(); ++i)
+    if ((m.centreline[i].c_W - p_W).squaredNorm() < (m.centreline[best].c_W - p_W).squaredNorm()) best = i;
+  const Station& s = m.centreline[best];
+  const Eigen::Vector3d fwd(std::cos(s.heading_rad), std::sin(s.heading_rad), 0.0);
+  const Eigen::Vector3d left(-fwd.y(), fwd.x(), 0.0);
+  const Eigen::Vector3d d = p_W - s.c_W;
+  const double along = d.dot(fwd);
+  if (best == 0 && along < margin_m - 1e-9) return false;  // in front of the entrance
+  if (best + 1 == m.centreline.size() && along > -margin_m + 1e-9) return false;  // beyond the end
+  const Eigen::Vector2d q(d.dot(left), d.z());
+  const std::vector<Eigen::Vector2d> poly = profilePolygon(t.profile);
+  bool in = false;  // even-odd rule, then the distance to the nearest edge
+  double nearest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const Eigen::Vector2d& a = poly[i];
+    const Eigen::Vector2d& b = poly[j];
+    if ((a.y() > q.y()) != (b.y() > q.y()) && q.x() < (b.x() - a.x()) * (q.y() - a.y()) / (b.y() - a.y()) + a.x()) in = !in;
+    const Eigen::Vector2d ab = b - a;
+    const double u = std::clamp((q - a).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
+    nearest = std::min(nearest, (a + u * ab - q).norm());
+  }
+  return in && nearest >= margin_m;
 }
 
 }  // namespace adit

@@ -73,6 +73,7 @@ struct World::Impl {
   std::vector<BodyInfo> infos;
   std::vector<btRigidBody*> person_bodies, forklift_bodies;
   std::vector<ActorClock> person_clocks, forklift_clocks;
+  TunnelMesh tunnel_mesh;  // centreline kept for the start check
 
   btRigidBody* drone_body = nullptr;
   std::array<RotorDef, 4> rotors{};
@@ -136,7 +137,8 @@ struct World::Impl {
       addBody(slab, below, 0.0, {"ground", BodyKind::Ground}, kStatic, kStaticMask)->setFriction(0.8);
     }
     if (def.tunnel) {
-      const TunnelMesh tm = buildTunnel(*def.tunnel);
+      tunnel_mesh = buildTunnel(*def.tunnel);
+      const TunnelMesh& tm = tunnel_mesh;
       for (const TriangleMesh& piece : tm.pieces)
         addBody(meshShape(piece), id, 0.0, {"tunnel", BodyKind::Tunnel}, kStatic, kStaticMask)->setFriction(0.8);
     }
@@ -266,6 +268,39 @@ struct World::Impl {
       const btCollisionObject* drone = nullptr;
     } cb;
     cb.drone = drone_body;
+    const Eigen::Vector3d& p0 = def.drone.start_W;
+    if (def.tunnel && !insideTunnel(*def.tunnel, tunnel_mesh, p0 + Eigen::Vector3d(0, 0, 0.05))) {
+      std::ostringstream s;
+      s << "drone.start (" << p0.x() << ", " << p0.y() << ", " << p0.z()
+        << ") is not inside the tunnel (it would start in the rock or outside the portal); the tunnel's floor "
+           "centre starts at ("
+        << def.tunnel->entrance_W.x() << ", " << def.tunnel->entrance_W.y() << ", " << def.tunnel->entrance_W.z() << ")";
+      throw InputError(s.str());
+    }
+    // People and forklifts walk their paths through open space, not through walls.
+    auto checkPath = [&](const PathDef& path, const std::string& what, double height) {
+      for (std::size_t i = 0; i < path.points.size(); ++i) {
+        const Eigen::Vector3d a = path.points[i] + Eigen::Vector3d(0, 0, height);
+        if (def.tunnel && !insideTunnel(*def.tunnel, tunnel_mesh, a)) {
+          std::ostringstream s;
+          s << what << ".path[" << i + 1 << "] (" << path.points[i].x() << ", " << path.points[i].y()
+            << ") is not inside the tunnel";
+          throw InputError(s.str());
+        }
+        if (i + 1 == path.points.size()) break;
+        const Eigen::Vector3d b = path.points[i + 1] + Eigen::Vector3d(0, 0, height);
+        if (const auto hit = staticHit(a, b)) {
+          std::ostringstream s;
+          s << what << ".path: the leg from point " << i + 1 << " to " << i + 2 << " passes through '" << hit->name
+            << "' at (" << hit->p_W.x() << ", " << hit->p_W.y() << ", " << hit->p_W.z() << ")";
+          throw InputError(s.str());
+        }
+      }
+    };
+    for (std::size_t i = 0; i < def.persons.size(); ++i)
+      checkPath(def.persons[i].path, "person[" + std::to_string(i + 1) + "] '" + def.persons[i].name + "'", 1.0);
+    for (std::size_t i = 0; i < def.forklifts.size(); ++i)
+      checkPath(def.forklifts[i].path, "forklift[" + std::to_string(i + 1) + "] '" + def.forklifts[i].name + "'", 1.0);
     world.contactTest(drone_body, cb);
     if (cb.other != nullptr && cb.depth > 0.005) {
       std::ostringstream s;
@@ -274,6 +309,21 @@ struct World::Impl {
         << infos[cb.other->getUserIndex()].name << "' (overlap " << cb.depth << " m)";
       throw InputError(s.str());
     }
+  }
+
+  std::optional<World::Hit> staticHit(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+    if ((b - a).norm() < 1e-9) return std::nullopt;
+    struct Cb : btCollisionWorld::ClosestRayResultCallback {
+      using ClosestRayResultCallback::ClosestRayResultCallback;
+      bool needsCollision(btBroadphaseProxy* proxy) const override {
+        const auto* o = static_cast<const btCollisionObject*>(proxy->m_clientObject);
+        return o->isStaticObject() && ClosestRayResultCallback::needsCollision(proxy);
+      }
+    } cb(bt(a), bt(b));
+    world.rayTest(bt(a), bt(b), cb);
+    if (!cb.hasHit()) return std::nullopt;
+    const btVector3& h = cb.m_hitPointWorld;
+    return World::Hit{Eigen::Vector3d(h.x(), h.y(), h.z()), infos[cb.m_collisionObject->getUserIndex()].name};
   }
 
   void readDrone() {
@@ -495,6 +545,10 @@ double World::separationToPeople() const {
     best = std::min(best, (p - Eigen::Vector3d(g.x(), g.y(), z)).norm() - d.radius_m);
   }
   return best;
+}
+
+std::optional<World::Hit> World::firstStaticHit(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+  return impl_->staticHit(a, b);
 }
 
 std::uint64_t World::stateHash() const {

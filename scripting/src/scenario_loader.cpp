@@ -619,6 +619,7 @@ MissionStepDef readStep(lua_State* L, int index, const std::string& kind, const 
     m.target_W = s.vec3("at");
     m.speed_mps = s.positive("speed", m.speed_mps);
     m.tolerance_m = s.positive("tolerance", m.tolerance_m);
+    m.through_walls = s.boolean("through_walls", false);
   } else if (kind == "hold") {
     m.kind = StepKind::Hold;
     m.duration_s = s.positive("duration", 1.0);

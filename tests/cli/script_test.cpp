@@ -166,3 +166,14 @@ expect { check("the function ran once in this run", function() return counter ==
   EXPECT_EQ(ra.state_hash, ra2.state_hash);
   EXPECT_NE(ra.state_hash, runScenario(c, RunOptions{}).state_hash);
 }
+
+TEST(Script, AGoToThroughAWallIsAnErrorUnlessItSaysSo) {
+  RunResult r = runText("wall.lua", "mission { takeoff(1), go_to { 5, 4, 1 }, land() }\n");
+  EXPECT_TRUE(r.input_error);
+  EXPECT_NE(r.end_reason.find("wall.lua:7: go_to{5, 4, 1}: the straight line from (1.00, 0.00, 1.00) passes through 'tunnel'"),
+            std::string::npos)
+      << r.end_reason;
+  r = runText("wall2.lua", "mission { takeoff(1), go_to { 5, 4, 1, through_walls = true, speed = 2 }, land() }\n");
+  EXPECT_FALSE(r.input_error) << r.end_reason;
+  EXPECT_GT(r.metrics.collisions, 0);
+}

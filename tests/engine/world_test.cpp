@@ -281,3 +281,41 @@ TEST(World, ScenarioEventsSwitchFansAndChangeTheirSpeed) {
   EXPECT_EQ(w.airVelocityAt(at).norm(), 0.0);
   EXPECT_FALSE(w.setFan("nope", true, 1.0));
 }
+
+TEST(World, StartInTheRockAndPathsThroughWallsAreRefused) {
+  WorldDef d;
+  d.ground_plane = false;
+  TunnelDef t;
+  t.profile.kind = ProfileKind::Rectangle;
+  t.profile.width_m = 4.0;
+  t.profile.height_m = 3.0;
+  t.segments = {SegmentDef{SegmentKind::Straight, 20.0}};
+  d.tunnel = t;
+  d.drone.start_W = Eigen::Vector3d(5, 0, 0);
+  EXPECT_NO_THROW(World(d, 1));
+  d.drone.start_W = Eigen::Vector3d(5, 2.5, 0);  // beyond the side wall
+  try {
+    World w(d, 1);
+    FAIL() << "started in the rock";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is not inside the tunnel"), std::string::npos) << e.what();
+  }
+  d.drone.start_W = Eigen::Vector3d(5, 0, 0);
+  PropDef wall;
+  wall.name = "pillar";
+  wall.p_W = Eigen::Vector3d(10, 0, 0);
+  wall.size_m = Eigen::Vector3d(0.5, 3.9, 2.5);
+  d.props.push_back(wall);
+  PersonDef p;
+  p.path.points = {Eigen::Vector3d(8, 0, 0), Eigen::Vector3d(12, 0, 0)};
+  d.persons.push_back(p);
+  try {
+    World w(d, 1);
+    FAIL() << "walked through a pillar";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("passes through 'pillar'"), std::string::npos) << e.what();
+  }
+  World w2(WorldDef{}, 1);
+  EXPECT_FALSE(w2.firstStaticHit(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(5, 0, 1)).has_value());
+  ASSERT_TRUE(w2.firstStaticHit(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, 0, -1)).has_value());  // the ground
+}

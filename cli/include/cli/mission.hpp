@@ -46,6 +46,9 @@ class MissionExecutor {
                   double start_yaw_rad);
   // Required before the mission runs an autonomy step.
   void attach(AutonomyLink link) { link_ = std::move(link); }
+  // Called as each step starts, with where the setpoint is; may throw InputError (a go_to
+  // through a wall, say).
+  void setStepCheck(std::function<void(const MissionStepDef&, const Eigen::Vector3d& from_W)> f) { check_ = std::move(f); }
   // Throws InputError when the scenario's script fails (its message names file:line).
   autonomy::Setpoint update(double t_s, const autonomy::StateEstimate& x);
   bool done() const { return done_; }
@@ -71,6 +74,7 @@ class MissionExecutor {
   autonomy::Setpoint sp_;
   std::vector<std::string> states_;
   AutonomyLink link_;
+  std::function<void(const MissionStepDef&, const Eigen::Vector3d&)> check_;
   std::size_t planner_states_ = 0;  // how many of the planner's states are in states_
 };
 

@@ -57,5 +57,8 @@ std::vector<Eigen::Vector2d> profilePolygon(const ProfileDef& p);
 // Throws InputError for impossible geometry (negative sizes, bends tighter than the tunnel).
 void validateTunnel(const TunnelDef& t);
 TunnelMesh buildTunnel(const TunnelDef& t);
+// Whether p is in the tunnel's open space (inside the cross-section at the nearest station,
+// between the entrance and the end), margin_m clear of the walls.
+bool insideTunnel(const TunnelDef& t, const TunnelMesh& m, const Eigen::Vector3d& p_W, double margin_m = 0.0);
 
 }  // namespace adit

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -77,6 +78,13 @@ class World {
   bool stopActor(const std::string& name);
   // on: switch on (true) or off (false) now; speed_mps: new centreline speed (NaN: keep).
   bool setFan(const std::string& name, bool on, double speed_mps);
+
+  // The first static obstacle (tunnel, prop, ground) on the segment a -> b, if any.
+  struct Hit {
+    Eigen::Vector3d p_W;
+    std::string name;
+  };
+  std::optional<Hit> firstStaticHit(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
 
   std::uint64_t stateHash() const;
 
