@@ -42,3 +42,14 @@ add_test(NAME layering.autonomy_is_isolated
                  -DLINKS_FILE=${CMAKE_CURRENT_BINARY_DIR}/autonomy_links.txt
                  -DENGINE_LINKS_FILE=${CMAKE_CURRENT_BINARY_DIR}/engine_links.txt
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/layering_check.cmake)
+
+# Golden bad inputs: each file in golden/ names the command, the exit code and the message.
+file(GLOB golden_inputs RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/golden ${CMAKE_CURRENT_SOURCE_DIR}/golden/*.lua)
+foreach(g IN LISTS golden_inputs)
+  get_filename_component(stem ${g} NAME_WE)
+  add_test(NAME golden.${stem}
+           COMMAND ${CMAKE_COMMAND} -DADIT=$<TARGET_FILE:adit> -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/golden -DNAME=${g}
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/golden_runs -P ${CMAKE_CURRENT_SOURCE_DIR}/golden/check.cmake)
+  set_tests_properties(golden.${stem} PROPERTIES TIMEOUT 300
+                       ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+endforeach()

@@ -157,7 +157,7 @@ int checkCommand(const std::vector<std::string>& argv) {
   try {
     World world(def.world, a.seed);  // the start, the paths of people and forklifts, the meshes
   } catch (const InputError& e) {
-    throw InputError(def.file + ": " + e.what());
+    throw InputError(withLocation(def, e.what()));
   }
   std::printf("%s: ok\n  scenario %s, %.1f s, vehicle %s (%.0f g)\n", a.scenario.c_str(), def.name.c_str(),
               def.duration_s, def.world.drone.vehicle.name.c_str(), def.world.drone.vehicle.mass_kg * 1000.0);

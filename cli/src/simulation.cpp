@@ -116,7 +116,7 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
   try {
     world_owner = std::make_unique<World>(def.world, opt.seed);
   } catch (const InputError& e) {  // the world the scenario describes cannot be built
-    throw InputError(def.file + ": " + e.what());
+    throw InputError(withLocation(def, e.what()));
   }
   World& world = *world_owner;
   autonomy::FlightControllerDef fc_def;

@@ -291,7 +291,7 @@ struct World::Impl {
         const Eigen::Vector3d b = path.points[i + 1] + Eigen::Vector3d(0, 0, height);
         if (const auto hit = staticHit(a, b)) {
           std::ostringstream s;
-          s << what << ".path: the leg from point " << i + 1 << " to " << i + 2 << " passes through '" << hit->name
+          s << what << ": its path's leg from point " << i + 1 << " to " << i + 2 << " passes through '" << hit->name
             << "' at (" << hit->p_W.x() << ", " << hit->p_W.y() << ", " << hit->p_W.z() << ")";
           throw InputError(s.str());
         }

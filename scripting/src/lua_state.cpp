@@ -91,6 +91,10 @@ int unknownGlobal(lua_State* L) {
     lua_pop(L, 1);
     if (lua_type(L, -1) == LUA_TSTRING) known.emplace_back(lua_tostring(L, -1));
   }
+  for (const char* lib : {"io", "os", "package", "debug", "dofile", "loadfile", "load", "rawset", "rawget"})
+    if (std::string(name) == lib)
+      return luaL_error(L, "unknown name '%s': scenarios run sandboxed, without io, os, package, debug, load, dofile, "
+                        "loadfile, rawset and rawget (modules: require \"name\" from the scenario's folder)", name);
   const std::string hint = didYouMean(name, known);
   return luaL_error(L, "unknown name '%s'%s", name, hint.c_str());
 }

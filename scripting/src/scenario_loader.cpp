@@ -7,6 +7,7 @@
 #include <set>
 
 #include "engine/materials.hpp"
+#include "engine/mesh.hpp"
 #include "scripting/distributions.hpp"
 #include "scripting/lua_state.hpp"
 #include "scripting/scenario_def.hpp"
@@ -40,6 +41,14 @@ struct Loader {
 namespace {
 
 ScriptState& stateOf(lua_State* L) { return *static_cast<ScriptState*>(lua_touserdata(L, lua_upvalueindex(1))); }
+
+std::string whereNow(lua_State* L) {
+  luaWhereUser(L);
+  std::string w = lua_tostring(L, -1);
+  lua_pop(L, 1);
+  if (w.size() >= 2) w.resize(w.size() - 2);
+  return w;
+}
 
 PathMode readMode(TableReader& t, PathMode fallback) {
   if (t.has("loop") && t.has("mode")) throw InputError(t.keyPath("loop") + ": give either loop or mode, not both");
@@ -199,6 +208,7 @@ std::vector<std::string> availableVehicles() {
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(fs::path(assetsDir()) / "vehicles", ec))
     if (e.path().extension() == ".lua") names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());  // directory order is not defined
   return names;
 }
 
@@ -318,6 +328,7 @@ int lTunnel(lua_State* L, Loader& ld) {
 
 int lProp(lua_State* L, Loader& ld) {
   const std::string path = "prop[" + std::to_string(ld.def.world.props.size() + 1) + "]";
+  ld.def.where_of[path] = whereNow(L);
   TableReader t(L, 1, path);
   PropDef p;
   const std::string shape = t.string("shape", "box");
@@ -344,6 +355,7 @@ int lProp(lua_State* L, Loader& ld) {
 
 int lMesh(lua_State* L, Loader& ld) {
   const std::string path = "mesh[" + std::to_string(ld.def.world.props.size() + 1) + "]";
+  ld.def.where_of[path] = whereNow(L);
   TableReader t(L, 1, path);
   PropDef p;
   p.shape = PropShape::Mesh;
@@ -353,6 +365,7 @@ int lMesh(lua_State* L, Loader& ld) {
   if (!fs::exists(f)) f = fs::path(assetsDir()) / file;
   if (!fs::exists(f)) throw InputError(t.keyPath("file") + ": no such file \"" + file + "\" next to the scenario or in assets/");
   p.mesh_file = f.string();
+  loadMeshFile(p.mesh_file);  // a file that does not load is an error at this line
   p.name = t.string("name", fs::path(file).stem().string());
   p.p_W = t.vec3("at", p.p_W);
   p.yaw_deg = t.number("yaw", 0.0);
@@ -372,6 +385,7 @@ int lMesh(lua_State* L, Loader& ld) {
 
 int lPerson(lua_State* L, Loader& ld) {
   const std::string path = "person[" + std::to_string(ld.def.world.persons.size() + 1) + "]";
+  ld.def.where_of[path] = whereNow(L);
   TableReader t(L, 1, path);
   PersonDef p;
   p.name = t.string("name", "person" + std::to_string(ld.def.world.persons.size() + 1));
@@ -386,6 +400,7 @@ int lPerson(lua_State* L, Loader& ld) {
 
 int lForklift(lua_State* L, Loader& ld) {
   const std::string path = "forklift[" + std::to_string(ld.def.world.forklifts.size() + 1) + "]";
+  ld.def.where_of[path] = whereNow(L);
   TableReader t(L, 1, path);
   ForkliftDef f;
   f.name = t.string("name", "forklift" + std::to_string(ld.def.world.forklifts.size() + 1));
@@ -424,6 +439,7 @@ int lFan(lua_State* L, Loader& ld) {
 
 int lDrone(lua_State* L, Loader& ld) {
   if (ld.have_drone) throw InputError("drone { } given twice (one vehicle per scenario)");
+  ld.def.where_of["drone"] = whereNow(L);
   TableReader t(L, 1, "drone");
   DroneDef d;
   const int vt = t.push("vehicle");
@@ -854,6 +870,7 @@ std::string matrixValue(lua_State* L, int index, const std::string& key) {
 
 int lMatrix(lua_State* L, Loader& ld) {
   if (!ld.def.matrix.empty()) throw InputError("matrix { } given twice");
+  ld.def.where_of["matrix"] = whereNow(L);
   TableReader t(L, 1, "matrix");
   lua_pushnil(L);
   while (lua_next(L, 1) != 0) {
@@ -1067,7 +1084,7 @@ Draw loadOnce(const std::string& path, const Overrides& overrides, std::uint64_t
   for (const auto& [axis, values] : ld.def.matrix) {
     if (ld.declared_params.count(axis) || ld.keys.paths.count(axis)) continue;
     std::vector<std::string> names(ld.declared_params.begin(), ld.declared_params.end());
-    throw InputError(path + ": matrix." + axis + ": the scenario has no parameter or key '" + axis + "' for this axis" +
+    throw InputError(ld.def.where_of["matrix"] + ": matrix." + axis + ": the scenario has no parameter or key '" + axis + "' for this axis" +
                      didYouMean(axis, names) + " (declare it with param(\"" + axis + "\", default))");
   }
   for (const auto& [k, v] : ld.keys.applied) ld.def.parameters.emplace_back(k, v);
@@ -1116,6 +1133,13 @@ Draw loadOnce(const std::string& path, const Overrides& overrides, std::uint64_t
 }
 
 }  // namespace
+
+std::string withLocation(const ScenarioDef& def, const std::string& msg) {
+  std::string best;
+  for (const auto& [key, where] : def.where_of)
+    if (msg.rfind(key, 0) == 0 && key.size() > best.size()) best = key;
+  return (best.empty() ? def.file : def.where_of.at(best)) + ": " + msg;
+}
 
 std::string assetsDir() {
   if (const char* env = std::getenv("ADIT_ASSETS"); env != nullptr && *env != '\0') return env;

@@ -143,7 +143,8 @@ double TableReader::number(const char* key, double fallback) {
   if (t == LUA_TNUMBER) v = lua_tonumber(L_, -1);
   else if (!sampleIfDistribution(L_, -1, keyPath(key), v)) typeError(key, "a number or a distribution");
   lua_pop(L_, 1);
-  if (!std::isfinite(v)) throw InputError(keyPath(key) + ": expected a finite number, got " + std::to_string(v));
+  if (!std::isfinite(v))
+    throw InputError(keyPath(key) + ": expected a finite number, got " + (std::isnan(v) ? "NaN" : v > 0 ? "inf" : "-inf"));
   return v;
 }
 

@@ -80,6 +80,9 @@ struct ScenarioDef {
   std::vector<std::pair<std::string, std::string>> parameters;  // every param() and --set of this run
   std::map<std::string, std::vector<std::string>> matrix;       // axes, for `adit matrix`
   std::vector<std::map<std::string, std::string>> matrix_exclude;  // combinations left out
+  // file:line where each world item was declared ("drone", "person[2]", "matrix", ...), so
+  // errors found while building the world can name the line.
+  std::map<std::string, std::string> where_of;
   int draws = 1;  // how many samplings it took to satisfy the scenario's require()s
   // The mission as the scenario wrote it (sequence, parallel, functions, events), run by the
   // scenario's own Lua state; shared so copies of the definition run the same script.
@@ -94,6 +97,9 @@ using Overrides = std::vector<std::pair<std::string, std::string>>;
 struct LuaBudget;
 ScenarioDef loadScenario(const std::string& path, const Overrides& overrides = {}, std::uint64_t seed = 1);
 ScenarioDef loadScenario(const std::string& path, const Overrides& overrides, std::uint64_t seed, const LuaBudget& budget);
+
+// msg prefixed with "file:line: " of the world item it starts with (or "file: ").
+std::string withLocation(const ScenarioDef& def, const std::string& msg);
 
 // Where vehicles and meshes are looked up: $ADIT_ASSETS, else the source tree's assets/.
 std::string assetsDir();
