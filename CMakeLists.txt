@@ -10,7 +10,15 @@ endif()
 
 option(ADIT_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(ADIT_BUILD_TESTS "Build the tests" ON)
-if(ADIT_SANITIZE)
+option(ADIT_FUZZ "Build only the scenario loader's libFuzzer target (clang)" OFF)
+if(ADIT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ADIT_FUZZ needs clang++ (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g)
+  add_link_options(-fsanitize=address,undefined)
+  set(ADIT_BUILD_TESTS OFF)
+elseif(ADIT_SANITIZE)
   # -O1 as ASan recommends: Debug at -O0 makes the rendering tests needlessly slow.
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -O1)
   add_link_options(-fsanitize=address,undefined)
@@ -68,6 +76,10 @@ pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavuti
 add_subdirectory(autonomy)   # Eigen, OctoMap, OMPL, FCL; nothing of ours
 add_subdirectory(engine)     # Bullet, assimp, Eigen; nothing of Lua or the autonomy
 add_subdirectory(scripting)  # Lua -> plain *Def structs of the engine
+if(ADIT_FUZZ)
+  add_subdirectory(fuzz)     # the loader alone, built with clang and libFuzzer
+  return()
+endif()
 add_subdirectory(cli)        # wires them together
 add_subdirectory(bench)
 

@@ -53,3 +53,27 @@ foreach(g IN LISTS golden_inputs)
   set_tests_properties(golden.${stem} PROPERTIES TIMEOUT 300
                        ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endforeach()
+
+# The scenario loader under libFuzzer: the sanitizer build configures a clang build of the
+# loader next to it and runs the fuzzer for a bounded time over the project's scenarios.
+if(ADIT_SANITIZE)
+  find_program(ADIT_CLANGXX NAMES clang++-14 clang++)
+  if(NOT ADIT_CLANGXX)
+    message(FATAL_ERROR "the sanitizer build runs the loader's fuzzer and needs clang++ (tools/install-deps.sh installs it)")
+  endif()
+  include(ExternalProject)
+  ExternalProject_Add(adit_fuzz
+    SOURCE_DIR ${PROJECT_SOURCE_DIR}
+    BINARY_DIR ${CMAKE_BINARY_DIR}/fuzz-build
+    CMAKE_ARGS -DCMAKE_CXX_COMPILER=${ADIT_CLANGXX} -DADIT_FUZZ=ON -DCMAKE_BUILD_TYPE=Debug
+    BUILD_COMMAND ${CMAKE_COMMAND} --build . --target fuzz_scenario_loader
+    INSTALL_COMMAND ""
+    BUILD_ALWAYS ON
+    USES_TERMINAL_BUILD OFF)
+  add_test(NAME fuzz.scenario_loader
+           COMMAND ${CMAKE_COMMAND} -DFUZZER=${CMAKE_BINARY_DIR}/fuzz-build/fuzz/fuzz_scenario_loader
+                   -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fuzz_work -DSECONDS=90
+                   -P ${PROJECT_SOURCE_DIR}/fuzz/run_fuzz.cmake)
+  set_tests_properties(fuzz.scenario_loader PROPERTIES TIMEOUT 600
+                       ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+endif()

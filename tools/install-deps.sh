@@ -6,8 +6,8 @@ set -euo pipefail
 PACKAGES=(
   # toolchain
   build-essential cmake pkg-config git
-  # tests
-  libgtest-dev libgmock-dev
+  # tests (clang and its runtime: the scenario loader's libFuzzer target)
+  libgtest-dev libgmock-dev clang libclang-rt-14-dev
   # math and dynamics
   libeigen3-dev libbullet-dev
   # autonomy: map, planning, collision checks (OMPL's CMake config needs boost + ode)
