@@ -77,3 +77,19 @@ if(ADIT_SANITIZE)
   set_tests_properties(fuzz.scenario_loader PROPERTIES TIMEOUT 600
                        ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endif()
+
+# The tutorial: every file in scenarios/examples/ must run and pass; so must every complete
+# scenario written out in the docs.
+file(GLOB tutorial_examples RELATIVE ${PROJECT_SOURCE_DIR}/scenarios/examples ${PROJECT_SOURCE_DIR}/scenarios/examples/*.lua)
+foreach(ex IN LISTS tutorial_examples)
+  get_filename_component(stem ${ex} NAME_WE)
+  add_test(NAME example.${stem}
+           COMMAND adit run ${PROJECT_SOURCE_DIR}/scenarios/examples/${ex} --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/examples/${stem})
+  set_tests_properties(example.${stem} PROPERTIES TIMEOUT 600
+                       ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+endforeach()
+add_test(NAME docs.scenarios_run
+         COMMAND ${CMAKE_COMMAND} -DADIT=$<TARGET_FILE:adit> "-DDOCS=${PROJECT_SOURCE_DIR}/docs/scenarios.md;${PROJECT_SOURCE_DIR}/README.md"
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/docs_examples -P ${CMAKE_CURRENT_SOURCE_DIR}/docs_examples.cmake)
+set_tests_properties(docs.scenarios_run PROPERTIES TIMEOUT 900
+                     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")

@@ -26,8 +26,9 @@ TriangleMesh meshOr(const std::string& file, TriangleMesh fallback) {
 Scene::Scene(const WorldDef& def) {
   if (def.tunnel) {
     const TunnelMesh tm = buildTunnel(*def.tunnel);
-    const std::uint8_t mat = materialId(def.tunnel->material);
-    for (const TriangleMesh& piece : tm.pieces) {
+    for (std::size_t i = 0; i < tm.pieces.size(); ++i) {
+      const TriangleMesh& piece = tm.pieces[i];
+      const std::uint8_t mat = materialId(tm.piece_material[i]);
       const Surface s = piece.surface.front();
       const SemanticClass cls = s == Surface::Floor ? SemanticClass::Floor
                                 : s == Surface::Ceiling ? SemanticClass::Ceiling

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "engine/errors.hpp"
+#include "engine/mesh.hpp"
 
 namespace adit {
 namespace {
@@ -61,6 +62,10 @@ std::vector<Eigen::Vector2d> profilePolygon(const ProfileDef& p) {
 }
 
 void validateTunnel(const TunnelDef& t) {
+  if (!t.mesh_file.empty()) {
+    if (!(t.mesh_scale.minCoeff() > 0.0)) throw InputError("tunnel.scale must be positive");
+    return;
+  }
   auto positive = [](double x, const std::string& key) {
     if (!(x > 0.0) || !std::isfinite(x)) {
       std::ostringstream s;
@@ -110,6 +115,17 @@ void validateTunnel(const TunnelDef& t) {
 TunnelMesh buildTunnel(const TunnelDef& t) {
   validateTunnel(t);
   TunnelMesh out;
+  if (!t.mesh_file.empty()) {
+    TriangleMesh m = loadMeshFile(t.mesh_file, t.mesh_scale);
+    const double c = std::cos(t.yaw_deg * kPi / 180.0), s = std::sin(t.yaw_deg * kPi / 180.0);
+    for (Eigen::Vector3d& v : m.vertices)
+      v = t.entrance_W + Eigen::Vector3d(c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z());
+    m.surface.assign(m.triangles.size(), Surface::Wall);
+    out.pieces.push_back(std::move(m));
+    out.piece_material.push_back(t.wall_material.empty() ? t.material : t.wall_material);
+    out.chunk_count = 1;
+    return out;
+  }
   // Centreline stations.
   Station st{t.entrance_W, t.yaw_deg * kPi / 180.0};
   out.centreline.push_back(st);
@@ -195,8 +211,14 @@ TunnelMesh buildTunnel(const TunnelDef& t) {
         groups[kEnd].surface.back() = Surface::Wall;
       }
     }
-    for (auto& g : groups)
-      if (!g.triangles.empty()) out.pieces.push_back(std::move(g));
+    auto pick = [&](const std::string& m) { return m.empty() ? t.material : m; };
+    const std::array<std::string, kGroups> mats = {pick(t.floor_material), pick(t.wall_material), pick(t.wall_material),
+                                                   pick(t.ceiling_material), pick(t.face_material)};
+    for (int g = 0; g < kGroups; ++g)
+      if (!groups[g].triangles.empty()) {
+        out.pieces.push_back(std::move(groups[g]));
+        out.piece_material.push_back(mats[g]);
+      }
     ++out.chunk_count;
     k0 = k1;
   }

@@ -269,7 +269,8 @@ struct World::Impl {
     } cb;
     cb.drone = drone_body;
     const Eigen::Vector3d& p0 = def.drone.start_W;
-    if (def.tunnel && !insideTunnel(*def.tunnel, tunnel_mesh, p0 + Eigen::Vector3d(0, 0, 0.05))) {
+    const bool swept = def.tunnel && def.tunnel->mesh_file.empty();  // a mesh tunnel has no centreline
+    if (swept && !insideTunnel(*def.tunnel, tunnel_mesh, p0 + Eigen::Vector3d(0, 0, 0.05))) {
       std::ostringstream s;
       s << "drone.start (" << p0.x() << ", " << p0.y() << ", " << p0.z()
         << ") is not inside the tunnel (it would start in the rock or outside the portal); the tunnel's floor "
@@ -281,7 +282,7 @@ struct World::Impl {
     auto checkPath = [&](const PathDef& path, const std::string& what, double height) {
       for (std::size_t i = 0; i < path.points.size(); ++i) {
         const Eigen::Vector3d a = path.points[i] + Eigen::Vector3d(0, 0, height);
-        if (def.tunnel && !insideTunnel(*def.tunnel, tunnel_mesh, a)) {
+        if (swept && !insideTunnel(*def.tunnel, tunnel_mesh, a)) {
           std::ostringstream s;
           s << what << ".path[" << i + 1 << "] (" << path.points[i].x() << ", " << path.points[i].y()
             << ") is not inside the tunnel";

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <set>
 
 #include "engine/materials.hpp"
@@ -97,6 +98,7 @@ PathDef readPathDef(lua_State* L, TableReader& t, PathMode fallback) {
 
 std::string readMaterial(TableReader& t, const char* key, const std::string& fallback) {
   const std::string m = t.string(key, fallback);
+  if (m.empty() && fallback.empty()) return m;  // optional, and not given
   if (materialIndex(m) < 0) {
     std::string list;
     for (const auto& n : materialNames()) list += (list.empty() ? "" : ", ") + n;
@@ -280,14 +282,35 @@ ProfileDef readProfile(lua_State* L, TableReader& t) {
 
 int lTunnel(lua_State* L, Loader& ld) {
   if (ld.have_tunnel) throw InputError("tunnel { } given twice (one tunnel per scenario)");
+  ld.def.where_of["tunnel"] = whereNow(L);
   TableReader t(L, 1, "tunnel");
   TunnelDef d;
+  if (t.has("mesh")) {  // a modelled or surveyed tunnel
+    const std::string file = t.string("mesh", "");
+    fs::path f = ld.dir / file;
+    if (!fs::exists(f)) f = fs::path(assetsDir()) / file;
+    if (file.empty() || !fs::exists(f))
+      throw InputError(t.keyPath("mesh") + ": no such file \"" + file + "\" next to the scenario or in assets/");
+    d.mesh_file = f.string();
+    loadMeshFile(d.mesh_file);
+    if (t.push("scale") == LUA_TNUMBER) {
+      d.mesh_scale = Eigen::Vector3d::Constant(lua_tonumber(L, -1));
+      lua_pop(L, 1);
+    } else {
+      lua_pop(L, 1);
+      d.mesh_scale = t.vec3("scale", d.mesh_scale);
+    }
+    for (const char* k : {"profile", "segments", "dead_end", "chunk_length"})
+      if (t.has(k)) throw InputError(t.keyPath(k) + ": a mesh tunnel takes its shape from the mesh; leave out " + k);
+  }
   d.profile = readProfile(L, t);
-  if (t.push("segments") != LUA_TTABLE) {
+  if (!d.mesh_file.empty()) {
+    lua_pushnil(L);  // no segments: skip the sweep
+  } else if (t.push("segments") != LUA_TTABLE) {
     lua_pop(L, 1);
     throw InputError("tunnel.segments: expected a list such as {straight(20), bend{radius = 30, angle = 15}}");
   }
-  const lua_Integer n = luaL_len(L, -1);
+  const lua_Integer n = lua_istable(L, -1) ? luaL_len(L, -1) : 0;
   for (lua_Integer i = 1; i <= n; ++i) {
     lua_rawgeti(L, -1, i);
     const std::string key = "tunnel.segments[" + std::to_string(i) + "]";
@@ -315,6 +338,15 @@ int lTunnel(lua_State* L, Loader& ld) {
   lua_pop(L, 1);
   d.dead_end = t.boolean("dead_end", d.dead_end);
   d.material = readMaterial(t, "material", d.material);
+  if (t.push("materials") != LUA_TNIL) {
+    TableReader m(L, -1, "tunnel.materials");
+    d.floor_material = readMaterial(m, "floor", "");
+    d.wall_material = readMaterial(m, "walls", "");
+    d.ceiling_material = readMaterial(m, "ceiling", "");
+    d.face_material = readMaterial(m, "face", "");
+    m.finish();
+  }
+  lua_pop(L, 1);
   d.entrance_W = t.vec3("at", d.entrance_W);
   d.yaw_deg = t.number("yaw", d.yaw_deg);
   d.chunk_length_m = t.positive("chunk_length", d.chunk_length_m);
@@ -432,6 +464,10 @@ int lFan(lua_State* L, Loader& ld) {
   if (f.turbulence_intensity < 0) throw InputError(t.keyPath("turbulence") + ": must be >= 0");
   f.turbulence_time_s = t.positive("turbulence_time", f.turbulence_time_s);
   f.on_at_s = t.number("on_at", 0.0);
+  if (!t.boolean("on", true)) {  // off until a scenario event switches it on
+    if (t.has("on_at")) throw InputError(t.keyPath("on") + ": give either on = false or on_at, not both");
+    f.on_at_s = std::numeric_limits<double>::infinity();
+  }
   t.finish();
   ld.def.world.fans.push_back(f);
   return 0;

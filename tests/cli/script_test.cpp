@@ -16,7 +16,7 @@ namespace {
 const char* kWorld = R"(scenario { name = "script", duration = 60 }
 tunnel { profile = rectangle { width = 5, height = 4 }, segments = { straight(30) } }
 person { name = "worker", path = { {12, 1.8}, {2, 1.8} }, speed = 1.0, mode = "once", wait_for_start = true }
-fan { name = "vent", at = {20, 0, 1.5}, toward = {-1, 0, 0}, speed = 2.0, on_at = 1e9 }
+fan { name = "vent", at = {20, 0, 1.5}, toward = {-1, 0, 0}, speed = 2.0, on = false }
 drone { vehicle = vehicle "prototype_v1", start = {1, 0, 0} }
 sensors { depth = { enabled = false }, rgb = { enabled = false }, detector = { enabled = false } }
 )";

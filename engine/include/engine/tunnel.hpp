@@ -32,6 +32,12 @@ struct TunnelDef {
   std::vector<SegmentDef> segments;
   bool dead_end = true;
   std::string material = "shotcrete";
+  // Per surface (empty: `material`): floor, side walls, crown/ceiling, the dead-end face.
+  std::string floor_material, wall_material, ceiling_material, face_material;
+  // A surveyed or modelled tunnel instead of the swept profile: the mesh is the tunnel (its
+  // faces are walls), placed at entrance_W with yaw_deg and scaled; no centreline.
+  std::string mesh_file;
+  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();
   Eigen::Vector3d entrance_W = Eigen::Vector3d::Zero();  // floor centre of the entrance
   double yaw_deg = 0.0;                                  // heading of the first segment
   double station_spacing_m = 0.5;
@@ -46,6 +52,7 @@ struct Station {
 struct TunnelMesh {
   // Static pieces: each chunk of ~chunk_length_m split by surface and side.
   std::vector<TriangleMesh> pieces;
+  std::vector<std::string> piece_material;  // one per piece
   int chunk_count = 0;
   std::vector<Station> centreline;
   double length_m = 0.0;
