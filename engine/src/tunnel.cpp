@@ -112,8 +112,60 @@ void validateTunnel(const TunnelDef& t) {
   positive(t.chunk_length_m, "tunnel.chunk_length");
 }
 
+namespace {
+
+// Height of the main profile's vertical side walls (galleries open below it).
+double verticalWallHeight(const ProfileDef& p) {
+  if (p.kind == ProfileKind::Rectangle) return p.height_m;
+  if (p.kind == ProfileKind::Horseshoe) return p.height_m - p.width_m / 2;
+  return 0.0;
+}
+
+void validateGalleries(const TunnelDef& t) {
+  std::vector<double> seg_start;
+  double a = 0.0;
+  for (const SegmentDef& s : t.segments) {
+    seg_start.push_back(a);
+    a += s.kind == SegmentKind::Bend ? s.radius_m * std::abs(s.angle_deg) * kPi / 180.0 : s.length_m;
+  }
+  for (std::size_t i = 0; i < t.galleries.size(); ++i) {
+    const GalleryDef& g = t.galleries[i];
+    std::ostringstream key;
+    key << "tunnel.galleries[" << i + 1 << "]";
+    auto fail = [&](const std::string& what) { throw InputError(key.str() + ": " + what); };
+    if (!(g.width_m > 0) || !(g.height_m > 0) || !(g.length_m > 0)) fail("width, height and length must be positive");
+    if (g.side != 1 && g.side != -1) fail("side must be \"left\" or \"right\"");
+    if (t.profile.kind == ProfileKind::Circle) fail("galleries leave rectangle or horseshoe tunnels (vertical walls)");
+    const double wall = verticalWallHeight(t.profile);
+    if (g.height_m > wall + 1e-9) {
+      std::ostringstream m;
+      m << "height " << g.height_m << " m is above the main tunnel's vertical wall (" << wall << " m)";
+      fail(m.str());
+    }
+    const double lo = g.at_m - g.width_m / 2, hi = g.at_m + g.width_m / 2;
+    bool inside = false;
+    for (std::size_t k = 0; k < t.segments.size(); ++k) {
+      const double s0 = seg_start[k], s1 = k + 1 < seg_start.size() ? seg_start[k + 1] : a;
+      if (t.segments[k].kind == SegmentKind::Straight && lo >= s0 - 1e-9 && hi <= s1 + 1e-9) inside = true;
+    }
+    if (!inside) {
+      std::ostringstream m;
+      m << "its opening (" << lo << " m to " << hi << " m along the tunnel) must lie within one straight segment";
+      fail(m.str());
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      const GalleryDef& o = t.galleries[j];
+      if (o.side == g.side && std::abs(o.at_m - g.at_m) < (o.width_m + g.width_m) / 2)
+        fail("its opening overlaps gallery " + std::to_string(j + 1) + " on the same side");
+    }
+  }
+}
+
+}  // namespace
+
 TunnelMesh buildTunnel(const TunnelDef& t) {
   validateTunnel(t);
+  validateGalleries(t);
   TunnelMesh out;
   if (!t.mesh_file.empty()) {
     TriangleMesh m = loadMeshFile(t.mesh_file, t.mesh_scale);
@@ -152,7 +204,50 @@ TunnelMesh buildTunnel(const TunnelDef& t) {
   }
   out.length_m = arc.back();
 
-  const std::vector<Eigen::Vector2d> prof = profilePolygon(t.profile);
+  // Galleries: stations exactly at the edges of each opening (the wall quads break there),
+  // and profile vertices at each gallery's height on the vertical walls.
+  std::vector<char> is_break(out.centreline.size(), 0);
+  for (const GalleryDef& g : t.galleries)
+    for (const double b : {g.at_m - g.width_m / 2, g.at_m, g.at_m + g.width_m / 2}) {
+      std::size_t k = 0;
+      while (k + 1 < arc.size() && arc[k + 1] < b - 1e-6) ++k;
+      if (std::abs(arc[k] - b) < 1e-6 || k + 1 >= arc.size()) {
+        is_break[k] = 1;
+        continue;
+      }
+      if (std::abs(arc[k + 1] - b) < 1e-6) {
+        is_break[k + 1] = 1;
+        continue;
+      }
+      const double u = (b - arc[k]) / (arc[k + 1] - arc[k]);
+      Station mid = out.centreline[k];
+      mid.c_W += u * (out.centreline[k + 1].c_W - out.centreline[k].c_W);
+      out.centreline.insert(out.centreline.begin() + static_cast<long>(k) + 1, mid);
+      arc.insert(arc.begin() + static_cast<long>(k) + 1, b);
+      seg_of.insert(seg_of.begin() + static_cast<long>(k), seg_of[k]);
+      is_break.insert(is_break.begin() + static_cast<long>(k) + 1, 1);
+    }
+  std::vector<Eigen::Vector2d> prof = profilePolygon(t.profile);
+  const double half_w = t.profile.width_m / 2;
+  for (const GalleryDef& g : t.galleries) {
+    for (std::size_t j = 0; j < prof.size(); ++j) {
+      const Eigen::Vector2d a = prof[j], b = prof[(j + 1) % prof.size()];
+      const bool vertical_side = std::abs(a.x() - g.side * half_w) < 1e-9 && std::abs(b.x() - g.side * half_w) < 1e-9;
+      if (vertical_side && (a.y() - g.height_m) * (b.y() - g.height_m) < -1e-12) {
+        prof.insert(prof.begin() + static_cast<long>(j) + 1, Eigen::Vector2d(a.x(), g.height_m));
+        break;
+      }
+    }
+  }
+  // Whether the wall quad between stations k and k2, profile edge j -> jn, is cut away by a gallery.
+  auto opening = [&](int k, int k2, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    const double mid = 0.5 * (arc[static_cast<std::size_t>(k)] + arc[static_cast<std::size_t>(k2)]);
+    for (const GalleryDef& g : t.galleries)
+      if (std::abs(mid - g.at_m) < g.width_m / 2 && std::abs(a.x() - g.side * half_w) < 1e-9 &&
+          std::abs(b.x() - g.side * half_w) < 1e-9 && std::max(a.y(), b.y()) <= g.height_m + 1e-9)
+        return true;
+    return false;
+  };
   const int np = static_cast<int>(prof.size());
   auto ringPoint = [&](const Station& s, const Eigen::Vector2d& q) {
     const Eigen::Vector3d lat(-std::sin(s.heading_rad), std::cos(s.heading_rad), 0);
@@ -180,12 +275,14 @@ TunnelMesh buildTunnel(const TunnelDef& t) {
       // (a tenth of the triangles to render and collide with); bends keep every station.
       int k2 = k + 1;
       if (t.segments[static_cast<std::size_t>(seg_of[k])].kind != SegmentKind::Bend)
-        while (k2 < k1 && seg_of[k2] == seg_of[k]) ++k2;
+        while (k2 < k1 && seg_of[k2] == seg_of[k] && !is_break[static_cast<std::size_t>(k2)]) ++k2;
       const Station& s0 = out.centreline[k];
       const Station& s1 = out.centreline[k2];
+      const int k_from = k;
       k = k2;
       for (int j = 0; j < np; ++j) {
         const int jn = (j + 1) % np;
+        if (!t.galleries.empty() && opening(k_from, k2, prof[j], prof[jn])) continue;
         const Eigen::Vector3d a = ringPoint(s0, prof[j]), b = ringPoint(s0, prof[jn]);
         const Eigen::Vector3d c = ringPoint(s1, prof[jn]), d = ringPoint(s1, prof[j]);
         // Winding chosen so normals face into the tunnel.
@@ -222,23 +319,51 @@ TunnelMesh buildTunnel(const TunnelDef& t) {
     ++out.chunk_count;
     k0 = k1;
   }
+  // The galleries: rectangular tunnels of their own, from the opening in the main wall.
+  for (const GalleryDef& g : t.galleries) {
+    std::size_t k = 0;
+    while (k + 1 < arc.size() && arc[k] < g.at_m - 1e-6) ++k;
+    const Station& s = out.centreline[k];
+    const Eigen::Vector3d lat(-std::sin(s.heading_rad), std::cos(s.heading_rad), 0);
+    TunnelDef gt;
+    gt.profile.kind = ProfileKind::Rectangle;
+    gt.profile.width_m = g.width_m;
+    gt.profile.height_m = g.height_m;
+    gt.segments = {SegmentDef{SegmentKind::Straight, g.length_m}};
+    gt.dead_end = g.dead_end;
+    gt.material = g.material.empty() ? (t.wall_material.empty() ? t.material : t.wall_material) : g.material;
+    gt.entrance_W = s.c_W + g.side * half_w * lat;
+    gt.yaw_deg = (s.heading_rad + g.side * kPi / 2) * 180.0 / kPi;
+    gt.station_spacing_m = t.station_spacing_m;
+    gt.chunk_length_m = t.chunk_length_m;
+    TunnelMesh gm = buildTunnel(gt);
+    for (std::size_t i = 0; i < gm.pieces.size(); ++i) {
+      out.pieces.push_back(std::move(gm.pieces[i]));
+      out.piece_material.push_back(gm.piece_material[i]);
+    }
+    out.chunk_count += gm.chunk_count;
+    out.gallery_profiles.push_back(gt.profile);
+    out.gallery_centrelines.push_back(std::move(gm.centreline));
+  }
   return out;
 }
 
-bool insideTunnel(const TunnelDef& t, const TunnelMesh& m, const Eigen::Vector3d& p_W, double margin_m) {
-  if (m.centreline.empty()) return false;
+namespace {
+bool insideSweep(const ProfileDef& profile, const std::vector<Station>& centreline, const Eigen::Vector3d& p_W,
+                 double margin_m) {
+  if (centreline.empty()) return false;
   std::size_t best = 0;
-  for (std::size_t i = 1; i < m.centreline.size(); ++i)
-    if ((m.centreline[i].c_W - p_W).squaredNorm() < (m.centreline[best].c_W - p_W).squaredNorm()) best = i;
-  const Station& s = m.centreline[best];
+  for (std::size_t i = 1; i < centreline.size(); ++i)
+    if ((centreline[i].c_W - p_W).squaredNorm() < (centreline[best].c_W - p_W).squaredNorm()) best = i;
+  const Station& s = centreline[best];
   const Eigen::Vector3d fwd(std::cos(s.heading_rad), std::sin(s.heading_rad), 0.0);
   const Eigen::Vector3d left(-fwd.y(), fwd.x(), 0.0);
   const Eigen::Vector3d d = p_W - s.c_W;
   const double along = d.dot(fwd);
   if (best == 0 && along < margin_m - 1e-9) return false;  // in front of the entrance
-  if (best + 1 == m.centreline.size() && along > -margin_m + 1e-9) return false;  // beyond the end
+  if (best + 1 == centreline.size() && along > -margin_m + 1e-9) return false;  // beyond the end
   const Eigen::Vector2d q(d.dot(left), d.z());
-  const std::vector<Eigen::Vector2d> poly = profilePolygon(t.profile);
+  const std::vector<Eigen::Vector2d> poly = profilePolygon(profile);
   bool in = false;  // even-odd rule, then the distance to the nearest edge
   double nearest = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
@@ -250,6 +375,14 @@ bool insideTunnel(const TunnelDef& t, const TunnelMesh& m, const Eigen::Vector3d
     nearest = std::min(nearest, (a + u * ab - q).norm());
   }
   return in && nearest >= margin_m;
+}
+}  // namespace
+
+bool insideTunnel(const TunnelDef& t, const TunnelMesh& m, const Eigen::Vector3d& p_W, double margin_m) {
+  if (insideSweep(t.profile, m.centreline, p_W, margin_m)) return true;
+  for (std::size_t i = 0; i < m.gallery_centrelines.size(); ++i)
+    if (insideSweep(m.gallery_profiles[i], m.gallery_centrelines[i], p_W, margin_m)) return true;
+  return false;
 }
 
 }  // namespace adit

@@ -60,6 +60,7 @@ function circle(t) return tag("circle", need_table(t or {}, "circle")) end
 function straight(length) return tag("straight", { length = need_number(length, "straight(length)") }) end
 function bend(t) return tag("bend", need_table(t, "bend")) end
 function slope(t) return tag("slope", need_table(t, "slope")) end
+function gallery(t) return tag("gallery", need_table(t, "gallery")) end
 
 -- mission steps. Each constructor hands its table to the C++ side (__adit_step), which
 -- checks it at once, so a bad step names the line it is written on, and tags it with its

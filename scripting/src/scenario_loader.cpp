@@ -337,6 +337,32 @@ int lTunnel(lua_State* L, Loader& ld) {
   }
   lua_pop(L, 1);
   d.dead_end = t.boolean("dead_end", d.dead_end);
+  if (t.push("galleries") != LUA_TNIL) {
+    if (!lua_istable(L, -1) || !kindOf(L, -1).empty())
+      throw InputError("tunnel.galleries: expected a list such as { gallery { at = 15, side = \"left\", length = 8 } }");
+    for (lua_Integer i = 1; i <= luaL_len(L, -1); ++i) {
+      lua_rawgeti(L, -1, i);
+      const std::string key = "tunnel.galleries[" + std::to_string(i) + "]";
+      if (kindOf(L, -1) != "gallery") throw InputError(key + ": expected gallery { at = ..., side = ..., length = ... }");
+      TableReader g(L, -1, key);
+      GalleryDef gd;
+      gd.at_m = g.number("at");
+      const std::string side = g.string("side", "left");
+      if (side != "left" && side != "right")
+        throw InputError(g.keyPath("side") + ": expected \"left\" or \"right\", got \"" + side + "\"" +
+                         didYouMean(side, {"left", "right"}));
+      gd.side = side == "left" ? 1 : -1;
+      gd.length_m = g.positive("length", gd.length_m);
+      gd.width_m = g.positive("width", gd.width_m);
+      gd.height_m = g.positive("height", gd.height_m);
+      gd.dead_end = g.boolean("dead_end", gd.dead_end);
+      gd.material = readMaterial(g, "material", "");
+      g.finish();
+      d.galleries.push_back(gd);
+      lua_pop(L, 1);
+    }
+  }
+  lua_pop(L, 1);
   d.material = readMaterial(t, "material", d.material);
   if (t.push("materials") != LUA_TNIL) {
     TableReader m(L, -1, "tunnel.materials");

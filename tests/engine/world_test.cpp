@@ -10,7 +10,9 @@
 #include <limits>
 
 #include "engine/errors.hpp"
+#include "engine/rng.hpp"
 #include "engine/rotor.hpp"
+#include "engine/tunnel.hpp"
 
 using namespace adit;
 
@@ -318,4 +320,47 @@ TEST(World, StartInTheRockAndPathsThroughWallsAreRefused) {
   World w2(WorldDef{}, 1);
   EXPECT_FALSE(w2.firstStaticHit(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(5, 0, 1)).has_value());
   ASSERT_TRUE(w2.firstStaticHit(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, 0, -1)).has_value());  // the ground
+}
+
+TEST(World, ASideGalleryOpensTheWallAndLeavesNoGapIntoTheRock) {
+  WorldDef d;
+  d.ground_plane = false;
+  TunnelDef t;
+  t.profile.kind = ProfileKind::Horseshoe;
+  t.profile.width_m = 4.0;
+  t.profile.height_m = 4.5;
+  t.segments = {SegmentDef{SegmentKind::Straight, 20.0}};
+  GalleryDef g;
+  g.at_m = 10.0;
+  g.side = 1;
+  g.length_m = 6.0;
+  g.width_m = 3.0;
+  g.height_m = 2.5;
+  t.galleries.push_back(g);
+  d.tunnel = t;
+  d.drone.start_W = Eigen::Vector3d(2, 0, 0);
+  World w(d, 1);
+  auto hitY = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    const auto h = w.firstStaticHit(a, b);
+    return h ? h->p_W.y() : std::numeric_limits<double>::infinity();
+  };
+  EXPECT_NEAR(hitY({10, 0, 1}, {10, 20, 1}), 8.0, 1e-6);   // through the opening to the gallery's end face
+  EXPECT_NEAR(hitY({10, 0, 1}, {10, -20, 1}), -2.0, 1e-6); // the other wall is whole
+  EXPECT_NEAR(hitY({8, 0, 1}, {8, 20, 1}), 2.0, 1e-6);     // beside the opening
+  EXPECT_NEAR(hitY({10, 0, 2.8}, {10, 20, 2.8}), 1.97, 0.03);  // above it the main arch stays
+  const auto up = w.firstStaticHit({10, 5, 1}, {10, 5, 10});  // the gallery's own ceiling
+  ASSERT_TRUE(up.has_value());
+  EXPECT_NEAR(up->p_W.z(), 2.5, 1e-6);
+  // Rays from around the junction in every direction end on a surface: no gap into the rock.
+  Rng rng(3);
+  for (int i = 0; i < 400; ++i) {
+    const Eigen::Vector3d a(rng.uniform(8.7, 11.3), rng.uniform(1.0, 3.0), rng.uniform(0.2, 2.3));
+    const Eigen::Vector3d dir = Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()).normalized();
+    EXPECT_TRUE(w.firstStaticHit(a, a + 40.0 * dir).has_value()) << "escaped from " << a.transpose();
+  }
+  const TunnelMesh m = buildTunnel(t);
+  EXPECT_TRUE(insideTunnel(t, m, {10, 5, 0.1}));   // in the gallery
+  EXPECT_FALSE(insideTunnel(t, m, {12, 5, 0.1}));  // beside it, in the rock
+  t.galleries[0].height_m = 3.0;                    // above the horseshoe's vertical wall (2.5 m)
+  EXPECT_THROW(buildTunnel(t), InputError);
 }

@@ -27,6 +27,17 @@ struct SegmentDef {
   double angle_deg = 0.0;  // bend: heading change, + = left; slope: gradient angle, + = up
 };
 
+// A side gallery: a rectangular tunnel leaving a straight stretch of the main tunnel at a
+// right angle, through an opening cut in the main wall.
+struct GalleryDef {
+  double at_m = 10.0;      // arc length along the main centreline of the gallery's centreline
+  int side = 1;            // +1 left, -1 right (seen looking along the main tunnel)
+  double length_m = 8.0;
+  double width_m = 3.0, height_m = 3.0;
+  bool dead_end = true;
+  std::string material;    // empty: the main tunnel's wall material
+};
+
 struct TunnelDef {
   ProfileDef profile;
   std::vector<SegmentDef> segments;
@@ -38,6 +49,7 @@ struct TunnelDef {
   // faces are walls), placed at entrance_W with yaw_deg and scaled; no centreline.
   std::string mesh_file;
   Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();
+  std::vector<GalleryDef> galleries;
   Eigen::Vector3d entrance_W = Eigen::Vector3d::Zero();  // floor centre of the entrance
   double yaw_deg = 0.0;                                  // heading of the first segment
   double station_spacing_m = 0.5;
@@ -56,6 +68,9 @@ struct TunnelMesh {
   int chunk_count = 0;
   std::vector<Station> centreline;
   double length_m = 0.0;
+  // The side galleries' own cross-sections and centrelines (for insideTunnel).
+  std::vector<ProfileDef> gallery_profiles;
+  std::vector<std::vector<Station>> gallery_centrelines;
 };
 
 // The cross-section as a closed polygon of (lateral, up) points, counter-clockwise seen
