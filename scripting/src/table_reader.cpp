@@ -44,8 +44,9 @@ std::string didYouMean(const std::string& word, const std::vector<std::string>& 
 
 std::string luaTypeAndValue(lua_State* L, int index) {
   const int t = lua_type(L, index);
+  // A string shows as itself in quotes ("fast"); other values with their type (number 3).
+  if (t == LUA_TSTRING) return "\"" + std::string(lua_tostring(L, index)) + "\"";
   std::string s = lua_typename(L, t);
-  if (t == LUA_TSTRING) s += " \"" + std::string(lua_tostring(L, index)) + "\"";
   if (t == LUA_TNUMBER || t == LUA_TBOOLEAN) s += " " + std::string(luaL_tolstring(L, index, nullptr)), lua_pop(L, 1);
   return s;
 }

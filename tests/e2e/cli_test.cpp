@@ -100,7 +100,7 @@ TEST(Cli, MalformedScenarioExitsTwoWithFileAndLine) {
                                              "scenario { name = 'm' }\nperson { path = {{0,0},{1,0}}, speed = \"fast\" }\n");
   const Result r = runAdit("run " + f);
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("malformed.lua:2: person[1].speed: expected a number or a distribution, got string \"fast\""), std::string::npos)
+  EXPECT_NE(r.out.find("malformed.lua:2: person[1].speed: expected a number or a distribution, got \"fast\""), std::string::npos)
       << r.out;
 }
 

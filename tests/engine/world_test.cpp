@@ -364,3 +364,20 @@ TEST(World, ASideGalleryOpensTheWallAndLeavesNoGapIntoTheRock) {
   t.galleries[0].height_m = 3.0;                    // above the horseshoe's vertical wall (2.5 m)
   EXPECT_THROW(buildTunnel(t), InputError);
 }
+
+TEST(World, AParkedForkliftDrivesAwayWhenStarted) {
+  WorldDef d = airborne();
+  ForkliftDef f;
+  f.name = "loader";
+  f.path.points = {Eigen::Vector3d(5, 0, 0), Eigen::Vector3d(15, 0, 0)};
+  f.path.speed_mps = 2.0;
+  f.path.mode = PathMode::Once;
+  f.path.wait_for_start = true;
+  d.forklifts.push_back(f);
+  World w(d, 1);
+  for (int i = 0; i < 1000; ++i) w.step();
+  EXPECT_NEAR(w.forkliftPose(0).p_W.x(), 5.0, 1e-12);
+  EXPECT_TRUE(w.startActor("loader"));
+  for (int i = 0; i < 2000; ++i) w.step();
+  EXPECT_NEAR(w.forkliftPose(0).p_W.x(), 9.0, 1e-6);
+}

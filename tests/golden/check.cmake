@@ -2,7 +2,7 @@
 # the exit code and that stderr holds the expected message (file:line, key and what was wrong).
 #   -- golden: check|run
 #   -- exit: 2
-#   -- message: file.lua:6: person[1].speed: expected a number or a distribution, got string "fast"
+#   -- message: file.lua:6: person[1].speed: expected a number or a distribution, got "fast"
 #   -- args: --set key=value          (optional)
 file(STRINGS "${DIR}/${NAME}" header LIMIT_COUNT 4)
 set(command "") 

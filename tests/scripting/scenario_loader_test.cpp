@@ -84,7 +84,7 @@ TEST(ScenarioLoader, UnknownOverrideIsRefusedWithASuggestion) {
 
 TEST(ScenarioLoader, WrongTypeNamesFileLineAndKey) {
   const std::string e = loadError("bad_speed.lua", std::string(kMinimal) + "person { path = {{0,0},{1,0}}, speed = \"fast\" }\n");
-  EXPECT_NE(e.find("bad_speed.lua:4: person[1].speed: expected a number or a distribution, got string \"fast\""), std::string::npos) << e;
+  EXPECT_NE(e.find("bad_speed.lua:4: person[1].speed: expected a number or a distribution, got \"fast\""), std::string::npos) << e;
 }
 
 TEST(ScenarioLoader, UnknownKeyGetsDidYouMean) {

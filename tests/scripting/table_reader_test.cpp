@@ -57,7 +57,7 @@ TEST_F(TableReaderTest, ReadsValuesWithDefaults) {
 TEST_F(TableReaderTest, WrongTypeNamesTheKeyPathAndTheValue) {
   push("{ speed = 'fast' }");
   EXPECT_EQ(errorOf([](TableReader& t) { t.number("speed", 1.0); }),
-            "person[2].speed: expected a number or a distribution, got string \"fast\"");
+            "person[2].speed: expected a number or a distribution, got \"fast\"");
 }
 
 TEST_F(TableReaderTest, UnknownKeySuggestsTheKnownOne) {
