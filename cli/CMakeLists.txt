@@ -6,6 +6,8 @@ add_library(adit_cli STATIC
   src/simulation.cpp
   src/report.cpp
   src/commands.cpp
+  src/matrix.cpp
+  src/workers.cpp
 )
 target_include_directories(adit_cli PUBLIC include)
 target_link_libraries(adit_cli PUBLIC adit_scripting adit_engine adit_autonomy

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "cli/matrix.hpp"
 #include "cli/mission.hpp"
 #include "cli/report.hpp"
 #include "engine/errors.hpp"
@@ -23,6 +24,8 @@ const char* const kUsage =
     "  adit run SCENARIO.lua [--seed N] [--set key=value]... [--out DIR] [--quiet]\n"
     "                        [--video FILE.mp4] [--video-size WxH]\n"
     "  adit check SCENARIO.lua [--seed N] [--set key=value]...\n"
+    "  adit matrix SCENARIO.lua... [--jobs N] [--out DIR] [--junit FILE] [--seed N] [--timeout S]\n"
+    "                              [--set key=value]...\n"
     "\n"
     "exit codes: 0 every expectation held, 1 an expectation failed, 2 bad input, 3 internal error\n";
 
@@ -199,7 +202,8 @@ int mainEntry(int argc, char** argv) {
     args.erase(args.begin());
     if (cmd == "run") return runCommand(args);
     if (cmd == "check") return checkCommand(args);
-    throw InputError("unknown command '" + cmd + "'" + didYouMean(cmd, {"run", "check"}) + "\n" + kUsage);
+    if (cmd == "matrix") return matrixCommand(args);
+    throw InputError("unknown command '" + cmd + "'" + didYouMean(cmd, {"run", "check", "matrix"}) + "\n" + kUsage);
   } catch (const InputError& e) {
     std::fprintf(stderr, "adit: error: %s\n", e.what());
     return 2;

@@ -135,3 +135,33 @@ TEST(Cli, CheckValidatesWithoutRunning) {
   EXPECT_NE(r.out.find("param wind = 2.3"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("matrix wind: 0 2.3 2.71 3.24"), std::string::npos) << r.out;
 }
+
+TEST(Cli, MatrixRunsEveryCombinationInWorkersAndWritesJUnit) {
+  const std::string out = adit::test::tempDir("matrix");
+  const Result r = runAdit("matrix " + std::string(ADIT_SOURCE_DIR) + "/tests/e2e/matrix_demo.lua --jobs 2 --out " + out);
+  EXPECT_EQ(r.code, 1) << r.out;  // not all passed
+  EXPECT_NE(r.out.find("3 combinations"), std::string::npos) << r.out;  // 4 minus the excluded one
+  EXPECT_NE(r.out.find("PASS  matrix_demo height=1,mode=fine"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("FAIL  matrix_demo height=2,mode=fine"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ERROR matrix_demo height=1,mode=broken"), std::string::npos) << r.out;
+  std::ifstream in(out + "/junit.xml");
+  const std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(xml.find("<testsuite name=\"matrix_demo\" tests=\"3\" failures=\"1\" errors=\"1\""), std::string::npos) << xml;
+  EXPECT_NE(xml.find("name=\"matrix_demo[height=2,mode=fine]\""), std::string::npos) << xml;
+  EXPECT_NE(xml.find("<failure message=\"always(altitude() &lt; 1.5)\">"), std::string::npos) << xml;
+  EXPECT_NE(xml.find("matrix_demo.lua:10: attempt to index a nil value"), std::string::npos) << xml;
+  EXPECT_NE(xml.find("report: " + out + "/matrix_demo/height=2_mode=fine/report.json"), std::string::npos) << xml;
+  // Each combination's report names its axis values among the parameters.
+  const auto rep = report(out + "/matrix_demo/height=2_mode=fine");
+  EXPECT_EQ(rep["parameters"]["height"], 2.0);
+  EXPECT_EQ(rep["parameters"]["mode"], "fine");
+  // --jobs 1 gives the same results.
+  const std::string out1 = adit::test::tempDir("matrix1");
+  const Result r1 = runAdit("matrix " + std::string(ADIT_SOURCE_DIR) + "/tests/e2e/matrix_demo.lua --jobs 1 --out " + out1);
+  EXPECT_EQ(r1.code, 1);
+  EXPECT_EQ(report(out1 + "/matrix_demo/height=2_mode=fine")["state_hash"], rep["state_hash"]);
+  // Bad input stops before anything runs.
+  const Result bad = runAdit("matrix " + std::string(ADIT_SOURCE_DIR) + "/tests/e2e/matrix_demo.lua --jobs 0");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("--jobs 0: expected a whole number >= 1"), std::string::npos) << bad.out;
+}

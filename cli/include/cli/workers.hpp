@@ -1,0 +1,32 @@
+#pragma once
+// Runs `adit` subcommands in worker processes, at most `jobs` at once, each with a time
+// limit and its output in a log file. A crash, hang or bad exit is the job's result, never
+// the pool's end. Ctrl-C (SIGINT/SIGTERM) stops launching and terminates the running jobs.
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace adit {
+
+struct Job {
+  std::vector<std::string> argv;  // argv[0] is the program
+  std::string log_path;           // stdout and stderr of the job
+  double timeout_s = 0.0;         // 0: none
+};
+
+struct JobResult {
+  int exit_code = -1;  // the job's exit code; -1 when it did not exit normally
+  int signal = 0;      // the signal that ended it, if any
+  bool timed_out = false;
+  bool interrupted = false;  // stopped by Ctrl-C, or never started after it
+  double wall_s = 0.0;
+};
+
+// Runs the jobs; on_done(index, result) is called in the order they finish (from this
+// thread). Returns false when interrupted.
+bool runJobs(const std::vector<Job>& jobs, int max_parallel, const std::function<void(std::size_t, const JobResult&)>& on_done);
+
+// This program's own path, for workers that run `adit run ...`.
+std::string selfExecutable();
+
+}  // namespace adit

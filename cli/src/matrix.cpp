@@ -1,0 +1,279 @@
+#include "cli/matrix.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "cli/workers.hpp"
+#include "engine/errors.hpp"
+#include "scripting/table_reader.hpp"
+
+namespace adit {
+namespace fs = std::filesystem;
+namespace {
+
+std::string xmlEscape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '&': o += "&amp;"; break;
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '"': o += "&quot;"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t') o += ' ';
+        else o += c;
+    }
+  }
+  return o;
+}
+
+// A folder name for a combination: only [A-Za-z0-9._=-], the rest as '_'.
+std::string folderName(const std::string& label) {
+  std::string o = label.empty() ? "default" : label;
+  for (char& c : o)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '=' || c == '-')) c = '_';
+  return o;
+}
+
+struct Case {
+  std::string scenario_file, scenario_name, label, out_dir;
+  Combination combo;
+  // filled when it finishes
+  std::string status = "not run";  // pass, fail, error, timeout, crash, interrupted
+  std::string message, details;
+  double wall_s = 0.0;
+};
+
+void readOutcome(Case& c, const JobResult& r) {
+  c.wall_s = r.wall_s;
+  if (r.interrupted) {
+    c.status = "interrupted";
+    c.message = "stopped by Ctrl-C";
+    return;
+  }
+  if (r.timed_out) {
+    c.status = "timeout";
+    c.message = "exceeded the time limit";
+    return;
+  }
+  if (r.signal != 0) {
+    c.status = "crash";
+    c.message = std::string("killed by signal ") + std::to_string(r.signal) + " (" + strsignal(r.signal) + ")";
+    return;
+  }
+  const fs::path report = fs::path(c.out_dir) / "report.json";
+  nlohmann::json j;
+  try {
+    std::ifstream in(report);
+    if (in) j = nlohmann::json::parse(in);
+  } catch (const std::exception&) {
+    j = nullptr;
+  }
+  if (r.exit_code == 0 || r.exit_code == 1) {
+    c.status = r.exit_code == 0 ? "pass" : "fail";
+    if (j.is_object()) {
+      for (const auto& e : j["expectations"])
+        if (e.value("status", "") != "pass") {
+          c.message += (c.message.empty() ? "" : "; ") + e.value("name", std::string("?"));
+          c.details += e.value("name", std::string("?")) + ": expected " + e.value("expected", std::string("")) +
+                       "; got " + e.value("actual", std::string("")) + "\n";
+        }
+      if (c.status == "fail" && c.message.empty()) c.message = j.value("end_reason", std::string("failed"));
+    }
+    return;
+  }
+  c.status = "error";
+  c.message = "exit " + std::to_string(r.exit_code);
+  std::ifstream log(fs::path(c.out_dir) / "adit.log");
+  std::string line, last;
+  while (std::getline(log, line))
+    if (!line.empty()) last = line;
+  if (!last.empty()) c.message += ": " + last;
+}
+
+void writeJUnit(const std::string& path, const std::vector<Case>& cases) {
+  std::map<std::string, std::vector<const Case*>> by_scenario;
+  for (const Case& c : cases) by_scenario[c.scenario_name].push_back(&c);
+  std::ostringstream x;
+  x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"adit matrix\">\n";
+  for (const auto& [name, list] : by_scenario) {
+    int failures = 0, errors = 0, skipped = 0;
+    double time = 0;
+    for (const Case* c : list) {
+      failures += c->status == "fail";
+      errors += c->status == "error" || c->status == "timeout" || c->status == "crash";
+      skipped += c->status == "interrupted" || c->status == "not run";
+      time += c->wall_s;
+    }
+    x << "  <testsuite name=\"" << xmlEscape(name) << "\" tests=\"" << list.size() << "\" failures=\"" << failures
+      << "\" errors=\"" << errors << "\" skipped=\"" << skipped << "\" time=\"" << time << "\">\n";
+    for (const Case* c : list) {
+      x << "    <testcase classname=\"adit." << xmlEscape(name) << "\" name=\"" << xmlEscape(name)
+        << (c->label.empty() ? "" : "[" + xmlEscape(c->label) + "]") << "\" time=\"" << c->wall_s << "\">\n";
+      const std::string report = "report: " + c->out_dir + "/report.json";
+      if (c->status == "fail")
+        x << "      <failure message=\"" << xmlEscape(c->message) << "\">" << xmlEscape(c->details + report)
+          << "</failure>\n";
+      else if (c->status == "error" || c->status == "timeout" || c->status == "crash")
+        x << "      <error message=\"" << xmlEscape(c->status + ": " + c->message) << "\">"
+          << xmlEscape("log: " + c->out_dir + "/adit.log\n" + report) << "</error>\n";
+      else if (c->status != "pass")
+        x << "      <skipped message=\"" << xmlEscape(c->message) << "\"/>\n";
+      x << "      <system-out>" << xmlEscape(report) << "</system-out>\n    </testcase>\n";
+    }
+    x << "  </testsuite>\n";
+  }
+  x << "</testsuites>\n";
+  const std::string tmp = path + ".tmp";
+  std::ofstream(tmp) << x.str();
+  fs::rename(tmp, path);
+}
+
+}  // namespace
+
+std::vector<Combination> expandMatrix(const ScenarioDef& def) {
+  std::vector<Combination> out{Combination{}};
+  for (const auto& [axis, values] : def.matrix) {
+    std::vector<Combination> next;
+    for (const Combination& c : out)
+      for (const std::string& v : values) {
+        Combination d = c;
+        d[axis] = v;
+        next.push_back(d);
+      }
+    out = std::move(next);
+  }
+  std::vector<Combination> kept;
+  for (const Combination& c : out) {
+    bool excluded = false;
+    for (const auto& ex : def.matrix_exclude) {
+      bool all = true;
+      for (const auto& [k, v] : ex) all = all && c.count(k) && c.at(k) == v;
+      excluded = excluded || all;
+    }
+    if (!excluded) kept.push_back(c);
+  }
+  return kept;
+}
+
+std::string combinationLabel(const Combination& c) {
+  std::string s;
+  for (const auto& [k, v] : c) s += (s.empty() ? "" : ",") + k + "=" + v;
+  return s;
+}
+
+int matrixCommand(const std::vector<std::string>& a) {
+  std::vector<std::string> files;
+  std::string out = "runs/matrix", junit;
+  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::string seed = "1";
+  double timeout_s = 3600.0;
+  Overrides sets;
+  static const std::vector<std::string> kFlags = {"--jobs", "--out", "--junit", "--seed", "--timeout", "--set"};
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const std::string& f = a[i];
+    auto value = [&]() -> const std::string& {
+      if (i + 1 >= a.size()) throw InputError(f + ": missing value");
+      return a[++i];
+    };
+    if (f.rfind("--", 0) == 0 && std::find(kFlags.begin(), kFlags.end(), f) == kFlags.end())
+      throw InputError("unknown option " + f + didYouMean(f, kFlags));
+    if (f == "--jobs") {
+      const std::string& v = value();
+      if (v.empty() || v.find_first_not_of("0123456789") != std::string::npos || std::stoi(v) < 1 || v.size() > 4)
+        throw InputError("--jobs " + v + ": expected a whole number >= 1");
+      jobs = std::stoi(v);
+    } else if (f == "--out") {
+      out = value();
+    } else if (f == "--junit") {
+      junit = value();
+    } else if (f == "--seed") {
+      seed = value();
+      if (seed.empty() || seed.find_first_not_of("0123456789") != std::string::npos || seed.size() > 19)
+        throw InputError("--seed " + seed + ": expected a non-negative integer");
+    } else if (f == "--timeout") {
+      const std::string& v = value();
+      char* end = nullptr;
+      timeout_s = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !(timeout_s > 0)) throw InputError("--timeout " + v + ": expected seconds > 0");
+    } else if (f == "--set") {
+      const std::string& kv = value();
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos || eq == 0) throw InputError("--set " + kv + ": expected key=value");
+      sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+    } else {
+      files.push_back(f);
+    }
+  }
+  if (files.empty()) throw InputError("matrix: no scenario file given");
+  if (junit.empty()) junit = out + "/junit.xml";
+
+  // Expand every scenario first: a bad scenario or combination stops before anything runs.
+  std::vector<Case> cases;
+  for (const std::string& file : files) {
+    const ScenarioDef def = loadScenario(file, sets, std::stoull(seed));
+    for (const Combination& c : expandMatrix(def)) {
+      Overrides o = sets;
+      for (const auto& [k, v] : c) o.emplace_back(k, v);
+      loadScenario(file, o, std::stoull(seed));  // every combination must load
+      Case k;
+      k.scenario_file = file;
+      k.scenario_name = def.name;
+      k.combo = c;
+      k.label = combinationLabel(c);
+      k.out_dir = (fs::path(out) / def.name / folderName(k.label)).string();
+      cases.push_back(k);
+    }
+  }
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw InputError("--out " + out + ": cannot create the directory: " + ec.message());
+  const std::string self = selfExecutable();
+  std::vector<Job> job_list;
+  for (const Case& c : cases) {
+    fs::create_directories(c.out_dir, ec);
+    Job j;
+    j.argv = {self, "run", c.scenario_file, "--seed", seed, "--quiet", "--out", c.out_dir};
+    for (const auto& [k, v] : sets) j.argv.insert(j.argv.end(), {"--set", k + "=" + v});
+    for (const auto& [k, v] : c.combo) j.argv.insert(j.argv.end(), {"--set", k + "=" + v});
+    j.log_path = c.out_dir + "/adit.log";
+    j.timeout_s = timeout_s;
+    job_list.push_back(j);
+  }
+  std::printf("adit matrix: %zu combinations of %zu scenario%s, %d at a time\n", cases.size(), files.size(),
+              files.size() == 1 ? "" : "s", jobs);
+  std::fflush(stdout);
+  int finished = 0;
+  const bool complete = runJobs(job_list, jobs, [&](std::size_t i, const JobResult& r) {
+    Case& c = cases[i];
+    readOutcome(c, r);
+    ++finished;
+    if (c.status == "interrupted") return;
+    std::printf("[%*d/%zu] %-5s %s%s%s  %.1f s%s%s\n", static_cast<int>(std::to_string(cases.size()).size()), finished,
+                cases.size(), c.status == "pass" ? "PASS" : c.status == "fail" ? "FAIL" : "ERROR",
+                c.scenario_name.c_str(), c.label.empty() ? "" : " ", c.label.c_str(), c.wall_s,
+                c.message.empty() ? "" : "  ", c.message.c_str());
+    std::fflush(stdout);
+    writeJUnit(junit, cases);  // up to date after every run: nothing is lost if it stops
+  });
+  writeJUnit(junit, cases);
+  int pass = 0, fail = 0, error = 0, skipped = 0;
+  for (const Case& c : cases) {
+    pass += c.status == "pass";
+    fail += c.status == "fail";
+    error += c.status == "error" || c.status == "timeout" || c.status == "crash";
+    skipped += c.status == "interrupted" || c.status == "not run";
+  }
+  std::printf("adit matrix: %d passed, %d failed, %d errors%s; JUnit: %s\n", pass, fail, error,
+              skipped ? (", " + std::to_string(skipped) + " not run (interrupted)").c_str() : "", junit.c_str());
+  if (!complete) return 130;
+  return pass == static_cast<int>(cases.size()) ? 0 : 1;
+}
+
+}  // namespace adit
