@@ -7,6 +7,8 @@ add_library(adit_cli STATIC
   src/report.cpp
   src/commands.cpp
   src/matrix.cpp
+  src/sweep.cpp
+  src/stats.cpp
   src/workers.cpp
 )
 target_include_directories(adit_cli PUBLIC include)

@@ -27,7 +27,7 @@ adit_test(engine_tests
 adit_test(scripting_tests SOURCES scripting/table_reader_test.cpp scripting/scenario_loader_test.cpp
   LIBS adit_scripting lua54)
 
-adit_test(cli_tests SOURCES cli/mission_test.cpp cli/simulation_test.cpp cli/script_test.cpp e2e/cli_test.cpp e2e/scenarios_test.cpp
+adit_test(cli_tests SOURCES cli/mission_test.cpp cli/simulation_test.cpp cli/script_test.cpp cli/stats_test.cpp e2e/cli_test.cpp e2e/scenarios_test.cpp
   LIBS adit_cli nlohmann_json::nlohmann_json PkgConfig::LIBAV)
 add_dependencies(cli_tests adit)
 

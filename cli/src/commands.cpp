@@ -4,11 +4,13 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
 #include "cli/matrix.hpp"
 #include "cli/mission.hpp"
+#include "cli/sweep.hpp"
 #include "cli/report.hpp"
 #include "engine/errors.hpp"
 #include "engine/world.hpp"
@@ -26,6 +28,9 @@ const char* const kUsage =
     "  adit check SCENARIO.lua [--seed N] [--set key=value]...\n"
     "  adit matrix SCENARIO.lua... [--jobs N] [--out DIR] [--junit FILE] [--seed N] [--timeout S]\n"
     "                              [--set key=value]...\n"
+    "  adit sweep SCENARIO.lua [--runs N] [--seed BASE] [--jobs N] [--out DIR] [--timeout S]\n"
+    "                          [--shard I/N] [--sprt p0,p1] [--set key=value]... [--no-plots]\n"
+    "  adit merge SHARD_DIR... --out DIR [--no-plots]\n"
     "\n"
     "exit codes: 0 every expectation held, 1 an expectation failed, 2 bad input, 3 internal error\n";
 
@@ -110,6 +115,8 @@ void printExpectations(const RunResult& r) {
 
 int runCommand(const std::vector<std::string>& argv) {
   const Args a = parseArgs(argv, true);
+  // A testing hook for the sweep: a run with this seed dies as a crash would.
+  if (const char* s = std::getenv("ADIT_TEST_ABORT_SEED"); s != nullptr && std::to_string(a.seed) == s) std::abort();
   const ScenarioDef def = loadScenario(a.scenario, a.sets, a.seed);
   const std::string out = a.out.empty() ? "runs/" + def.name + "-" + std::to_string(a.seed) : a.out;
   RunOptions opt;
@@ -203,7 +210,10 @@ int mainEntry(int argc, char** argv) {
     if (cmd == "run") return runCommand(args);
     if (cmd == "check") return checkCommand(args);
     if (cmd == "matrix") return matrixCommand(args);
-    throw InputError("unknown command '" + cmd + "'" + didYouMean(cmd, {"run", "check", "matrix"}) + "\n" + kUsage);
+    if (cmd == "sweep") return sweepCommand(args);
+    if (cmd == "merge") return mergeCommand(args);
+    throw InputError("unknown command '" + cmd + "'" + didYouMean(cmd, {"run", "check", "matrix", "sweep", "merge"}) +
+                     "\n" + kUsage);
   } catch (const InputError& e) {
     std::fprintf(stderr, "adit: error: %s\n", e.what());
     return 2;

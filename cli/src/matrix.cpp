@@ -52,7 +52,7 @@ struct Case {
 
 void readOutcome(Case& c, const JobResult& r) {
   c.wall_s = r.wall_s;
-  if (r.interrupted) {
+  if (r.interrupted || !r.started) {
     c.status = "interrupted";
     c.message = "stopped by Ctrl-C";
     return;

@@ -26,7 +26,8 @@ std::string reportJson(const ScenarioDef& def, std::uint64_t seed, const RunResu
   j["wall_time_s"] = r.wall_time_s;
   j["real_time_factor"] = r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0;
   j["state_hash"] = hashHex(r.state_hash);
-  j["draws"] = def.draws;  // samplings it took to satisfy the scenario's require()s
+  j["draws"] = def.draws;
+  j["near_miss_m"] = def.near_miss_m;  // what a sweep counts as a near miss  // samplings it took to satisfy the scenario's require()s
   j["parameters"] = json::object();
   for (const auto& [k, v] : def.parameters) {
     char* end = nullptr;

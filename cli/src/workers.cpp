@@ -62,7 +62,8 @@ std::string selfExecutable() {
 }
 
 bool runJobs(const std::vector<Job>& jobs, int max_parallel,
-             const std::function<void(std::size_t, const JobResult&)>& on_done) {
+             const std::function<void(std::size_t, const JobResult&)>& on_done,
+             const std::function<bool()>& stop_launching) {
   g_stop = 0;
   struct sigaction sa {}, old_int {}, old_term {};
   sa.sa_handler = onSignal;
@@ -72,8 +73,13 @@ bool runJobs(const std::vector<Job>& jobs, int max_parallel,
   std::vector<Running> running;
   std::size_t next = 0;
   const int parallel = std::max(1, max_parallel);
-  while ((next < jobs.size() && !g_stop) || !running.empty()) {
-    while (!g_stop && next < jobs.size() && static_cast<int>(running.size()) < parallel) {
+  bool stopped = false;
+  while ((next < jobs.size() && !g_stop && !stopped) || !running.empty()) {
+    while (!g_stop && !stopped && next < jobs.size() && static_cast<int>(running.size()) < parallel) {
+      if (stop_launching && stop_launching()) {
+        stopped = true;
+        break;
+      }
       running.push_back({spawn(jobs[next]), next, std::chrono::steady_clock::now()});
       ++next;
     }
@@ -86,6 +92,7 @@ bool runJobs(const std::vector<Job>& jobs, int max_parallel,
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - r.start).count();
       if (w == r.pid) {
         JobResult res;
+        res.started = true;
         res.wall_s = wall;
         if (WIFEXITED(status)) res.exit_code = WEXITSTATUS(status);
         if (WIFSIGNALED(status)) res.signal = WTERMSIG(status);
@@ -109,7 +116,7 @@ bool runJobs(const std::vector<Job>& jobs, int max_parallel,
   }
   for (std::size_t i = next; i < jobs.size(); ++i) {
     JobResult res;
-    res.interrupted = true;
+    res.interrupted = g_stop != 0;
     on_done(i, res);
   }
   sigaction(SIGINT, &old_int, nullptr);

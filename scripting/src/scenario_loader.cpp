@@ -118,6 +118,7 @@ int lScenario(lua_State* L, Loader& ld) {
   ld.def.duration_s = t.positive("duration", ld.def.duration_s);
   ld.def.world.physics_rate_hz = t.positive("physics_rate", ld.def.world.physics_rate_hz);
   ld.max_draws = t.integer("max_draws", ld.max_draws);
+  ld.def.near_miss_m = t.positive("near_miss", ld.def.near_miss_m);
   if (ld.max_draws < 1 || ld.max_draws > 1000000) throw InputError(t.keyPath("max_draws") + ": expected 1..1000000");
   t.finish();
   ld.have_scenario = true;

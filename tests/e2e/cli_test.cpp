@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../support/temp_file.hpp"
+#include "cli/sweep.hpp"
 
 namespace {
 
@@ -164,4 +165,96 @@ TEST(Cli, MatrixRunsEveryCombinationInWorkersAndWritesJUnit) {
   const Result bad = runAdit("matrix " + std::string(ADIT_SOURCE_DIR) + "/tests/e2e/matrix_demo.lua --jobs 0");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.out.find("--jobs 0: expected a whole number >= 1"), std::string::npos) << bad.out;
+}
+
+namespace {
+std::vector<nlohmann::json> jsonLines(const std::string& path) {
+  std::vector<nlohmann::json> out;
+  std::ifstream in(path);
+  std::string l;
+  while (std::getline(in, l))
+    if (!l.empty()) out.push_back(nlohmann::json::parse(l));
+  return out;
+}
+// The summary without what legitimately differs between equal sweeps (where it ran).
+nlohmann::json comparable(nlohmann::json s) {
+  for (auto& r : s["failed_runs"]) r.erase("replay");
+  return s;
+}
+const std::string kSweep = std::string(ADIT_SOURCE_DIR) + "/tests/e2e/sweep_demo.lua";
+}  // namespace
+
+TEST(Cli, SweepIsTheSameForAnyJobsAndShardingAndReplaysReproduce) {
+  const std::string one = adit::test::tempDir("sweep_j1"), two = adit::test::tempDir("sweep_j2");
+  ASSERT_EQ(runAdit("sweep " + kSweep + " --runs 12 --seed 9 --jobs 1 --no-plots --out " + one).code, 0);
+  const Result r2 = runAdit("sweep " + kSweep + " --runs 12 --seed 9 --jobs 2 --out " + two);
+  ASSERT_EQ(r2.code, 0) << r2.out;
+  EXPECT_NE(r2.out.find("near miss (separation < 1.00 m):"), std::string::npos) << r2.out;
+  const auto s1 = nlohmann::json::parse(std::ifstream(one + "/summary.json"));
+  const auto s2 = nlohmann::json::parse(std::ifstream(two + "/summary.json"));
+  EXPECT_EQ(comparable(s1), comparable(s2));
+  EXPECT_EQ(s1["runs"], 12);
+  // Shards (one of them through Slurm's variables) merge into the same summary.
+  const std::string a = adit::test::tempDir("sweep_s0"), b = adit::test::tempDir("sweep_s1"), m = adit::test::tempDir("sweep_m");
+  ASSERT_EQ(runAdit("sweep " + kSweep + " --runs 12 --seed 9 --shard 0/2 --no-plots --out " + a).code, 0);
+  ASSERT_EQ(shell("SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_COUNT=2 " + std::string(ADIT_BINARY) + " sweep " + kSweep +
+                  " --runs 12 --seed 9 --no-plots --out " + b).code, 0);
+  EXPECT_EQ(jsonLines(a + "/runs.jsonl").size(), 6u);
+  const Result merged = runAdit("merge " + a + " " + b + " --no-plots --out " + m);
+  ASSERT_EQ(merged.code, 0) << merged.out;
+  EXPECT_EQ(comparable(nlohmann::json::parse(std::ifstream(m + "/summary.json"))), comparable(s1));
+  // Every line carries its seed, sampled parameters and a replay command that reproduces it.
+  const auto lines = jsonLines(one + "/runs.jsonl");
+  ASSERT_EQ(lines.size(), 12u);
+  EXPECT_TRUE(lines[3]["parameters"].contains("walker_speed"));
+  const std::string replay_dir = adit::test::tempDir("sweep_replay");
+  const Result rep = shell(std::string(ADIT_BINARY) + lines[3]["replay"].get<std::string>().substr(4) + " --quiet --out " + replay_dir);
+  EXPECT_EQ(rep.code, 0) << rep.out;
+  EXPECT_EQ(report(replay_dir)["state_hash"], lines[3]["state_hash"]);
+  // The HTML report is self-contained.
+  std::ifstream html(two + "/report.html");
+  const std::string page((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
+  EXPECT_NE(page.find("data:image/png;base64,"), std::string::npos);
+}
+
+TEST(Cli, SweepRecordsACrashAndResumesWithoutLosingOrRepeatingRuns) {
+  const std::string dir = adit::test::tempDir("sweep_crash");
+  // Run 2's process aborts (the test hook): recorded as a crash, the sweep goes on.
+  const std::string crash_seed = std::to_string(adit::sweepRunSeed(5, 2));
+  const Result r = shell("ADIT_TEST_ABORT_SEED=" + crash_seed + " " + std::string(ADIT_BINARY) + " sweep " + kSweep +
+                         " --runs 6 --seed 5 --no-plots --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto lines = jsonLines(dir + "/runs.jsonl");
+  ASSERT_EQ(lines.size(), 6u);
+  bool crashed = false;
+  for (const auto& l : lines)
+    if (l["index"] == 2) crashed = l["status"] == "crash" && l["reason"].get<std::string>().find("signal") != std::string::npos;
+  EXPECT_TRUE(crashed) << r.out;
+  // Interrupted: drop the last two lines as if the sweep had been stopped, then resume.
+  {
+    std::ofstream out(dir + "/runs.jsonl");
+    for (std::size_t i = 0; i < 4; ++i) out << lines[i].dump() << "\n";
+    out << "{\"index\": 5, \"seed\"";  // a line cut short
+  }
+  const Result again = runAdit("sweep " + kSweep + " --runs 6 --seed 5 --no-plots --out " + dir);
+  ASSERT_EQ(again.code, 0) << again.out;
+  EXPECT_NE(again.out.find("2 to do (4 recorded)"), std::string::npos) << again.out;
+  const auto s = nlohmann::json::parse(std::ifstream(dir + "/summary.json"));
+  EXPECT_EQ(s["runs"], 6);
+  std::multiset<int> seen;
+  for (const auto& l : jsonLines(dir + "/runs.jsonl")) seen.insert(l["index"].get<int>());
+  EXPECT_EQ(seen, (std::multiset<int>{0, 1, 2, 3, 4, 5}));  // none lost, none twice
+  // A different sweep in the same folder is refused.
+  const Result other = runAdit("sweep " + kSweep + " --runs 7 --seed 5 --out " + dir);
+  EXPECT_EQ(other.code, 2);
+  EXPECT_NE(other.out.find("holds another sweep"), std::string::npos) << other.out;
+}
+
+TEST(Cli, SweepWithSprtStopsOnceDecided) {
+  const std::string dir = adit::test::tempDir("sweep_sprt");
+  const Result r = runAdit("sweep " + kSweep + " --runs 200 --seed 3 --jobs 2 --sprt 0.05,0.2 --no-plots --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto s = nlohmann::json::parse(std::ifstream(dir + "/summary.json"));
+  EXPECT_EQ(s["sprt"].get<std::string>().rfind("accept H1", 0), 0u) << s.dump(2);  // near misses are common here
+  EXPECT_LT(s["runs"].get<int>(), 40);
 }

@@ -19,12 +19,16 @@ struct JobResult {
   int signal = 0;      // the signal that ended it, if any
   bool timed_out = false;
   bool interrupted = false;  // stopped by Ctrl-C, or never started after it
+  bool started = false;      // false: the pool stopped before this job
   double wall_s = 0.0;
 };
 
 // Runs the jobs; on_done(index, result) is called in the order they finish (from this
 // thread). Returns false when interrupted.
-bool runJobs(const std::vector<Job>& jobs, int max_parallel, const std::function<void(std::size_t, const JobResult&)>& on_done);
+// stop_launching, when given, is asked before each start: true ends the pool once the running
+// jobs finish (the rest are reported as interrupted = false, exit_code = -1, never started).
+bool runJobs(const std::vector<Job>& jobs, int max_parallel, const std::function<void(std::size_t, const JobResult&)>& on_done,
+             const std::function<bool()>& stop_launching = {});
 
 // This program's own path, for workers that run `adit run ...`.
 std::string selfExecutable();

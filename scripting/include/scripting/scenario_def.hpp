@@ -69,6 +69,7 @@ struct ScenarioDef {
   std::string file;
   std::string description;
   double duration_s = 60.0;
+  double near_miss_m = 1.0;  // a sweep counts a run as a near miss below this separation to people
   WorldDef world;
   SensorsDef sensors;
   autonomy::MapperDef mapping;
