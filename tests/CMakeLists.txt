@@ -93,3 +93,10 @@ add_test(NAME docs.scenarios_run
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/docs_examples -P ${CMAKE_CURRENT_SOURCE_DIR}/docs_examples.cmake)
 set_tests_properties(docs.scenarios_run PROPERTIES TIMEOUT 900
                      ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+
+# A sweep as a real Slurm job array on a one-node cluster started by the test (root only).
+add_test(NAME slurm.sweep_job_array
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/sweep_job_array.sh $<TARGET_FILE:adit>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/sweep_demo.lua ${CMAKE_CURRENT_BINARY_DIR}/slurm_work)
+set_tests_properties(slurm.sweep_job_array PROPERTIES TIMEOUT 900 RUN_SERIAL ON
+                     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")

@@ -17,8 +17,8 @@ PACKAGES=(
   libosmesa6-dev libassimp-dev libavcodec-dev libavformat-dev libswscale-dev libavutil-dev
   # scenarios
   liblua5.4-dev
-  # report files
-  nlohmann-json3-dev
+  # report files; sweep plots (gnuplot draws the PNGs); the Slurm job-array test
+  nlohmann-json3-dev gnuplot-nox slurm-wlm munge
 )
 
 missing=()
