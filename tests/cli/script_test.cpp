@@ -127,12 +127,14 @@ TEST(Script, BudgetsStopAnEndlessLoopAMemoryBombAndASlowLoop) {
   RunResult r = runText("loop.lua", "mission { takeoff(1), function() while true do end end }\n", small);
   EXPECT_TRUE(r.input_error);
   EXPECT_NE(r.end_reason.find("loop.lua:7: instruction budget exceeded"), std::string::npos) << r.end_reason;
+  small.max_wall_s = 30.0;  // allocating 32 MiB takes a while under the sanitizers
   r = runText("bomb.lua",
               "mission { takeoff(1), function() local t = {} for i = 1, 1e9 do t[i] = string.rep('x', 64) .. i end end }\n",
               small);
   EXPECT_TRUE(r.input_error);
   EXPECT_NE(r.end_reason.find("memory budget exceeded"), std::string::npos) << r.end_reason;
   small.max_instructions = 200'000'000;  // few instructions, each slow: only the clock stops it
+  small.max_wall_s = 0.5;
   r = runText("slow.lua",
               "mission { takeoff(1), function() for i = 1, 1e7 do local s = string.rep('x', 1e6) end end }\n", small);
   EXPECT_TRUE(r.input_error);
