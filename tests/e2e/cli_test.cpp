@@ -258,3 +258,22 @@ TEST(Cli, SweepWithSprtStopsOnceDecided) {
   EXPECT_EQ(s["sprt"].get<std::string>().rfind("accept H1", 0), 0u) << s.dump(2);  // near misses are common here
   EXPECT_LT(s["runs"].get<int>(), 40);
 }
+
+TEST(Cli, SweepStoppedByCtrlCResumesWithNoLostOrRepeatedRun) {
+  const std::string dir = adit::test::tempDir("sweep_sigint");
+  const std::string bin = ADIT_BINARY;
+  // Start a sweep, send SIGINT once three runs are on record, then run the same command again.
+  const Result r = shell("mkdir -p " + dir + "; " + bin + " sweep " + kSweep + " --runs 10 --seed 4 --jobs 1 --no-plots --out " +
+                         dir + " > " + dir + "/first.log 2>&1 & pid=$!; for i in $(seq 1200); do "
+                         "[ -f " + dir + "/runs.jsonl ] && [ $(wc -l < " + dir + "/runs.jsonl) -ge 3 ] && break; sleep 0.05; done; "
+                         "kill -INT $pid; wait $pid; echo EXIT=$?");
+  EXPECT_NE(r.out.find("EXIT=130"), std::string::npos) << r.out;
+  const auto first = jsonLines(dir + "/runs.jsonl");
+  EXPECT_GE(first.size(), 3u);
+  EXPECT_LT(first.size(), 10u);
+  const Result again = runAdit("sweep " + kSweep + " --runs 10 --seed 4 --jobs 1 --no-plots --out " + dir);
+  ASSERT_EQ(again.code, 0) << again.out;
+  std::multiset<int> seen;
+  for (const auto& l : jsonLines(dir + "/runs.jsonl")) seen.insert(l["index"].get<int>());
+  EXPECT_EQ(seen, (std::multiset<int>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9}));
+}
