@@ -394,17 +394,21 @@ std::vector<std::string> writePlots(const std::string& dir, const json& s, const
 std::string base64(const std::string& in) {
   static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
-  int val = 0, bits = -6;
-  for (unsigned char c : in) {
-    val = (val << 8) + c;
-    bits += 8;
-    while (bits >= 0) {
-      out.push_back(t[(val >> bits) & 0x3F]);
-      bits -= 6;
-    }
+  std::size_t i = 0;
+  for (; i + 2 < in.size(); i += 3) {  // three bytes -> four characters
+    const std::uint32_t v = (static_cast<std::uint32_t>(static_cast<unsigned char>(in[i])) << 16) |
+                            (static_cast<std::uint32_t>(static_cast<unsigned char>(in[i + 1])) << 8) |
+                            static_cast<unsigned char>(in[i + 2]);
+    for (int k = 18; k >= 0; k -= 6) out.push_back(t[(v >> k) & 0x3F]);
   }
-  if (bits > -6) out.push_back(t[((val << 8) >> (bits + 8)) & 0x3F]);
-  while (out.size() % 4) out.push_back('=');
+  if (i < in.size()) {  // one or two bytes left: pad
+    std::uint32_t v = static_cast<std::uint32_t>(static_cast<unsigned char>(in[i])) << 16;
+    if (i + 1 < in.size()) v |= static_cast<std::uint32_t>(static_cast<unsigned char>(in[i + 1])) << 8;
+    out.push_back(t[(v >> 18) & 0x3F]);
+    out.push_back(t[(v >> 12) & 0x3F]);
+    out.push_back(i + 1 < in.size() ? t[(v >> 6) & 0x3F] : '=');
+    out.push_back('=');
+  }
   return out;
 }
 
