@@ -192,6 +192,12 @@ function wait(d)
   if running_task then coroutine.yield({ kind = "time", t = now_t + d }); return end
   return tag("wait", { duration = d })
 end
+-- delay(t): a wait as a step value, also inside mission functions (where wait(t) waits at
+-- once), e.g. run(sequence { go_to{...}, delay(2), land() }).
+function delay(d)
+  if is_dist(d) and not running_task then return tag("wait", { duration = d }) end
+  return tag("wait", { duration = plain_duration(d, "delay(seconds)") })
+end
 function wait_until(fn, timeout)
   if type(fn) ~= "function" then error("wait_until(condition, timeout): the condition must be a function", 2) end
   if timeout ~= nil then plain_duration(timeout, "wait_until(condition, timeout)") end

@@ -43,6 +43,7 @@ mission {
     function() run(go_to { 4, 0, 1.2 }); run(yaw(90), yaw(0)) end,
     function() local t0 = now(); wait(2.5); t_wait = now() - t0 end,
   },
+  function() run(sequence { delay(0.5), look_around { rate = 90 } }) end,
   sequence { look_around { rate = 90 }, wait(1) },
   land(),
 }
@@ -55,7 +56,7 @@ expect {
 )");
   EXPECT_EQ(r.verdict, "pass") << r.end_reason;
   EXPECT_EQ(r.metrics.mission_states,
-            (std::vector<std::string>{"Takeoff", "GoTo", "Yaw", "Yaw", "LookAround", "Land", "Landed"}));
+            (std::vector<std::string>{"Takeoff", "GoTo", "Yaw", "Yaw", "LookAround", "LookAround", "Land", "Landed"}));
   for (const auto& e : r.expectations) EXPECT_TRUE(e.passed) << e.name << ": " << e.actual;
 }
 
