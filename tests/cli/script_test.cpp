@@ -130,7 +130,7 @@ TEST(Script, BudgetsStopAnEndlessLoopAMemoryBombAndASlowLoop) {
   EXPECT_NE(r.end_reason.find("loop.lua:7: instruction budget exceeded"), std::string::npos) << r.end_reason;
   small.max_wall_s = 30.0;  // allocating 32 MiB takes a while under the sanitizers
   r = runText("bomb.lua",
-              "mission { takeoff(1), function() local t = {} for i = 1, 1e9 do t[i] = string.rep('x', 64) .. i end end }\n",
+              "mission { takeoff(1), function() local t = {} for i = 1, 1e9 do t[i] = string.rep('x', 65536) .. i end end }\n",
               small);
   EXPECT_TRUE(r.input_error);
   EXPECT_NE(r.end_reason.find("memory budget exceeded"), std::string::npos) << r.end_reason;

@@ -171,7 +171,7 @@ TEST(ScenarioLoader, MisspeltNamesAreReportedWithASuggestion) {
 
 TEST(ScenarioLoader, MemoryBombHitsTheMemoryBudget) {
   const std::string e =
-      loadError("bomb.lua", "local t = {}\nfor i = 1, 1e9 do\n  t[i] = string.rep('x', 1000) .. i\nend\n");
+      loadError("bomb.lua", "local t = {}\nfor i = 1, 1e9 do\n  t[i] = string.rep('x', 65536) .. i\nend\n");
   EXPECT_NE(e.find("memory budget exceeded"), std::string::npos) << e;
   EXPECT_NE(e.find("bomb.lua:"), std::string::npos) << e;
 }
