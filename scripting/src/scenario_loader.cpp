@@ -281,26 +281,37 @@ ProfileDef readProfile(lua_State* L, TableReader& t) {
   return p;
 }
 
+// A mesh file named by `key`, next to the scenario or in assets/; read once here, so a file
+// that does not load is an error at this line.
+std::string meshFileAt(const Loader& ld, TableReader& t, const char* key) {
+  const std::string file = t.string(key, "");
+  fs::path f = ld.dir / file;
+  if (!fs::exists(f)) f = fs::path(assetsDir()) / file;
+  if (file.empty() || !fs::exists(f))
+    throw InputError(t.keyPath(key) + ": no such file \"" + file + "\" next to the scenario or in assets/");
+  loadMeshFile(f.string());
+  return f.string();
+}
+
+// `scale = s` or `scale = {x, y, z}`.
+Eigen::Vector3d readScale(lua_State* L, TableReader& t, const Eigen::Vector3d& fallback) {
+  if (t.push("scale") == LUA_TNUMBER) {
+    const Eigen::Vector3d v = Eigen::Vector3d::Constant(lua_tonumber(L, -1));
+    lua_pop(L, 1);
+    return v;
+  }
+  lua_pop(L, 1);
+  return t.vec3("scale", fallback);
+}
+
 int lTunnel(lua_State* L, Loader& ld) {
   if (ld.have_tunnel) throw InputError("tunnel { } given twice (one tunnel per scenario)");
   ld.def.where_of["tunnel"] = whereNow(L);
   TableReader t(L, 1, "tunnel");
   TunnelDef d;
   if (t.has("mesh")) {  // a modelled or surveyed tunnel
-    const std::string file = t.string("mesh", "");
-    fs::path f = ld.dir / file;
-    if (!fs::exists(f)) f = fs::path(assetsDir()) / file;
-    if (file.empty() || !fs::exists(f))
-      throw InputError(t.keyPath("mesh") + ": no such file \"" + file + "\" next to the scenario or in assets/");
-    d.mesh_file = f.string();
-    loadMeshFile(d.mesh_file);
-    if (t.push("scale") == LUA_TNUMBER) {
-      d.mesh_scale = Eigen::Vector3d::Constant(lua_tonumber(L, -1));
-      lua_pop(L, 1);
-    } else {
-      lua_pop(L, 1);
-      d.mesh_scale = t.vec3("scale", d.mesh_scale);
-    }
+    d.mesh_file = meshFileAt(ld, t, "mesh");
+    d.mesh_scale = readScale(L, t, d.mesh_scale);
     for (const char* k : {"profile", "segments", "dead_end", "chunk_length"})
       if (t.has(k)) throw InputError(t.keyPath(k) + ": a mesh tunnel takes its shape from the mesh; leave out " + k);
   }
@@ -420,22 +431,12 @@ int lMesh(lua_State* L, Loader& ld) {
   p.shape = PropShape::Mesh;
   const std::string file = t.string("file", "");
   if (file.empty()) throw InputError(t.keyPath("file") + ": missing (a mesh file path is required)");
-  fs::path f = ld.dir / file;
-  if (!fs::exists(f)) f = fs::path(assetsDir()) / file;
-  if (!fs::exists(f)) throw InputError(t.keyPath("file") + ": no such file \"" + file + "\" next to the scenario or in assets/");
-  p.mesh_file = f.string();
-  loadMeshFile(p.mesh_file);  // a file that does not load is an error at this line
+  p.mesh_file = meshFileAt(ld, t, "file");
   p.name = t.string("name", fs::path(file).stem().string());
   p.p_W = t.vec3("at", p.p_W);
   p.yaw_deg = t.number("yaw", 0.0);
   p.material = readMaterial(t, "material", p.material);
-  if (t.push("scale") == LUA_TNUMBER) {
-    p.scale = Eigen::Vector3d::Constant(lua_tonumber(L, -1));
-    lua_pop(L, 1);
-  } else {
-    lua_pop(L, 1);
-    p.scale = t.vec3("scale", p.scale);
-  }
+  p.scale = readScale(L, t, p.scale);
   if (!(p.scale.minCoeff() > 0)) throw InputError(t.keyPath("scale") + ": must be positive");
   t.finish();
   ld.def.world.props.push_back(p);
