@@ -1,5 +1,6 @@
 #include "cli/mission.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -128,6 +129,18 @@ const char* MissionExecutor::currentStateName() const {
   return stepName(cur_->kind);
 }
 
+std::optional<Eigen::Vector3d> MissionExecutor::driftReference(const Eigen::Vector3d& p_W) const {
+  if (cur_ == nullptr) return std::nullopt;
+  if (cur_->kind == StepKind::Hold && holding_) return sp_.p_WB;
+  if (cur_->kind == StepKind::GoTo && cur_->measure_drift) {
+    const Eigen::Vector3d d = cur_->target_W - p0_;
+    const double l2 = d.squaredNorm();
+    const double u = l2 > 0 ? std::clamp((p_W - p0_).dot(d) / l2, 0.0, 1.0) : 0.0;
+    return Eigen::Vector3d(p0_ + u * d);
+  }
+  return std::nullopt;
+}
+
 void MissionExecutor::start(const MissionStepDef& s, double t_s, const autonomy::StateEstimate& x) {
   if (check_) check_(s, sp_.p_WB);
   cur_ = &s;
@@ -215,8 +228,8 @@ bool MissionExecutor::fly(double t_s, const autonomy::StateEstimate& x) {
       break;
     }
     case StepKind::Hold:
-      holding_ = true;
-      finished = dt >= s.duration_s;
+      holding_ = dt >= s.settle_s;
+      finished = dt >= s.settle_s + s.duration_s;
       break;
     case StepKind::Yaw: {
       const double w = s.yaw_rate_dps * kPi / 180.0;

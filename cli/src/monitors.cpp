@@ -77,6 +77,7 @@ double Monitors::signal(Signal s, const World& w) const {
     case Signal::Speed: return w.drone().v_WB.norm();
     case Signal::SimTime: return w.time_s();
     case Signal::FaceCoverage: return m_.face_coverage.value_or(0.0);
+    case Signal::IntrinsicDrift: return std::abs(w.drone().p_WB.y() - w.def().drone.start_W.y());
     case Signal::MappedFraction: return 0.0;  // per prop: see signal(ExpectDef)
     case Signal::BatteryLeftPct: return 100.0 * w.drone().battery.soc;
     case Signal::State: return 0.0;  // needs the mission: see evaluate()
@@ -106,8 +107,8 @@ Monitors::Eval Monitors::evaluate(std::size_t i, const World& w, const MissionEx
 
 void Monitors::update(const World& w, const MissionExecutor& mission) {
   const DroneState& d = w.drone();
-  if (mission.holding()) {
-    const Eigen::Vector3d e = (d.p_WB - mission.holdPoint()).cwiseAbs();
+  if (const auto ref = mission.driftReference(d.p_WB)) {
+    const Eigen::Vector3d e = (d.p_WB - *ref).cwiseAbs();
     drift_ = drift_.cwiseMax(e);
     drift_xy_ = std::max(drift_xy_, e.head<2>().norm());
     held_ = true;
@@ -152,7 +153,10 @@ std::vector<ExpectationResult> Monitors::finish(const World& w, const MissionExe
   m_.collisions = w.collisionCount();
   m_.mission_states = mission.statesEntered();
   m_.battery_used_pct = signal(Signal::BatteryUsedPct, w);
-  if (mission.landed()) m_.distance_from_start_at_land_m = groundDistance(w);
+  if (mission.landed()) {
+    m_.distance_from_start_at_land_m = groundDistance(w);
+    m_.intrinsic_drift_m = signal(Signal::IntrinsicDrift, w);
+  }
   if (held_) m_.max_drift_m = drift_;
 
   std::vector<ExpectationResult> out;

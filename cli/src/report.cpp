@@ -48,6 +48,7 @@ std::string reportJson(const ScenarioDef& def, std::uint64_t seed, const RunResu
   metrics["max_drift_m"] = m.max_drift_m ? json{{"x", m.max_drift_m->x()}, {"y", m.max_drift_m->y()},
                                                 {"z", m.max_drift_m->z()}}
                                          : json(nullptr);
+  if (m.intrinsic_drift_m) metrics["intrinsic_drift_m"] = *m.intrinsic_drift_m;
   metrics["max_speed_mps"] = m.max_speed_mps;
   if (m.face_coverage) metrics["face_coverage"] = *m.face_coverage;
   if (!m.mapped_fraction.empty()) metrics["mapped_fraction"] = m.mapped_fraction;
@@ -117,6 +118,15 @@ void writeRunFiles(const std::string& dir, const ScenarioDef& def, std::uint64_t
       << t.p_sp.x() << ',' << t.p_sp.y() << ',' << t.p_sp.z() << ',' << t.yaw_sp << ',' << t.state << '\n';
   }
   if (!f) throw InputError("cannot write " + dir + "/trajectory.csv");
+  if (def.mocap.rate_hz > 0) {
+    std::ofstream m(dir + "/mocap.csv");
+    m << "t_s,x,y,z,qw,qx,qy,qz\n";
+    m.precision(9);
+    for (const MocapRow& s : r.mocap)
+      m << s.t_s << ',' << s.p_W.x() << ',' << s.p_W.y() << ',' << s.p_W.z() << ',' << s.q_WB.w() << ',' << s.q_WB.x()
+        << ',' << s.q_WB.y() << ',' << s.q_WB.z() << '\n';
+    if (!m) throw InputError("cannot write " + dir + "/mocap.csv");
+  }
 }
 
 }  // namespace adit

@@ -164,7 +164,10 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
     }
   });
   Monitors monitors(def, view);
-  const SensorsDef& sd = def.sensors;
+  SensorsDef sd = def.sensors;  // with the vehicle's tracking-camera error
+  sd.vio.wander_m = def.world.drone.vehicle.vio_wander_m;
+  sd.vio.wander_time_s = def.world.drone.vehicle.vio_wander_time_s;
+  sd.vio.latency_s = def.world.drone.vehicle.vio_latency_s;
   std::unique_ptr<Scene> scene;
   const bool video = !opt.video_path.empty();
   if (video || sd.depth.enabled || sd.rgb.enabled || sd.detector.enabled) scene = std::make_unique<Scene>(def.world);
@@ -229,6 +232,10 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
     mission.attach(std::move(link));
   }
   FaceCoverage coverage(def.world);
+  // Motion capture: its own noise stream, so asking for it changes nothing else in the run.
+  RateSchedule mocap_sched(def.mocap.rate_hz);
+  Rng mocap_rng(opt.seed ^ 0x4d4f434150ull);
+  if (def.mocap.rate_hz > 0) r.mocap.reserve(static_cast<std::size_t>(def.duration_s * def.mocap.rate_hz) + 16);
   const Eigen::Vector3d body_half = 0.5 * def.planner.collision_box_m;
   while (true) {
     // The controller flies on the truth or on the EKF fed with the frames up to the last tick.
@@ -290,6 +297,11 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
       r.input_error = true;
       r.end_reason = std::string("scenario error: ") + e.what();
       break;
+    }
+    if (def.mocap.rate_hz > 0 && mocap_sched.due(world.tick() * world.dtMicros())) {
+      const DroneState& d = world.drone();
+      const Eigen::Vector3d n(mocap_rng.normal(), mocap_rng.normal(), mocap_rng.normal());
+      r.mocap.push_back({world.time_s(), d.p_WB + def.mocap.noise_m * n, d.q_WB});
     }
     if (world.tick() % log_every == 0) {
       const DroneState& d = world.drone();

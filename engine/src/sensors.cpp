@@ -103,6 +103,7 @@ SensorSuite::SensorSuite(const SensorsDef& def, Scene* scene, Rng rng)
       imu_rng_(rng.split()),
       compass_rng_(rng.split()),
       battery_rng_(rng.split()),
+      wander_rng_(rng.split()),
       depth_sched_(def.depth.enabled ? def.depth.rate_hz : 0),
       rgb_sched_(def.rgb.enabled ? def.rgb.rate_hz : 0),
       det_sched_(def.detector.enabled ? def.detector.rate_hz : 0),
@@ -122,6 +123,9 @@ SensorSuite::SensorSuite(const SensorsDef& def, Scene* scene, Rng rng)
   depth_.T_B_C = forwardCamera(def.depth.p_BC, def.depth.pitch_deg);
   depth_.depth_m.assign(static_cast<std::size_t>(c.width) * c.height, std::numeric_limits<float>::quiet_NaN());
   drift_dir_ = gaussian3(vio_rng_) / std::sqrt(3.0);
+  if (def.vio.wander_m > 0) wander_ = Eigen::Vector2d(wander_rng_.normal(), wander_rng_.normal());
+  const auto delay = static_cast<std::size_t>(std::llround(def.vio.latency_s * def.vio.rate_hz));
+  vio_queue_.resize(delay + 1);
 }
 
 const autonomy::SensorFrame& SensorSuite::sample(const World& w) {
@@ -321,8 +325,21 @@ void SensorSuite::sampleVio(const World& w, std::uint64_t t_us) {
               Eigen::AngleAxisd(e.x(), Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(e.y(), Eigen::Vector3d::UnitY()))
                  .normalized();
   }
+  if (d.wander_m > 0) {  // exact discretisation of the unit-variance OU process
+    const double a = std::exp(-1.0 / (d.rate_hz * d.wander_time_s)), b = std::sqrt(1.0 - a * a);
+    wander_ = a * wander_ + b * Eigen::Vector2d(wander_rng_.normal(), wander_rng_.normal());
+    if (tracking) s.p_WB.head<2>() += d.wander_m * wander_;
+  }
   last_vio_ = s;
-  frame_.vio = s;
+  // Latency: the pose measured now is delivered delay samples later, stamped on arrival.
+  const std::size_t cap = vio_queue_.size();
+  vio_queue_[(vio_head_ + vio_count_) % cap] = s;
+  if (++vio_count_ < cap) return;  // nothing old enough yet
+  autonomy::VioSample out = vio_queue_[vio_head_];
+  vio_head_ = (vio_head_ + 1) % cap;
+  --vio_count_;
+  out.t_us = t_us;
+  frame_.vio = out;
 }
 
 void SensorSuite::sampleImu(const World& w, std::uint64_t t_us) {

@@ -46,7 +46,13 @@ Eigen::Vector3d WindField::airVelocity(const Eigen::Vector3d& p_W) const {
   for (std::size_t i = 0; i < fans_.size(); ++i) {
     if (!on_[i]) continue;
     const Eigen::Vector3d mean = fanMeanVelocity(fans_[i], p_W);
-    v += mean + fans_[i].turbulence_intensity * mean.norm() * gust_[i];
+    Eigen::Vector3d g = gust_[i];
+    if (fans_[i].turbulence_lateral != 1.0) {  // scale the part across the jet
+      const Eigen::Vector3d d = fans_[i].dir_W.normalized();
+      const Eigen::Vector3d along = g.dot(d) * d;
+      g = along + fans_[i].turbulence_lateral * (g - along);
+    }
+    v += mean + fans_[i].turbulence_intensity * mean.norm() * g;
   }
   return v;
 }

@@ -386,6 +386,7 @@ function altitude() return signal("altitude", "altitude()") end
 function speed() return signal("speed", "speed()") end
 function sim_time() return signal("sim_time", "sim_time()") end
 function face_coverage() return signal("face_coverage", "face_coverage()") end
+function intrinsic_drift() return signal("intrinsic_drift", "intrinsic_drift()") end
 function mapped_fraction(name)
   if type(name) ~= "string" then error("mapped_fraction(name): expected the name of a prop, got " .. type(name), 2) end
   return signal("mapped_fraction", 'mapped_fraction("' .. name .. '")', name)

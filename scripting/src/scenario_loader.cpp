@@ -202,6 +202,16 @@ VehicleDef readVehicle(lua_State* L, int index, const std::string& path) {
       throw InputError(path + ".battery.initial_soc: must be in (0, 1]");
   }
   lua_pop(L, 1);
+  if (t.push("vio") != LUA_TNIL) {
+    TableReader b(L, -1, path + ".vio");
+    v.vio_wander_m = b.number("wander_m", v.vio_wander_m);
+    v.vio_wander_time_s = b.positive("wander_time_s", v.vio_wander_time_s);
+    v.vio_latency_s = b.number("latency_s", v.vio_latency_s);
+    b.finish();
+    if (!(v.vio_wander_m >= 0 && v.vio_wander_m < 10)) throw InputError(path + ".vio.wander_m: expected 0..10 m");
+    if (!(v.vio_latency_s >= 0 && v.vio_latency_s <= 1)) throw InputError(path + ".vio.latency_s: expected 0..1 s");
+  }
+  lua_pop(L, 1);
   t.finish({"description"});
   return v;
 }
@@ -491,6 +501,9 @@ int lFan(lua_State* L, Loader& ld) {
   f.turbulence_intensity = t.number("turbulence", f.turbulence_intensity);
   if (f.turbulence_intensity < 0) throw InputError(t.keyPath("turbulence") + ": must be >= 0");
   f.turbulence_time_s = t.positive("turbulence_time", f.turbulence_time_s);
+  f.turbulence_lateral = t.number("turbulence_lateral", f.turbulence_lateral);
+  if (!(f.turbulence_lateral >= 0 && f.turbulence_lateral <= 2))
+    throw InputError(t.keyPath("turbulence_lateral") + ": expected a ratio in [0, 2]");
   f.on_at_s = t.number("on_at", 0.0);
   if (!t.boolean("on", true)) {  // off until a scenario event switches it on
     if (t.has("on_at")) throw InputError(t.keyPath("on") + ": give either on = false or on_at, not both");
@@ -639,6 +652,27 @@ int lSensors(lua_State* L, Loader& ld) {
   return 0;
 }
 
+int lMocap(lua_State* L, Loader& ld) {
+  TableReader t(L, 1, "mocap");
+  MocapDef& m = ld.def.mocap;
+  m.rate_hz = t.integer("rate", 120);
+  if (m.rate_hz < 1 || m.rate_hz > 1000) throw InputError(t.keyPath("rate") + ": expected whole hertz in 1..1000");
+  m.noise_m = t.number("noise", 0.0002);
+  if (!(m.noise_m >= 0 && m.noise_m < 1)) throw InputError(t.keyPath("noise") + ": expected 0..1 m");
+  t.finish();
+  return 0;
+}
+
+int lPlot(lua_State* L, Loader& ld) {
+  TableReader t(L, 1, "plot");
+  ld.def.plot.view = t.string("view", ld.def.plot.view);
+  if (ld.def.plot.view != "top" && ld.def.plot.view != "side")
+    throw InputError(t.keyPath("view") + ": expected \"top\" (x-y) or \"side\" (x-z), got \"" + ld.def.plot.view + "\"" +
+                     didYouMean(ld.def.plot.view, {"top", "side"}));
+  t.finish();
+  return 0;
+}
+
 int lMapping(lua_State* L, Loader& ld) {
   TableReader t(L, 1, "mapping");
   autonomy::MapperDef& m = ld.def.mapping;
@@ -700,9 +734,12 @@ MissionStepDef readStep(lua_State* L, int index, const std::string& kind, const 
     m.speed_mps = s.positive("speed", m.speed_mps);
     m.tolerance_m = s.positive("tolerance", m.tolerance_m);
     m.through_walls = s.boolean("through_walls", false);
+    m.measure_drift = s.boolean("measure_drift", false);
   } else if (kind == "hold") {
     m.kind = StepKind::Hold;
     m.duration_s = s.positive("duration", 1.0);
+    m.settle_s = s.number("settle", 0.0);
+    if (!(m.settle_s >= 0)) throw InputError(s.keyPath("settle") + ": expected seconds >= 0");
   } else if (kind == "land") {
     m.kind = StepKind::Land;
     m.speed_mps = s.positive("speed", 0.4);
@@ -820,6 +857,7 @@ Signal signalFromId(const std::string& id, const std::string& key) {
       {"speed", Signal::Speed},
       {"sim_time", Signal::SimTime},
       {"face_coverage", Signal::FaceCoverage},
+      {"intrinsic_drift", Signal::IntrinsicDrift},
       {"mapped_fraction", Signal::MappedFraction},
       {"battery_left_pct", Signal::BatteryLeftPct},
       {"state", Signal::State}};
@@ -940,7 +978,7 @@ int lMatrix(lua_State* L, Loader& ld) {
   while (lua_next(L, 1) != 0) {
     if (lua_type(L, -2) != LUA_TSTRING) throw InputError("matrix: axes are named, e.g. matrix { wind = {0, 2.3} }");
     const std::string axis = lua_tostring(L, -2);
-    if (axis == "exclude") {
+    if (axis == "exclude" || axis == "table") {
       lua_pop(L, 1);
       continue;
     }
@@ -960,6 +998,26 @@ int lMatrix(lua_State* L, Loader& ld) {
     lua_pop(L, 1);
   }
   if (ld.def.matrix.empty()) throw InputError("matrix { }: needs at least one axis, e.g. matrix { wind = {0, 2.3} }");
+  if (lua_getfield(L, 1, "table") != LUA_TNIL) {
+    if (!lua_istable(L, -1))
+      throw InputError("matrix.table: expected a list of metric names, e.g. { \"max_drift_m.x\", \"max_drift_m.y\" }");
+    const lua_Integer n = luaL_len(L, -1);
+    for (lua_Integer i = 1; i <= n; ++i) {
+      lua_rawgeti(L, -1, i);
+      const std::string key = "matrix.table[" + std::to_string(i) + "]";
+      if (lua_type(L, -1) != LUA_TSTRING) throw InputError(key + ": expected a metric name such as \"max_drift_m.x\"");
+      const std::string m = lua_tostring(L, -1);
+      const auto& known = tableableMetrics();
+      if (std::find(known.begin(), known.end(), m) == known.end()) {
+        std::string list;
+        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+        throw InputError(key + ": no metric '" + m + "'" + didYouMean(m, known) + "; there are " + list);
+      }
+      ld.def.matrix_table.push_back(m);
+      lua_pop(L, 1);
+    }
+  }
+  lua_pop(L, 1);
   if (lua_getfield(L, 1, "exclude") != LUA_TNIL) {
     if (!lua_istable(L, -1)) throw InputError("matrix.exclude: expected a list of combinations, e.g. {{wind = 0, fan = \"off\"}}");
     const lua_Integer n = luaL_len(L, -1);
@@ -1104,6 +1162,7 @@ Draw loadOnce(const std::string& path, const Overrides& overrides, std::uint64_t
                                  {"mission", bound<lMission>},   {"expect", bound<lExpect>},
                                  {"matrix", bound<lMatrix>},     {"sensors", bound<lSensors>},
                                  {"mapping", bound<lMapping>},   {"planner", bound<lPlanner>},
+                                 {"mocap", bound<lMocap>},       {"plot", bound<lPlot>},
                                  {"__adit_step", lStep},         {"__adit_reject", lReject},
                                  {"__adit_module", lModule},     {"__adit_did_you_mean", lDidYouMean},
                                  {nullptr, nullptr}};
@@ -1243,6 +1302,17 @@ ScenarioDef loadScenario(const std::string& path, const Overrides& overrides, st
       throw InputError(msg);
     }
   }
+}
+
+}  // namespace adit
+
+namespace adit {
+
+const std::vector<std::string>& tableableMetrics() {
+  static const std::vector<std::string> k = {
+      "max_drift_m.x", "max_drift_m.y", "max_drift_m.z", "intrinsic_drift_m", "min_separation_to_people_m",
+      "distance_from_start_at_land_m", "battery_used_pct", "collisions", "max_speed_mps", "face_coverage"};
+  return k;
 }
 
 }  // namespace adit

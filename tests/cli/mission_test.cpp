@@ -54,12 +54,41 @@ TEST(Mission, HoldKeepsThePointForItsDuration) {
   MissionExecutor m({h}, Eigen::Vector3d(1, 2, 0), 0.0);
   autonomy::StateEstimate x;
   m.update(0.0, x);
-  EXPECT_TRUE(m.holding());
-  EXPECT_EQ(m.holdPoint(), Eigen::Vector3d(1, 2, 0));
+  ASSERT_TRUE(m.driftReference(x.p_WB).has_value());
+  EXPECT_EQ(*m.driftReference(x.p_WB), Eigen::Vector3d(1, 2, 0));
   m.update(1.9, x);
   EXPECT_FALSE(m.done());
   m.update(2.0, x);
   EXPECT_TRUE(m.done());
+}
+
+TEST(Mission, HoldMeasuresDriftOnlyAfterItsSettleTime) {
+  MissionStepDef h = step(StepKind::Hold);
+  h.duration_s = 2.0;
+  h.settle_s = 1.0;
+  MissionExecutor m({h}, Eigen::Vector3d(1, 2, 0), 0.0);
+  autonomy::StateEstimate x;
+  m.update(0.0, x);
+  EXPECT_FALSE(m.driftReference(x.p_WB).has_value());
+  m.update(1.0, x);
+  EXPECT_TRUE(m.driftReference(x.p_WB).has_value());
+  m.update(2.9, x);
+  EXPECT_FALSE(m.done());
+  m.update(3.0, x);
+  EXPECT_TRUE(m.done());
+}
+
+TEST(Mission, AMeasuredGoToGivesTheClosestPointOfItsLine) {
+  MissionStepDef g = step(StepKind::GoTo);
+  g.target_W = Eigen::Vector3d(5, 0, 0);
+  g.measure_drift = true;
+  MissionExecutor m({g}, Eigen::Vector3d(0, 0, 0), 0.0);
+  autonomy::StateEstimate x;
+  m.update(0.0, x);
+  const auto r = m.driftReference(Eigen::Vector3d(2, 0.3, 0.1));
+  ASSERT_TRUE(r.has_value());
+  EXPECT_NEAR((*r - Eigen::Vector3d(2, 0, 0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((*m.driftReference(Eigen::Vector3d(7, 1, 0)) - Eigen::Vector3d(5, 0, 0)).norm(), 0.0, 1e-12);
 }
 
 TEST(Mission, LandDisarmsOnceTheVehicleStopsDescending) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 using namespace adit;
 
@@ -268,4 +269,49 @@ TEST(Vio, LosesTrackingFacingAFeaturelessWallWhenEnabled) {
   }
   EXPECT_TRUE(lost);
   EXPECT_TRUE(kept);
+}
+
+TEST(Vio, WandersAtRestWithItsRmsAndCorrelationTime) {
+  SensorsDef s;
+  s.depth.enabled = s.detector.enabled = false;
+  s.vio.wander_m = 0.1;
+  s.vio.wander_time_s = 2.0;
+  Rig rig(WorldDef{}, s);
+  std::vector<Eigen::Vector2d> e;  // VIO minus truth in x and y, 200 Hz
+  for (int i = 0; i < 150000; ++i) {
+    rig.world.step();
+    const auto& f = rig.sensors.sample(rig.world);
+    if (f.vio) e.push_back((f.vio->p_WB - rig.world.drone().p_WB).head<2>());
+  }
+  double sum2 = 0, lag = 0;
+  const std::size_t k = 400;  // one correlation time at 200 Hz
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    sum2 += e[i].squaredNorm();
+    if (i + k < e.size()) lag += e[i].dot(e[i + k]);
+  }
+  const double var = sum2 / (2.0 * e.size());
+  EXPECT_NEAR(std::sqrt(var), 0.1, 0.02);
+  EXPECT_NEAR(lag / (2.0 * (e.size() - k)) / var, std::exp(-1.0), 0.15);  // OU: e^(-lag / time)
+}
+
+TEST(Vio, DeliversEachPoseItsLatencyLateStampedOnArrival) {
+  SensorsDef s;
+  s.depth.enabled = s.detector.enabled = false;
+  s.vio.wander_m = 0.1;  // something that changes from sample to sample
+  SensorsDef late = s;
+  late.vio.latency_s = 0.05;  // 10 samples at 200 Hz
+  Rig a(WorldDef{}, s), b(WorldDef{}, late);
+  std::vector<autonomy::VioSample> now, delayed;
+  for (int i = 0; i < 500; ++i) {
+    a.world.step();
+    b.world.step();
+    if (const auto& f = a.sensors.sample(a.world); f.vio) now.push_back(*f.vio);
+    if (const auto& f = b.sensors.sample(b.world); f.vio) delayed.push_back(*f.vio);
+  }
+  ASSERT_GT(now.size(), 90u);
+  ASSERT_EQ(delayed.size(), now.size() - 10);  // the last ten are still on their way
+  for (std::size_t i = 0; i < delayed.size(); ++i) {
+    EXPECT_EQ(delayed[i].p_WB, now[i].p_WB) << i;
+    EXPECT_EQ(delayed[i].t_us, now[i + 10].t_us) << i;
+  }
 }

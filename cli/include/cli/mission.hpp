@@ -6,6 +6,7 @@
 // would; only the script's conditions and truth() see ground truth.
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,8 +54,9 @@ class MissionExecutor {
   autonomy::Setpoint update(double t_s, const autonomy::StateEstimate& x);
   bool done() const { return done_; }
   bool landed() const { return landed_; }
-  bool holding() const { return cur_ != nullptr && cur_->kind == StepKind::Hold && holding_; }
-  const Eigen::Vector3d& holdPoint() const { return sp_.p_WB; }
+  // Where drift is measured from now, if anywhere: the hold point of a hold (after its
+  // settle time), or the closest point of a go_to{measure_drift = true} line to p_W.
+  std::optional<Eigen::Vector3d> driftReference(const Eigen::Vector3d& p_W) const;
   const std::vector<std::string>& statesEntered() const { return states_; }
   std::string currentState() const;
   const char* currentStateName() const;  // static storage: safe to keep per trajectory row

@@ -26,7 +26,10 @@ struct RunMetrics {
   std::vector<std::string> mission_states;
   double battery_used_pct = 0.0;
   std::optional<double> distance_from_start_at_land_m;
-  std::optional<Eigen::Vector3d> max_drift_m;  // from the hold point, over all holds
+  // From the hold point over holds (after their settle time) and from the line of each
+  // go_to{measure_drift = true}.
+  std::optional<Eigen::Vector3d> max_drift_m;
+  std::optional<double> intrinsic_drift_m;  // |y at landing - y at the start|, once landed
   double max_speed_mps = 0.0;
   std::optional<double> face_coverage;  // fraction of the dead-end face seen from within 3 m
   std::map<std::string, double> mapped_fraction;  // per judged prop: surface occupied in the final map

@@ -21,6 +21,12 @@ struct TrajectoryRow {
   const char* state;  // the mission step, or the planner's state during an autonomy step
 };
 
+struct MocapRow {  // one motion-capture sample of the ground truth
+  double t_s;
+  Eigen::Vector3d p_W;
+  Eigen::Quaterniond q_WB;
+};
+
 struct SensorStats {
   int depth_frames = 0, detection_samples = 0, detections = 0, vio_samples = 0, imu_samples = 0;
   int vio_lost = 0;  // VIO samples without tracking
@@ -62,6 +68,7 @@ struct RunResult {
   std::vector<ExpectationResult> expectations;
   std::vector<ContactEvent> contacts;
   std::vector<TrajectoryRow> trajectory;
+  std::vector<MocapRow> mocap;  // when the scenario asks for mocap { }
   SensorStats sensors;
   int map_frames = 0;  // depth frames inserted into the map
   double map_s = 0.0;  // wall time spent mapping

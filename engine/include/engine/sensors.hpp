@@ -3,6 +3,7 @@
 // own seeded noise, and hands the autonomy a SensorFrame. Cameras render through a Scene.
 #include <deque>
 #include <memory>
+#include <vector>
 
 #include "autonomy/sensor_frame.hpp"
 #include "engine/rng.hpp"
@@ -45,7 +46,7 @@ class SensorSuite {
 
   SensorsDef def_;
   Scene* scene_;
-  Rng depth_rng_, det_rng_, vio_rng_, imu_rng_, compass_rng_, battery_rng_;
+  Rng depth_rng_, det_rng_, vio_rng_, imu_rng_, compass_rng_, battery_rng_, wander_rng_;
   RateSchedule depth_sched_, rgb_sched_, det_sched_, vio_sched_, imu_sched_, compass_sched_, battery_sched_;
   autonomy::SensorFrame frame_;
   autonomy::DepthImage depth_;
@@ -57,6 +58,10 @@ class SensorSuite {
   Eigen::Vector3d last_p_ = Eigen::Vector3d::Zero();
   bool have_last_p_ = false;
   autonomy::VioSample last_vio_;
+  Eigen::Vector2d wander_ = Eigen::Vector2d::Zero();  // unit-variance OU state
+  // Poses measured but not yet delivered (latency), oldest first; sized at construction.
+  std::vector<autonomy::VioSample> vio_queue_;
+  std::size_t vio_head_ = 0, vio_count_ = 0;
   // IMU state
   Eigen::Vector3d gyro_bias_ = Eigen::Vector3d::Zero(), accel_bias_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d imu_prev_v_ = Eigen::Vector3d::Zero();

@@ -50,6 +50,12 @@ struct VioDef {  // Intel RealSense T265
   double drift_correlation_m = 10.0;  // distance over which the drift direction wanders
   bool tracking_loss = false;         // lose tracking when the view is featureless
   double featureless_fraction = 0.8;
+  // A slow error in x and y that wanders in time even at rest (Ornstein-Uhlenbeck: rms
+  // wander_m, correlation time wander_time_s). It lumps what makes a real vehicle wander
+  // in hover on its tracking camera; fitted to the hover wind test (the vehicle files).
+  double wander_m = 0.0, wander_time_s = 5.0;
+  // Age of each pose when it reaches the estimator, which fuses it as current.
+  double latency_s = 0.0;
 };
 
 struct ImuDef {  // ADIS16448 figures from RotorS

@@ -39,6 +39,9 @@ struct VehicleDef {
   double gear_span_m = 0.14;         // distance between the two skids
   double crash_impulse_Ns = 0.6;     // a contact above this peak impulse is a crash
   BatteryDef battery;
+  // The tracking camera's (VIO) slow error as mounted on this vehicle: see VioDef. The
+  // run's sensor suite takes these from the vehicle.
+  double vio_wander_m = 0.0, vio_wander_time_s = 5.0, vio_latency_s = 0.0;
 };
 
 constexpr double kStandardGravity = 9.80665;

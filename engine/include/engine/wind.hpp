@@ -20,6 +20,7 @@ struct FanDef {
   double spread_rate = 0.094;      // jet half-velocity radius grows by this per metre
   double turbulence_intensity = 0.10;  // rms of the fluctuation / local mean speed
   double turbulence_time_s = 0.4;      // correlation time of the fluctuation
+  double turbulence_lateral = 1.0;     // rms across the jet / rms along it
   double on_at_s = 0.0;
 };
 

@@ -25,6 +25,8 @@ struct MissionStepDef {
   Eigen::Vector3d target_W = Eigen::Vector3d::Zero();  // goto
   double speed_mps = 0.5;                         // goto, takeoff, land
   double duration_s = 0.0;                        // hold
+  double settle_s = 0.0;                          // hold: time first allowed to settle, not measured
+  bool measure_drift = false;                     // go_to: drift from the straight line counts in max_drift
   double yaw_deg = std::numeric_limits<double>::quiet_NaN();  // NaN: keep the current heading
   double tolerance_m = 0.05;                      // goto/takeoff: arrival radius
   std::string behaviour;                          // autonomy: "tunnel_inspection"
@@ -39,6 +41,7 @@ enum class Signal {
   FaceCoverage,   // fraction of the dead-end face seen by the depth camera from within 3 m
   MappedFraction, // fraction of a named prop's surface occupied in the final onboard map
   BatteryLeftPct, // state of charge, percent
+  IntrinsicDrift, // |y of the landing point - y of the start|, once landed (the straight wind test)
   State           // 1 while the mission (or planner) is in the named state, else 0
 };
 enum class CompareOp { Less, LessEq, Greater, GreaterEq };
@@ -64,6 +67,22 @@ class ScenarioScript;  // the scenario's Lua state, kept for the mission's funct
 
 enum class ControllerState { Truth, Estimator };  // what the flight controller flies on
 
+// Ground truth recorded as a motion-capture system would: at rate_hz (0: off), with white
+// position noise; written to mocap.csv.
+struct MocapDef {
+  int rate_hz = 0;
+  double noise_m = 0.0;
+};
+
+// How `--plot` draws the trajectory: "top" (x-y) or "side" (x-z).
+struct PlotDef {
+  std::string view = "top";
+};
+
+// The metrics `adit matrix` tabulates per combination (matrix { table = {...} }), as paths
+// into report.json's metrics ("max_drift_m.x").
+const std::vector<std::string>& tableableMetrics();
+
 struct ScenarioDef {
   std::string name;
   std::string file;
@@ -81,6 +100,9 @@ struct ScenarioDef {
   std::vector<std::pair<std::string, std::string>> parameters;  // every param() and --set of this run
   std::map<std::string, std::vector<std::string>> matrix;       // axes, for `adit matrix`
   std::vector<std::map<std::string, std::string>> matrix_exclude;  // combinations left out
+  std::vector<std::string> matrix_table;  // metrics `adit matrix` prints a table of
+  MocapDef mocap;
+  PlotDef plot;
   // file:line where each world item was declared ("drone", "person[2]", "matrix", ...), so
   // errors found while building the world can name the line.
   std::map<std::string, std::string> where_of;
