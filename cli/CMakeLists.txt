@@ -10,6 +10,7 @@ add_library(adit_cli STATIC
   src/sweep.cpp
   src/stats.cpp
   src/workers.cpp
+  src/plot.cpp
 )
 target_include_directories(adit_cli PUBLIC include)
 target_link_libraries(adit_cli PUBLIC adit_scripting adit_engine adit_autonomy

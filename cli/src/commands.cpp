@@ -10,6 +10,7 @@
 
 #include "cli/matrix.hpp"
 #include "cli/mission.hpp"
+#include "cli/plot.hpp"
 #include "cli/sweep.hpp"
 #include "cli/report.hpp"
 #include "engine/errors.hpp"
@@ -24,10 +25,10 @@ namespace {
 const char* const kUsage =
     "usage:\n"
     "  adit run SCENARIO.lua [--seed N] [--set key=value]... [--out DIR] [--quiet]\n"
-    "                        [--video FILE.mp4] [--video-size WxH]\n"
+    "                        [--video FILE.mp4] [--video-size WxH] [--plot]\n"
     "  adit check SCENARIO.lua [--seed N] [--set key=value]...\n"
     "  adit matrix SCENARIO.lua... [--jobs N] [--out DIR] [--junit FILE] [--seed N] [--timeout S]\n"
-    "                              [--set key=value]...\n"
+    "                              [--set key=value]... [--plot]\n"
     "  adit sweep SCENARIO.lua [--runs N] [--seed BASE] [--jobs N] [--out DIR] [--timeout S]\n"
     "                          [--shard I/N] [--sprt p0,p1] [--set key=value]... [--no-plots]\n"
     "  adit merge SHARD_DIR... --out DIR [--no-plots]\n"
@@ -40,6 +41,7 @@ struct Args {
   Overrides sets;
   std::string out;
   bool quiet = false;
+  bool plot = false;
   std::string video;
   int video_w = 1280, video_h = 720;
 };
@@ -67,7 +69,7 @@ std::uint64_t parseSeed(const std::string& s) {
 
 Args parseArgs(const std::vector<std::string>& a, bool allow_run_flags) {
   Args out;
-  static const std::vector<std::string> kRunFlags = {"--seed", "--set", "--out", "--quiet", "--video", "--video-size"};
+  static const std::vector<std::string> kRunFlags = {"--seed", "--set", "--out", "--quiet", "--video", "--video-size", "--plot"};
   static const std::vector<std::string> kCheckFlags = {"--set", "--seed"};
   const auto& flags = allow_run_flags ? kRunFlags : kCheckFlags;
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -89,6 +91,8 @@ Args parseArgs(const std::vector<std::string>& a, bool allow_run_flags) {
       out.out = value();
     } else if (f == "--quiet") {
       out.quiet = true;
+    } else if (f == "--plot") {
+      out.plot = true;
     } else if (f == "--video") {
       out.video = value();
       if (out.video.size() < 5 || out.video.substr(out.video.size() - 4) != ".mp4")
@@ -103,6 +107,13 @@ Args parseArgs(const std::vector<std::string>& a, bool allow_run_flags) {
   }
   if (out.scenario.empty()) throw InputError("no scenario file given");
   return out;
+}
+
+// "wind=2.3, speed=0.4": the run's parameters, for titles.
+std::string parameterLabel(const ScenarioDef& def) {
+  std::string s;
+  for (const auto& [k, v] : def.parameters) s += (s.empty() ? "" : ", ") + k + "=" + v;
+  return s;
 }
 
 void printExpectations(const RunResult& r) {
@@ -140,6 +151,16 @@ int runCommand(const std::vector<std::string>& argv) {
   const RunResult r = runScenario(def, opt);
   if (!a.quiet && tty && r.wall_time_s > opt.progress_every_s) std::fprintf(stderr, "\r%60s\r", "");
   writeRunFiles(out, def, a.seed, r);
+  bool plotted = false;
+  if (a.plot) {
+    PlotPanel p;
+    p.title = def.name + (def.parameters.empty() ? "" : " [" + parameterLabel(def) + "]");
+    for (std::size_t i = 0; i < r.trajectory.size(); i += 10) p.path_W.push_back(r.trajectory[i].p_true);
+    if (!r.trajectory.empty()) p.path_W.push_back(r.trajectory.back().p_true);
+    plotted = plotTrajectories(out + "/trajectory.png", def.name + ", seed " + std::to_string(a.seed) + ", " +
+                                                            (def.plot.view == "side" ? "side view" : "top view"),
+                               def.plot.view, {p}, out, "adit run");
+  }
   if (!a.quiet) {
     std::printf("%s (seed %llu): %s after %.2f s simulated in %.2f s wall (RTF %.0f): %s\n", def.name.c_str(),
                 static_cast<unsigned long long>(a.seed),
@@ -149,6 +170,7 @@ int runCommand(const std::vector<std::string>& argv) {
     std::printf("state_hash %s\nreport: %s/report.json\n", hashHex(r.state_hash).c_str(), out.c_str());
     if (r.map_frames > 0) std::printf("map: %s/map.bt (%d depth frames)\n", out.c_str(), r.map_frames);
     if (r.video_frames > 0) std::printf("video: %s (%d frames)\n", a.video.c_str(), r.video_frames);
+    if (plotted) std::printf("plot: %s/trajectory.png\n", out.c_str());
   }
   if (r.input_error) {
     std::fprintf(stderr, "adit: error: %s\n", r.end_reason.c_str());

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <thread>
 
+#include "cli/plot.hpp"
 #include "cli/workers.hpp"
 #include "engine/errors.hpp"
 #include "scripting/table_reader.hpp"
@@ -135,6 +136,79 @@ void writeJUnit(const std::string& path, const std::vector<Case>& cases) {
   fs::rename(tmp, path);
 }
 
+struct ScenarioInfo {  // what the summary of one scenario's combinations needs
+  std::vector<std::string> table;  // metric paths to tabulate
+  std::string view;                // plot view
+};
+
+// A metric of report.json by path ("max_drift_m.x"), as text; "-" when absent.
+std::string metricText(const nlohmann::json& metrics, const std::string& path) {
+  const nlohmann::json* v = &metrics;
+  std::size_t from = 0;
+  while (from <= path.size()) {
+    const std::size_t dot = std::min(path.find('.', from), path.size());
+    const std::string key = path.substr(from, dot - from);
+    if (!v->is_object() || !v->contains(key)) return "-";
+    v = &(*v)[key];
+    from = dot + 1;
+  }
+  if (v->is_number_integer()) return std::to_string(v->get<long long>());
+  if (!v->is_number()) return "-";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3f", v->get<double>());
+  return b;
+}
+
+// The table of matrix { table = {...} }: printed, and written as table.csv and table.md
+// beside the combinations' folders.
+void writeTable(const std::string& dir, const std::string& name, const ScenarioInfo& info,
+                const std::vector<const Case*>& list) {
+  std::vector<std::string> axes;
+  for (const auto& [k, v] : list.front()->combo) axes.push_back(k);
+  std::vector<std::string> head = axes;
+  head.push_back("verdict");
+  for (const std::string& m : info.table) head.push_back(m);
+  std::vector<std::vector<std::string>> rows;
+  for (const Case* c : list) {
+    nlohmann::json metrics;
+    try {
+      std::ifstream in(fs::path(c->out_dir) / "report.json");
+      if (in) metrics = nlohmann::json::parse(in)["metrics"];
+    } catch (const std::exception&) {
+      metrics = nullptr;
+    }
+    std::vector<std::string> row;
+    for (const std::string& a : axes) row.push_back(c->combo.at(a));
+    row.push_back(c->status);
+    for (const std::string& m : info.table) row.push_back(metricText(metrics, m));
+    rows.push_back(row);
+  }
+  std::vector<std::size_t> w(head.size());
+  for (std::size_t i = 0; i < head.size(); ++i) {
+    w[i] = head[i].size();
+    for (const auto& r : rows) w[i] = std::max(w[i], r[i].size());
+  }
+  std::ofstream csv(dir + "/table.csv"), md(dir + "/table.md");
+  std::printf("\n%s:\n", name.c_str());
+  auto line = [&](const std::vector<std::string>& r) {
+    std::string p = "  ", m = "|";
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      p += r[i] + std::string(w[i] - r[i].size() + 2, ' ');
+      m += " " + r[i] + " |";
+      csv << (i ? "," : "") << r[i];
+    }
+    std::printf("%s\n", p.c_str());
+    md << m << "\n";
+    csv << "\n";
+  };
+  line(head);
+  md << "|";
+  for (std::size_t i = 0; i < head.size(); ++i) md << " --- |";
+  md << "\n";
+  for (const auto& r : rows) line(r);
+  std::printf("  (table: %s/table.csv, table.md)\n", dir.c_str());
+}
+
 }  // namespace
 
 std::vector<Combination> expandMatrix(const ScenarioDef& def) {
@@ -175,7 +249,8 @@ int matrixCommand(const std::vector<std::string>& a) {
   std::string seed = "1";
   double timeout_s = 3600.0;
   Overrides sets;
-  static const std::vector<std::string> kFlags = {"--jobs", "--out", "--junit", "--seed", "--timeout", "--set"};
+  bool plot = false;
+  static const std::vector<std::string> kFlags = {"--jobs", "--out", "--junit", "--seed", "--timeout", "--set", "--plot"};
   for (std::size_t i = 0; i < a.size(); ++i) {
     const std::string& f = a[i];
     auto value = [&]() -> const std::string& {
@@ -191,6 +266,8 @@ int matrixCommand(const std::vector<std::string>& a) {
       jobs = std::stoi(v);
     } else if (f == "--out") {
       out = value();
+    } else if (f == "--plot") {
+      plot = true;
     } else if (f == "--junit") {
       junit = value();
     } else if (f == "--seed") {
@@ -216,8 +293,10 @@ int matrixCommand(const std::vector<std::string>& a) {
 
   // Expand every scenario first: a bad scenario or combination stops before anything runs.
   std::vector<Case> cases;
+  std::map<std::string, ScenarioInfo> infos;
   for (const std::string& file : files) {
     const ScenarioDef def = loadScenario(file, sets, std::stoull(seed));
+    infos[def.name] = ScenarioInfo{def.matrix_table, def.plot.view};
     for (const Combination& c : expandMatrix(def)) {
       Overrides o = sets;
       for (const auto& [k, v] : c) o.emplace_back(k, v);
@@ -272,6 +351,21 @@ int matrixCommand(const std::vector<std::string>& a) {
   }
   std::printf("adit matrix: %d passed, %d failed, %d errors%s; JUnit: %s\n", pass, fail, error,
               skipped ? (", " + std::to_string(skipped) + " not run (interrupted)").c_str() : "", junit.c_str());
+  std::map<std::string, std::vector<const Case*>> by_scenario;
+  for (const Case& c : cases) by_scenario[c.scenario_name].push_back(&c);
+  for (const auto& [name, list] : by_scenario) {
+    const std::string dir = (fs::path(out) / name).string();
+    const ScenarioInfo& info = infos[name];
+    if (!info.table.empty()) writeTable(dir, name, info, list);
+    if (plot) {
+      std::vector<PlotPanel> panels;
+      for (const Case* c : list)
+        panels.push_back({c->label.empty() ? name : c->label, readTrajectoryCsv(c->out_dir + "/trajectory.csv")});
+      if (plotTrajectories(dir + "/trajectories.png", name + ", seed " + seed + ", " + (info.view == "side" ? "side view" : "top view"),
+                           info.view, panels, dir, "adit matrix"))
+        std::printf("plot: %s/trajectories.png\n", dir.c_str());
+    }
+  }
   if (!complete) return 130;
   return pass == static_cast<int>(cases.size()) ? 0 : 1;
 }

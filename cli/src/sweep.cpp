@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "cli/plot.hpp"
 #include "cli/stats.hpp"
 #include "cli/workers.hpp"
 #include "engine/errors.hpp"
@@ -30,15 +31,6 @@ std::string fmt(double v, int digits = 3) {
   char b[48];
   std::snprintf(b, sizeof b, "%.*f", digits, v);
   return b;
-}
-
-std::string shellQuote(const std::string& s) {
-  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=,:") ==
-                        std::string::npos)
-    return s;
-  std::string o = "'";
-  for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return o + "'";
 }
 
 struct Options {
@@ -350,10 +342,7 @@ void printSummary(const json& s) {
 // PNG files made ("" entries skipped when gnuplot is missing).
 std::vector<std::string> writePlots(const std::string& dir, const json& s, const std::vector<json>& lines) {
   std::vector<std::string> pngs;
-  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
-    std::fprintf(stderr, "adit sweep: gnuplot not found (Debian: gnuplot-nox): no plots\n");
-    return pngs;
-  }
+  if (!haveGnuplot("adit sweep")) return pngs;
   {
     std::ofstream d(dir + "/separation.dat");
     for (const json& l : lines)
@@ -386,8 +375,7 @@ std::vector<std::string> writePlots(const std::string& dir, const json& s, const
     pngs.push_back("rate_" + safe + ".png");
   }
   g.close();
-  if (std::system(("gnuplot " + shellQuote(dir + "/plots.gp") + " 2> " + shellQuote(dir + "/plots.log")).c_str()) != 0)
-    std::fprintf(stderr, "adit sweep: gnuplot failed; see %s/plots.log\n", dir.c_str());
+  runGnuplot(dir + "/plots.gp", dir + "/plots.log", "adit sweep");
   return pngs;
 }
 
