@@ -1,5 +1,5 @@
 // The reference workload of DESIGN.md section 6 with the autonomy in the loop: the whole
-// tunnel-inspection mission of scenarios/tunnel_inspection.lua (40 m tunnel with a dead end,
+// tunnel-inspection mission of scenarios/experiments/tunnel_inspection.lua (40 m tunnel with a dead end,
 // two people, depth 320 x 240 at 30 Hz, OctoMap 0.1 m, planner 30 Hz, EKF), seed 1, run
 // --runs times (default 3). Prints the median real-time factor and the median breakdown of
 // wall time (rendering, mapping, planning incl. people tracking, the rest: physics, control,
@@ -23,7 +23,7 @@ double median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   int runs = 3;
-  std::string file = std::string(ADIT_SOURCE_DIR) + "/scenarios/tunnel_inspection.lua";
+  std::string file = std::string(ADIT_SOURCE_DIR) + "/scenarios/experiments/tunnel_inspection.lua";
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--runs") == 0 && i + 1 < argc) runs = std::max(1, std::atoi(argv[++i]));
     else if (std::strcmp(argv[i], "--scenario") == 0 && i + 1 < argc) file = argv[++i];

@@ -7,7 +7,7 @@ scenario { name = "tunnel_inspection_sweep", duration = 600, near_miss = 1.0 }
 tunnel   { profile = horseshoe { width = 4.0, height = 4.5 },
            segments = { straight(20), bend { radius = 30, angle = 15 }, straight(12) },
            dead_end = true, material = "shotcrete" }
-person   { path = { {24, 1.4}, {4, 1.4} }, speed = param("walker_speed", uniform(0.3, 0.8)), mode = "back_and_forth" }
+person   { path = { {24, 1.68}, {22, 1.47}, {20, 1.4}, {4, 1.4} }, speed = param("walker_speed", uniform(0.3, 0.8)), mode = "back_and_forth" }
 person   { path = { {17, -1.7}, {17, 1.7} }, speed = param("crosser_speed", uniform(0.2, 0.6)), mode = "once",
            start_delay = param("crosser_delay", uniform(20, 80)) }
 fan      { name = "vent", at = {10, -1.9, 1.2}, toward = {0, 1, 0},

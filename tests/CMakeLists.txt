@@ -100,3 +100,9 @@ add_test(NAME slurm.sweep_job_array
                  ${CMAKE_CURRENT_SOURCE_DIR}/e2e/sweep_demo.lua ${CMAKE_CURRENT_BINARY_DIR}/slurm_work)
 set_tests_properties(slurm.sweep_job_array PROPERTIES TIMEOUT 900 RUN_SERIAL ON
                      ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+
+# The fitted twin reproduces the published hover wind table (docs/validation.md): every
+# cell within 30 %, x rising with the wind level, y flat; the mean of seeds 1..4.
+add_test(NAME calibration.hover_table COMMAND calibrate_hover --check --seeds 4 --jobs 2)
+set_tests_properties(calibration.hover_table PROPERTIES TIMEOUT 1200
+                     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")

@@ -26,10 +26,14 @@ return {
   km_over_kf_m = 0.016,                    -- DESIGN.md section 5
   motor_tau_up_s = 0.012,                  -- DESIGN.md section 5: ~12 ms spin-up
   motor_tau_down_s = 0.025,                -- DESIGN.md section 5: ~25 ms spin-down
-  -- assumption: rotor drag (N per rad/s per m/s); 0.08 N per m/s of side wind at hover.
-  rotor_drag_coefficient = 1.0e-5,
-  -- assumption: Cd * A per body axis (frame, guards, cameras); calibrated later against the
-  -- hover wind table (issue 7).
+  -- fitted: rotor drag (N per rad/s per m/s), from the hover wind test by
+  --   build/bench/calibrate_hover --fit vio.wander_m,rotor_drag_coefficient,fan.turbulence,fan.turbulence_time,fan.turbulence_lateral
+  -- (docs/validation.md). 0.31 N per m/s of in-plane air speed at hover (0.26 m/s^2 per m/s),
+  -- within the range published for quadrotors of this size; the earlier guess was 1.0e-5.
+  rotor_drag_coefficient = 3.66e-5,
+  -- assumption: Cd * A per body axis (frame, guards, cameras). Not fitted: in hover the
+  -- controller's integrator cancels the mean drag, and its gust response is what the hover
+  -- table constrains, which rotor drag already carries (docs/validation.md).
   drag_area_m2 = { 0.030, 0.030, 0.060 },
   frame_size_m = { 0.16, 0.10, 0.06 },     -- assumption: central stack (FC, NX, battery)
   guard_radius_m = 0.086,                  -- derived: 3 in prop radius + 1 cm guard clearance
@@ -37,6 +41,12 @@ return {
   gear_height_m = 0.080,                   -- assumption: CoM 8 cm above the skid bottoms
   gear_span_m = 0.14,                      -- assumption
   crash_impulse_Ns = 0.6,                  -- assumption: ~0.5 m/s impact of 1.2 kg (landing peaks ~0.2)
+  -- fitted: the tracking camera's slow error in x and y, rms 0.118 m with a 5 s correlation
+  -- time (assumed, not fitted), by the same calibrate_hover run. It lumps all that makes the
+  -- real vehicle wander in still-air hover (published: 0.19 m in x, 0.29 m in y) on its T265:
+  -- far more than the T265's own noise. latency_s: assumption, a few ms; the hover table does
+  -- not depend on it (calibrate_hover --sensitivity).
+  vio = { wander_m = 0.118, wander_time_s = 5.0, latency_s = 0.005 },
   battery = {
     cells = 4,                             -- published: 4S
     capacity_mAh = 6000,                   -- published: 6000 mAh

@@ -24,7 +24,7 @@ return {
   km_over_kf_m = 0.016,                    -- DESIGN.md section 5
   motor_tau_up_s = 0.012,                  -- DESIGN.md section 5
   motor_tau_down_s = 0.025,                -- DESIGN.md section 5
-  rotor_drag_coefficient = 1.0e-5,         -- assumption, as v1
+  rotor_drag_coefficient = 3.66e-5,        -- v1's fitted value (same drive train); v2 was not wind-tested
   drag_area_m2 = { 0.032, 0.032, 0.062 },  -- assumption: slightly larger guards than v1
   frame_size_m = { 0.14, 0.10, 0.07 },     -- assumption: tighter stack
   guard_radius_m = 0.088,                  -- assumption: stronger, slightly larger guards
@@ -32,6 +32,8 @@ return {
   gear_height_m = 0.090,                   -- assumption: stronger, taller landing gear
   gear_span_m = 0.16,                      -- assumption
   crash_impulse_Ns = 0.7,                  -- assumption: stronger gear and guards than v1
+  -- v1's fitted tracking-camera wander (same T265, docs/validation.md); v2 was not wind-tested.
+  vio = { wander_m = 0.118, wander_time_s = 5.0, latency_s = 0.005 },
   battery = {
     cells = 4,                             -- published: same 4S 6000 mAh pack
     capacity_mAh = 6000,

@@ -45,7 +45,9 @@ TEST(Simulation, WallCrashFailsWithACollision) {
 TEST(Simulation, WindPushesTheHoverDownwindMoreAtHigherLevels) {
   double prev = -1.0;
   for (const char* w : {"0", "2.30", "3.24"}) {
-    const RunResult r = runScenario(shipped("wind_hover.lua", {{"wind", w}}), RunOptions{});
+    ScenarioDef d = shipped("experiments/wind_hover.lua", {{"wind", w}});
+    d.controller_state = ControllerState::Truth;  // the physics alone, without the estimate's wander
+    const RunResult r = runScenario(d, RunOptions{});
     ASSERT_TRUE(r.metrics.max_drift_m.has_value());
     EXPECT_GT(r.metrics.max_drift_m->x(), prev) << "wind " << w;
     prev = r.metrics.max_drift_m->x();
@@ -53,7 +55,7 @@ TEST(Simulation, WindPushesTheHoverDownwindMoreAtHigherLevels) {
 }
 
 TEST(Simulation, SameScenarioAndSeedGiveTheSameStateHash) {
-  const ScenarioDef d = shipped("wind_hover.lua");
+  const ScenarioDef d = shipped("experiments/wind_hover.lua");
   RunOptions a, b;
   a.seed = b.seed = 42;
   const RunResult r1 = runScenario(d, a), r2 = runScenario(d, b);
@@ -120,6 +122,7 @@ drone { vehicle = vehicle "prototype_v1", start = {0, 0, 0} }
 sensors { depth = { enabled = false }, detector = { enabled = false } }
 mission { takeoff(1.0), go_to { reach, 0, 1, speed = 3 }, go_to { 0, 0, 1, speed = 3 }, land() }
 )"), {{"reach", std::to_string(reach)}});
+      d.world.drone.vehicle.vio_wander_m = 0.0;  // the drift with distance alone, not the wander in time
       RunOptions o;
       o.seed = seed;
       const RunResult r = runScenario(d, o);
@@ -155,6 +158,9 @@ TEST(Simulation, VideoDoesNotChangeTheRunAndDecodesWithTheExpectedFrames) {
 TEST(Simulation, FlyingOnTheEstimatorHoldsTheHoverAndTracksTheTruth) {
   ScenarioDef d = shipped("hover.lua");
   d.controller_state = ControllerState::Estimator;
+  // The EKF against the VIO's noise and latency alone: the vehicle's fitted slow wander
+  // (the hover wind test's, bench/calibrate_hover) would move the hover by design.
+  d.world.drone.vehicle.vio_wander_m = 0.0;
   const RunResult r = runScenario(d, RunOptions{});
   EXPECT_EQ(r.verdict, "pass") << r.end_reason;
   EXPECT_LT(r.sensors.estimate_error_max_m, 0.1);

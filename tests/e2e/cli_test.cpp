@@ -85,14 +85,14 @@ TEST(Cli, WallCrashExitsOneWithACollisionInTheReport) {
 
 TEST(Cli, SameSeedInTwoProcessesGivesTheSameStateHash) {
   const std::string a = adit::test::tempDir("det_a"), b = adit::test::tempDir("det_b");
-  ASSERT_EQ(runAdit("run " + kScenarios + "wind_hover.lua --seed 5 --quiet --out " + a).code, 0);
-  ASSERT_EQ(runAdit("run " + kScenarios + "wind_hover.lua --seed 5 --quiet --out " + b).code, 0);
+  ASSERT_EQ(runAdit("run " + kScenarios + "experiments/wind_hover.lua --seed 5 --quiet --out " + a).code, 0);
+  ASSERT_EQ(runAdit("run " + kScenarios + "experiments/wind_hover.lua --seed 5 --quiet --out " + b).code, 0);
   EXPECT_EQ(report(a)["state_hash"], report(b)["state_hash"]);
 }
 
 TEST(Cli, SetOverridesAParameterAndIsRecorded) {
   const std::string out = adit::test::tempDir("set_run");
-  ASSERT_EQ(runAdit("run " + kScenarios + "wind_hover.lua --set wind=3.24 --quiet --out " + out).code, 0);
+  ASSERT_EQ(runAdit("run " + kScenarios + "experiments/wind_hover.lua --set wind=3.24 --quiet --out " + out).code, 0);
   EXPECT_DOUBLE_EQ(report(out)["parameters"]["wind"].get<double>(), 3.24);
 }
 
@@ -131,7 +131,7 @@ TEST(Cli, BadFlagsAndCommandsExitTwo) {
 }
 
 TEST(Cli, CheckValidatesWithoutRunning) {
-  const Result r = runAdit("check " + kScenarios + "wind_hover.lua");
+  const Result r = runAdit("check " + kScenarios + "experiments/wind_hover.lua");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("param wind = 2.3"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("matrix wind: 0 2.3 2.71 3.24"), std::string::npos) << r.out;
@@ -183,6 +183,72 @@ nlohmann::json comparable(nlohmann::json s) {
 }
 const std::string kSweep = std::string(ADIT_SOURCE_DIR) + "/tests/e2e/sweep_demo.lua";
 }  // namespace
+
+// The study's hover test as the study reports it: a table of max drift per wind level, a
+// 120 Hz motion-capture log per run, and the side-view figure with a panel per level.
+TEST(Cli, WindHoverMatrixTabulatesTheDriftLogsMocapAndPlots) {
+  const std::string out = adit::test::tempDir("wind_hover_matrix");
+  const Result r = runAdit("matrix " + kScenarios + "experiments/wind_hover.lua --jobs 2 --plot --out " + out);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("max_drift_m.x"), std::string::npos) << r.out;
+  std::ifstream table(out + "/wind_hover/table.csv");
+  std::string line;
+  std::getline(table, line);
+  EXPECT_EQ(line, "wind,verdict,max_drift_m.x,max_drift_m.y");
+  int rows = 0;
+  while (std::getline(table, line)) {
+    ++rows;
+    EXPECT_EQ(line.find(",-"), std::string::npos) << "a metric is missing: " << line;
+  }
+  EXPECT_EQ(rows, 4);
+  for (const char* level : {"0", "2.3", "2.71", "3.24"}) {
+    const std::string dir = out + "/wind_hover/wind=" + level;
+    const auto j = report(dir);
+    EXPECT_DOUBLE_EQ(j["parameters"]["wind"].get<double>(), std::stod(level));
+    std::ifstream mocap(dir + "/mocap.csv");
+    std::string header;
+    std::getline(mocap, header);
+    EXPECT_EQ(header, "t_s,x,y,z,qw,qx,qy,qz");
+    int n = 0;
+    double first = -1, last = 0;
+    for (std::string l; std::getline(mocap, l); ++n) {
+      last = std::stod(l.substr(0, l.find(',')));
+      if (first < 0) first = last;
+    }
+    EXPECT_NEAR(n / (last - first), 120.0, 0.5) << level;  // samples per second
+  }
+  std::ifstream png(out + "/wind_hover/trajectories.png", std::ios::binary);
+  char magic[8] = {};
+  png.read(magic, 8);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+}
+
+// The straight-flight test is a prediction; the physics must still order it: more side
+// wind, more drift from the line. Each report names its level and the intrinsic drift.
+TEST(Cli, WindStraightDriftsMoreFromTheLineInStrongerSideWind) {
+  const std::string out = adit::test::tempDir("wind_straight_matrix");
+  const Result r = runAdit("matrix " + kScenarios + "experiments/wind_straight.lua --jobs 2 --out " + out);
+  EXPECT_EQ(r.code, 0) << r.out;
+  double prev = -1;
+  for (const char* level : {"0", "1.86", "2.36", "2.71"}) {
+    const auto j = report(out + "/wind_straight/wind=" + level);
+    EXPECT_DOUBLE_EQ(j["parameters"]["wind"].get<double>(), std::stod(level));
+    ASSERT_TRUE(j["metrics"].contains("intrinsic_drift_m")) << level;
+    const double y = j["metrics"]["max_drift_m"]["y"].get<double>();
+    EXPECT_GT(y, prev) << level;
+    prev = y;
+  }
+}
+
+TEST(Cli, RunPlotsTheTrajectory) {
+  const std::string out = adit::test::tempDir("plot_run");
+  const Result r = runAdit("run " + kScenarios + "hover.lua --quiet --plot --out " + out);
+  EXPECT_EQ(r.code, 0) << r.out;
+  std::ifstream png(out + "/trajectory.png", std::ios::binary);
+  char magic[8] = {};
+  png.read(magic, 8);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+}
 
 TEST(Cli, SweepIsTheSameForAnyJobsAndShardingAndReplaysReproduce) {
   const std::string one = adit::test::tempDir("sweep_j1"), two = adit::test::tempDir("sweep_j2");

@@ -28,7 +28,7 @@ std::string failures(const RunResult& r) {
 }  // namespace
 
 TEST(Scenarios, TunnelInspectionPassesEveryExpectation) {
-  const RunResult r = run("tunnel_inspection.lua");
+  const RunResult r = run("experiments/tunnel_inspection.lua");
   EXPECT_EQ(r.verdict, "pass") << failures(r);
   EXPECT_TRUE(r.planner.ran);
   EXPECT_EQ(r.planner.final_state, "Stop");
@@ -37,19 +37,25 @@ TEST(Scenarios, TunnelInspectionPassesEveryExpectation) {
 }
 
 TEST(Scenarios, ForkliftTunnelPassesEveryExpectation) {
-  const RunResult r = run("forklift_tunnel.lua");
+  const RunResult r = run("experiments/forklift_tunnel.lua");
   EXPECT_EQ(r.verdict, "pass") << failures(r);
 }
 
 TEST(Scenarios, ReflectiveMappingShowsTheL515FailingOnSteel) {
-  const RunResult r = run("reflective_mapping.lua");
+  const RunResult r = run("experiments/reflective_mapping.lua");
   EXPECT_EQ(r.verdict, "pass") << failures(r);
   EXPECT_GT(r.metrics.mapped_fraction.at("plywood"), r.metrics.mapped_fraction.at("steel_sheet") + 0.5);
 }
 
 TEST(Scenarios, PositionModePassesEveryExpectation) {
-  const RunResult r = run("position_mode.lua");
+  const RunResult r = run("experiments/position_mode.lua");
   EXPECT_EQ(r.verdict, "pass") << failures(r);
+}
+
+TEST(Scenarios, MockupTunnelPassesEveryExpectation) {
+  const RunResult r = run("experiments/mockup_tunnel.lua");
+  EXPECT_EQ(r.verdict, "pass") << failures(r);
+  EXPECT_EQ(r.planner.final_state, "Stop");
 }
 
 TEST(Scenarios, AnAutonomousRunIsBitIdenticalWithTheSameSeed) {

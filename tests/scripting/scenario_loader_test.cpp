@@ -30,8 +30,9 @@ std::string loadError(const std::string& name, const std::string& body, const Ov
 }  // namespace
 
 TEST(ScenarioLoader, LoadsTheShippedScenarios) {
-  for (const char* f : {"hover.lua", "wind_hover.lua", "wall_crash.lua", "tunnel_inspection.lua", "forklift_tunnel.lua",
-                        "reflective_mapping.lua", "position_mode.lua"}) {
+  for (const char* f : {"hover.lua", "experiments/wind_hover.lua", "wall_crash.lua", "experiments/tunnel_inspection.lua", "experiments/forklift_tunnel.lua",
+                        "experiments/reflective_mapping.lua", "experiments/position_mode.lua",
+                        "experiments/wind_straight.lua", "experiments/mockup_tunnel.lua", "experiments/large_hall.lua"}) {
     const ScenarioDef d = loadScenario(std::string(ADIT_SOURCE_DIR) + "/scenarios/" + f);
     EXPECT_FALSE(d.mission.empty()) << f;
     EXPECT_EQ(d.world.drone.vehicle.name.rfind("prototype_v", 0), 0u) << f;
@@ -368,5 +369,33 @@ expect { never(state "Land"), within(12, state "Hold"), battery_left():above(20)
   EXPECT_NE(loadError("st.lua", std::string(kMinimal) + "expect { eventually(state 'Inspektion') }\n").find("did you mean 'Inspection'"),
             std::string::npos);
   EXPECT_NE(loadError("uc.lua", std::string(kMinimal) + "expect { always(function() return true end) }\n").find("needs a name"),
+            std::string::npos);
+}
+
+TEST(ScenarioLoader, TheWindTestKeysAreReadAndChecked) {
+  const std::string head = std::string("param('wind', 0)\n") + R"(scenario { name = "w", duration = 10 }
+drone { vehicle = vehicle("prototype_v1", { vio = { wander_m = 0.2, wander_time_s = 3, latency_s = 0.01 } }),
+        start = {0, 0, 0} }
+fan { at = {-2, 0, 1}, toward = {1, 0, 0}, speed = 2, turbulence_lateral = 0.5 }
+mission { takeoff(1.0), hold { duration = 2, settle = 1 }, go_to { at = {1, 0, 1}, measure_drift = true }, land() }
+)";
+  const ScenarioDef d = loadScenario(tempFile("wt.lua", head + "mocap { rate = 120, noise = 0.001 }\nplot { view = 'side' }\n"
+                                                               "matrix { wind = {0, 2}, table = { 'max_drift_m.x', 'intrinsic_drift_m' } }\n"));
+  EXPECT_DOUBLE_EQ(d.world.drone.vehicle.vio_wander_m, 0.2);
+  EXPECT_DOUBLE_EQ(d.world.drone.vehicle.vio_wander_time_s, 3.0);
+  EXPECT_DOUBLE_EQ(d.world.drone.vehicle.vio_latency_s, 0.01);
+  EXPECT_DOUBLE_EQ(d.world.fans.at(0).turbulence_lateral, 0.5);
+  EXPECT_DOUBLE_EQ(d.mission.at(1).settle_s, 1.0);
+  EXPECT_TRUE(d.mission.at(2).measure_drift);
+  EXPECT_EQ(d.mocap.rate_hz, 120);
+  EXPECT_DOUBLE_EQ(d.mocap.noise_m, 0.001);
+  EXPECT_EQ(d.plot.view, "side");
+  EXPECT_EQ(d.matrix_table, (std::vector<std::string>{"max_drift_m.x", "intrinsic_drift_m"}));
+  EXPECT_NE(loadError("wt1.lua", head + "plot { view = 'sid' }\n").find("did you mean 'side'"), std::string::npos);
+  EXPECT_NE(loadError("wt2.lua", head + "mocap { rate = 0 }\n").find("mocap.rate"), std::string::npos);
+  EXPECT_NE(loadError("wt3.lua", head + "matrix { wind = {0, 2}, table = { 'max_drift.x' } }\n").find("did you mean 'max_drift_m.x'"),
+            std::string::npos);
+  EXPECT_NE(loadError("wt4.lua", std::string(kMinimal) + "fan { at = {0, 0, 1}, toward = {1, 0, 0}, speed = 1, turbulence_lateral = -1 }\n")
+                .find("turbulence_lateral"),
             std::string::npos);
 }
