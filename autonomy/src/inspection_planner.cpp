@@ -116,6 +116,9 @@ bool InspectionPlanner::planForward(const StateEstimate& x, double search_deg) {
         const Eigen::Vector3d dir = horizontal(psi);
         if (!checker_->segmentFree(from, from + dir * reach)) continue;
         Eigen::Vector3d end = from + dir * def_.new_path_m;
+        // Headway means away from the start: in a hall, where the walls hold nothing back,
+        // headings may otherwise add up to a turn back out of the entrance.
+        if ((end - home_W_).head<2>().norm() < (from - home_W_).head<2>().norm() + 0.25 * def_.new_path_m) continue;
         const double l = checker_->rayClearance(end, leftOf(psi), 3.0);
         const double r = checker_->rayClearance(end, -leftOf(psi), 3.0);
         const double score = std::min({l, r, def_.side_safe_m}) - 0.01 * std::abs(dpsi / kDeg);
@@ -347,7 +350,18 @@ void InspectionPlanner::handlePeople(const StateEstimate& x, const std::vector<P
       if (clear_since_ < 0) clear_since_ = t_s_;
       if (t_s_ - clear_since_ >= def_.person_clear_s) {
         person_hold_ = false;
-        follower_.resume(x.p_WB);
+        // Going along the tunnel, a new leg starts from where the vehicle stepped aside:
+        // resuming the old line would lead back past the person (who may stand there) and
+        // into the next hold.
+        if (state_ == PlannerState::Forward) {
+          follower_.hover(x.p_WB, follower_.yaw(), 0.0);
+          if (!planForward(x, def_.forward_search_deg)) enter(PlannerState::AfterInfoGatherForward, x);
+        } else if (state_ == PlannerState::Backward) {
+          follower_.hover(x.p_WB, follower_.yaw(), 0.0);
+          headHome(x);
+        } else {
+          follower_.resume(x.p_WB);
+        }
       }
     }
     return;
