@@ -126,10 +126,13 @@ Table evaluate(const Setup& s, const std::vector<const Param*>& params, const st
   for (int j = 0; j < std::max(1, s.jobs); ++j) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
   Table t;
-  for (int i = 0; i < n; ++i) {
-    t.x[i / s.seeds] += dx[i] / s.seeds;
-    t.y[i / s.seeds] += dy[i] / s.seeds;
-    t.ok = t.ok && good[i];
+  for (int level = 0; level < kLevels; ++level) {  // the mean of the runs that held
+    int k = 0;
+    for (int j = level * s.seeds; j < (level + 1) * s.seeds; ++j)
+      if (good[j]) t.x[level] += dx[j], t.y[level] += dy[j], ++k;
+    t.x[level] = k > 0 ? t.x[level] / k : std::nan("");
+    t.y[level] = k > 0 ? t.y[level] / k : std::nan("");
+    t.ok = t.ok && k == s.seeds;
   }
   return t;
 }
@@ -202,6 +205,7 @@ void printTable(const Table& t, int seeds) {
     std::printf("%-17s | %.3f m | %.3f m     | %.3f m | %.3f m\n", i == 0 ? "none" : (std::string(kLevelNames[i]) + " m/s").c_str(),
                 t.x[i], kPublishedX[i], t.y[i], kPublishedY[i]);
   std::printf("misfit (sum of squared log ratios) %.4f\n", misfit(t));
+  if (!t.ok) std::printf("(some runs did not finish their hold: the means are of those that did)\n");
 }
 
 const Param* findParam(const std::vector<Param>& all, const std::string& name) {
@@ -336,7 +340,7 @@ int main(int argc, char** argv) {
       fixed.push_back(findParam(all, name));
       fixed_values.push_back(v);
     }
-    std::printf("%s, %d seeds, %d jobs\n", s.file.c_str(), s.seeds, s.jobs);
+    if (mode != "--predict-straight") std::printf("%s, %d seeds, %d jobs\n", s.file.c_str(), s.seeds, s.jobs);
     if (mode == "--check") {
       const Table t = evaluate(s, fixed, fixed_values);
       printTable(t, s.seeds);
@@ -364,8 +368,9 @@ int main(int argc, char** argv) {
           vs[k] = std::clamp(v0 * f, p.lo, p.hi);
           if (v0 == 0.0) vs[k] = f == 0.5 ? p.lo : p.hi;
           const Table t = evaluate(s, ps, vs);
-          std::printf("%-24s %-5s | %+.3f  | %+.3f  | %+.3f  | %+.3f  (%s = %.4g)\n", p.name, f < 1 ? "x0.5" : "x2",
-                      t.x[0] - base.x[0], t.x[3] - base.x[3], t.y[0] - base.y[0], t.y[3] - base.y[3], p.name, vs[k]);
+          std::printf("%-24s %-5s | %+.3f  | %+.3f  | %+.3f  | %+.3f  (%s = %.4g)%s\n", p.name, f < 1 ? "x0.5" : "x2",
+                      t.x[0] - base.x[0], t.x[3] - base.x[3], t.y[0] - base.y[0], t.y[3] - base.y[3], p.name, vs[k],
+                      t.ok ? "" : "  some runs failed");
           std::fflush(stdout);
         }
       }

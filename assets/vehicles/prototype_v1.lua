@@ -28,8 +28,10 @@ return {
   motor_tau_down_s = 0.025,                -- DESIGN.md section 5: ~25 ms spin-down
   -- fitted: rotor drag (N per rad/s per m/s), from the hover wind test by
   --   build/bench/calibrate_hover --fit vio.wander_m,rotor_drag_coefficient,fan.turbulence,fan.turbulence_time,fan.turbulence_lateral
-  -- (docs/validation.md). 0.31 N per m/s of in-plane air speed at hover (0.26 m/s^2 per m/s),
-  -- within the range published for quadrotors of this size; the earlier guess was 1.0e-5.
+  -- (docs/validation.md), then held while the rest was refitted: the table fixes only its
+  -- product with the jet's turbulence. 0.31 N per m/s of in-plane air speed at hover
+  -- (0.26 m/s^2 per m/s), within the range published for quadrotors of this size; the
+  -- earlier guess was 1.0e-5.
   rotor_drag_coefficient = 3.66e-5,
   -- assumption: Cd * A per body axis (frame, guards, cameras). Not fitted: in hover the
   -- controller's integrator cancels the mean drag, and its gust response is what the hover
@@ -41,12 +43,12 @@ return {
   gear_height_m = 0.080,                   -- assumption: CoM 8 cm above the skid bottoms
   gear_span_m = 0.14,                      -- assumption
   crash_impulse_Ns = 0.6,                  -- assumption: ~0.5 m/s impact of 1.2 kg (landing peaks ~0.2)
-  -- fitted: the tracking camera's slow error in x and y, rms 0.118 m with a 5 s correlation
-  -- time (assumed, not fitted), by the same calibrate_hover run. It lumps all that makes the
+  -- fitted: the tracking camera's slow error in x and y, rms 0.109 m with a 5 s correlation
+  -- time (assumed, not fitted), by calibrate_hover --fit vio.wander_m,fan.turbulence,fan.turbulence_lateral. It lumps all that makes the
   -- real vehicle wander in still-air hover (published: 0.19 m in x, 0.29 m in y) on its T265:
   -- far more than the T265's own noise. latency_s: assumption, a few ms; the hover table does
   -- not depend on it (calibrate_hover --sensitivity).
-  vio = { wander_m = 0.118, wander_time_s = 5.0, latency_s = 0.005 },
+  vio = { wander_m = 0.109, wander_time_s = 5.0, latency_s = 0.005 },
   battery = {
     cells = 4,                             -- published: 4S
     capacity_mAh = 6000,                   -- published: 6000 mAh

@@ -147,6 +147,7 @@ void MissionExecutor::start(const MissionStepDef& s, double t_s, const autonomy:
   holding_ = false;
   t0_ = t_s;
   still_since_ = -1.0;
+  climbed_at_ = -1.0;
   p0_ = s.kind == StepKind::Takeoff && !sp_.armed ? x.p_WB : sp_.p_WB;
   if (s.kind == StepKind::Takeoff) landed_ = false;
   if (!std::isnan(s.yaw_deg) && s.kind != StepKind::Yaw) sp_.yaw_rad = s.yaw_deg * kPi / 180.0;
@@ -199,11 +200,14 @@ bool MissionExecutor::fly(double t_s, const autonomy::StateEstimate& x) {
       const Along a = trapezoid(climb, s.speed_mps, dt - kSpoolUp_s);
       sp_.p_WB = Eigen::Vector3d(p0_.x(), p0_.y(), p0_.z() + a.s);
       sp_.v_ff_WB.z() = a.v;
-      // Done once settled: within tolerance and slow for a continuous second.
+      // Done once settled: within tolerance and slow for a continuous second; in gusts that
+      // may never come, so also 5 s after the climb when within 0.25 m of the height.
       const bool settled = a.s >= climb && std::abs(x.p_WB.z() - target_z) < s.tolerance_m && x.v_WB.norm() < 0.1;
       if (settled && still_since_ < 0) still_since_ = t_s;
       if (!settled) still_since_ = -1.0;
-      finished = still_since_ >= 0 && t_s - still_since_ >= 1.0;
+      if (a.s >= climb && climbed_at_ < 0) climbed_at_ = t_s;
+      finished = (still_since_ >= 0 && t_s - still_since_ >= 1.0) ||
+                 (climbed_at_ >= 0 && t_s - climbed_at_ >= 5.0 && std::abs(x.p_WB.z() - target_z) < 0.25);
       break;
     }
     case StepKind::GoTo: {

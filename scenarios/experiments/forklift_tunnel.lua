@@ -2,7 +2,7 @@
 -- the move. The drone runs the inspection planner past the forklift (mapped like the walls)
 -- and the people (tracked, kept out of the map, avoided). Add --video run.mp4 to see the
 -- chase view beside the RGB, depth and segmentation images, as the study showed them.
-scenario { name = "forklift_tunnel", duration = 660 }
+scenario { name = "forklift_tunnel", duration = 540 }
 
 tunnel   { profile = horseshoe { width = 4.5, height = 4.5 }, segments = { straight(30) },
            dead_end = true, material = "shotcrete" }

@@ -7,10 +7,11 @@ scenario { name = "tunnel_inspection", duration = 600 }
 tunnel   { profile = horseshoe { width = 4.0, height = 4.5 },
            segments = { straight(20), bend { radius = 30, angle = 15 }, straight(12) },
            dead_end = true, material = "shotcrete" }
--- One worker walks up and down along the left wall (0.6 m from it, round the start of the
--- bend); one crosses the tunnel once, ahead of
--- the drone.
-person   { path = { {24, 1.68}, {22, 1.47}, {20, 1.4}, {4, 1.4} }, speed = 0.5, mode = "back_and_forth" }
+-- One worker walks out along the left wall (0.6 m from it, round the start of the bend),
+-- towards and past the drone; one crosses the tunnel once, ahead of it. (The cameras look
+-- forward only: a worker overtaking the drone from behind is not seen. How often that
+-- comes too close is what scenarios/tunnel_inspection_sweep.lua measures.)
+person   { path = { {24, 1.68}, {22, 1.47}, {20, 1.4}, {4, 1.4} }, speed = 0.5, mode = "once" }
 person   { path = { {17, -1.7}, {17, 1.7} }, speed = 0.4, mode = "once", start_delay = 50 }
 
 local v1 = vehicle "prototype_v1"

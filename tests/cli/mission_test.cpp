@@ -31,6 +31,27 @@ TEST(Mission, TakeoffArmsSpoolsUpThenClimbsWithALimitedAcceleration) {
   EXPECT_FALSE(m.done());  // the vehicle has not climbed
 }
 
+TEST(Mission, TakeoffInGustsEndsFiveSecondsAfterTheClimbOnceNearTheHeight) {
+  MissionStepDef t = step(StepKind::Takeoff);
+  t.height_m = 1.0;
+  MissionExecutor m({t}, Eigen::Vector3d::Zero(), 0.0);
+  autonomy::StateEstimate x;
+  x.p_WB = Eigen::Vector3d(0, 0, 0.9);  // airborne, 10 cm low and never still
+  x.v_WB = Eigen::Vector3d(0.3, 0, 0);
+  m.update(0.0, x);
+  m.update(10.0, x);  // the climb's setpoint has arrived
+  m.update(14.9, x);
+  EXPECT_FALSE(m.done());
+  m.update(15.0, x);
+  EXPECT_TRUE(m.done());
+  MissionExecutor grounded({t}, Eigen::Vector3d::Zero(), 0.0);
+  autonomy::StateEstimate g;  // still on the ground
+  grounded.update(0.0, g);
+  grounded.update(10.0, g);
+  grounded.update(60.0, g);
+  EXPECT_FALSE(grounded.done());
+}
+
 TEST(Mission, GoToMovesTheSetpointAlongTheLineAndFinishesOnArrival) {
   MissionStepDef g = step(StepKind::GoTo);
   g.target_W = Eigen::Vector3d(4, 0, 0);

@@ -70,7 +70,7 @@ class MissionExecutor {
   bool begun_ = false, done_ = false, unreported_done_ = false;
   bool holding_ = false;
   bool landed_ = false;
-  double t0_ = 0.0, still_since_ = -1.0;
+  double t0_ = 0.0, still_since_ = -1.0, climbed_at_ = -1.0;
   double yaw0_ = 0.0;  // yaw setpoint when a yaw step started
   Eigen::Vector3d p0_ = Eigen::Vector3d::Zero();
   autonomy::Setpoint sp_;

@@ -3,17 +3,19 @@
 -- wind_straight.lua, so both tests blow the same air.
 --
 -- The jet's turbulence was fitted to the published hover table by
---   build/bench/calibrate_hover --fit vio.wander_m,rotor_drag_coefficient,fan.turbulence,fan.turbulence_time,fan.turbulence_lateral
+--   build/bench/calibrate_hover --fit vio.wander_m,fan.turbulence,fan.turbulence_lateral
 -- (procedure and result: docs/validation.md); the vehicle's half of the fit is in
--- assets/vehicles/prototype_v1.lua (vio).
+-- assets/vehicles/prototype_v1.lua (vio, rotor_drag_coefficient).
 local study = {}
 
 study.fan = {
   radius = 0.3,                -- assumption: a 0.6 m floor fan
   spread = 0.094,              -- round-jet half-velocity spread (literature), not fitted
-  turbulence = 0.343,          -- fitted: rms fluctuation / local mean speed
-  turbulence_time = 1.31,      -- fitted: correlation time (s)
-  turbulence_lateral = 0.457,  -- fitted: rms across the jet / rms along it
+  turbulence = 0.342,          -- fitted: rms fluctuation / local mean speed
+  turbulence_time = 1.0,       -- assumption: the jet meanders at about 1 Hz (s)
+  -- fitted, then held: rms across the jet / rms along it. The fit runs it towards 0 (the
+  -- table's y does not grow with the wind); 0.2 costs little misfit (docs/validation.md).
+  turbulence_lateral = 0.20,
 }
 
 -- A fan at `at` blowing `toward`, giving `level` m/s on its axis `distance` m downwind.
