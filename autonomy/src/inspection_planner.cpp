@@ -194,7 +194,10 @@ bool InspectionPlanner::planFace(const StateEstimate& x) {
   const Eigen::Vector3d dir = horizontal(heading_), left = leftOf(heading_);
   // The face: the first occupied voxel straight ahead.
   const double D = firstHitWide(p0, dir, 10.0);
-  if (D < 0) return false;
+  if (D < 0) {
+    face_failure_ = "nothing occupied within 10 m ahead";
+    return false;
+  }
   stats_.face_distance_m = D;
   face_point_W_ = p0 + dir * D;
   // Its extent: the tunnel's cross-section just before it, from the first occupied voxels
@@ -213,9 +216,12 @@ bool InspectionPlanner::planFace(const StateEstimate& x) {
   const double l_left = across(left, 6.0), l_right = across(-left, 6.0), h_up = across(up, 8.0);
   double h_down = across(-up, 4.0);
   if (h_down < 0) h_down = p0.z() - start_W_.z();
-  if (l_left < 0 || l_right < 0 || h_up < 0) return false;
+  if (l_left < 0 || l_right < 0 || h_up < 0) {
+    face_failure_ = std::string("no wall seen before the face within ") +
+                    (l_left < 0 ? "6 m to the left" : l_right < 0 ? "6 m to the right" : "8 m above");
+    return false;
+  }
   const double lmin = -l_right, lmax = l_left, zmin = p0.z() - h_down, zmax = p0.z() + h_up;
-  if (lmax < lmin) return false;
   stats_.face_width_m = lmax - lmin;
   stats_.face_bottom_m = zmin;
   stats_.face_top_m = zmax;
@@ -245,6 +251,7 @@ bool InspectionPlanner::planFace(const StateEstimate& x) {
       zigzag_.push_back(w);
     }
   }
+  if (zigzag_.empty()) face_failure_ = "every zigzag waypoint is blocked";
   return !zigzag_.empty();
 }
 
@@ -468,7 +475,7 @@ void InspectionPlanner::step(const StateEstimate& x, int map_version) {
           break;
         }
       }
-      stats_.stop_reason = zigzag_.empty() ? "no dead-end face found" : "no path to the face";
+      stats_.stop_reason = zigzag_.empty() ? "no dead-end face found: " + face_failure_ : "no path to the face";
       headHome(x);
       break;
     case PlannerState::PreInspection:

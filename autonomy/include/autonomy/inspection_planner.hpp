@@ -109,6 +109,7 @@ class InspectionPlanner {
   double want_depth_since_ = 0.0;
   int last_map_version_ = -1;
   // people
+  std::string face_failure_;  // why planFace found no face, for stop_reason
   bool person_hold_ = false;
   double clear_since_ = -1.0;
   PlannerStats stats_;
