@@ -217,6 +217,12 @@ int checkCommand(const std::vector<std::string>& argv) {
     std::printf("\n");
   }
   if (combos > 0) std::printf("  matrix: %zu combinations before exclusions\n", combos);
+  if (!def.matrix_table.empty()) {
+    std::printf("  matrix table:");
+    for (const std::string& m : def.matrix_table) std::printf(" %s", m.c_str());
+    std::printf("\n");
+  }
+  if (def.mocap.rate_hz > 0) std::printf("  mocap: %d Hz, %.4g m noise -> mocap.csv\n", def.mocap.rate_hz, def.mocap.noise_m);
   return 0;
 }
 

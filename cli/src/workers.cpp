@@ -44,7 +44,12 @@ pid_t spawn(const Job& j) {
   for (const std::string& a : j.argv) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &fa, &attr, argv.data(), environ);
+  int rc = posix_spawn(&pid, argv[0], &fa, &attr, argv.data(), environ);
+  // The binary may be mid-rebuild (not yet executable, or busy): try again for a few seconds.
+  for (int attempt = 0; attempt < 20 && (rc == EACCES || rc == ETXTBSY || rc == ENOENT); ++attempt) {
+    ::usleep(250000);
+    rc = posix_spawn(&pid, argv[0], &fa, &attr, argv.data(), environ);
+  }
   posix_spawn_file_actions_destroy(&fa);
   posix_spawnattr_destroy(&attr);
   if (rc != 0) throw std::runtime_error(std::string("cannot start ") + argv[0] + ": " + std::strerror(rc));
