@@ -23,6 +23,7 @@
 #include <cstring>
 #include <functional>
 #include <map>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -112,19 +113,28 @@ Table evaluate(const Setup& s, const std::vector<const Param*>& params, const st
   std::vector<double> dx(n, 0.0), dy(n, 0.0);
   std::vector<char> good(n, 0);
   std::atomic<int> next{0};
+  std::mutex error_mutex;
+  std::string error;  // the first failure of any worker, rethrown once all have stopped
   auto worker = [&] {
     for (int i = next++; i < n; i = next++) {
-      const int level = i / s.seeds, seed = 1 + i % s.seeds;
-      ScenarioDef def = adit::loadScenario(file, {{"wind", levels[level]}}, static_cast<std::uint64_t>(seed));
-      for (std::size_t k = 0; k < params.size(); ++k) params[k]->set(def, values[k]);
-      adit::RunOptions opt;
-      opt.seed = static_cast<std::uint64_t>(seed);
-      good[i] = extract(adit::runScenario(def, opt), dx[i], dy[i]) ? 1 : 0;
+      try {
+        const int level = i / s.seeds, seed = 1 + i % s.seeds;
+        ScenarioDef def = adit::loadScenario(file, {{"wind", levels[level]}}, static_cast<std::uint64_t>(seed));
+        for (std::size_t k = 0; k < params.size(); ++k) params[k]->set(def, values[k]);
+        adit::RunOptions opt;
+        opt.seed = static_cast<std::uint64_t>(seed);
+        good[i] = extract(adit::runScenario(def, opt), dx[i], dy[i]) ? 1 : 0;
+      } catch (const std::exception& e) {
+        const std::lock_guard<std::mutex> lock(error_mutex);
+        if (error.empty()) error = e.what();
+        next = n;  // stop handing out runs
+      }
     }
   };
   std::vector<std::thread> pool;
   for (int j = 0; j < std::max(1, s.jobs); ++j) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
+  if (!error.empty()) throw adit::InputError(error);
   Table t;
   for (int level = 0; level < kLevels; ++level) {  // the mean of the runs that held
     int k = 0;
@@ -326,8 +336,11 @@ int main(int argc, char** argv) {
         if (eq == std::string::npos) throw std::runtime_error("--set " + kv + ": expected name=value");
         sets.emplace_back(kv.substr(0, eq), std::stod(kv.substr(eq + 1)));
       } else return usage();
+    } catch (const std::invalid_argument&) {
+      std::fprintf(stderr, "calibrate_hover: %s: expected a number\n", a.c_str());
+      return 2;
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "calibrate_hover: %s\n", e.what());
+      std::fprintf(stderr, "calibrate_hover: %s: %s\n", a.c_str(), e.what());
       return 2;
     }
   }
@@ -396,8 +409,11 @@ int main(int argc, char** argv) {
     std::printf("write into the files (vehicle: assets/vehicles/*.lua; fan: scenarios/experiments/lib/study.lua):\n");
     for (std::size_t k = 0; k < params.size(); ++k) std::printf("  %-24s %-8s %.4g\n", params[k]->name, params[k]->where, best[k]);
     return 0;
-  } catch (const std::exception& e) {
+  } catch (const adit::InputError& e) {
     std::fprintf(stderr, "calibrate_hover: %s\n", e.what());
     return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "calibrate_hover: internal error: %s\n", e.what());
+    return 3;
   }
 }
