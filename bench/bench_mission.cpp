@@ -4,6 +4,8 @@
 // --runs times (default 3). Prints the median real-time factor and the median breakdown of
 // wall time (rendering, mapping, planning incl. people tracking, the rest: physics, control,
 // estimator, sensors' other work, monitors), and the mission figures the closing notes quote.
+// Depth frames nobody reads are not rendered; --render-all-depth renders them too (the
+// state_hash printed per run must not change).
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -23,12 +25,14 @@ double median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   int runs = 3;
+  bool render_all = false;
   std::string file = std::string(ADIT_SOURCE_DIR) + "/scenarios/experiments/tunnel_inspection.lua";
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--runs") == 0 && i + 1 < argc) runs = std::max(1, std::atoi(argv[++i]));
     else if (std::strcmp(argv[i], "--scenario") == 0 && i + 1 < argc) file = argv[++i];
+    else if (std::strcmp(argv[i], "--render-all-depth") == 0) render_all = true;
     else {
-      std::fprintf(stderr, "usage: bench_mission [--runs N] [--scenario FILE.lua]\n");
+      std::fprintf(stderr, "usage: bench_mission [--runs N] [--scenario FILE.lua] [--render-all-depth]\n");
       return 2;
     }
   }
@@ -38,6 +42,7 @@ int main(int argc, char** argv) {
   for (int i = 0; i < runs; ++i) {
     adit::RunOptions opt;
     opt.seed = 1;
+    opt.render_all_depth = render_all;
     last = adit::runScenario(def, opt);
     rtf.push_back(last.sim_time_s / last.wall_time_s);
     wall.push_back(last.wall_time_s);
@@ -49,12 +54,15 @@ int main(int argc, char** argv) {
     tick_max.push_back(last.planner.tick_max_s * 1e3);
     rrt_med.push_back(last.planner.rrt_median_s * 1e3);
     map_frame_ms.push_back(last.map_frames > 0 ? 1e3 * last.map_s / last.map_frames : 0.0);
-    std::printf("run %d: %s, %.1f s simulated in %.1f s wall, RTF %.2f\n", i + 1, last.verdict.c_str(),
-                last.sim_time_s, last.wall_time_s, rtf.back());
+    std::printf("run %d: %s, %.1f s simulated in %.1f s wall, RTF %.2f, state_hash %016llx\n", i + 1,
+                last.verdict.c_str(), last.sim_time_s, last.wall_time_s, rtf.back(),
+                static_cast<unsigned long long>(last.state_hash));
   }
   const double w = median(wall);
   std::printf("\n%s, seed 1, %d run(s)\n", def.name.c_str(), runs);
   std::printf("real-time factor (median)   %.2f   (target >= 20)\n", median(rtf));
+  std::printf("depth frames rendered        %d of %d%s\n", last.sensors.depth_frames_rendered,
+              last.sensors.depth_frames, render_all ? " (--render-all-depth)" : " (the ones the autonomy reads)");
   std::printf("breakdown of %.1f s wall:\n", w);
   std::printf("  rendering (depth, detector)  %6.1f s  %4.1f %%\n", median(render), 100 * median(render) / w);
   std::printf("  mapping (OctoMap inserts)    %6.1f s  %4.1f %%   %.2f ms per inserted frame\n", median(map),

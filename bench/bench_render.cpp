@@ -70,6 +70,7 @@ double depthMs(const adit::ScenarioDef& def, int width, int height, int frames) 
 double hoverRtf(const char* video) {
   const adit::ScenarioDef def = adit::loadScenario(ADIT_SOURCE_DIR "/scenarios/hover.lua");
   adit::RunOptions o;
+  o.render_all_depth = true;  // nothing reads hover.lua's depth frames: render them anyway
   if (video != nullptr) o.video_path = video;
   const adit::RunResult r = adit::runScenario(def, o);
   return r.sim_time_s / r.wall_time_s;

@@ -3,81 +3,90 @@
 #include <octomap/OcTree.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
 #include <stdexcept>
+#include <unordered_map>
 
 namespace adit::autonomy {
 
-// The cells one frame touches, deduplicated: an open-addressing set of packed OcTree keys,
-// emptied by bumping a generation stamp, so a frame allocates nothing once it has grown.
-// (OctoMap's own KeySet is a node-based hash set: a heap allocation per key.)
-class Mapper::KeyTable {
+// What the mapper keeps per cell: whether this frame passed through it or hit it (a frame
+// updates each cell once, as OctoMap's insertPointCloud with discretize does), and whether
+// its occupancy sits at a clamping bound (a further update towards that bound changes
+// nothing; OctoMap's updateNode finds that out only after searching the tree for the cell,
+// so the mapper asks here first: most of a frame's free cells are saturated once the drone
+// has looked at a place for a second).
+//
+// Kept in bricks of 16 x 16 x 16 cells found through a hash of brick coordinates: a ray walks
+// through neighbouring cells, so it stays in one brick, and in the cache, for many steps,
+// where a hash over single keys misses the cache on nearly every cell. A frame's marks are
+// a generation stamp, so starting a frame clears nothing.
+class Mapper::CellTable {
  public:
-  bool insert(const octomap::OcTreeKey& k) {
-    if (2 * (list_.size() + 1) > slots_.size()) grow();
-    const std::uint64_t v = pack(k);
-    for (std::size_t h = hash(v);; h = (h + 1) & mask_) {
-      if (stamp_[h] != gen_) {
-        stamp_[h] = gen_, slots_[h] = v;
-        list_.push_back(k);
-        return true;
-      }
-      if (slots_[h] == v) return false;
+  enum Saturation : std::uint8_t { None = 0, Free = 1, Occupied = 2 };
+  void beginFrame() {
+    if (++gen_ == 0) {  // the stamps wrapped (after 65535 frames): clear them once
+      for (auto& b : bricks_) b->passed.fill(0), b->hit.fill(0);
+      gen_ = 1;
     }
   }
-  bool contains(const octomap::OcTreeKey& k) const {
-    const std::uint64_t v = pack(k);
-    for (std::size_t h = hash(v);; h = (h + 1) & mask_) {
-      if (stamp_[h] != gen_) return false;
-      if (slots_[h] == v) return true;
-    }
-  }
-  void clear() {
-    list_.clear();
-    if (++gen_ == 0) std::fill(stamp_.begin(), stamp_.end(), 0u), gen_ = 1;
-  }
-  const std::vector<octomap::OcTreeKey>& keys() const { return list_; }
+  // Each returns whether the cell was not yet marked this frame, and marks it.
+  bool markPassed(const octomap::OcTreeKey& k) { return mark(brick(k).passed[cell(k)]); }
+  bool markHit(const octomap::OcTreeKey& k) { return mark(brick(k).hit[cell(k)]); }
+  bool hit(const octomap::OcTreeKey& k) { return brick(k).hit[cell(k)] == gen_; }
+  std::uint8_t& saturation(const octomap::OcTreeKey& k) { return brick(k).saturation[cell(k)]; }
 
  private:
-  static std::uint64_t pack(const octomap::OcTreeKey& k) {
-    return static_cast<std::uint64_t>(k[0]) | static_cast<std::uint64_t>(k[1]) << 16 | static_cast<std::uint64_t>(k[2]) << 32;
+  static constexpr int kCells = 16 * 16 * 16;
+  struct Brick {
+    std::array<std::uint16_t, kCells> passed{}, hit{};
+    std::array<std::uint8_t, kCells> saturation{};
+  };
+  bool mark(std::uint16_t& stamp) const {
+    if (stamp == gen_) return false;
+    stamp = gen_;
+    return true;
   }
-  std::size_t hash(std::uint64_t v) const { return static_cast<std::size_t>((v * 0x9E3779B97F4A7C15ull) >> 20) & mask_; }
-  void grow() {
-    const std::vector<octomap::OcTreeKey> keep = list_;
-    const std::size_t n = std::max<std::size_t>(1 << 16, 2 * slots_.size());
-    slots_.assign(n, 0);
-    stamp_.assign(n, 0);
-    mask_ = n - 1;
-    gen_ = 1;
-    list_.clear();
-    for (const auto& k : keep) insert(k);
+  static std::size_t cell(const octomap::OcTreeKey& k) {
+    return static_cast<std::size_t>(k[0] & 15) | static_cast<std::size_t>(k[1] & 15) << 4 |
+           static_cast<std::size_t>(k[2] & 15) << 8;
   }
-  std::vector<std::uint64_t> slots_;
-  std::vector<std::uint32_t> stamp_;
-  std::vector<octomap::OcTreeKey> list_;
-  std::size_t mask_ = 0;
-  std::uint32_t gen_ = 1;
+  Brick& brick(const octomap::OcTreeKey& k) {
+    const std::uint64_t id = static_cast<std::uint64_t>(k[0] >> 4) | static_cast<std::uint64_t>(k[1] >> 4) << 16 |
+                             static_cast<std::uint64_t>(k[2] >> 4) << 32;
+    if (id == last_id_ && last_ != nullptr) return *last_;
+    auto [it, fresh] = index_.try_emplace(id, bricks_.size());
+    if (fresh) bricks_.push_back(std::make_unique<Brick>());
+    last_id_ = id;
+    last_ = bricks_[it->second].get();
+    return *last_;
+  }
+  std::vector<std::unique_ptr<Brick>> bricks_;
+  std::unordered_map<std::uint64_t, std::size_t> index_;
+  std::uint64_t last_id_ = 0;
+  Brick* last_ = nullptr;
+  std::uint16_t gen_ = 0;
 };
 
 Mapper::Mapper(const MapperDef& def)
-    : def_(def), tree_(std::make_shared<octomap::OcTree>(def.resolution_m)), free_(std::make_unique<KeyTable>()),
-      occupied_(std::make_unique<KeyTable>()), ray_(std::make_unique<octomap::KeyRay>()) {}
+    : def_(def), tree_(std::make_shared<octomap::OcTree>(def.resolution_m)), cells_(std::make_unique<CellTable>()),
+      ray_(std::make_unique<octomap::KeyRay>()) {}
 Mapper::~Mapper() = default;
 
 bool Mapper::insert(const DepthImage& d, const StateEstimate& x, const std::vector<Eigen::Vector3d>& people,
                     double person_radius_m) {
-  if (seen_++ % std::max(1, def_.every_nth_frame) != 0) return false;
+  if (!takesFrame(d.seq)) return false;
   Eigen::Isometry3d T_W_B = Eigen::Isometry3d::Identity();
   T_W_B.translate(x.p_WB);
   T_W_B.rotate(x.q_WB);
   const Eigen::Isometry3d T_W_C = T_W_B * d.T_B_C;
   const Eigen::Vector3d o = T_W_C.translation();
   const octomap::point3d origin(static_cast<float>(o.x()), static_cast<float>(o.y()), static_cast<float>(o.z()));
-  free_->clear();
-  occupied_->clear();
+  cells_->beginFrame();
+  passed_.clear();
+  hit_.clear();
   const double r2 = person_radius_m * person_radius_m;
   auto onPerson = [&](const Eigen::Vector3d& p) {
     for (const Eigen::Vector3d& c : people)
@@ -88,7 +97,8 @@ bool Mapper::insert(const DepthImage& d, const StateEstimate& x, const std::vect
   auto carve = [&](const Eigen::Vector3d& p) {
     const octomap::point3d end(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
     if (!tree_->computeRayKeys(origin, end, *ray_)) return;
-    for (const octomap::OcTreeKey& k : *ray_) free_->insert(k);
+    for (const octomap::OcTreeKey& k : *ray_)
+      if (cells_->markPassed(k)) passed_.push_back(k);
   };
   // The same update as OctoMap's insertPointCloud(..., discretize): returns within max_range
   // mark their cell occupied (one ray per distinct cell) and the cells before it free;
@@ -118,15 +128,25 @@ bool Mapper::insert(const DepthImage& d, const StateEstimate& x, const std::vect
       }
       octomap::OcTreeKey key;
       if (!tree_->coordToKeyChecked(p.x(), p.y(), p.z(), key)) continue;
-      if (!occupied_->insert(key) && def_.discretize) continue;  // this cell's ray is cast already
+      if (cells_->markHit(key)) hit_.push_back(key);
+      else if (def_.discretize) continue;  // this cell's ray is cast already
       carve(p);
     }
   // lazy_eval = false: OctoMap updates the inner nodes on every touched path, so collision
   // queries (FCL reads inner nodes) see the new map without a whole-tree
   // updateInnerOccupancy(), which costs O(map size) per frame.
-  for (const octomap::OcTreeKey& key : free_->keys())
-    if (!occupied_->contains(key)) tree_->updateNode(key, false, false);
-  for (const octomap::OcTreeKey& key : occupied_->keys()) tree_->updateNode(key, true, false);
+  // A cell at the bound its update goes towards is skipped: exactly what updateNode's own
+  // early abort does, without the tree search.
+  const float lo = tree_->getClampingThresMinLog(), hi = tree_->getClampingThresMaxLog();
+  auto update = [&](const octomap::OcTreeKey& key, bool occupied) {
+    std::uint8_t& sat = cells_->saturation(key);
+    if (sat == (occupied ? CellTable::Occupied : CellTable::Free)) return;
+    const float l = tree_->updateNode(key, occupied, false)->getLogOdds();
+    sat = l <= lo ? CellTable::Free : l >= hi ? CellTable::Occupied : CellTable::None;
+  };
+  for (const octomap::OcTreeKey& key : passed_)
+    if (!cells_->hit(key)) update(key, false);
+  for (const octomap::OcTreeKey& key : hit_) update(key, true);
   ++inserted_;
   return true;
 }

@@ -64,6 +64,7 @@ std::string reportJson(const ScenarioDef& def, std::uint64_t seed, const RunResu
   j["metrics"] = metrics;
   const SensorStats& st = r.sensors;
   j["sensors"] = {{"depth_frames", st.depth_frames},
+                  {"depth_frames_rendered", st.depth_frames_rendered},
                   {"depth_valid_fraction", st.depth_valid_fraction},
                   {"detection_samples", st.detection_samples},
                   {"detections", st.detections},

@@ -51,7 +51,7 @@ autonomy::StateEstimate truthEstimate(const World& w) {
 // Counts what the sensors delivered, for the report.
 void tally(SensorStats& st, const autonomy::SensorFrame& frame, const World& world, double& valid_sum) {
   if (frame.depth != nullptr) {
-    ++st.depth_frames;
+    ++st.depth_frames_rendered;
     std::size_t valid = 0;
     for (float z : frame.depth->depth_m) valid += !std::isnan(z);
     valid_sum += static_cast<double>(valid) / frame.depth->depth_m.size();
@@ -232,6 +232,13 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
     mission.attach(std::move(link));
   }
   FaceCoverage coverage(def.world);
+  // The depth frames anyone reads: the mapper's, the planner's when it relocalises, all of
+  // them for the video's depth panel, and for the coverage monitor when there is no mapper
+  // (with one, coverage counts what the mapper saw).
+  sensors.setDepthDemand([&](std::uint64_t seq) {
+    return opt.render_all_depth || video || (mapper ? mapper->takesFrame(seq) : coverage.active()) ||
+           (planner && planner->wantsDepth());
+  });
   // Motion capture: its own noise stream, so asking for it changes nothing else in the run.
   RateSchedule mocap_sched(def.mocap.rate_hz);
   Rng mocap_rng(opt.seed ^ 0x4d4f434150ull);
@@ -279,7 +286,7 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
     if (frame.depth != nullptr && mapper && have_fix) {
       const auto m0 = Clock::now();
       people_W.clear();
-      if (planner && mapper->takesNextFrame())  // the tracks only matter to frames it inserts
+      if (planner && mapper->takesFrame(frame.depth->seq))  // the tracks only matter to frames it inserts
         for (const autonomy::PersonTrack& p : tracker.people(frame.depth->t_us)) people_W.push_back(p.p_W);
       if (mapper->insert(*frame.depth, x, people_W, def.planner.person_radius_m) && planner && sp.armed &&
           x.p_WB.z() - def.world.drone.start_W.z() > 0.3)
@@ -378,7 +385,8 @@ RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
   r.metrics = monitors.metrics();
   r.contacts = world.contacts();
   r.sim_time_s = world.time_s();
-  st.depth_valid_fraction = st.depth_frames > 0 ? valid_sum / st.depth_frames : 0.0;
+  st.depth_frames = static_cast<int>(sensors.depthFramesDue());
+  st.depth_valid_fraction = st.depth_frames_rendered > 0 ? valid_sum / st.depth_frames_rendered : 0.0;
   st.distance_flown_m = sensors.distanceFlown();
   st.render_s = sensors.renderSeconds();
   st.vio_rejected = ekf.rejectedVio();

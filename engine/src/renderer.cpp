@@ -25,6 +25,7 @@ struct GpuMesh {
   GLsizei vertices = 0;
   Eigen::Vector3d centre_M = Eigen::Vector3d::Zero();  // bounding sphere, model frame
   double radius = 0.0;
+  Eigen::Vector3d lo_M = Eigen::Vector3d::Zero(), hi_M = Eigen::Vector3d::Zero();  // bounding box, model frame
   Eigen::Vector3f rgb;
   Label label;
   Eigen::Matrix4d T_W_M = Eigen::Matrix4d::Identity();
@@ -162,6 +163,8 @@ int Renderer::addMesh(const TriangleMesh& m, const Eigen::Vector3f& rgb, Label l
     for (const auto& v : m.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
     g.centre_M = (lo + hi) / 2;
     g.radius = (hi - lo).norm() / 2;
+    g.lo_M = lo;
+    g.hi_M = hi;
   }
   g.rgb = rgb;
   g.label = label;
@@ -177,8 +180,41 @@ int Renderer::addMesh(const TriangleMesh& m, const Eigen::Vector3f& rgb, Label l
 void Renderer::setPose(int handle, const Eigen::Isometry3d& T_W_M) { impl_->meshes.at(handle).T_W_M = T_W_M.matrix(); }
 void Renderer::setVisible(int handle, bool visible) { impl_->meshes.at(handle).visible = visible; }
 
+PixelRect Renderer::footprint(const Eigen::Isometry3d& T_W_C, const CameraModel& cam, SemanticClass cls) const {
+  const Eigen::Isometry3d T_C_W = T_W_C.inverse();
+  const double fx = cam.fx(), fy = cam.fy(), cx = cam.cx(), cy = cam.cy();
+  const PixelRect whole{0, 0, cam.width, cam.height};
+  double u0 = 1e300, u1 = -1e300, v0 = 1e300, v1 = -1e300;
+  for (const GpuMesh& m : impl_->meshes) {
+    if (!m.visible || m.label.cls != cls || m.vertices == 0) continue;
+    int behind = 0;
+    double mu0 = 1e300, mu1 = -1e300, mv0 = 1e300, mv1 = -1e300;
+    for (int c = 0; c < 8; ++c) {
+      const Eigen::Vector3d p_M((c & 1) ? m.hi_M.x() : m.lo_M.x(), (c & 2) ? m.hi_M.y() : m.lo_M.y(),
+                                (c & 4) ? m.hi_M.z() : m.lo_M.z());
+      const Eigen::Vector3d p = T_C_W * (m.T_W_M.topLeftCorner<3, 3>() * p_M + m.T_W_M.topRightCorner<3, 1>());
+      if (p.z() < cam.near_m) {
+        ++behind;
+        continue;
+      }
+      const double u = cx + fx * p.x() / p.z(), v = cy + fy * p.y() / p.z();
+      mu0 = std::min(mu0, u), mu1 = std::max(mu1, u), mv0 = std::min(mv0, v), mv1 = std::max(mv1, v);
+    }
+    if (behind == 8) continue;       // wholly behind the near plane: never drawn
+    if (behind > 0) return whole;    // straddles it: its projection is unbounded
+    u0 = std::min(u0, mu0), u1 = std::max(u1, mu1), v0 = std::min(v0, mv0), v1 = std::max(v1, mv1);
+  }
+  if (u0 > u1) return {};
+  PixelRect r;
+  r.x0 = static_cast<int>(std::max(0.0, std::floor(u0) - 1));
+  r.y0 = static_cast<int>(std::max(0.0, std::floor(v0) - 1));
+  r.x1 = static_cast<int>(std::min<double>(cam.width, std::ceil(u1) + 1));
+  r.y1 = static_cast<int>(std::min<double>(cam.height, std::ceil(v1) + 1));
+  return r.empty() ? PixelRect{} : r;
+}
+
 void Renderer::render(const Eigen::Isometry3d& T_W_C, const CameraModel& cam, Pass pass, RenderOutput& out,
-                      bool want_depth) {
+                      bool want_depth, const PixelRect* only) {
   const int w = cam.width, h = cam.height;
   out.width = w;
   out.height = h;
@@ -192,6 +228,13 @@ void Renderer::render(const Eigen::Isometry3d& T_W_C, const CameraModel& cam, Pa
   glDisable(GL_DITHER);
   glClearColor(0.f, 0.f, 0.f, 1.f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  PixelRect rect{0, 0, w, h};
+  if (only != nullptr) {
+    rect = {std::max(0, only->x0), std::max(0, only->y0), std::min(w, only->x1), std::min(h, only->y1)};
+    if (rect.empty()) rect = {0, 0, 0, 0};
+    glEnable(GL_SCISSOR_TEST);  // GL rows run bottom-up
+    glScissor(rect.x0, h - rect.y1, rect.x1 - rect.x0, rect.y1 - rect.y0);
+  }
 
   const double n = cam.near_m, f = cam.far_m;
   glMatrixMode(GL_PROJECTION);
@@ -249,28 +292,37 @@ void Renderer::render(const Eigen::Isometry3d& T_W_C, const CameraModel& cam, Pa
   glDisableClientState(GL_NORMAL_ARRAY);
   glUseProgram(0);
 
-  // Read back the viewport (GL rows run bottom-up) and flip to top-down.
+  glDisable(GL_SCISSOR_TEST);
+
+  // Read back the drawn rectangle (GL rows run bottom-up) and flip it to top-down; outside
+  // it, background.
+  const int rw = rect.x1 - rect.x0, rh = rect.y1 - rect.y0;
+  const bool part = rw < w || rh < h;
+  if (part)
+    for (std::size_t i = 0; i < out.rgba.size(); i += 4)
+      out.rgba[i] = out.rgba[i + 1] = out.rgba[i + 2] = 0, out.rgba[i + 3] = 255;
   auto& raw = impl_->depth_raw;
-  impl_->rgba_raw.resize(out.rgba.size());
+  impl_->rgba_raw.resize(static_cast<std::size_t>(rw) * rh * 4);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, impl_->rgba_raw.data());
-  const std::size_t row = static_cast<std::size_t>(w) * 4;
-  for (int y = 0; y < h; ++y)
-    std::copy_n(&impl_->rgba_raw[(h - 1 - y) * row], row, &out.rgba[y * row]);
+  if (rw > 0 && rh > 0) glReadPixels(rect.x0, h - rect.y1, rw, rh, GL_RGBA, GL_UNSIGNED_BYTE, impl_->rgba_raw.data());
+  const std::size_t row = static_cast<std::size_t>(rw) * 4;
+  for (int j = 0; j < rh; ++j)
+    std::copy_n(&impl_->rgba_raw[j * row], row, &out.rgba[(static_cast<std::size_t>(rect.y1 - 1 - j) * w + rect.x0) * 4]);
   if (!want_depth) {
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     out.depth_m.clear();
     return;
   }
-  raw.resize(static_cast<std::size_t>(w) * h);
-  glReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, raw.data());
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  out.depth_m.resize(raw.size());
   const float inf = std::numeric_limits<float>::infinity();
-  for (int y = 0; y < h; ++y) {
-    const float* src = &raw[static_cast<std::size_t>(h - 1 - y) * w];
-    float* dst = &out.depth_m[static_cast<std::size_t>(y) * w];
-    for (int x = 0; x < w; ++x) {
+  out.depth_m.resize(static_cast<std::size_t>(w) * h);
+  if (part) std::fill(out.depth_m.begin(), out.depth_m.end(), inf);
+  raw.resize(static_cast<std::size_t>(rw) * rh);
+  if (rw > 0 && rh > 0) glReadPixels(rect.x0, h - rect.y1, rw, rh, GL_DEPTH_COMPONENT, GL_FLOAT, raw.data());
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  for (int j = 0; j < rh; ++j) {
+    const float* src = &raw[static_cast<std::size_t>(j) * rw];
+    float* dst = &out.depth_m[static_cast<std::size_t>(rect.y1 - 1 - j) * w + rect.x0];
+    for (int x = 0; x < rw; ++x) {
       const double d = src[x];
       dst[x] = d >= 1.0 ? inf : static_cast<float>(2.0 * n * f / (f + n - (2.0 * d - 1.0) * (f - n)));
     }

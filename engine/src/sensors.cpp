@@ -122,6 +122,7 @@ SensorSuite::SensorSuite(const SensorsDef& def, Scene* scene, Rng rng)
   depth_.max_range_m = def.depth.max_range_m;
   depth_.T_B_C = forwardCamera(def.depth.p_BC, def.depth.pitch_deg);
   depth_.depth_m.assign(static_cast<std::size_t>(c.width) * c.height, std::numeric_limits<float>::quiet_NaN());
+  depth_seed_ = depth_rng_.next();
   drift_dir_ = gaussian3(vio_rng_) / std::sqrt(3.0);
   if (def.vio.wander_m > 0) wander_ = Eigen::Vector2d(wander_rng_.normal(), wander_rng_.normal());
   const auto delay = static_cast<std::size_t>(std::llround(def.vio.latency_s * def.vio.rate_hz));
@@ -137,7 +138,12 @@ const autonomy::SensorFrame& SensorSuite::sample(const World& w) {
   frame_.battery.reset();
   frame_.depth = nullptr;
   frame_.detections.reset();
-  const bool depth_due = depth_sched_.due(t_us);
+  bool depth_due = depth_sched_.due(t_us);
+  if (depth_due) {
+    const std::uint64_t seq = depth_seq_++;
+    depth_due = !depth_demand_ || depth_demand_(seq);
+    if (depth_due) depth_.seq = seq;
+  }
   const bool rgb_due = rgb_sched_.due(t_us);
   const bool det_due = det_sched_.due(t_us);
   if ((depth_due || rgb_due || det_due) && scene_ != nullptr) {
@@ -177,6 +183,8 @@ void SensorSuite::sampleDepth(const World& w, std::uint64_t t_us) {
   const DepthCameraDef& d = def_.depth;
   const Eigen::Isometry3d T_W_C = w.drone().T_WB() * depth_.T_B_C;
   scene_->renderer().render(T_W_C, d.camera, Renderer::Pass::Labels, depth_render_);
+  ++depth_rendered_;
+  depth_rng_ = Rng::stream(depth_seed_, depth_.seq);
   FastNormals gauss(depth_rng_);
   const auto& mats = materials();
   const float nan = std::numeric_limits<float>::quiet_NaN();
@@ -233,7 +241,11 @@ void SensorSuite::sampleDetections(const World& w, std::uint64_t t_us) {
   const DetectorDef& d = def_.detector;
   const CameraModel& cam = def_.rgb.camera;
   const Eigen::Isometry3d T_B_C = forwardCamera(def_.rgb.p_BC, 0.0);
-  scene_->renderer().render(w.drone().T_WB() * T_B_C, cam, Renderer::Pass::Labels, seg_render_);
+  // Only where a person can be is drawn: the detector looks at nothing else, and the image is
+  // the same there as a whole one. With nobody in view, nothing is drawn.
+  const Eigen::Isometry3d T_W_C = w.drone().T_WB() * T_B_C;
+  const PixelRect where = scene_->renderer().footprint(T_W_C, cam, SemanticClass::Person);
+  scene_->renderer().render(T_W_C, cam, Renderer::Pass::Labels, seg_render_, true, &where);
   // Group person pixels by instance: count, bounding box, nearest depth.
   struct Blob {
     int count = 0, x0 = 1 << 30, x1 = -1, y0 = 1 << 30, y1 = -1;
@@ -241,8 +253,8 @@ void SensorSuite::sampleDetections(const World& w, std::uint64_t t_us) {
     float min_z = std::numeric_limits<float>::infinity();
   };
   std::array<Blob, 256> blobs{};
-  for (int y = 0; y < seg_render_.height; ++y)
-    for (int x = 0; x < seg_render_.width; ++x) {
+  for (int y = where.y0; y < where.y1; ++y)
+    for (int x = where.x0; x < where.x1; ++x) {
       const Label l = seg_render_.labelAt(x, y);
       if (l.cls != SemanticClass::Person) continue;
       Blob& b = blobs[l.instance];

@@ -75,7 +75,12 @@ TEST(Mapper, InsertsEveryNthFrame) {
   def.every_nth_frame = 3;
   Mapper m(def);
   int inserted = 0;
-  for (int i = 0; i < 9; ++i) inserted += m.insert(frame(3.0f), StateEstimate{});
+  for (int i = 0; i < 9; ++i) {
+    DepthImage d = frame(3.0f);
+    d.seq = static_cast<std::uint64_t>(i);  // frames 0, 3 and 6
+    EXPECT_EQ(m.takesFrame(d.seq), i % 3 == 0);
+    inserted += m.insert(d, StateEstimate{});
+  }
   EXPECT_EQ(inserted, 3);
   EXPECT_EQ(m.framesInserted(), 3);
 }

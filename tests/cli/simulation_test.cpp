@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
+
 #include "../support/mp4_probe.hpp"
 #include "../support/temp_file.hpp"
 
@@ -64,6 +67,34 @@ TEST(Simulation, SameScenarioAndSeedGiveTheSameStateHash) {
   RunOptions c;
   c.seed = 43;
   EXPECT_NE(runScenario(d, c).state_hash, r1.state_hash);  // turbulence follows the seed
+}
+
+TEST(Simulation, DepthFramesNobodyReadsAreNotRenderedAndTheRunIsTheSame) {
+  // The first 30 s of the inspection mission: take-off, forward flight, mapping, people seen.
+  ScenarioDef d = shipped("experiments/tunnel_inspection.lua");
+  d.duration_s = 30;
+  RunOptions lazy, all;
+  all.render_all_depth = true;
+  lazy.map_path = adit::test::tempFile("lazy_map.bt", "");
+  all.map_path = adit::test::tempFile("all_map.bt", "");
+  const RunResult a = runScenario(d, lazy), b = runScenario(d, all);
+  EXPECT_EQ(a.state_hash, b.state_hash);
+  auto bytes = [](const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  };
+  const std::string map_a = bytes(lazy.map_path);
+  EXPECT_GT(map_a.size(), 10000u);
+  EXPECT_TRUE(map_a == bytes(all.map_path)) << "the maps differ";
+  EXPECT_EQ(a.trajectory.size(), b.trajectory.size());
+  EXPECT_EQ(a.map_frames, b.map_frames);
+  EXPECT_GT(a.map_frames, 100);
+  EXPECT_EQ(a.sensors.depth_frames, b.sensors.depth_frames);
+  EXPECT_EQ(b.sensors.depth_frames_rendered, b.sensors.depth_frames);
+  // The mapper takes one frame in six; the lazy run renders about those (and a few more
+  // while the planner relocalises, which it does not do this early).
+  EXPECT_LT(a.sensors.depth_frames_rendered, b.sensors.depth_frames / 5);
+  EXPECT_GE(a.sensors.depth_frames_rendered, a.map_frames);
 }
 
 TEST(Simulation, PersonWalkingIntoAHoveringDroneIsACollision) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "engine/sensors_def.hpp"
 
@@ -75,4 +76,66 @@ TEST(Renderer, CamerasOfDifferentSizesShareOneContext) {
   const std::size_t centre = 4 * (static_cast<std::size_t>(small.height / 2) * small.width + small.width / 2);
   EXPECT_GT(a.rgba[centre], 150);  // the headlamp lights the red wall ahead
   EXPECT_LT(a.rgba[centre + 1], 60);
+}
+
+namespace {
+// A wall 6 m ahead, a floor, and a person-sized box 4 m ahead, a little to the left.
+Renderer& personScene(Renderer& r) {
+  r.addMesh(boxMesh(Eigen::Vector3d(0.2, 20, 10), Eigen::Vector3d(6.1, 0, 0)), {1, 1, 1}, {SemanticClass::Wall, 1, 0});
+  r.addMesh(boxMesh(Eigen::Vector3d(20, 20, 0.1), Eigen::Vector3d(0, 0, -0.6)), {1, 1, 1}, {SemanticClass::Floor, 2, 0});
+  r.addMesh(boxMesh(Eigen::Vector3d(0.3, 0.5, 1.75), Eigen::Vector3d(4, 0.6, 0.3)), {1, 1, 1},
+            {SemanticClass::Person, 3, 1});
+  return r;
+}
+}  // namespace
+
+TEST(Renderer, FootprintHoldsEveryPixelOfTheClassAndLittleElse) {
+  Renderer r;
+  personScene(r);
+  CameraModel cam;
+  RenderOutput out;
+  r.render(lookingForward(), cam, Renderer::Pass::Labels, out);
+  const PixelRect f = r.footprint(lookingForward(), cam, SemanticClass::Person);
+  ASSERT_FALSE(f.empty());
+  int inside = 0, outside = 0;
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x)
+      if (out.labelAt(x, y).cls == SemanticClass::Person)
+        (x >= f.x0 && x < f.x1 && y >= f.y0 && y < f.y1 ? inside : outside)++;
+  EXPECT_GT(inside, 500);
+  EXPECT_EQ(outside, 0);
+  // Tight: the box is a box, so its projection nearly fills the rectangle.
+  EXPECT_GT(inside, 0.6 * (f.x1 - f.x0) * (f.y1 - f.y0));
+  // Nobody of that class in view (turned away), or no such class at all: empty.
+  const Eigen::Isometry3d back = Eigen::Isometry3d(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ())) * lookingForward();
+  EXPECT_TRUE(r.footprint(back, cam, SemanticClass::Person).empty());
+  EXPECT_TRUE(r.footprint(lookingForward(), cam, SemanticClass::Forklift).empty());
+}
+
+TEST(Renderer, APartialRenderIsTheWholeImageInsideAndBackgroundOutside) {
+  Renderer r;
+  personScene(r);
+  CameraModel cam;
+  cam.width = 424;
+  RenderOutput whole, part;
+  r.render(lookingForward(), cam, Renderer::Pass::Labels, whole);
+  const PixelRect f = r.footprint(lookingForward(), cam, SemanticClass::Person);
+  r.render(lookingForward(), cam, Renderer::Pass::Labels, part, true, &f);
+  ASSERT_EQ(part.rgba.size(), whole.rgba.size());
+  ASSERT_EQ(part.depth_m.size(), whole.depth_m.size());
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * cam.width + x;
+      if (x >= f.x0 && x < f.x1 && y >= f.y0 && y < f.y1) {
+        ASSERT_EQ(std::memcmp(&part.rgba[4 * i], &whole.rgba[4 * i], 4), 0) << x << "," << y;
+        ASSERT_EQ(part.depth_m[i], whole.depth_m[i]) << x << "," << y;
+      } else {
+        ASSERT_EQ(part.labelAt(x, y).cls, SemanticClass::None) << x << "," << y;
+        ASSERT_TRUE(std::isinf(part.depth_m[i])) << x << "," << y;
+      }
+    }
+  // The next whole render is whole again (the rectangle does not stick).
+  RenderOutput again;
+  r.render(lookingForward(), cam, Renderer::Pass::Labels, again);
+  EXPECT_EQ(again.rgba, whole.rgba);
 }

@@ -70,6 +70,43 @@ TEST(DepthSensor, WallAtKnownDistanceReadsThatDistanceWithinTheNoiseModel) {
   EXPECT_NEAR(sd, sigma, 0.1 * sigma);
 }
 
+TEST(DepthSensor, FramesNobodyWantsAreSkippedAndChangeNothingElse) {
+  // One rig renders every frame, the other only every third: the frames both make are the
+  // same, noise and all, and the skipped ones come as no frame.
+  Rig all(wallAhead(2.0, "concrete")), some(wallAhead(2.0, "concrete"));
+  std::vector<std::uint64_t> asked;
+  some.sensors.setDepthDemand([&](std::uint64_t seq) {
+    asked.push_back(seq);
+    return seq % 3 == 0;
+  });
+  int made = 0;
+  while (all.sensors.depthFramesDue() < 9) {
+    all.world.step();
+    some.world.step();
+    const autonomy::SensorFrame& a = all.sensors.sample(all.world);
+    const autonomy::SensorFrame& b = some.sensors.sample(some.world);
+    if (a.depth == nullptr) {
+      ASSERT_EQ(b.depth, nullptr);
+      continue;
+    }
+    if (a.depth->seq % 3 != 0) {
+      EXPECT_EQ(b.depth, nullptr) << a.depth->seq;
+      continue;
+    }
+    ASSERT_NE(b.depth, nullptr) << a.depth->seq;
+    EXPECT_EQ(b.depth->seq, a.depth->seq);
+    EXPECT_EQ(b.depth->t_us, a.depth->t_us);
+    ASSERT_EQ(std::memcmp(a.depth->depth_m.data(), b.depth->depth_m.data(), a.depth->depth_m.size() * sizeof(float)), 0)
+        << "frame " << a.depth->seq;
+    ++made;
+  }
+  EXPECT_EQ(made, 3);
+  EXPECT_EQ(asked, (std::vector<std::uint64_t>{0, 1, 2, 3, 4, 5, 6, 7, 8}));
+  EXPECT_EQ(some.sensors.depthFramesDue(), 9u);
+  EXPECT_EQ(some.sensors.depthFramesRendered(), 3u);
+  EXPECT_EQ(all.sensors.depthFramesRendered(), 9u);
+}
+
 TEST(DepthSensor, BeyondMaximumRangeIsNoReturnNotZero) {
   Rig rig(wallAhead(12.0, "shotcrete"));
   const autonomy::DepthImage& d = rig.nextDepth();
@@ -151,7 +188,11 @@ TEST(Segmentation, LabelsAPersonAsAPerson) {
   const Label centre = seg.labelAt(seg.width / 2, seg.height / 2);
   EXPECT_EQ(centre.cls, SemanticClass::Person);
   EXPECT_EQ(centre.instance, 1);
-  EXPECT_EQ(seg.labelAt(2, seg.height - 2).cls, SemanticClass::Floor);
+  // The detector's image is drawn only where a person can be: the floor in the corner is
+  // background there, and floor in the depth camera's labels.
+  EXPECT_EQ(seg.labelAt(2, seg.height - 2).cls, SemanticClass::None);
+  const RenderOutput& depth_labels = rig.sensors.lastDepthLabels();
+  EXPECT_EQ(depth_labels.labelAt(2, depth_labels.height - 2).cls, SemanticClass::Floor);
 }
 
 TEST(Detector, RecallOverManyFramesIsNearItsSetting) {

@@ -61,6 +61,8 @@ class InspectionPlanner {
   // one with the map it built at the start (before VIO drift grew) and corrects where it
   // lands: the "localization" of their Formula 3.
   void observeDepth(const DepthImage& depth, const StateEstimate& x);
+  // Whether observeDepth() will use the next frame (only while it relocalises, back home).
+  bool wantsDepth() const { return want_depth_; }
   const PlannerStats& stats() const { return stats_; }
   const MapChecker& checker() const { return *checker_; }
   double distanceFlown() const { return follower_.distanceFlown(); }

@@ -13,6 +13,7 @@
 
 namespace octomap {
 class OcTree;
+class OcTreeKey;
 class KeyRay;
 }
 
@@ -23,13 +24,15 @@ class Mapper {
  public:
   explicit Mapper(const MapperDef& def = {});
   ~Mapper();
-  // Inserts the frame if it is one of every_nth_frame; returns true if it did. Returns
+  // Inserts the frame if its number is a multiple of every_nth_frame (takesFrame); returns
+  // true if it did. Returns
   // within person_radius_m (horizontally) of a point in `people` are the person's, not the
   // tunnel's: their rays carve free space up to the person and mark nothing occupied.
   bool insert(const DepthImage& depth, const StateEstimate& x, const std::vector<Eigen::Vector3d>& people = {},
               double person_radius_m = 0.45);
-  // Whether the next frame offered to insert() will be inserted.
-  bool takesNextFrame() const { return seen_ % std::max(1, def_.every_nth_frame) == 0; }
+  // Whether insert() takes the depth frame numbered seq (DepthImage::seq). The camera's
+  // frames it does not take need not be made at all.
+  bool takesFrame(std::uint64_t seq) const { return seq % static_cast<std::uint64_t>(std::max(1, def_.every_nth_frame)) == 0; }
   // Space the vehicle itself occupies is free: marks the box around c_W.
   void markFree(const Eigen::Vector3d& c_W, const Eigen::Vector3d& half_extent_m);
   const octomap::OcTree& tree() const;
@@ -43,11 +46,12 @@ class Mapper {
 
  private:
   MapperDef def_;
-  class KeyTable;
+  class CellTable;
   std::shared_ptr<octomap::OcTree> tree_;
-  std::unique_ptr<KeyTable> free_, occupied_;
+  std::unique_ptr<CellTable> cells_;
   std::unique_ptr<octomap::KeyRay> ray_;
-  int seen_ = 0, inserted_ = 0, masked_ = 0;
+  std::vector<octomap::OcTreeKey> passed_, hit_;  // this frame's cells, in the order first reached
+  int inserted_ = 0, masked_ = 0;
 };
 
 }  // namespace adit::autonomy

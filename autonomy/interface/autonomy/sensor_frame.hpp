@@ -35,6 +35,7 @@ struct BatterySample {
 
 struct DepthImage {  // depth camera (L515): z-depth per pixel, NaN where there is no return
   std::uint64_t t_us = 0;
+  std::uint64_t seq = 0;  // the frame's number since the camera started (0, 1, 2, ... at its rate)
   int width = 0, height = 0;
   double fx = 0, fy = 0, cx = 0, cy = 0;
   double min_range_m = 0.0, max_range_m = 0.0;

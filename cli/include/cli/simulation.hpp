@@ -28,6 +28,7 @@ struct MocapRow {  // one motion-capture sample of the ground truth
 };
 
 struct SensorStats {
+  int depth_frames_rendered = 0;  // of depth_frames, those someone used (the rest are not made)
   int depth_frames = 0, detection_samples = 0, detections = 0, vio_samples = 0, imu_samples = 0;
   int vio_lost = 0;  // VIO samples without tracking
   double depth_valid_fraction = 0.0;  // mean share of pixels with a return
@@ -89,6 +90,10 @@ struct RunOptions {
   int video_width = 1280, video_height = 720;
   // Where the onboard map goes at the end of the run (empty: not written).
   std::string map_path;
+  // Render every depth frame, not only those the mapper, the planner, the coverage monitor
+  // or the video use. The run is the same either way (each frame's noise has its own
+  // stream); this only costs time. For benchmarks and the test that shows the sameness.
+  bool render_all_depth = false;
 };
 
 // The airframe configuration the flight controller is set up with, from the vehicle file.

@@ -39,6 +39,12 @@ struct RenderOutput {
   }
 };
 
+// Pixels [x0, x1) x [y0, y1) of an image, top row 0.
+struct PixelRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool empty() const { return x1 <= x0 || y1 <= y0; }
+};
+
 class Renderer {
  public:
   enum class Pass { Lit, Labels };
@@ -52,8 +58,14 @@ class Renderer {
   void setPose(int handle, const Eigen::Isometry3d& T_W_M);
   void setVisible(int handle, bool visible);
   // want_depth = false skips reading back the depth buffer (out.depth_m is left empty).
+  // With `only`, just the pixels inside it are drawn (each exactly as in a whole image); the
+  // rest of out is background (label None, depth +inf).
   void render(const Eigen::Isometry3d& T_W_C, const CameraModel& cam, Pass pass, RenderOutput& out,
-              bool want_depth = true);
+              bool want_depth = true, const PixelRect* only = nullptr);
+  // The pixels where visible meshes of class cls can appear in this camera (the projections
+  // of their bounding boxes, a pixel wider; the whole image when one reaches behind the
+  // camera); empty when none is in view. Occlusion is not considered.
+  PixelRect footprint(const Eigen::Isometry3d& T_W_C, const CameraModel& cam, SemanticClass cls) const;
 
  private:
   struct Impl;

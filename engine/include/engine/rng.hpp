@@ -39,6 +39,12 @@ class Rng {
   }
   // A child stream for a subsystem, independent of how much the parent is used later.
   Rng split() { return Rng(next()); }
+  // Stream number `index` of a family keyed by `base`: the same stream however many of the
+  // others were used (the per-frame noise of a camera whose frames may be skipped).
+  static Rng stream(std::uint64_t base, std::uint64_t index) {
+    std::uint64_t x = base ^ (index * 0xD1B54A32D192ED03ull);
+    return Rng(splitmix(x));
+  }
 
  private:
   static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }

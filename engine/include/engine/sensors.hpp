@@ -2,6 +2,7 @@
 // The sensor suite: samples the world at each sensor's rate in the lockstep clock, with its
 // own seeded noise, and hands the autonomy a SensorFrame. Cameras render through a Scene.
 #include <deque>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -27,6 +28,13 @@ class SensorSuite {
   SensorSuite(const SensorsDef& def, Scene* scene, Rng rng);
   // Samples what is due after the world's latest step. scene may be null when no camera is on.
   const autonomy::SensorFrame& sample(const World& w);
+  // Who reads the depth camera: asked with each due frame's number whether anyone will use
+  // it. A frame nobody uses is numbered but not rendered (frame.depth stays null). Each
+  // frame's noise comes from its own stream, keyed by its number, so skipping frames changes
+  // nothing in the frames that are made. Without a demand every frame is made.
+  void setDepthDemand(std::function<bool(std::uint64_t seq)> wanted) { depth_demand_ = std::move(wanted); }
+  std::uint64_t depthFramesDue() const { return depth_seq_; }
+  std::uint64_t depthFramesRendered() const { return depth_rendered_; }
 
   const autonomy::DepthImage& lastDepth() const { return depth_; }
   const RenderOutput& lastDepthLabels() const { return depth_render_; }
@@ -46,6 +54,8 @@ class SensorSuite {
 
   SensorsDef def_;
   Scene* scene_;
+  std::function<bool(std::uint64_t)> depth_demand_;
+  std::uint64_t depth_seq_ = 0, depth_rendered_ = 0, depth_seed_ = 0;
   Rng depth_rng_, det_rng_, vio_rng_, imu_rng_, compass_rng_, battery_rng_, wander_rng_;
   RateSchedule depth_sched_, rgb_sched_, det_sched_, vio_sched_, imu_sched_, compass_sched_, battery_sched_;
   autonomy::SensorFrame frame_;
