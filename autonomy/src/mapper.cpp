@@ -2,6 +2,8 @@
 
 #include <octomap/OcTree.h>
 
+#include "autonomy/map_tree.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -71,7 +73,7 @@ class Mapper::CellTable {
 };
 
 Mapper::Mapper(const MapperDef& def)
-    : def_(def), tree_(std::make_shared<octomap::OcTree>(def.resolution_m)), cells_(std::make_unique<CellTable>()),
+    : def_(def), map_(std::make_shared<MapTree>(def.resolution_m)), tree_(map_), cells_(std::make_unique<CellTable>()),
       ray_(std::make_unique<octomap::KeyRay>()) {}
 Mapper::~Mapper() = default;
 
@@ -136,17 +138,17 @@ bool Mapper::insert(const DepthImage& d, const StateEstimate& x, const std::vect
   // queries (FCL reads inner nodes) see the new map without a whole-tree
   // updateInnerOccupancy(), which costs O(map size) per frame.
   // A cell at the bound its update goes towards is skipped: exactly what updateNode's own
-  // early abort does, without the tree search.
+  // early abort does, without the tree search. The rest go down the tree in one walk.
   const float lo = tree_->getClampingThresMinLog(), hi = tree_->getClampingThresMaxLog();
-  auto update = [&](const octomap::OcTreeKey& key, bool occupied) {
-    std::uint8_t& sat = cells_->saturation(key);
-    if (sat == (occupied ? CellTable::Occupied : CellTable::Free)) return;
-    const float l = tree_->updateNode(key, occupied, false)->getLogOdds();
-    sat = l <= lo ? CellTable::Free : l >= hi ? CellTable::Occupied : CellTable::None;
+  auto add = [&](const octomap::OcTreeKey& key, bool occupied) {
+    if (cells_->saturation(key) != (occupied ? CellTable::Occupied : CellTable::Free)) map_->add(key, occupied);
   };
   for (const octomap::OcTreeKey& key : passed_)
-    if (!cells_->hit(key)) update(key, false);
-  for (const octomap::OcTreeKey& key : hit_) update(key, true);
+    if (!cells_->hit(key)) add(key, false);
+  for (const octomap::OcTreeKey& key : hit_) add(key, true);
+  map_->apply([&](const MapTree::Update& u, float l) {
+    cells_->saturation(u.key) = l <= lo ? CellTable::Free : l >= hi ? CellTable::Occupied : CellTable::None;
+  });
   ++inserted_;
   return true;
 }

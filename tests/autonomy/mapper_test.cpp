@@ -1,4 +1,5 @@
 #include "autonomy/mapper.hpp"
+#include "autonomy/map_tree.hpp"
 
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
@@ -7,6 +8,9 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <random>
+#include <set>
+#include <sstream>
 
 using namespace adit::autonomy;
 
@@ -96,4 +100,61 @@ TEST(Mapper, WritesABinaryTreeThatOctomapReadsBack) {
   EXPECT_EQ(back.getResolution(), m.tree().getResolution());
   EXPECT_EQ(back.getNumLeafNodes(), m.tree().getNumLeafNodes());
   EXPECT_GT(back.getNumLeafNodes(), 100u);
+}
+
+namespace {
+std::string treeBytes(const octomap::OcTree& t) {
+  std::ostringstream s;
+  t.writeBinaryData(s);
+  return std::to_string(t.size()) + ":" + s.str();
+}
+}  // namespace
+
+TEST(MapTree, ABatchMakesTheTreeThatOneByOneUpdatesMake) {
+  // Many rounds of updates into a small block, so cells saturate, subtrees get pruned and
+  // pruned nodes are expanded again; after every round the batched tree and OctoMap's own
+  // one-by-one updateNode(..., lazy_eval = false) tree must be the same, node for node.
+  MapTree batch(0.1);
+  octomap::OcTree plain(0.1);
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> cell(0, 11), occ(0, 9);
+  std::size_t pruned_at_20 = 0;
+  for (int round = 0; round < 60; ++round) {
+    std::set<std::uint64_t> seen;
+    int updates = 0;
+    for (int i = 0; i < 400; ++i) {
+      const octomap::OcTreeKey k(static_cast<std::uint16_t>(32760 + cell(rng)),
+                                 static_cast<std::uint16_t>(32760 + cell(rng)),
+                                 static_cast<std::uint16_t>(32760 + cell(rng) / 2));
+      if (!seen.insert(MapTree::path(k)).second) continue;  // each cell once per batch
+      // Free (saturating, so blocks get pruned), then some hits (pruned nodes expanded), then
+      // hits only.
+      const bool o = round < 20 ? false : round < 40 ? occ(rng) < 2 : true;
+      batch.add(k, o);
+      plain.updateNode(k, o, false);
+      ++updates;
+    }
+    int leaves = 0;
+    batch.apply([&](const MapTree::Update& u, float l) {
+      ++leaves;
+      const octomap::OcTreeNode* n = plain.search(u.key);
+      ASSERT_NE(n, nullptr);
+      EXPECT_EQ(n->getLogOdds(), l);
+    });
+    EXPECT_EQ(leaves, updates);
+    ASSERT_EQ(treeBytes(batch), treeBytes(plain)) << "round " << round;
+    if (round == 19) pruned_at_20 = plain.getNumLeafNodes();
+  }
+  // The saturated block got pruned, and the hits expanded it again: both paths were taken.
+  EXPECT_LT(pruned_at_20, 600u);  // of 864 cells
+  EXPECT_GT(plain.getNumLeafNodes(), pruned_at_20);
+}
+
+TEST(MapTree, PathsSortInTheTreesDepthFirstOrder) {
+  // The path's top three bits are the root's child index of the key.
+  const octomap::OcTreeKey a(32768, 0, 0), b(0, 32768, 0), c(0, 0, 32768);
+  EXPECT_EQ(MapTree::path(a) >> 45, 1u);
+  EXPECT_EQ(MapTree::path(b) >> 45, 2u);
+  EXPECT_EQ(MapTree::path(c) >> 45, 4u);
+  EXPECT_EQ(MapTree::path(octomap::OcTreeKey(1, 0, 0)), 1u);
 }

@@ -19,6 +19,7 @@ class KeyRay;
 
 namespace adit::autonomy {
 
+class MapTree;
 
 class Mapper {
  public:
@@ -47,7 +48,8 @@ class Mapper {
  private:
   MapperDef def_;
   class CellTable;
-  std::shared_ptr<octomap::OcTree> tree_;
+  std::shared_ptr<MapTree> map_;
+  std::shared_ptr<octomap::OcTree> tree_;  // map_, as what the planner and FCL read
   std::unique_ptr<CellTable> cells_;
   std::unique_ptr<octomap::KeyRay> ray_;
   std::vector<octomap::OcTreeKey> passed_, hit_;  // this frame's cells, in the order first reached

@@ -1,0 +1,83 @@
+#pragma once
+// The mapper's octree: OctoMap's OcTree plus a batched update. Internal to the mapper (and
+// its test); the planner and FCL see it as a plain octomap::OcTree.
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+namespace adit::autonomy {
+
+// The mapper's OcTree, with one addition: a frame's updates applied in one walk down the tree.
+// updateNode(key, occupied, lazy_eval = false) per cell descends from the root twice (its
+// search, then the update) and on the way back up recomputes and tries to prune each of the
+// 16 nodes on the path, so the nodes near the root are redone for every cell. Here the
+// updates are sorted by their path from the root (Morton order) and applied depth first:
+// each node on the touched paths is visited once, with the same rules (a pruned node is
+// expanded, a missing child created, a leaf updated and clamped, a node pruned if it can be
+// and otherwise given its children's maximum), so the tree comes out as the one-by-one
+// updates make it (tested: the same map.bt bytes).
+class MapTree : public octomap::OcTree {
+ public:
+  struct Update {
+    std::uint64_t path = 0;  // child indices from the root, three bits per level
+    octomap::OcTreeKey key;
+    bool occupied = false;
+  };
+  explicit MapTree(double resolution_m) : OcTree(resolution_m) {}
+  static std::uint64_t path(const octomap::OcTreeKey& k) {
+    std::uint64_t p = 0;
+    for (int b = 15; b >= 0; --b)
+      p = p << 3 | static_cast<std::uint64_t>((k[0] >> b & 1) | (k[1] >> b & 1) << 1 | (k[2] >> b & 1) << 2);
+    return p;
+  }
+  void add(const octomap::OcTreeKey& key, bool occupied) { pending_.push_back({path(key), key, occupied}); }
+  // Applies the updates added (each cell at most once); calls done(update, new log-odds)
+  // per leaf.
+  template <class Done>
+  void apply(const Done& done) {
+    std::vector<Update>& ups = pending_;
+    if (ups.empty()) return;
+    std::sort(ups.begin(), ups.end(), [](const Update& a, const Update& b) { return a.path < b.path; });
+    bool created = false;
+    if (root == nullptr) {
+      root = new octomap::OcTreeNode();
+      ++tree_size;
+      created = true;
+    }
+    walk(root, created, 0, ups.data(), ups.data() + ups.size(), done);
+    ups.clear();
+  }
+
+ private:
+  std::vector<Update> pending_;
+  template <class Done>
+  void walk(octomap::OcTreeNode* node, bool just_created, unsigned depth, const Update* b, const Update* e,
+            const Done& done) {
+    if (depth == tree_depth) {
+      updateNodeLogOdds(node, b->occupied ? prob_hit_log : prob_miss_log);
+      done(*b, node->getLogOdds());
+      return;
+    }
+    const unsigned shift = 3 * (tree_depth - 1 - depth);
+    for (const Update* p = b; p < e;) {
+      const unsigned pos = static_cast<unsigned>(p->path >> shift & 7);
+      const Update* q = p + 1;
+      while (q < e && static_cast<unsigned>(q->path >> shift & 7) == pos) ++q;
+      bool child_created = false;
+      if (!nodeChildExists(node, pos)) {
+        if (!nodeHasChildren(node) && !just_created) expandNode(node);  // a pruned node
+        else {
+          createNodeChild(node, pos);
+          child_created = true;
+        }
+      }
+      walk(getNodeChild(node, pos), child_created, depth + 1, p, q, done);
+      p = q;
+    }
+    if (!pruneNode(node)) node->updateOccupancyChildren();
+  }
+};
+
+}  // namespace adit::autonomy
