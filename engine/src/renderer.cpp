@@ -298,9 +298,11 @@ void Renderer::render(const Eigen::Isometry3d& T_W_C, const CameraModel& cam, Pa
   // it, background.
   const int rw = rect.x1 - rect.x0, rh = rect.y1 - rect.y0;
   const bool part = rw < w || rh < h;
-  if (part)
-    for (std::size_t i = 0; i < out.rgba.size(); i += 4)
-      out.rgba[i] = out.rgba[i + 1] = out.rgba[i + 2] = 0, out.rgba[i + 3] = 255;
+  if (part) {
+    std::uint8_t* p = out.rgba.data();
+    const std::size_t len = out.rgba.size();
+    for (std::size_t i = 0; i < len; i += 4) p[i] = 0, p[i + 1] = 0, p[i + 2] = 0, p[i + 3] = 255;
+  }
   auto& raw = impl_->depth_raw;
   impl_->rgba_raw.resize(static_cast<std::size_t>(rw) * rh * 4);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
@@ -319,12 +321,14 @@ void Renderer::render(const Eigen::Isometry3d& T_W_C, const CameraModel& cam, Pa
   raw.resize(static_cast<std::size_t>(rw) * rh);
   if (rw > 0 && rh > 0) glReadPixels(rect.x0, h - rect.y1, rw, rh, GL_DEPTH_COMPONENT, GL_FLOAT, raw.data());
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  // Window depth d in [0, 1] to z: n f / (f - (f - n) d), in float (the buffer has 24 bits).
+  const float nf = static_cast<float>(n * f), ff = static_cast<float>(f), fn = static_cast<float>(f - n);
   for (int j = 0; j < rh; ++j) {
     const float* src = &raw[static_cast<std::size_t>(j) * rw];
     float* dst = &out.depth_m[static_cast<std::size_t>(rect.y1 - 1 - j) * w + rect.x0];
     for (int x = 0; x < rw; ++x) {
-      const double d = src[x];
-      dst[x] = d >= 1.0 ? inf : static_cast<float>(2.0 * n * f / (f + n - (2.0 * d - 1.0) * (f - n)));
+      const float d = src[x];
+      dst[x] = d >= 1.0f ? inf : nf / (ff - fn * d);
     }
   }
 }
