@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "autonomy/rrt_planner.hpp"
 
@@ -131,8 +132,11 @@ bool InspectionPlanner::planForward(const StateEstimate& x, double search_deg) {
         best_score = score, best_psi = psi, best_end = end, found = true;
       }
     if (!found) continue;
+    // With walkways on, the heading follows the tunnel, not the steps aside for people: those
+    // would otherwise add up, leg by leg, to a turn into the wall.
+    if (def_.walkway_pass_m > 0) heading_ = std::atan2(best_end.y() - from.y(), best_end.x() - from.x());
     avoidPeople(from, best_end, best_psi);
-    heading_ = std::atan2(best_end.y() - from.y(), best_end.x() - from.x());
+    if (def_.walkway_pass_m <= 0) heading_ = std::atan2(best_end.y() - from.y(), best_end.x() - from.x());
     std::vector<Eigen::Vector3d> path{p0};
     if ((from - p0).norm() > 1e-6) path.push_back(from);
     path.push_back(best_end);
@@ -145,25 +149,100 @@ bool InspectionPlanner::planForward(const StateEstimate& x, double search_deg) {
 
 bool InspectionPlanner::avoidPeople(const Eigen::Vector3d& from, Eigen::Vector3d& end, double heading) const {
   const Eigen::Vector3d fwd = horizontal(heading), left = leftOf(heading);
-  double shift = 0.0;
+  if (def_.walkway_pass_m <= 0) {
+    // Without walkways: step to the other side of the line of the people ahead, as far as
+    // the map allows.
+    double shift = 0.0;
+    for (const PersonTrack& p : people_) {
+      const Eigen::Vector3d rel = p.p_W - end;
+      const double ahead = rel.dot(fwd), side = rel.dot(left);
+      if (ahead < -1.5 || ahead > 4.0 || std::abs(side) >= def_.person_pass_m) continue;
+      const double want = (side >= 0 ? -1.0 : 1.0) * (def_.person_pass_m - std::abs(side));
+      if (std::abs(want) > std::abs(shift)) shift = want;
+    }
+    if (shift == 0.0) return false;
+    shift = std::clamp(shift, -0.8, 0.8);
+    for (double f : {1.0, 0.75, 0.5, 0.25}) {
+      const Eigen::Vector3d moved = end + left * (shift * f);
+      if (checker_->segmentFree(from, moved)) {
+        end = moved;
+        return true;
+      }
+    }
+    return false;
+  }
+  // What shifting the leg's end sideways by s costs: how far it leaves the end inside the
+  // passing distance of the tracked people ahead (weighted most) and of the places near it
+  // where people were seen walking, plus a little for the shift itself.
+  std::vector<double> tracks, walks;  // lateral offsets (to the left) from the end
   for (const PersonTrack& p : people_) {
     const Eigen::Vector3d rel = p.p_W - end;
     const double ahead = rel.dot(fwd), side = rel.dot(left);
-    if (ahead < -1.5 || ahead > 4.0 || std::abs(side) >= def_.person_pass_m) continue;
-    // Step to the other side of the person's line, as far as the map allows.
-    const double want = (side >= 0 ? -1.0 : 1.0) * (def_.person_pass_m - std::abs(side));
-    if (std::abs(want) > std::abs(shift)) shift = want;
+    if (ahead >= -1.5 && ahead <= 4.0 && std::abs(side) < def_.person_pass_m) tracks.push_back(side);
   }
-  if (shift == 0.0) return false;
-  shift = std::clamp(shift, -0.8, 0.8);
-  for (double f : {1.0, 0.75, 0.5, 0.25}) {
-    const Eigen::Vector3d moved = end + left * (shift * f);
+  // Only walkways along the leg count: stepping aside does not help against someone who
+  // crosses the tunnel.
+  for (const WalkwayPoint& w : walkway_) {
+    if (std::abs(w.dir_W.dot(fwd)) < 0.85 && w.dir_W.squaredNorm() > 0.25) continue;
+    const Eigen::Vector3d rel = w.p_W - end;
+    const double ahead = rel.dot(fwd), side = rel.dot(left);
+    if (std::abs(ahead) <= 3.0 && std::abs(side) < def_.walkway_pass_m) walks.push_back(side);
+  }
+  if (tracks.empty() && walks.empty()) return false;
+  auto cost = [&](double s) {
+    double t = 0.0, w = 0.0;
+    for (double side : tracks) t = std::max(t, def_.person_pass_m - std::abs(side - s));
+    for (double side : walks) w = std::max(w, def_.walkway_pass_m - std::abs(side - s));
+    return 4.0 * t + w + 0.02 * std::abs(s);
+  };
+  // Shifts of up to 0.8 m either way, cheapest first; the first the map allows, with a
+  // metre to the wall on that side, wins if it is better than staying.
+  std::vector<std::pair<double, double>> shifts;  // (cost, shift)
+  for (int k = -8; k <= 8; ++k) shifts.emplace_back(cost(0.1 * k), 0.1 * k);
+  std::sort(shifts.begin(), shifts.end());
+  const double stay = cost(0.0);
+  for (const auto& [c, shift] : shifts) {
+    if (c >= stay - 1e-9) break;
+    const Eigen::Vector3d moved = end + left * shift;
+    if (std::abs(shift) > 1e-9 && checker_->rayClearance(moved, shift > 0 ? left : Eigen::Vector3d(-left), 1.0) < 1.0)
+      continue;
     if (checker_->segmentFree(from, moved)) {
       end = moved;
       return true;
     }
   }
   return false;
+}
+
+void InspectionPlanner::recordWalkways(const std::vector<PersonTrack>& people) {
+  if (def_.walkway_pass_m <= 0) return;
+  for (const PersonTrack& p : people) {
+    if (p.hits < PersonTrack::kVelocityHits || walkway_.size() >= 5000) continue;  // steady tracks only
+    Eigen::Vector3d q = p.p_W, v = p.v_W;
+    q.z() = 0.0, v.z() = 0.0;
+    bool known = false;
+    for (const WalkwayPoint& w : walkway_)
+      if ((w.p_W - q).squaredNorm() < 0.16) {
+        known = true;
+        break;
+      }
+    if (!known) walkway_.push_back({q, v.norm() > 0.2 ? Eigen::Vector3d(v.normalized()) : Eigen::Vector3d::Zero()});
+  }
+}
+
+double InspectionPlanner::walkwayDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+  const Eigen::Vector2d a2 = a.head<2>(), ab = (b - a).head<2>();
+  const double len2 = ab.squaredNorm();
+  double best = std::numeric_limits<double>::infinity();
+  const Eigen::Vector3d along =
+      len2 > 0 ? Eigen::Vector3d(Eigen::Vector3d(ab.x(), ab.y(), 0.0) / std::sqrt(len2)) : Eigen::Vector3d::Zero();
+  for (const WalkwayPoint& w : walkway_) {
+    if (len2 > 0 && std::abs(w.dir_W.dot(along)) < 0.85 && w.dir_W.squaredNorm() > 0.25) continue;  // crossing it
+    const Eigen::Vector2d aw = w.p_W.head<2>() - a2;
+    const double t = len2 > 0 ? std::clamp(aw.dot(ab) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, (aw - ab * t).norm());
+  }
+  return best;
 }
 
 bool InspectionPlanner::planFace(const StateEstimate& x) {
@@ -298,19 +377,25 @@ bool InspectionPlanner::planHomeLeg(const StateEstimate& x) {
   }
   // Straight towards the start while it is free: to the start itself, or else to the point
   // of the way in (the Forward paths' ends, mid-tunnel at cruise height) nearest the start
-  // that a straight, free leg of at most backward_max_m reaches.
-  if (dist <= def_.backward_max_m && checker_->segmentFree(p0, home_W_)) {
-    follower_.followPath({p0, home_W_}, true, 0.0);
-    leg_reaches_home_ = true;
-    return true;
-  }
-  for (std::size_t i = 0; i < trail_.size(); ++i) {
-    const Eigen::Vector3d& b = trail_[i];
-    if ((b - home_W_).norm() >= dist - 0.5) break;  // no nearer the start than we are
-    if ((b - p0).norm() > def_.backward_max_m || !checker_->segmentFree(p0, b)) continue;
-    follower_.followPath({p0, b}, true, 0.0);
-    leg_reaches_home_ = false;
-    return true;
+  // that a straight, free leg of at most backward_max_m reaches. First only legs that keep
+  // away from where people were seen walking (as far as the vehicle is now, up to the
+  // walkway passing distance), then any.
+  const double keep = std::min(def_.walkway_pass_m, walkwayDistance(p0, p0)) - 0.1;
+  for (int pass = 0; pass < 2; ++pass) {
+    auto clear = [&](const Eigen::Vector3d& b) { return pass == 1 || walkway_.empty() || walkwayDistance(p0, b) >= keep; };
+    if (dist <= def_.backward_max_m && clear(home_W_) && checker_->segmentFree(p0, home_W_)) {
+      follower_.followPath({p0, home_W_}, true, 0.0);
+      leg_reaches_home_ = true;
+      return true;
+    }
+    for (std::size_t i = 0; i < trail_.size(); ++i) {
+      const Eigen::Vector3d& b = trail_[i];
+      if ((b - home_W_).norm() >= dist - 0.5) break;  // no nearer the start than we are
+      if ((b - p0).norm() > def_.backward_max_m || !clear(b) || !checker_->segmentFree(p0, b)) continue;
+      follower_.followPath({p0, b}, true, 0.0);
+      leg_reaches_home_ = false;
+      return true;
+    }
   }
   // No straight way: RRT to the start on the map built so far.
   std::vector<Eigen::Vector3d> path;
@@ -396,7 +481,10 @@ void InspectionPlanner::handlePeople(const StateEstimate& x, const std::vector<P
       dir = checker_->rayClearance(x.p_WB, side, 3.0) >= checker_->rayClearance(x.p_WB, -side, 3.0) ? 1.0 : -1.0;
     step += side * (dir * std::min(0.6, def_.person_pass_m - std::abs(lateral)));
   }
-  if (rel.norm() < def_.person_retreat_m && ahead > 0) step -= fwd * std::min(0.6, def_.person_retreat_m - rel.norm() + 0.2);
+  Eigen::Vector3d back = Eigen::Vector3d::Zero();
+  if (rel.norm() < def_.person_retreat_m && ahead > 0) back = -fwd * std::min(0.6, def_.person_retreat_m - rel.norm() + 0.2);
+  const Eigen::Vector3d across = step;
+  step += back;
   if (step.norm() < 1e-6) return;
   // Never step toward anyone else: no one may end up nearer than they are now, or nearer
   // than the passing distance.
@@ -407,13 +495,19 @@ void InspectionPlanner::handlePeople(const StateEstimate& x, const std::vector<P
     }
     return true;
   };
-  for (double f : {1.0, 0.5, 0.25}) {
-    Eigen::Vector3d target = x.p_WB + step * f;
-    target.z() = follower_.target().z();
-    if (clearOfOthers(target) && checker_->segmentFree(x.p_WB, target)) {
-      follower_.pause(target);
-      ++stats_.person_retreats;
-      return;
+  // Both at once; else backing off alone, or stepping aside alone (against a wall, one of
+  // them is blocked); else straight away from the person.
+  const Eigen::Vector3d away = rel.norm() > 1e-6 ? Eigen::Vector3d(rel.normalized() * 0.6) : Eigen::Vector3d(-fwd * 0.6);
+  for (const Eigen::Vector3d& move : {step, back, across, away}) {
+    if (move.norm() < 1e-6) continue;
+    for (double f : {1.0, 0.5, 0.25}) {
+      Eigen::Vector3d target = x.p_WB + move * f;
+      target.z() = follower_.target().z();
+      if (clearOfOthers(target) && checker_->segmentFree(x.p_WB, target)) {
+        follower_.pause(target);
+        ++stats_.person_retreats;
+        return;
+      }
     }
   }
 }
@@ -576,6 +670,7 @@ Setpoint InspectionPlanner::update(std::uint64_t t_us, const StateEstimate& x, c
     next_tick_us_ += tick_period_us_;
     const auto w0 = std::chrono::steady_clock::now();
     people_ = people.people(t_us);
+    recordWalkways(people_);
     handlePeople(x, people_);
     step(x, map_version);
     ++stats_.ticks;

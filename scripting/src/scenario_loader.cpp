@@ -712,6 +712,8 @@ int lPlanner(lua_State* L, Loader& ld) {
   p.stop_hover_s = t.positive("stop_hover", p.stop_hover_s);
   p.person_keepout_m = t.positive("person_keepout", p.person_keepout_m);
   p.person_retreat_m = t.positive("person_retreat", p.person_retreat_m);
+  p.walkway_pass_m = t.number("walkway_pass", p.walkway_pass_m);
+  if (p.walkway_pass_m < 0) throw InputError(t.keyPath("walkway_pass") + ": must be >= 0 (0 = off)");
   t.finish();
   return 0;
 }

@@ -212,5 +212,55 @@ TEST(InspectionPlanner, BacksAwayFromAPersonAndHoldsUntilTheWayIsClear) {
   EXPECT_GT(min_d, 1.0);
   // Gone: the track is forgotten and the flight resumes.
   ASSERT_TRUE(f.until(PlannerState::AfterInfoGatherForward, 200));
-  EXPECT_GT(f.x.p_WB.x(), 14.0);
+  EXPECT_GT(f.x.p_WB.x(), 14.0) << f.x.p_WB.transpose() << " " << f.planner->stats().person_retreats << " " << ::testing::PrintToString(f.names());
+}
+
+namespace {
+// Flies forward while a person, seen from far behind, walks along the left wall from x = 10
+// to 12 and is then gone; returns the vehicle's lowest y (rightmost) between x = 9.5 and 12.5.
+double rightmostPassingTheWalkway(PlannerDef def) {
+  Flight f(makeCorridor({20.0}), def);
+  if (!f.until(PlannerState::Forward)) return 1e9;
+  while (f.x.p_WB.x() < 3.0) f.step();
+  Eigen::Matrix3d R;
+  R.col(0) = Eigen::Vector3d(0, -1, 0), R.col(1) = Eigen::Vector3d(0, 0, -1), R.col(2) = Eigen::Vector3d(1, 0, 0);
+  Eigen::Isometry3d T_B_C = Eigen::Isometry3d::Identity();
+  T_B_C.linear() = R;
+  const std::uint64_t t0 = f.t_us;
+  while (f.t_us < t0 + 4000000) {
+    if (f.t_us % 100000 == 0) {
+      const Eigen::Vector3d person(10.0 + 0.5 * (f.t_us - t0) * 1e-6, 1.3, 0.9);
+      DetectionSample s;
+      s.t_us = f.t_us;
+      s.T_B_C = T_B_C;
+      const Eigen::Vector3d c = (f.x.q_WB * T_B_C.linear()).transpose() * (person - f.x.p_WB);
+      Detection d;
+      d.azimuth_rad = -std::atan(c.x() / c.z());
+      d.elevation_rad = -std::atan(c.y() / c.z());
+      d.range_m = c.norm() - TrackerDef{}.body_depth_m;
+      s.detections.push_back(d);
+      f.tracker.update(s, f.x);
+    }
+    f.step();
+  }
+  double lowest = 1e9;
+  while (f.x.p_WB.x() < 12.5 && !f.planner->finished() && f.t_us < t0 + 300000000) {
+    f.step();
+    if (f.x.p_WB.x() > 9.5) lowest = std::min(lowest, f.x.p_WB.y());
+  }
+  return lowest;
+}
+}  // namespace
+
+TEST(InspectionPlanner, KeepsAwayFromWhereAPersonWasSeenWalking) {
+  // The walker (y = 1.3) may come back, from behind; passing there the vehicle keeps the
+  // walkway distance (2 m, so y <= -0.7) where the 4 m corridor allows. With it off (the
+  // default) or set low it flies the middle.
+  PlannerDef on;
+  on.walkway_pass_m = 2.0;
+  EXPECT_LT(rightmostPassingTheWalkway(on), -0.55);
+  PlannerDef low;
+  low.walkway_pass_m = 0.5;
+  EXPECT_GT(rightmostPassingTheWalkway(low), -0.3);
+  EXPECT_GT(rightmostPassingTheWalkway(PlannerDef{}), -0.3);
 }

@@ -80,6 +80,11 @@ class InspectionPlanner {
   void headHome(const StateEstimate& x);
   // Moves a path's end sideways, away from people near it; false if nobody is near.
   bool avoidPeople(const Eigen::Vector3d& from, Eigen::Vector3d& end, double heading) const;
+  // Where people have been seen walking: points on the floor plane, 0.4 m apart, each with
+  // the direction walked there (zero where the person stood).
+  void recordWalkways(const std::vector<PersonTrack>& people);
+  // Distance from segment ab to the walkways along it (those crossing it do not count).
+  double walkwayDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
   bool rrtTo(const Eigen::Vector3d& from, const Eigen::Vector3d& goal, std::vector<Eigen::Vector3d>& path);
   void lookAround(const StateEstimate& x);
   void handlePeople(const StateEstimate& x, const std::vector<PersonTrack>& people);
@@ -106,6 +111,10 @@ class InspectionPlanner {
   bool leg_reaches_home_ = false;
   std::vector<Eigen::Vector3d> trail_;  // ends of the Forward paths: known free, mid-tunnel
   std::vector<PersonTrack> people_;     // confirmed tracks at the last tick
+  struct WalkwayPoint {
+    Eigen::Vector3d p_W, dir_W;
+  };
+  std::vector<WalkwayPoint> walkway_;
   std::unique_ptr<octomap::OcTree> start_map_;  // the map as it was when Init ended
   bool want_depth_ = false;
   double want_depth_since_ = 0.0;
