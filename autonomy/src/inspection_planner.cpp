@@ -134,9 +134,10 @@ bool InspectionPlanner::planForward(const StateEstimate& x, double search_deg) {
     if (!found) continue;
     // With walkways on, the heading follows the tunnel, not the steps aside for people: those
     // would otherwise add up, leg by leg, to a turn into the wall.
-    if (def_.walkway_pass_m > 0) heading_ = std::atan2(best_end.y() - from.y(), best_end.x() - from.x());
+    const bool follow_tunnel = def_.walkway_pass_m > 0;
+    if (follow_tunnel) heading_ = std::atan2(best_end.y() - from.y(), best_end.x() - from.x());
     avoidPeople(from, best_end, best_psi);
-    if (def_.walkway_pass_m <= 0) heading_ = std::atan2(best_end.y() - from.y(), best_end.x() - from.x());
+    if (!follow_tunnel) heading_ = std::atan2(best_end.y() - from.y(), best_end.x() - from.x());
     std::vector<Eigen::Vector3d> path{p0};
     if ((from - p0).norm() > 1e-6) path.push_back(from);
     path.push_back(best_end);

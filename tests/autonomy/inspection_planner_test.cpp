@@ -50,6 +50,23 @@ struct Flight {
     const std::uint64_t end = t_us + static_cast<std::uint64_t>(max_s * 1e6);
     while (t_us < end && !planner->finished()) step();
   }
+  // The forward camera's detector reports a person centred at p_W (exact bearing and range).
+  void see(const Eigen::Vector3d& p_W) {
+    Eigen::Isometry3d T_B_C = Eigen::Isometry3d::Identity();
+    T_B_C.linear().col(0) = Eigen::Vector3d(0, -1, 0);
+    T_B_C.linear().col(1) = Eigen::Vector3d(0, 0, -1);
+    T_B_C.linear().col(2) = Eigen::Vector3d(1, 0, 0);
+    DetectionSample s;
+    s.t_us = t_us;
+    s.T_B_C = T_B_C;
+    const Eigen::Vector3d c = (x.q_WB * T_B_C.linear()).transpose() * (p_W - x.p_WB);
+    Detection d;
+    d.azimuth_rad = -std::atan(c.x() / c.z());
+    d.elevation_rad = -std::atan(c.y() / c.z());
+    d.range_m = c.norm() - TrackerDef{}.body_depth_m;
+    s.detections.push_back(d);
+    tracker.update(s, x);
+  }
   std::vector<std::string> names() const {
     std::vector<std::string> out;
     for (PlannerState s : planner->statesEntered()) out.push_back(plannerStateName(s));
@@ -183,26 +200,11 @@ TEST(InspectionPlanner, BacksAwayFromAPersonAndHoldsUntilTheWayIsClear) {
   while (f.x.p_WB.x() < 4.0) f.step();
   // A person appears 1.2 m ahead and stands there for 5 s, then is gone.
   const Eigen::Vector3d person = f.x.p_WB + Eigen::Vector3d(1.2, 0, -0.1);
-  Eigen::Matrix3d R;
-  R.col(0) = Eigen::Vector3d(0, -1, 0), R.col(1) = Eigen::Vector3d(0, 0, -1), R.col(2) = Eigen::Vector3d(1, 0, 0);
-  Eigen::Isometry3d T_B_C = Eigen::Isometry3d::Identity();
-  T_B_C.linear() = R;
   const double x_seen = f.x.p_WB.x();
   double min_d = 1e9;
   const std::uint64_t t_gone = f.t_us + 5000000;
   while (f.t_us < t_gone) {
-    if (f.t_us % 100000 == 0) {
-      DetectionSample s;
-      s.t_us = f.t_us;
-      s.T_B_C = T_B_C;
-      const Eigen::Vector3d c = (f.x.q_WB * T_B_C.linear()).transpose() * (person - f.x.p_WB);
-      Detection d;
-      d.azimuth_rad = -std::atan(c.x() / c.z());
-      d.elevation_rad = -std::atan(c.y() / c.z());
-      d.range_m = c.norm() - TrackerDef{}.body_depth_m;
-      s.detections.push_back(d);
-      f.tracker.update(s, f.x);
-    }
+    if (f.t_us % 100000 == 0) f.see(person);
     f.step();
     min_d = std::min(min_d, (f.x.p_WB - person).head<2>().norm());
   }
@@ -222,24 +224,10 @@ double rightmostPassingTheWalkway(PlannerDef def) {
   Flight f(makeCorridor({20.0}), def);
   if (!f.until(PlannerState::Forward)) return 1e9;
   while (f.x.p_WB.x() < 3.0) f.step();
-  Eigen::Matrix3d R;
-  R.col(0) = Eigen::Vector3d(0, -1, 0), R.col(1) = Eigen::Vector3d(0, 0, -1), R.col(2) = Eigen::Vector3d(1, 0, 0);
-  Eigen::Isometry3d T_B_C = Eigen::Isometry3d::Identity();
-  T_B_C.linear() = R;
   const std::uint64_t t0 = f.t_us;
   while (f.t_us < t0 + 4000000) {
     if (f.t_us % 100000 == 0) {
-      const Eigen::Vector3d person(10.0 + 0.5 * (f.t_us - t0) * 1e-6, 1.3, 0.9);
-      DetectionSample s;
-      s.t_us = f.t_us;
-      s.T_B_C = T_B_C;
-      const Eigen::Vector3d c = (f.x.q_WB * T_B_C.linear()).transpose() * (person - f.x.p_WB);
-      Detection d;
-      d.azimuth_rad = -std::atan(c.x() / c.z());
-      d.elevation_rad = -std::atan(c.y() / c.z());
-      d.range_m = c.norm() - TrackerDef{}.body_depth_m;
-      s.detections.push_back(d);
-      f.tracker.update(s, f.x);
+      f.see(Eigen::Vector3d(10.0 + 0.5 * (f.t_us - t0) * 1e-6, 1.3, 0.9));
     }
     f.step();
   }
