@@ -80,7 +80,8 @@ if(ADIT_FUZZ)
   add_subdirectory(fuzz)     # the loader alone, built with clang and libFuzzer
   return()
 endif()
-add_subdirectory(cli)        # wires them together
+add_subdirectory(sim)        # the run harness: wires them together
+add_subdirectory(cli)        # the commands
 add_subdirectory(bench)
 
 if(ADIT_BUILD_TESTS)

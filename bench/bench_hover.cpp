@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "autonomy/flight_controller.hpp"
-#include "cli/simulation.hpp"
+#include "sim/simulation.hpp"
 #include "engine/world.hpp"
 #include "scripting/scenario_def.hpp"
 

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/simulation.hpp"
+#include "sim/simulation.hpp"
 #include "scripting/scenario_def.hpp"
 
 namespace {
@@ -50,9 +50,9 @@ int main(int argc, char** argv) {
     map.push_back(last.map_s);
     plan.push_back(last.planner_s);
     rest.push_back(last.wall_time_s - last.sensors.render_s - last.map_s - last.planner_s);
-    tick_med.push_back(last.planner.tick_median_s * 1e3);
-    tick_max.push_back(last.planner.tick_max_s * 1e3);
-    rrt_med.push_back(last.planner.rrt_median_s * 1e3);
+    tick_med.push_back(last.planner.tickMedian_s() * 1e3);
+    tick_max.push_back(last.planner.tickMax_s() * 1e3);
+    rrt_med.push_back(last.planner.rrtMedian_s() * 1e3);
     map_frame_ms.push_back(last.map_frames > 0 ? 1e3 * last.map_s / last.map_frames : 0.0);
     std::printf("run %d: %s, %.1f s simulated in %.1f s wall, RTF %.2f, state_hash %016llx\n", i + 1,
                 last.verdict.c_str(), last.sim_time_s, last.wall_time_s, rtf.back(),

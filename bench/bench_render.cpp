@@ -14,7 +14,7 @@
 #include <functional>
 #include <vector>
 
-#include "cli/simulation.hpp"
+#include "sim/simulation.hpp"
 #include "engine/sensors.hpp"
 #include "engine/video_frame.hpp"
 #include "engine/video_writer.hpp"

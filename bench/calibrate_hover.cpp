@@ -28,7 +28,7 @@
 #include <thread>
 #include <vector>
 
-#include "cli/simulation.hpp"
+#include "sim/simulation.hpp"
 #include "engine/errors.hpp"
 #include "scripting/scenario_def.hpp"
 

@@ -1,10 +1,6 @@
-# The runner (mission executor, monitors, report files) is a library so tests can drive it.
+# The commands (run, check, matrix, sweep, merge), their worker processes, statistics and
+# plots, over the run harness in sim/. A library so the end-to-end tests can drive it.
 add_library(adit_cli STATIC
-  src/mission.cpp
-  src/monitors.cpp
-  src/face_coverage.cpp
-  src/simulation.cpp
-  src/report.cpp
   src/commands.cpp
   src/matrix.cpp
   src/sweep.cpp
@@ -13,7 +9,7 @@ add_library(adit_cli STATIC
   src/plot.cpp
 )
 target_include_directories(adit_cli PUBLIC include)
-target_link_libraries(adit_cli PUBLIC adit_scripting adit_engine adit_autonomy
+target_link_libraries(adit_cli PUBLIC adit_sim
                                PRIVATE nlohmann_json::nlohmann_json adit_warnings)
 target_compile_definitions(adit_cli PRIVATE ADIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -27,7 +27,10 @@ adit_test(engine_tests
 adit_test(scripting_tests SOURCES scripting/table_reader_test.cpp scripting/scenario_loader_test.cpp
   LIBS adit_scripting lua54)
 
-adit_test(cli_tests SOURCES cli/mission_test.cpp cli/simulation_test.cpp cli/script_test.cpp cli/stats_test.cpp e2e/cli_test.cpp e2e/scenarios_test.cpp
+adit_test(sim_tests SOURCES sim/mission_test.cpp sim/simulation_test.cpp sim/script_test.cpp e2e/scenarios_test.cpp
+  LIBS adit_sim nlohmann_json::nlohmann_json PkgConfig::LIBAV)
+
+adit_test(cli_tests SOURCES cli/stats_test.cpp e2e/cli_test.cpp
   LIBS adit_cli nlohmann_json::nlohmann_json PkgConfig::LIBAV)
 add_dependencies(cli_tests adit)
 
@@ -78,16 +81,26 @@ if(ADIT_SANITIZE)
                        ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endif()
 
-# The tutorial: every file in scenarios/examples/ must run and pass; so must every complete
-# scenario written out in the docs.
-file(GLOB tutorial_examples RELATIVE ${PROJECT_SOURCE_DIR}/scenarios/examples ${PROJECT_SOURCE_DIR}/scenarios/examples/*.lua)
-foreach(ex IN LISTS tutorial_examples)
-  get_filename_component(stem ${ex} NAME_WE)
-  add_test(NAME example.${stem}
-           COMMAND adit run ${PROJECT_SOURCE_DIR}/scenarios/examples/${ex} --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/examples/${stem})
-  set_tests_properties(example.${stem} PROPERTIES TIMEOUT 600
+# Every shipped scenario at seed 1 ends with the exit code and in the state the table pins
+# (the tutorial's files in scenarios/examples/ must pass), and the table lists them all.
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/pinned/state_hashes.txt pinned_rows REGEX "^[^#]")
+foreach(row IN LISTS pinned_rows)
+  separate_arguments(fields UNIX_COMMAND "${row}")
+  list(GET fields 0 file)
+  list(GET fields 1 exit_code)
+  list(GET fields 2 hash)
+  string(REGEX REPLACE "^scenarios/|\\.lua$" "" stem "${file}")
+  string(REPLACE "/" "." stem "${stem}")
+  add_test(NAME pinned.${stem}
+           COMMAND ${CMAKE_COMMAND} -DADIT=$<TARGET_FILE:adit> -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DFILE=${file}
+                   -DEXIT=${exit_code} -DHASH=${hash} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/pinned/${stem}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/pinned/check.cmake)
+  set_tests_properties(pinned.${stem} PROPERTIES TIMEOUT 1500
                        ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endforeach()
+add_test(NAME pinned.table_lists_every_scenario
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DTABLE=${CMAKE_CURRENT_SOURCE_DIR}/pinned/state_hashes.txt
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/pinned/coverage.cmake)
 add_test(NAME docs.scenarios_run
          COMMAND ${CMAKE_COMMAND} -DADIT=$<TARGET_FILE:adit> "-DDOCS=${PROJECT_SOURCE_DIR}/docs/scenarios.md;${PROJECT_SOURCE_DIR}/README.md"
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/docs_examples -P ${CMAKE_CURRENT_SOURCE_DIR}/docs_examples.cmake)

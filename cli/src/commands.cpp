@@ -9,10 +9,10 @@
 #include <iostream>
 
 #include "cli/matrix.hpp"
-#include "cli/mission.hpp"
+#include "sim/mission.hpp"
 #include "cli/plot.hpp"
 #include "cli/sweep.hpp"
-#include "cli/report.hpp"
+#include "sim/report.hpp"
 #include "engine/errors.hpp"
 #include "engine/world.hpp"
 #include "engine/state_hash.hpp"

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "cli/simulation.hpp"
+#include "sim/simulation.hpp"
 #include "scripting/scenario_def.hpp"
 
 using namespace adit;
@@ -32,7 +32,7 @@ TEST(Scenarios, TunnelInspectionPassesEveryExpectation) {
   EXPECT_EQ(r.verdict, "pass") << failures(r);
   EXPECT_TRUE(r.planner.ran);
   EXPECT_EQ(r.planner.final_state, "Stop");
-  EXPECT_GE(r.planner.rrt_calls, 1);
+  EXPECT_GE(r.planner.stats.rrt_calls, 1);
   EXPECT_GE(r.planner.people_tracks, 2);
 }
 

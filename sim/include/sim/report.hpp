@@ -2,7 +2,7 @@
 // The run's files: report.json and trajectory.csv (DESIGN.md section 3).
 #include <string>
 
-#include "cli/simulation.hpp"
+#include "sim/simulation.hpp"
 
 namespace adit {
 

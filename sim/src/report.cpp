@@ -1,4 +1,4 @@
-#include "cli/report.hpp"
+#include "sim/report.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -78,12 +78,13 @@ std::string reportJson(const ScenarioDef& def, std::uint64_t seed, const RunResu
     j["estimator"] = {{"max_position_error_m", st.estimate_error_max_m}, {"vio_rejected", st.vio_rejected}};
   j["map"] = {{"frames_inserted", r.map_frames}, {"wall_s", r.map_s}};
   if (r.planner.ran) {
-    const PlannerReport& p = r.planner;
-    j["planner"] = {{"final_state", p.final_state}, {"stop_reason", p.stop_reason},
-                    {"mission_time_s", p.mission_time_s}, {"path_length_m", p.path_length_m},
-                    {"ticks", p.ticks}, {"tick_median_ms", 1e3 * p.tick_median_s}, {"tick_max_ms", 1e3 * p.tick_max_s},
+    const PlannerReport& pr = r.planner;
+    const autonomy::PlannerStats& p = pr.stats;
+    j["planner"] = {{"final_state", pr.final_state}, {"stop_reason", p.stop_reason},
+                    {"mission_time_s", pr.mission_time_s}, {"path_length_m", pr.path_length_m},
+                    {"ticks", p.ticks}, {"tick_median_ms", 1e3 * pr.tickMedian_s()}, {"tick_max_ms", 1e3 * pr.tickMax_s()},
                     {"rrt_calls", p.rrt_calls}, {"rrt_failures", p.rrt_failures},
-                    {"rrt_median_ms", 1e3 * p.rrt_median_s}, {"rrt_max_ms", 1e3 * p.rrt_max_s},
+                    {"rrt_median_ms", 1e3 * pr.rrtMedian_s()}, {"rrt_max_ms", 1e3 * pr.rrtMax_s()},
                     {"rrt_raw_length_m", p.rrt_raw_length_m}, {"rrt_cleaned_length_m", p.rrt_cleaned_length_m},
                     {"replans", p.replans}, {"person_holds", p.person_holds}, {"person_retreats", p.person_retreats},
                     {"zigzag_waypoints", p.zigzag_waypoints}, {"zigzag_skipped", p.zigzag_skipped},
@@ -92,7 +93,7 @@ std::string reportJson(const ScenarioDef& def, std::uint64_t seed, const RunResu
                                                        : json(nullptr)},
                     {"face", {{"distance_m", p.face_distance_m}, {"width_m", p.face_width_m},
                               {"bottom_m", p.face_bottom_m}, {"top_m", p.face_top_m}}},
-                    {"people_tracks", p.people_tracks}, {"person_points_masked", p.person_points_masked},
+                    {"people_tracks", pr.people_tracks}, {"person_points_masked", pr.person_points_masked},
                     {"wall_s", r.planner_s}};
   }
   if (r.video_frames > 0) j["video"] = {{"frames", r.video_frames}, {"wall_s", r.video_s}};

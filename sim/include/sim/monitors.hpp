@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/mission.hpp"
+#include "sim/mission.hpp"
 #include "engine/world.hpp"
 #include "scripting/scenario_def.hpp"
 

@@ -1,4 +1,4 @@
-#include "cli/simulation.hpp"
+#include "sim/simulation.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "cli/monitors.hpp"
+#include "sim/monitors.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "../support/temp_file.hpp"
-#include "cli/simulation.hpp"
+#include "sim/simulation.hpp"
 #include "engine/errors.hpp"
 #include "scripting/script.hpp"
 

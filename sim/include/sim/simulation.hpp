@@ -1,14 +1,18 @@
 #pragma once
 // The lockstep loop: world physics at its fixed step, flight controller and mission at
 // their rates, monitors over ground truth. Wires engine, autonomy and scripting together.
+// A Simulation is one run: built from a ScenarioDef and RunOptions, advanced one physics
+// tick at a time by tick(), ended by finish(). runScenario() does all three.
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "autonomy/flight_controller.hpp"
-#include "cli/monitors.hpp"
+#include "autonomy/inspection_planner.hpp"
+#include "sim/monitors.hpp"
 #include "scripting/scenario_def.hpp"
 
 namespace adit {
@@ -39,23 +43,19 @@ struct SensorStats {
   int vio_rejected = 0;               // VIO updates the EKF's gate refused
 };
 
+// The planner's part of a run: its own stats as it kept them, and what the harness adds.
 struct PlannerReport {
   bool ran = false;
-  int ticks = 0;
-  double tick_median_s = 0.0, tick_max_s = 0.0;  // wall time per FSM tick
-  int rrt_calls = 0, rrt_failures = 0;
-  double rrt_median_s = 0.0, rrt_max_s = 0.0;
-  double rrt_raw_length_m = 0.0, rrt_cleaned_length_m = 0.0;
-  int replans = 0, person_holds = 0, person_retreats = 0;
-  int zigzag_waypoints = 0, zigzag_skipped = 0, zigzag_rows = 0;
-  bool relocalised = false;
-  Eigen::Vector3d relocalisation_m = Eigen::Vector3d::Zero();
-  double face_distance_m = 0.0, face_width_m = 0.0, face_bottom_m = 0.0, face_top_m = 0.0;
+  autonomy::PlannerStats stats;
   int people_tracks = 0, person_points_masked = 0;
   double path_length_m = 0.0;      // flown by the follower's setpoint
   double mission_time_s = 0.0;     // from the autonomy step's start to its end
-  std::string stop_reason;
   std::string final_state;
+  // Wall time per FSM tick and per RRT solve.
+  double tickMedian_s() const;
+  double tickMax_s() const;
+  double rrtMedian_s() const;
+  double rrtMax_s() const;
 };
 
 struct RunResult {
@@ -98,6 +98,28 @@ struct RunOptions {
 
 // The airframe configuration the flight controller is set up with, from the vehicle file.
 autonomy::AirframeDef airframeFor(const VehicleDef& v);
+
+// One run of a scenario. `def` must outlive the Simulation. Constructing it builds the
+// world (an InputError naming the scenario's line when the world cannot be built).
+class Simulation {
+ public:
+  Simulation(const ScenarioDef& def, const RunOptions& opt);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+  // One physics tick, through the loop's stages in the order of docs/architecture.md:
+  // estimate, command, step the world, sense, onboard, observe, record, end reason.
+  // Returns false once the run has ended (the mission completed, the duration was
+  // reached, a crash, a blow-up, or an error in the scenario's own code).
+  bool tick();
+  // Ends the run: closes the video, writes the map, judges the expectations. Call once.
+  RunResult finish();
+  double time_s() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 RunResult runScenario(const ScenarioDef& def, const RunOptions& opt);
 

@@ -1,4 +1,4 @@
-#include "cli/face_coverage.hpp"
+#include "sim/face_coverage.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "cli/mission.hpp"
+#include "sim/mission.hpp"
 
 #include <gtest/gtest.h>
 

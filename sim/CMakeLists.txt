@@ -1,0 +1,14 @@
+# The run harness: a Simulation built from a ScenarioDef (the loop's named stages), the
+# mission executor, the ground-truth monitors and the report. It wires the engine, the
+# onboard stack and the scenario's script together; the commands (cli/) and the benchmarks
+# (bench/) link it, and it knows nothing of either.
+add_library(adit_sim STATIC
+  src/mission.cpp
+  src/monitors.cpp
+  src/face_coverage.cpp
+  src/simulation.cpp
+  src/report.cpp
+)
+target_include_directories(adit_sim PUBLIC include)
+target_link_libraries(adit_sim PUBLIC adit_scripting adit_engine adit_autonomy
+                               PRIVATE nlohmann_json::nlohmann_json adit_warnings)
