@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
     rrt_med.push_back(last.planner.rrtMedian_s() * 1e3);
     map_frame_ms.push_back(last.map_frames > 0 ? 1e3 * last.map_s / last.map_frames : 0.0);
     std::printf("run %d: %s, %.1f s simulated in %.1f s wall, RTF %.2f, state_hash %016llx\n", i + 1,
-                last.verdict.c_str(), last.sim_time_s, last.wall_time_s, rtf.back(),
+                adit::verdictName(last.verdict), last.sim_time_s, last.wall_time_s, rtf.back(),
                 static_cast<unsigned long long>(last.state_hash));
   }
   const double w = median(wall);

@@ -99,7 +99,7 @@ struct Setup {
 using Extract = std::function<bool(const adit::RunResult&, double&, double&)>;
 
 bool hoverDrift(const adit::RunResult& r, double& x, double& y) {
-  if (r.verdict == "error" || !r.metrics.max_drift_m) return false;
+  if (r.verdict == adit::Verdict::Error || !r.metrics.max_drift_m) return false;
   x = r.metrics.max_drift_m->x();
   y = r.metrics.max_drift_m->y();
   return true;
@@ -157,7 +157,7 @@ const char* const kStraightLevels[kLevels] = {"0", "1.86", "2.36", "2.71"};
 void predictStraight(const Setup& s, const std::vector<const Param*>& params, const std::vector<double>& values) {
   const std::string file = std::string(ADIT_SOURCE_DIR) + "/scenarios/experiments/wind_straight.lua";
   const Table t = evaluate(s, params, values, file, kStraightLevels, [](const adit::RunResult& r, double& a, double& b) {
-    if (r.verdict == "error" || !r.metrics.max_drift_m || !r.metrics.intrinsic_drift_m) return false;
+    if (r.verdict == adit::Verdict::Error || !r.metrics.max_drift_m || !r.metrics.intrinsic_drift_m) return false;
     a = *r.metrics.intrinsic_drift_m;
     b = r.metrics.max_drift_m->y();
     return true;

@@ -27,7 +27,7 @@ adit_test(engine_tests
 adit_test(scripting_tests SOURCES scripting/table_reader_test.cpp scripting/scenario_loader_test.cpp
   LIBS adit_scripting lua54)
 
-adit_test(sim_tests SOURCES sim/mission_test.cpp sim/simulation_test.cpp sim/script_test.cpp e2e/scenarios_test.cpp
+adit_test(sim_tests SOURCES sim/mission_test.cpp sim/simulation_test.cpp sim/script_test.cpp sim/report_test.cpp e2e/scenarios_test.cpp
   LIBS adit_sim nlohmann_json::nlohmann_json PkgConfig::LIBAV)
 
 adit_test(cli_tests SOURCES cli/stats_test.cpp e2e/cli_test.cpp

@@ -129,6 +129,7 @@ int runCommand(const std::vector<std::string>& argv) {
   // A testing hook for the sweep: a run with this seed dies as a crash would.
   if (const char* s = std::getenv("ADIT_TEST_ABORT_SEED"); s != nullptr && std::to_string(a.seed) == s) std::abort();
   const ScenarioDef def = loadScenario(a.scenario, a.sets, a.seed);
+  checkTableMetrics(def);
   const std::string out = a.out.empty() ? "runs/" + def.name + "-" + std::to_string(a.seed) : a.out;
   RunOptions opt;
   opt.seed = a.seed;
@@ -164,7 +165,7 @@ int runCommand(const std::vector<std::string>& argv) {
   if (!a.quiet) {
     std::printf("%s (seed %llu): %s after %.2f s simulated in %.2f s wall (RTF %.0f): %s\n", def.name.c_str(),
                 static_cast<unsigned long long>(a.seed),
-                r.verdict == "pass" ? "PASS" : r.verdict == "fail" ? "FAIL" : "ERROR", r.sim_time_s, r.wall_time_s,
+                r.verdict == Verdict::Pass ? "PASS" : r.verdict == Verdict::Fail ? "FAIL" : "ERROR", r.sim_time_s, r.wall_time_s,
                 r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0, r.end_reason.c_str());
     printExpectations(r);
     std::printf("state_hash %s\nreport: %s/report.json\n", hashHex(r.state_hash).c_str(), out.c_str());
@@ -176,16 +177,17 @@ int runCommand(const std::vector<std::string>& argv) {
     std::fprintf(stderr, "adit: error: %s\n", r.end_reason.c_str());
     return 2;
   }
-  if (r.verdict == "error") {
+  if (r.verdict == Verdict::Error) {
     std::fprintf(stderr, "adit: run ended in error: %s\n", r.end_reason.c_str());
     return 3;
   }
-  return r.verdict == "pass" ? 0 : 1;
+  return r.verdict == Verdict::Pass ? 0 : 1;
 }
 
 int checkCommand(const std::vector<std::string>& argv) {
   const Args a = parseArgs(argv, false);
   const ScenarioDef def = loadScenario(a.scenario, a.sets, a.seed);
+  checkTableMetrics(def);
   try {
     World world(def.world, a.seed);  // the start, the paths of people and forklifts, the meshes
   } catch (const InputError& e) {

@@ -6,12 +6,14 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <thread>
 
 #include "cli/plot.hpp"
 #include "cli/workers.hpp"
 #include "engine/errors.hpp"
+#include "sim/report.hpp"
 #include "scripting/table_reader.hpp"
 
 namespace adit {
@@ -68,25 +70,28 @@ void readOutcome(Case& c, const JobResult& r) {
     c.message = std::string("killed by signal ") + std::to_string(r.signal) + " (" + strsignal(r.signal) + ")";
     return;
   }
-  const fs::path report = fs::path(c.out_dir) / "report.json";
-  nlohmann::json j;
-  try {
-    std::ifstream in(report);
-    if (in) j = nlohmann::json::parse(in);
-  } catch (const std::exception&) {
-    j = nullptr;
-  }
-  if (r.exit_code == 0 || r.exit_code == 1) {
-    c.status = r.exit_code == 0 ? "pass" : "fail";
-    if (j.is_object()) {
-      for (const auto& e : j["expectations"])
-        if (e.value("status", "") != "pass") {
-          c.message += (c.message.empty() ? "" : "; ") + e.value("name", std::string("?"));
-          c.details += e.value("name", std::string("?")) + ": expected " + e.value("expected", std::string("")) +
-                       "; got " + e.value("actual", std::string("")) + "\n";
-        }
-      if (c.status == "fail" && c.message.empty()) c.message = j.value("end_reason", std::string("failed"));
+  std::optional<RunReport> rep;
+  std::string unreadable;
+  if (fs::exists(fs::path(c.out_dir) / "report.json")) {
+    try {
+      rep = readReport((fs::path(c.out_dir) / "report.json").string());
+    } catch (const ReportError& e) {
+      unreadable = e.what();
     }
+  }
+  if ((r.exit_code == 0 || r.exit_code == 1) && unreadable.empty()) {
+    c.status = r.exit_code == 0 ? "pass" : "fail";
+    if (rep) {
+      for (const ExpectationResult& e : rep->expectations)
+        if (!e.passed) c.details += e.name + ": expected " + e.expected + "; got " + e.actual + "\n";
+      c.message = failedExpectations(*rep);
+      if (c.status == "fail" && c.message.empty()) c.message = rep->end_reason;
+    }
+    return;
+  }
+  if (!unreadable.empty()) {
+    c.status = "error";
+    c.message = unreadable;
     return;
   }
   c.status = "error";
@@ -141,24 +146,6 @@ struct ScenarioInfo {  // what the summary of one scenario's combinations needs
   std::string view;                // plot view
 };
 
-// A metric of report.json by path ("max_drift_m.x"), as text; "-" when absent.
-std::string metricText(const nlohmann::json& metrics, const std::string& path) {
-  const nlohmann::json* v = &metrics;
-  std::size_t from = 0;
-  while (from <= path.size()) {
-    const std::size_t dot = std::min(path.find('.', from), path.size());
-    const std::string key = path.substr(from, dot - from);
-    if (!v->is_object() || !v->contains(key)) return "-";
-    v = &(*v)[key];
-    from = dot + 1;
-  }
-  if (v->is_number_integer()) return std::to_string(v->get<long long>());
-  if (!v->is_number()) return "-";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3f", v->get<double>());
-  return b;
-}
-
 // The table of matrix { table = {...} }: printed, and written as table.csv and table.md
 // beside the combinations' folders.
 void writeTable(const std::string& dir, const std::string& name, const ScenarioInfo& info,
@@ -170,17 +157,15 @@ void writeTable(const std::string& dir, const std::string& name, const ScenarioI
   for (const std::string& m : info.table) head.push_back(m);
   std::vector<std::vector<std::string>> rows;
   for (const Case* c : list) {
-    nlohmann::json metrics;
+    std::optional<RunReport> rep;
     try {
-      std::ifstream in(fs::path(c->out_dir) / "report.json");
-      if (in) metrics = nlohmann::json::parse(in)["metrics"];
-    } catch (const std::exception&) {
-      metrics = nullptr;
+      rep = readReport((fs::path(c->out_dir) / "report.json").string());
+    } catch (const ReportError&) {  // the combination's status says why
     }
     std::vector<std::string> row;
     for (const std::string& a : axes) row.push_back(c->combo.at(a));
     row.push_back(c->status);
-    for (const std::string& m : info.table) row.push_back(metricText(metrics, m));
+    for (const std::string& m : info.table) row.push_back(rep ? tableMetricText(*rep, m) : "-");
     rows.push_back(row);
   }
   std::vector<std::size_t> w(head.size());
@@ -296,6 +281,7 @@ int matrixCommand(const std::vector<std::string>& a) {
   std::map<std::string, ScenarioInfo> infos;
   for (const std::string& file : files) {
     const ScenarioDef def = loadScenario(file, sets, std::stoull(seed));
+    checkTableMetrics(def);
     infos[def.name] = ScenarioInfo{def.matrix_table, def.plot.view};
     for (const Combination& c : expandMatrix(def)) {
       Overrides o = sets;

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -17,6 +18,8 @@
 #include "cli/plot.hpp"
 #include "cli/stats.hpp"
 #include "cli/workers.hpp"
+#include "engine/state_hash.hpp"
+#include "sim/report.hpp"
 #include "engine/errors.hpp"
 #include "scripting/scenario_def.hpp"
 #include "scripting/table_reader.hpp"
@@ -135,31 +138,32 @@ Options parseOptions(const std::vector<std::string>& a) {
 // A run's line in runs.jsonl, from its exit and its report.
 json runLine(int index, std::uint64_t seed, const std::string& dir, const JobResult& r, const std::string& replay) {
   json line = {{"index", index}, {"seed", seed}, {"wall_s", r.wall_s}, {"exit_code", r.exit_code}, {"replay", replay}};
-  json rep;
-  try {
-    std::ifstream in(dir + "/report.json");
-    if (in) rep = json::parse(in);
-  } catch (const std::exception&) {
-    rep = nullptr;
+  std::optional<RunReport> rep;
+  std::string unreadable;  // why a report that is there cannot be read
+  if (fs::exists(dir + "/report.json")) {
+    try {
+      rep = readReport(dir + "/report.json");
+    } catch (const ReportError& e) {
+      unreadable = e.what();
+    }
   }
-  const bool ran = (r.exit_code == 0 || r.exit_code == 1) && rep.is_object();
+  const bool ran = (r.exit_code == 0 || r.exit_code == 1) && rep;
   std::string status = ran ? (r.exit_code == 0 ? "pass" : "fail") : r.timed_out ? "timeout" : r.signal ? "crash" : "error";
   line["status"] = status;
   line["success"] = status == "pass";
-  line["parameters"] = rep.is_object() ? rep.value("parameters", json::object()) : json::object();
+  line["parameters"] = json::object();
+  if (rep)
+    for (const auto& [k, v] : rep->parameters) line["parameters"][k] = v;
   if (ran) {
-    const json& m = rep["metrics"];
-    line["collision"] = m.value("collisions", 0) > 0;
-    const json& sep = m["min_separation_to_people_m"];
-    line["min_separation_m"] = sep.is_number() ? sep : json(nullptr);
-    const double near = rep.value("near_miss_m", 1.0);
-    line["near_miss_m"] = near;
-    line["near_miss"] = sep.is_number() ? json(sep.get<double>() < near) : json(false);
-    line["state_hash"] = rep.value("state_hash", "");
-    std::string failed;
-    for (const auto& e : rep["expectations"])
-      if (e.value("status", "") != "pass") failed += (failed.empty() ? "" : "; ") + e.value("name", std::string("?"));
-    line["reason"] = status == "pass" ? rep.value("end_reason", "") : failed.empty() ? rep.value("end_reason", "") : failed;
+    const RunMetrics& m = rep->metrics;
+    line["collision"] = m.collisions > 0;
+    const std::optional<double>& sep = m.min_separation_to_people_m;
+    line["min_separation_m"] = sep ? json(*sep) : json(nullptr);
+    line["near_miss_m"] = rep->near_miss_m;
+    line["near_miss"] = sep && *sep < rep->near_miss_m;
+    line["state_hash"] = hashHex(rep->state_hash);
+    const std::string failed = failedExpectations(*rep);
+    line["reason"] = status == "pass" || failed.empty() ? rep->end_reason : failed;
   } else {
     line["collision"] = nullptr;
     line["near_miss"] = nullptr;
@@ -171,6 +175,7 @@ json runLine(int index, std::uint64_t seed, const std::string& dir, const JobRes
     std::string l, last;
     while (std::getline(log, l))
       if (!l.empty()) last = l;
+    if (!unreadable.empty()) last = unreadable;
     if (!last.empty() && !r.timed_out) reason += ": " + last;
     line["reason"] = reason;
   }
@@ -450,6 +455,7 @@ void writeOutputs(const std::string& dir, const json& meta, const std::vector<js
 int sweepCommand(const std::vector<std::string>& args) {
   const Options o = parseOptions(args);
   const ScenarioDef def = loadScenario(o.scenario, o.sets, o.seed);  // bad input stops here
+  checkTableMetrics(def);
   const std::string out = !o.out.empty() ? o.out
                           : o.shards > 1 ? "runs/sweep-" + def.name + "/shard-" + std::to_string(o.shard)
                                          : "runs/sweep-" + def.name;

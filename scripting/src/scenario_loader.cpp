@@ -1008,14 +1008,7 @@ int lMatrix(lua_State* L, Loader& ld) {
       lua_rawgeti(L, -1, i);
       const std::string key = "matrix.table[" + std::to_string(i) + "]";
       if (lua_type(L, -1) != LUA_TSTRING) throw InputError(key + ": expected a metric name such as \"max_drift_m.x\"");
-      const std::string m = lua_tostring(L, -1);
-      const auto& known = tableableMetrics();
-      if (std::find(known.begin(), known.end(), m) == known.end()) {
-        std::string list;
-        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-        throw InputError(key + ": no metric '" + m + "'" + didYouMean(m, known) + "; there are " + list);
-      }
-      ld.def.matrix_table.push_back(m);
+      ld.def.matrix_table.push_back(lua_tostring(L, -1));  // checked against the report: checkTableMetrics
       lua_pop(L, 1);
     }
   }
@@ -1304,17 +1297,6 @@ ScenarioDef loadScenario(const std::string& path, const Overrides& overrides, st
       throw InputError(msg);
     }
   }
-}
-
-}  // namespace adit
-
-namespace adit {
-
-const std::vector<std::string>& tableableMetrics() {
-  static const std::vector<std::string> k = {
-      "max_drift_m.x", "max_drift_m.y", "max_drift_m.z", "intrinsic_drift_m", "min_separation_to_people_m",
-      "distance_from_start_at_land_m", "battery_used_pct", "collisions", "max_speed_mps", "face_coverage"};
-  return k;
 }
 
 }  // namespace adit

@@ -460,7 +460,7 @@ void Simulation::Impl::summarise() {
   r.state_hash = world->stateHash();
   bool all = true;
   for (const auto& e : r.expectations) all = all && e.passed;
-  r.verdict = !world->failure().empty() || r.input_error ? "error" : all ? "pass" : "fail";
+  r.verdict = !world->failure().empty() || r.input_error ? Verdict::Error : all ? Verdict::Pass : Verdict::Fail;
   r.wall_time_s = secondsSince(wall0);
 }
 

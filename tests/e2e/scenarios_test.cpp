@@ -29,7 +29,7 @@ std::string failures(const RunResult& r) {
 
 TEST(Scenarios, TunnelInspectionPassesEveryExpectation) {
   const RunResult r = run("experiments/tunnel_inspection.lua");
-  EXPECT_EQ(r.verdict, "pass") << failures(r);
+  EXPECT_EQ(r.verdict, Verdict::Pass) << failures(r);
   EXPECT_TRUE(r.planner.ran);
   EXPECT_EQ(r.planner.final_state, "Stop");
   EXPECT_GE(r.planner.stats.rrt_calls, 1);
@@ -38,23 +38,23 @@ TEST(Scenarios, TunnelInspectionPassesEveryExpectation) {
 
 TEST(Scenarios, ForkliftTunnelPassesEveryExpectation) {
   const RunResult r = run("experiments/forklift_tunnel.lua");
-  EXPECT_EQ(r.verdict, "pass") << failures(r);
+  EXPECT_EQ(r.verdict, Verdict::Pass) << failures(r);
 }
 
 TEST(Scenarios, ReflectiveMappingShowsTheL515FailingOnSteel) {
   const RunResult r = run("experiments/reflective_mapping.lua");
-  EXPECT_EQ(r.verdict, "pass") << failures(r);
+  EXPECT_EQ(r.verdict, Verdict::Pass) << failures(r);
   EXPECT_GT(r.metrics.mapped_fraction.at("plywood"), r.metrics.mapped_fraction.at("steel_sheet") + 0.5);
 }
 
 TEST(Scenarios, PositionModePassesEveryExpectation) {
   const RunResult r = run("experiments/position_mode.lua");
-  EXPECT_EQ(r.verdict, "pass") << failures(r);
+  EXPECT_EQ(r.verdict, Verdict::Pass) << failures(r);
 }
 
 TEST(Scenarios, MockupTunnelPassesEveryExpectation) {
   const RunResult r = run("experiments/mockup_tunnel.lua");
-  EXPECT_EQ(r.verdict, "pass") << failures(r);
+  EXPECT_EQ(r.verdict, Verdict::Pass) << failures(r);
   EXPECT_EQ(r.planner.final_state, "Stop");
 }
 
@@ -63,7 +63,7 @@ TEST(Scenarios, AnAutonomousRunIsBitIdenticalWithTheSameSeed) {
   RunOptions opt;
   opt.seed = 3;
   const RunResult a = runScenario(def, opt), b = runScenario(def, opt);
-  EXPECT_EQ(a.verdict, "pass") << failures(a);
+  EXPECT_EQ(a.verdict, Verdict::Pass) << failures(a);
   EXPECT_EQ(a.state_hash, b.state_hash);
   EXPECT_EQ(a.metrics.mission_states, b.metrics.mission_states);
   EXPECT_EQ(a.planner.path_length_m, b.planner.path_length_m);

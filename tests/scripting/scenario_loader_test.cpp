@@ -393,8 +393,7 @@ mission { takeoff(1.0), hold { duration = 2, settle = 1 }, go_to { at = {1, 0, 1
   EXPECT_EQ(d.matrix_table, (std::vector<std::string>{"max_drift_m.x", "intrinsic_drift_m"}));
   EXPECT_NE(loadError("wt1.lua", head + "plot { view = 'sid' }\n").find("did you mean 'side'"), std::string::npos);
   EXPECT_NE(loadError("wt2.lua", head + "mocap { rate = 0 }\n").find("mocap.rate"), std::string::npos);
-  EXPECT_NE(loadError("wt3.lua", head + "matrix { wind = {0, 2}, table = { 'max_drift.x' } }\n").find("did you mean 'max_drift_m.x'"),
-            std::string::npos);
+  // Table metric names are checked against the report format (tests/sim/report_test.cpp).
   EXPECT_NE(loadError("wt4.lua", std::string(kMinimal) + "fan { at = {0, 0, 1}, toward = {1, 0, 0}, speed = 1, turbulence_lateral = -1 }\n")
                 .find("turbulence_lateral"),
             std::string::npos);

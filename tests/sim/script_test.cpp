@@ -54,7 +54,7 @@ expect {
   within(20, state "Yaw"),
 }
 )");
-  EXPECT_EQ(r.verdict, "pass") << r.end_reason;
+  EXPECT_EQ(r.verdict, Verdict::Pass) << r.end_reason;
   EXPECT_EQ(r.metrics.mission_states,
             (std::vector<std::string>{"Takeoff", "GoTo", "Yaw", "Yaw", "LookAround", "LookAround", "Land", "Landed"}));
   for (const auto& e : r.expectations) EXPECT_TRUE(e.passed) << e.name << ": " << e.actual;
@@ -71,7 +71,7 @@ expect {
   battery_left():below(10),
 }
 )");
-  EXPECT_EQ(r.verdict, "fail");
+  EXPECT_EQ(r.verdict, Verdict::Fail);
   EXPECT_FALSE(named(r, "within(1, state \"Hold\")").passed);
   EXPECT_FALSE(named(r, "never(state \"Hold\")").passed);
   EXPECT_FALSE(named(r, "always(stays low)").passed);
@@ -92,7 +92,7 @@ expect {
   check("fan events ran", function() return fan_was_on == true end),
 }
 )");
-  EXPECT_EQ(r.verdict, "pass") << r.end_reason;
+  EXPECT_EQ(r.verdict, Verdict::Pass) << r.end_reason;
   // The worker walks from x = 12 toward the drone once started: the separation shrinks.
   ASSERT_TRUE(r.metrics.min_separation_to_people_m.has_value());
   EXPECT_LT(*r.metrics.min_separation_to_people_m, 9.0);
@@ -101,7 +101,7 @@ expect {
 TEST(Script, ErrorsInMissionFunctionsEndTheRunNamingTheLine) {
   const RunResult r = runText("err.lua", "mission { takeoff(1), function() local x = nil; return x.y end, land() }\n");
   EXPECT_TRUE(r.input_error);
-  EXPECT_EQ(r.verdict, "error");
+  EXPECT_EQ(r.verdict, Verdict::Error);
   EXPECT_NE(r.end_reason.find("err.lua:7: attempt to index a nil value"), std::string::npos) << r.end_reason;
   EXPECT_GT(r.sim_time_s, 1.0);  // what ran before is kept
   EXPECT_FALSE(r.trajectory.empty());
@@ -163,8 +163,8 @@ expect { check("the function ran once in this run", function() return counter ==
   EXPECT_NE(a.parameters, c.parameters);
   const RunResult ra = runScenario(a, RunOptions{}), rb = runScenario(b, RunOptions{});
   const RunResult ra2 = runScenario(a, RunOptions{});  // the same definition again: a fresh script
-  EXPECT_EQ(ra.verdict, "pass") << ra.end_reason;
-  EXPECT_EQ(ra2.verdict, "pass") << ra2.end_reason;
+  EXPECT_EQ(ra.verdict, Verdict::Pass) << ra.end_reason;
+  EXPECT_EQ(ra2.verdict, Verdict::Pass) << ra2.end_reason;
   EXPECT_EQ(ra.state_hash, rb.state_hash);
   EXPECT_EQ(ra.state_hash, ra2.state_hash);
   EXPECT_NE(ra.state_hash, runScenario(c, RunOptions{}).state_hash);

@@ -26,7 +26,7 @@ const ExpectationResult& find(const RunResult& r, const std::string& name) {
 
 TEST(Simulation, HoverInStillAirOnTheTrueStateDriftsLessThan5cm) {
   const RunResult r = runScenario(shipped("hover.lua"), RunOptions{});
-  EXPECT_EQ(r.verdict, "pass") << r.end_reason;
+  EXPECT_EQ(r.verdict, Verdict::Pass) << r.end_reason;
   ASSERT_TRUE(r.metrics.max_drift_m.has_value());
   EXPECT_LT(r.metrics.max_drift_m->head<2>().norm(), 0.05);
   EXPECT_LT(r.metrics.max_drift_m->z(), 0.05);
@@ -39,7 +39,7 @@ TEST(Simulation, HoverInStillAirOnTheTrueStateDriftsLessThan5cm) {
 
 TEST(Simulation, WallCrashFailsWithACollision) {
   const RunResult r = runScenario(shipped("wall_crash.lua"), RunOptions{});
-  EXPECT_EQ(r.verdict, "fail");
+  EXPECT_EQ(r.verdict, Verdict::Fail);
   EXPECT_GE(r.metrics.collisions, 1);
   EXPECT_FALSE(find(r, "no_collision()").passed);
   EXPECT_NE(r.end_reason.find("wall"), std::string::npos) << r.end_reason;
@@ -106,7 +106,7 @@ mission { takeoff(1.0), hold(12), land() }
 expect { no_collision() }
 )"));
   const RunResult r = runScenario(d, RunOptions{});
-  EXPECT_EQ(r.verdict, "fail");
+  EXPECT_EQ(r.verdict, Verdict::Fail);
   EXPECT_GE(r.metrics.collisions, 1);
   bool person = false;
   for (const auto& c : r.contacts) person = person || (c.kind == ContactKind::Person && c.isCollision());
@@ -119,7 +119,7 @@ TEST(Simulation, NumericalBlowUpEndsTheRunAsAnError) {
   ScenarioDef d = shipped("hover.lua");
   d.world.max_speed_mps = 0.2;  // the climb alone exceeds it
   const RunResult r = runScenario(d, RunOptions{});
-  EXPECT_EQ(r.verdict, "error");
+  EXPECT_EQ(r.verdict, Verdict::Error);
   EXPECT_NE(r.end_reason.find("blow-up"), std::string::npos) << r.end_reason;
   EXPECT_FALSE(r.trajectory.empty());  // what was computed is kept
 }
@@ -137,7 +137,7 @@ expect { eventually(altitude():above(0.9)), always(altitude():below(0.5)), alway
   EXPECT_FALSE(find(r, "always(altitude() < 0.5)").passed);
   EXPECT_TRUE(find(r, "always(speed() < 5)").passed);
   EXPECT_FALSE(find(r, "eventually(altitude() > 3)").passed);
-  EXPECT_EQ(r.verdict, "fail");
+  EXPECT_EQ(r.verdict, Verdict::Fail);
 }
 
 TEST(Simulation, VioErrorGrowsWithDistanceFlown) {
@@ -193,7 +193,7 @@ TEST(Simulation, FlyingOnTheEstimatorHoldsTheHoverAndTracksTheTruth) {
   // (the hover wind test's, bench/calibrate_hover) would move the hover by design.
   d.world.drone.vehicle.vio_wander_m = 0.0;
   const RunResult r = runScenario(d, RunOptions{});
-  EXPECT_EQ(r.verdict, "pass") << r.end_reason;
+  EXPECT_EQ(r.verdict, Verdict::Pass) << r.end_reason;
   EXPECT_LT(r.sensors.estimate_error_max_m, 0.1);
   EXPECT_LT(r.metrics.max_drift_m->head<2>().norm(), 0.05);
 }
@@ -208,7 +208,7 @@ mission { takeoff(1.0), go_to { 0, 0, 1, yaw = 0 }, hold(6), go_to { 0, 0, 1, ya
 expect { no_collision() }
 )"));
   const RunResult r = runScenario(d, RunOptions{});
-  EXPECT_EQ(r.verdict, "pass") << r.end_reason;
+  EXPECT_EQ(r.verdict, Verdict::Pass) << r.end_reason;
   EXPECT_GT(r.sensors.vio_lost, 200);  // more than a second without tracking
   EXPECT_LT(r.sensors.estimate_error_max_m, 0.5);
 }

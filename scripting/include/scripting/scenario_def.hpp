@@ -79,10 +79,6 @@ struct PlotDef {
   std::string view = "top";
 };
 
-// The metrics `adit matrix` tabulates per combination (matrix { table = {...} }), as paths
-// into report.json's metrics ("max_drift_m.x").
-const std::vector<std::string>& tableableMetrics();
-
 struct ScenarioDef {
   std::string name;
   std::string file;
@@ -100,7 +96,7 @@ struct ScenarioDef {
   std::vector<std::pair<std::string, std::string>> parameters;  // every param() and --set of this run
   std::map<std::string, std::vector<std::string>> matrix;       // axes, for `adit matrix`
   std::vector<std::map<std::string, std::string>> matrix_exclude;  // combinations left out
-  std::vector<std::string> matrix_table;  // metrics `adit matrix` prints a table of
+  std::vector<std::string> matrix_table;  // metrics `adit matrix` tabulates (paths: sim/report.hpp)
   MocapDef mocap;
   PlotDef plot;
   // file:line where each world item was declared ("drone", "person[2]", "matrix", ...), so

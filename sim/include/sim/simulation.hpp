@@ -13,6 +13,7 @@
 #include "autonomy/flight_controller.hpp"
 #include "autonomy/inspection_planner.hpp"
 #include "sim/monitors.hpp"
+#include "sim/verdict.hpp"
 #include "scripting/scenario_def.hpp"
 
 namespace adit {
@@ -59,7 +60,7 @@ struct PlannerReport {
 };
 
 struct RunResult {
-  std::string verdict;     // "pass" | "fail" | "error"
+  Verdict verdict = Verdict::Error;
   std::string end_reason;
   bool input_error = false;  // the scenario's own code failed mid-run (exit 2): end_reason says where
   double sim_time_s = 0.0;
