@@ -1,4 +1,5 @@
 #include "autonomy/estimator.hpp"
+#include "autonomy/geometry.hpp"
 
 #include <Eigen/LU>
 #include <cmath>
@@ -27,10 +28,6 @@ Eigen::Vector3d logq(const Eigen::Quaterniond& q) {
   return aa.angle() * aa.axis();
 }
 
-double yawOf(const Eigen::Quaterniond& q) {
-  const Eigen::Vector3d x = q * Eigen::Vector3d::UnitX();
-  return std::atan2(x.y(), x.x());
-}
 
 }  // namespace
 

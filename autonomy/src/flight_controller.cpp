@@ -1,4 +1,5 @@
 #include "autonomy/flight_controller.hpp"
+#include "autonomy/geometry.hpp"
 
 #include <Eigen/LU>
 #include <algorithm>
@@ -8,7 +9,6 @@ namespace adit::autonomy {
 namespace {
 
 constexpr double kGravity = 9.80665;
-constexpr double kPi = 3.14159265358979323846;
 
 double lowPassAlpha(double dt, double cutoff_hz) {
   const double rc = 1.0 / (2.0 * kPi * cutoff_hz);
@@ -124,7 +124,7 @@ void FlightController::positionLoop(const StateEstimate& x, const Setpoint& sp, 
     f_W.z() = f_min;
     sat_z = true;
   }
-  const double max_h = f_W.z() * std::tan(def_.max_tilt_deg * kPi / 180.0);
+  const double max_h = f_W.z() * std::tan(radians(def_.max_tilt_deg));
   const double h = f_W.head<2>().norm();
   if (h > max_h) {
     f_W.head<2>() *= max_h / h;
@@ -160,8 +160,8 @@ void FlightController::attitudeLoop(const StateEstimate& x) {
   const Eigen::Quaterniond qe = q.inverse() * qd;
   const Eigen::Vector3d eq = 2.0 * (qe.w() >= 0 ? 1.0 : -1.0) * qe.vec();
   Eigen::Vector3d rate = eq.cwiseProduct(Eigen::Vector3d(def_.att_p_roll, def_.att_p_pitch, def_.att_p_yaw));
-  const double rp_max = def_.max_rate_rp_deg_s * kPi / 180.0;
-  const double y_max = def_.max_rate_yaw_deg_s * kPi / 180.0;
+  const double rp_max = radians(def_.max_rate_rp_deg_s);
+  const double y_max = radians(def_.max_rate_yaw_deg_s);
   rate.x() = std::clamp(rate.x(), -rp_max, rp_max);
   rate.y() = std::clamp(rate.y(), -rp_max, rp_max);
   rate.z() = std::clamp(rate.z(), -y_max, y_max);

@@ -1,4 +1,5 @@
 #include "autonomy/inspection_planner.hpp"
+#include "autonomy/geometry.hpp"
 
 #include <octomap/OcTree.h>
 
@@ -26,10 +27,6 @@ const char* plannerStateName(PlannerState s) {
 }
 
 namespace {
-double yawOf(const Eigen::Quaterniond& q) {
-  const Eigen::Vector3d x = q * Eigen::Vector3d::UnitX();
-  return std::atan2(x.y(), x.x());
-}
 Eigen::Vector3d horizontal(double yaw) { return {std::cos(yaw), std::sin(yaw), 0.0}; }
 Eigen::Vector3d leftOf(double yaw) { return {-std::sin(yaw), std::cos(yaw), 0.0}; }
 constexpr double kDeg = M_PI / 180.0;
@@ -616,10 +613,7 @@ void InspectionPlanner::step(const StateEstimate& x, int map_version) {
 void InspectionPlanner::observeDepth(const DepthImage& d, const StateEstimate& x) {
   if (!want_depth_ || !start_map_) return;
   want_depth_ = false;
-  Eigen::Isometry3d T_W_B = Eigen::Isometry3d::Identity();
-  T_W_B.translate(x.p_WB);
-  T_W_B.rotate(x.q_WB);
-  const Eigen::Isometry3d T_W_C = T_W_B * d.T_B_C;
+  const Eigen::Isometry3d T_W_C = T_WB(x) * d.T_B_C;
   std::vector<Eigen::Vector3d> pts;
   for (int v = 4; v < d.height; v += 8)
     for (int u = 4; u < d.width; u += 8) {

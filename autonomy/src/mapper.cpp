@@ -1,4 +1,5 @@
 #include "autonomy/mapper.hpp"
+#include "autonomy/geometry.hpp"
 
 #include <octomap/OcTree.h>
 
@@ -80,10 +81,7 @@ Mapper::~Mapper() = default;
 bool Mapper::insert(const DepthImage& d, const StateEstimate& x, const std::vector<Eigen::Vector3d>& people,
                     double person_radius_m) {
   if (!takesFrame(d.seq)) return false;
-  Eigen::Isometry3d T_W_B = Eigen::Isometry3d::Identity();
-  T_W_B.translate(x.p_WB);
-  T_W_B.rotate(x.q_WB);
-  const Eigen::Isometry3d T_W_C = T_W_B * d.T_B_C;
+  const Eigen::Isometry3d T_W_C = T_WB(x) * d.T_B_C;
   const Eigen::Vector3d o = T_W_C.translation();
   const octomap::point3d origin(static_cast<float>(o.x()), static_cast<float>(o.y()), static_cast<float>(o.z()));
   cells_->beginFrame();

@@ -1,4 +1,5 @@
 #include "autonomy/path_follower.hpp"
+#include "autonomy/geometry.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -122,7 +123,7 @@ Setpoint PathFollower::update(double t_s, const StateEstimate& x) {
         // Face the leg first (only legs that move sideways; climbs keep the heading).
         if (dir.head<2>().norm() > 0.2) yaw_goal_ = std::atan2(dir.y(), dir.x());
         const double e = std::abs(wrapAngle(yaw_goal_ - yaw_));
-        if (e < 15.0 * M_PI / 180.0) facing_ = true;  // small corrections are made on the move
+        if (e < radians(15.0)) facing_ = true;  // small corrections are made on the move
         if (!slew() && !facing_) break;
         facing_ = true;
       }

@@ -1,4 +1,5 @@
 #include "autonomy/people_tracker.hpp"
+#include "autonomy/geometry.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -29,10 +30,7 @@ void PeopleTracker::update(const DetectionSample& s, const StateEstimate& now) {
     if (d < nearest) nearest = d, at = &p;
   }
   const StateEstimate& x = *at;
-  Eigen::Isometry3d T_W_B = Eigen::Isometry3d::Identity();
-  T_W_B.translate(x.p_WB);
-  T_W_B.rotate(x.q_WB);
-  const Eigen::Isometry3d T_W_C = T_W_B * s.T_B_C;
+  const Eigen::Isometry3d T_W_C = T_WB(x) * s.T_B_C;
   std::vector<bool> used(tracks_.size(), false);
   for (const Detection& d : s.detections) {
     const Eigen::Vector3d p = detectionPoint(d, T_W_C, def_.body_depth_m);

@@ -1,4 +1,5 @@
 #include "engine/renderer.hpp"
+#include "autonomy/geometry.hpp"
 
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/osmesa.h>
@@ -16,8 +17,8 @@
 
 namespace adit {
 
-double CameraModel::fx() const { return 0.5 * width / std::tan(0.5 * hfov_deg * M_PI / 180.0); }
-double CameraModel::fy() const { return 0.5 * height / std::tan(0.5 * vfov_deg * M_PI / 180.0); }
+double CameraModel::fx() const { return 0.5 * width / std::tan(radians(0.5 * hfov_deg)); }
+double CameraModel::fy() const { return 0.5 * height / std::tan(radians(0.5 * vfov_deg)); }
 
 namespace {
 struct GpuMesh {
@@ -239,8 +240,8 @@ void Renderer::render(const Eigen::Isometry3d& T_W_C, const CameraModel& cam, Pa
   const double n = cam.near_m, f = cam.far_m;
   glMatrixMode(GL_PROJECTION);
   glLoadIdentity();
-  const double tx = n * std::tan(0.5 * cam.hfov_deg * M_PI / 180.0);
-  const double ty = n * std::tan(0.5 * cam.vfov_deg * M_PI / 180.0);
+  const double tx = n * std::tan(radians(0.5 * cam.hfov_deg));
+  const double ty = n * std::tan(radians(0.5 * cam.vfov_deg));
   glFrustum(-tx, tx, -ty, ty, n, f);
 
   glMatrixMode(GL_MODELVIEW);
@@ -258,7 +259,7 @@ void Renderer::render(const Eigen::Isometry3d& T_W_C, const CameraModel& cam, Pa
   // Cull meshes outside the frustum and draw the rest front to back, so the depth test
   // rejects hidden fragments early (llvmpipe's cost is mostly fill).
   const Eigen::Isometry3d T_C_W = T_W_C.inverse();
-  const double sx = std::tan(0.5 * cam.hfov_deg * M_PI / 180.0), sy = std::tan(0.5 * cam.vfov_deg * M_PI / 180.0);
+  const double sx = std::tan(radians(0.5 * cam.hfov_deg)), sy = std::tan(radians(0.5 * cam.vfov_deg));
   const double nx = 1.0 / std::sqrt(1 + sx * sx), ny = 1.0 / std::sqrt(1 + sy * sy);
   auto& order = impl_->order;
   order.clear();

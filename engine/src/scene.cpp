@@ -1,4 +1,5 @@
 #include "engine/scene.hpp"
+#include "autonomy/geometry.hpp"
 
 #include "engine/mesh.hpp"
 
@@ -50,7 +51,7 @@ Scene::Scene(const WorldDef& def) {
     }
     const std::uint8_t mat = materialId(p.material);
     const int h = renderer_.addMesh(m, materials()[mat].rgb, {SemanticClass::Prop, mat, 0});
-    renderer_.setPose(h, poseYaw(p.p_W, p.yaw_deg * M_PI / 180.0));
+    renderer_.setPose(h, poseYaw(p.p_W, radians(p.yaw_deg)));
   }
   const TriangleMesh fan = meshOr(def.appearance.fan_mesh, boxMesh(Eigen::Vector3d(0.5, 0.7, 0.7), Eigen::Vector3d(-0.25, 0, 0)));
   for (const FanDef& f : def.fans) {

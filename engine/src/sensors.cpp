@@ -1,4 +1,5 @@
 #include "engine/sensors.hpp"
+#include "autonomy/geometry.hpp"
 
 #include <algorithm>
 #include <array>
@@ -70,10 +71,6 @@ class FastNormals {
 
 Eigen::Vector3d gaussian3(Rng& r) { return Eigen::Vector3d(r.normal(), r.normal(), r.normal()); }
 
-double yawOf(const Eigen::Quaterniond& q) {
-  const Eigen::Vector3d x = q * Eigen::Vector3d::UnitX();
-  return std::atan2(x.y(), x.x());
-}
 
 }  // namespace
 
@@ -84,7 +81,7 @@ Eigen::Isometry3d forwardCamera(const Eigen::Vector3d& p_BC, double pitch_deg) {
   R0.col(2) = Eigen::Vector3d::UnitX();   // optical axis = body forward
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.translate(p_BC);
-  T.rotate(Eigen::AngleAxisd(pitch_deg * M_PI / 180.0, Eigen::Vector3d::UnitY()) * R0);
+  T.rotate(Eigen::AngleAxisd(radians(pitch_deg), Eigen::Vector3d::UnitY()) * R0);
   return T;
 }
 
@@ -192,7 +189,7 @@ void SensorSuite::sampleDepth(const World& w, std::uint64_t t_us) {
   const int W = depth_render_.width, H = depth_render_.height;
   const CameraModel& cam = d.camera;
   const double fx = cam.fx(), fy = cam.fy(), cx = cam.cx(), cy = cam.cy();
-  const double cos_specular = std::cos(d.reflective_specular_deg * M_PI / 180.0);
+  const double cos_specular = std::cos(radians(d.reflective_specular_deg));
   // Back-projection of pixel (u, v) at its rendered depth, in the camera frame.
   auto point = [&](int u, int v) {
     const double zz = depth_render_.depth_m[static_cast<std::size_t>(v) * W + u];
@@ -291,8 +288,8 @@ void SensorSuite::sampleDetections(const World& w, std::uint64_t t_us) {
   }
   for (int i = 0; i < k; ++i) {
     autonomy::Detection det;
-    det.azimuth_rad = det_rng_.uniform(-0.5, 0.5) * cam.hfov_deg * M_PI / 180.0;
-    det.elevation_rad = det_rng_.uniform(-0.5, 0.5) * cam.vfov_deg * M_PI / 180.0;
+    det.azimuth_rad = radians(det_rng_.uniform(-0.5, 0.5) * cam.hfov_deg);
+    det.elevation_rad = radians(det_rng_.uniform(-0.5, 0.5) * cam.vfov_deg);
     det.range_m = det_rng_.uniform(1.0, d.max_range_m);
     det.height_m = det_rng_.uniform(0.5, 2.0);
     det.confidence = det_rng_.uniform(0.3, 0.6);

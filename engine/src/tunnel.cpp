@@ -1,4 +1,5 @@
 #include "engine/tunnel.hpp"
+#include "autonomy/geometry.hpp"
 
 #include <algorithm>
 #include <array>
@@ -12,7 +13,6 @@
 namespace adit {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 Surface classify(const Eigen::Vector3d& inward_normal) {
   if (inward_normal.z() > 0.7) return Surface::Floor;
@@ -126,7 +126,7 @@ void validateGalleries(const TunnelDef& t) {
   double a = 0.0;
   for (const SegmentDef& s : t.segments) {
     seg_start.push_back(a);
-    a += s.kind == SegmentKind::Bend ? s.radius_m * std::abs(s.angle_deg) * kPi / 180.0 : s.length_m;
+    a += s.kind == SegmentKind::Bend ? radians(s.radius_m * std::abs(s.angle_deg)) : s.length_m;
   }
   for (std::size_t i = 0; i < t.galleries.size(); ++i) {
     const GalleryDef& g = t.galleries[i];
@@ -169,7 +169,7 @@ TunnelMesh buildTunnel(const TunnelDef& t) {
   TunnelMesh out;
   if (!t.mesh_file.empty()) {
     TriangleMesh m = loadMeshFile(t.mesh_file, t.mesh_scale);
-    const double c = std::cos(t.yaw_deg * kPi / 180.0), s = std::sin(t.yaw_deg * kPi / 180.0);
+    const double c = std::cos(radians(t.yaw_deg)), s = std::sin(radians(t.yaw_deg));
     for (Eigen::Vector3d& v : m.vertices)
       v = t.entrance_W + Eigen::Vector3d(c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z());
     m.surface.assign(m.triangles.size(), Surface::Wall);
@@ -179,23 +179,23 @@ TunnelMesh buildTunnel(const TunnelDef& t) {
     return out;
   }
   // Centreline stations.
-  Station st{t.entrance_W, t.yaw_deg * kPi / 180.0};
+  Station st{t.entrance_W, radians(t.yaw_deg)};
   out.centreline.push_back(st);
   std::vector<double> arc{0.0};
   std::vector<int> seg_of;  // segment index of each interval between stations
   for (const SegmentDef& s : t.segments) {
-    const double len = s.kind == SegmentKind::Bend ? s.radius_m * std::abs(s.angle_deg) * kPi / 180.0 : s.length_m;
+    const double len = s.kind == SegmentKind::Bend ? radians(s.radius_m * std::abs(s.angle_deg)) : s.length_m;
     const int n = std::max(1, static_cast<int>(std::ceil(len / t.station_spacing_m)));
     const double ds = len / n;
     for (int i = 0; i < n; ++i) {
       if (s.kind == SegmentKind::Bend) {
-        const double dth = (s.angle_deg * kPi / 180.0) / n;
+        const double dth = radians(s.angle_deg) / n;
         const double chord = 2.0 * s.radius_m * std::sin(std::abs(dth) / 2.0);
         st.c_W += chord * Eigen::Vector3d(std::cos(st.heading_rad + dth / 2), std::sin(st.heading_rad + dth / 2), 0);
         st.heading_rad += dth;
       } else {
         st.c_W += ds * Eigen::Vector3d(std::cos(st.heading_rad), std::sin(st.heading_rad), 0);
-        if (s.kind == SegmentKind::Slope) st.c_W.z() += ds * std::tan(s.angle_deg * kPi / 180.0);
+        if (s.kind == SegmentKind::Slope) st.c_W.z() += ds * std::tan(radians(s.angle_deg));
       }
       out.centreline.push_back(st);
       arc.push_back(arc.back() + ds);
@@ -333,7 +333,7 @@ TunnelMesh buildTunnel(const TunnelDef& t) {
     gt.dead_end = g.dead_end;
     gt.material = g.material.empty() ? (t.wall_material.empty() ? t.material : t.wall_material) : g.material;
     gt.entrance_W = s.c_W + g.side * half_w * lat;
-    gt.yaw_deg = (s.heading_rad + g.side * kPi / 2) * 180.0 / kPi;
+    gt.yaw_deg = degrees(s.heading_rad + g.side * kPi / 2);
     gt.station_spacing_m = t.station_spacing_m;
     gt.chunk_length_m = t.chunk_length_m;
     TunnelMesh gm = buildTunnel(gt);

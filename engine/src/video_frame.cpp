@@ -1,4 +1,5 @@
 #include "engine/video_frame.hpp"
+#include "autonomy/geometry.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -25,7 +26,7 @@ VideoComposer::VideoComposer(int width, int height, const SensorsDef& sensors) {
   chase_.width = main_w_;
   chase_.height = height;
   chase_.hfov_deg = 75.0;
-  chase_.vfov_deg = 2.0 * std::atan(std::tan(37.5 * M_PI / 180.0) * height / main_w_) * 180.0 / M_PI;
+  chase_.vfov_deg = degrees(2.0 * std::atan(std::tan(radians(37.5)) * height / main_w_));
   rgb_ = sensors.rgb.camera;
   rgb_.width = side_w_;
   rgb_.height = side_h_;

@@ -1,4 +1,5 @@
 #include "engine/world.hpp"
+#include "autonomy/geometry.hpp"
 
 #include <btBulletDynamicsCommon.h>
 
@@ -15,7 +16,6 @@
 namespace adit {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 enum class BodyKind { Drone, Tunnel, Ground, Prop, Person, Forklift };
 
 btVector3 bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
@@ -144,7 +144,7 @@ struct World::Impl {
     }
     for (const PropDef& p : def.props) {
       btCollisionShape* shape = nullptr;
-      btTransform pose = poseYaw(p.p_W, p.yaw_deg * kPi / 180.0);
+      btTransform pose = poseYaw(p.p_W, radians(p.yaw_deg));
       switch (p.shape) {
         case PropShape::Box:
           shape = makeShape<btBoxShape>(bt(p.size_m / 2));
@@ -188,7 +188,7 @@ struct World::Impl {
 
   ActorPose forkliftPose(std::size_t i, double t) const {
     const ForkliftDef& f = def.forklifts[i];
-    if (f.path.points.empty()) return ActorPose{f.p_W, f.yaw_deg * kPi / 180.0, Eigen::Vector3d::Zero()};
+    if (f.path.points.empty()) return ActorPose{f.p_W, radians(f.yaw_deg), Eigen::Vector3d::Zero()};
     return onClock(f.path, forklift_clocks[i], t);
   }
   ActorPose personPose(std::size_t i, double t) const { return onClock(def.persons[i].path, person_clocks[i], t); }
@@ -239,7 +239,7 @@ struct World::Impl {
       compound->addChildShape(local, skid);
     }
     const Eigen::Vector3d p0 = def.drone.start_W + Eigen::Vector3d(0, 0, v.gear_height_m + 0.001);
-    drone_body = addBody(compound, poseYaw(p0, def.drone.start_yaw_deg * kPi / 180.0), v.mass_kg,
+    drone_body = addBody(compound, poseYaw(p0, radians(def.drone.start_yaw_deg)), v.mass_kg,
                          {"drone", BodyKind::Drone}, btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
     drone_body->setMassProps(v.mass_kg, bt(v.inertia_kgm2));
     drone_body->updateInertiaTensor();

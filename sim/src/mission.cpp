@@ -1,4 +1,5 @@
 #include "sim/mission.hpp"
+#include "autonomy/geometry.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +10,6 @@ namespace {
 
 constexpr double kAccel_mps2 = 1.0;  // profile acceleration for takeoff, go_to and land
 constexpr double kSpoolUp_s = 0.5;   // motors spin up on the ground before the climb
-constexpr double kPi = 3.14159265358979323846;
 
 struct Along {
   double s, v;
@@ -35,10 +35,6 @@ Along trapezoid(double len, double v_max, double t) {
 }
 
 
-double yawOf(const Eigen::Quaterniond& q) {
-  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
-}
-double wrap(double a) { return std::remainder(a, 2.0 * kPi); }
 
 // The look-around of DESIGN.md section 1: 90 deg clockwise, 180 anticlockwise, 90 clockwise.
 // Yaw offset from the start heading after t seconds at rate w, and the total duration.
@@ -150,7 +146,7 @@ void MissionExecutor::start(const MissionStepDef& s, double t_s, const autonomy:
   climbed_at_ = -1.0;
   p0_ = s.kind == StepKind::Takeoff && !sp_.armed ? x.p_WB : sp_.p_WB;
   if (s.kind == StepKind::Takeoff) landed_ = false;
-  if (!std::isnan(s.yaw_deg) && s.kind != StepKind::Yaw) sp_.yaw_rad = s.yaw_deg * kPi / 180.0;
+  if (!std::isnan(s.yaw_deg) && s.kind != StepKind::Yaw) sp_.yaw_rad = radians(s.yaw_deg);
   yaw0_ = sp_.yaw_rad;
   states_.push_back(stepName(s.kind));
   if (s.kind == StepKind::Autonomy) {
@@ -236,19 +232,19 @@ bool MissionExecutor::fly(double t_s, const autonomy::StateEstimate& x) {
       finished = dt >= s.settle_s + s.duration_s;
       break;
     case StepKind::Yaw: {
-      const double w = s.yaw_rate_dps * kPi / 180.0;
-      const double target = s.yaw_deg * kPi / 180.0;
-      const double delta = wrap(target - yaw0_);
+      const double w = radians(s.yaw_rate_dps);
+      const double target = radians(s.yaw_deg);
+      const double delta = wrapPi(target - yaw0_);
       const double turned = std::min(std::abs(delta), w * dt);
-      sp_.yaw_rad = wrap(yaw0_ + std::copysign(turned, delta));
-      finished = turned >= std::abs(delta) && std::abs(wrap(yawOf(x.q_WB) - target)) < 5.0 * kPi / 180.0;
+      sp_.yaw_rad = wrapPi(yaw0_ + std::copysign(turned, delta));
+      finished = turned >= std::abs(delta) && std::abs(wrapPi(yawOf(x.q_WB) - target)) < radians(5.0);
       break;
     }
     case StepKind::LookAround: {
       double total = 0.0;
-      const double off = lookAroundOffset(dt, s.yaw_rate_dps * kPi / 180.0, &total);
-      sp_.yaw_rad = wrap(yaw0_ + off);
-      finished = dt >= total && std::abs(wrap(yawOf(x.q_WB) - yaw0_)) < 5.0 * kPi / 180.0;
+      const double off = lookAroundOffset(dt, radians(s.yaw_rate_dps), &total);
+      sp_.yaw_rad = wrapPi(yaw0_ + off);
+      finished = dt >= total && std::abs(wrapPi(yawOf(x.q_WB) - yaw0_)) < radians(5.0);
       break;
     }
     case StepKind::Land: {

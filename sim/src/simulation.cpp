@@ -1,4 +1,5 @@
 #include "sim/simulation.hpp"
+#include "autonomy/geometry.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -75,7 +76,7 @@ double mappedFraction(const PropDef& p, const autonomy::Mapper& map) {
   int thin = 0;
   p.size_m.minCoeff(&thin);
   const int a = (thin + 1) % 3, b = (thin + 2) % 3;
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(p.yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(radians(p.yaw_deg), Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const Eigen::Vector3d centre = p.p_W + Eigen::Vector3d(0, 0, 0.5 * p.size_m.z());
   const double res = map.resolution();
   int total = 0, hit = 0;
@@ -225,7 +226,7 @@ Simulation::Impl::Impl(const ScenarioDef& d, const RunOptions& o)
       // Motion capture: its own noise stream, so asking for it changes nothing else in the run.
       mocap_rng(o.seed ^ 0x4d4f434150ull),
       body_half(0.5 * d.planner.collision_box_m) {
-  const double start_yaw = def.world.drone.start_yaw_deg * M_PI / 180.0;
+  const double start_yaw = radians(def.world.drone.start_yaw_deg);
   mission = def.script ? std::make_unique<MissionExecutor>(
                              *def.script, [this] { return scriptView(); }, [this](const WorldEvent& e) { apply(e); },
                              def.world.drone.start_W, start_yaw)
@@ -258,8 +259,7 @@ ScriptView Simulation::Impl::scriptView() const {
   v.t_s = world->time_s();
   v.p_W = d.p_WB;
   v.v_W = d.v_WB;
-  const Eigen::Quaterniond& q = d.q_WB;
-  v.yaw_deg = std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z())) * 180.0 / M_PI;
+  v.yaw_deg = degrees(yawOf(d.q_WB));
   v.battery_left_pct = 100.0 * d.battery.soc;
   v.separation_m = world->personCount() > 0 ? world->separationToPeople() : std::numeric_limits<double>::infinity();
   v.collisions = world->collisionCount();
