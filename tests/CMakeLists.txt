@@ -16,6 +16,7 @@ adit_test(autonomy_tests
   SOURCES autonomy/flight_controller_test.cpp autonomy/estimator_test.cpp autonomy/mapper_test.cpp
           autonomy/map_checker_test.cpp autonomy/rrt_planner_test.cpp autonomy/people_tracker_test.cpp
           autonomy/path_follower_test.cpp autonomy/inspection_planner_test.cpp
+          autonomy/geometry_test.cpp
   LIBS adit_autonomy octomap)
 
 adit_test(engine_tests

@@ -122,7 +122,7 @@ void Estimator::fuseVio(const VioSample& s) {
 
 void Estimator::fuseCompass(const CompassSample& c) {
   double r = c.heading_rad - yawOf(q_);
-  r = std::atan2(std::sin(r), std::cos(r));
+  r = std::atan2(std::sin(r), std::cos(r));  // not wrapPi(): see docs/architecture.md, "Geometry"
   Eigen::Matrix<double, 1, 15> H = Eigen::Matrix<double, 1, 15>::Zero();
   // yaw changes by (R dtheta)_z for a body-frame attitude error dtheta
   H.block<1, 3>(0, TH) = q_.toRotationMatrix().row(2);

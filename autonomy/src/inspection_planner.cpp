@@ -29,7 +29,6 @@ const char* plannerStateName(PlannerState s) {
 namespace {
 Eigen::Vector3d horizontal(double yaw) { return {std::cos(yaw), std::sin(yaw), 0.0}; }
 Eigen::Vector3d leftOf(double yaw) { return {-std::sin(yaw), std::cos(yaw), 0.0}; }
-constexpr double kDeg = M_PI / 180.0;
 }  // namespace
 
 InspectionPlanner::InspectionPlanner(const PlannerDef& def, std::shared_ptr<const octomap::OcTree> map,
@@ -84,7 +83,7 @@ void InspectionPlanner::enter(PlannerState s, const StateEstimate& x) {
 
 void InspectionPlanner::lookAround(const StateEstimate& x) {
   // 90 deg clockwise, 180 deg anticlockwise, 90 deg clockwise: back to the heading it had.
-  follower_.turn(follower_.target(), follower_.yaw(), {-M_PI / 2, M_PI, -M_PI / 2});
+  follower_.turn(follower_.target(), follower_.yaw(), {-kPi / 2, kPi, -kPi / 2});
 }
 
 bool InspectionPlanner::planForward(const StateEstimate& x, double search_deg) {
@@ -109,7 +108,7 @@ bool InspectionPlanner::planForward(const StateEstimate& x, double search_deg) {
     for (int k = 0; k * 5.0 <= deg + 1e-9; ++k)
       for (int sign : {1, -1}) {
         if (k == 0 && sign < 0) continue;
-        const double dpsi = sign * k * 5.0 * kDeg;
+        const double dpsi = radians(sign * k * 5.0);
         const double psi = heading_ + dpsi;
         const Eigen::Vector3d dir = horizontal(psi);
         if (!checker_->segmentFree(from, from + dir * reach)) continue;
@@ -119,7 +118,7 @@ bool InspectionPlanner::planForward(const StateEstimate& x, double search_deg) {
         if ((end - home_W_).head<2>().norm() < (from - home_W_).head<2>().norm() + 0.25 * def_.new_path_m) continue;
         const double l = checker_->rayClearance(end, leftOf(psi), 3.0);
         const double r = checker_->rayClearance(end, -leftOf(psi), 3.0);
-        const double score = std::min({l, r, def_.side_safe_m}) - 0.01 * std::abs(dpsi / kDeg);
+        const double score = std::min({l, r, def_.side_safe_m}) - 0.01 * std::abs(degrees(dpsi));
         if (score <= best_score) continue;
         // Drift toward the middle when a wall is closer than the side safe distance.
         if (std::min(l, r) < def_.side_safe_m) {
@@ -302,7 +301,7 @@ bool InspectionPlanner::planFace(const StateEstimate& x) {
   stats_.face_width_m = lmax - lmin;
   stats_.face_bottom_m = zmin;
   stats_.face_top_m = zmax;
-  const double vfp = 2 * d * std::tan(0.5 * def_.camera_vfov_deg * kDeg);
+  const double vfp = 2 * d * std::tan(radians(0.5 * def_.camera_vfov_deg));
   const double spacing = std::max(0.2, (1.0 - def_.row_overlap) * vfp);
   const double z_lo = std::max(start_W_.z() + def_.min_height_m, zmin + 0.5 * vfp);
   const double z_hi = std::max(z_lo, std::min(zmax - def_.ceiling_margin_m, zmax - 0.5 * vfp));
@@ -340,7 +339,7 @@ bool InspectionPlanner::rrtTo(const Eigen::Vector3d& from_W, const Eigen::Vector
     bool found = false;
     for (double r = 0.1; r <= 0.6 + 1e-9 && !found; r += 0.1)
       for (int k = 0; k < 16 && !found; ++k) {
-        const double a = k * M_PI / 8;
+        const double a = k * kPi / 8;
         const Eigen::Vector3d q = from_W + Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0);
         if (checker_->poseFree(q)) from = q, found = true;
       }
@@ -588,7 +587,7 @@ void InspectionPlanner::step(const StateEstimate& x, int map_version) {
       // (a depth frame matched to it), fly the correction, hover, done.
       if (phase_ == 0) {
         if (leg_reaches_home_ && start_map_) {
-          follower_.turn(follower_.target(), follower_.yaw(), {wrapAngle(start_heading_ - follower_.yaw())});
+          follower_.turn(follower_.target(), follower_.yaw(), {wrapPi(start_heading_ - follower_.yaw())});
           phase_ = 1;
         } else {
           follower_.hover(follower_.target(), follower_.yaw(), def_.stop_hover_s);

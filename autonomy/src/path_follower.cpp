@@ -6,12 +6,6 @@
 
 namespace adit::autonomy {
 
-double wrapAngle(double a) {
-  a = std::fmod(a + M_PI, 2 * M_PI);
-  if (a <= 0) a += 2 * M_PI;
-  return a - M_PI;
-}
-
 PathFollower::PathFollower(double speed_mps, double yaw_rate_radps) : speed_(speed_mps), yaw_rate_(yaw_rate_radps) {
   sp_.armed = true;
 }
@@ -86,7 +80,7 @@ Setpoint PathFollower::update(double t_s, const StateEstimate& x) {
   sp_.v_ff_WB.setZero();
   // Yaw moves toward its goal at the yaw rate.
   auto slew = [&] {
-    const double e = wrapAngle(yaw_goal_ - yaw_);
+    const double e = wrapPi(yaw_goal_ - yaw_);
     const double step = yaw_rate_ * dt;
     if (std::abs(e) <= step) {
       yaw_ = yaw_goal_;
@@ -122,7 +116,7 @@ Setpoint PathFollower::update(double t_s, const StateEstimate& x) {
       if (!facing_) {
         // Face the leg first (only legs that move sideways; climbs keep the heading).
         if (dir.head<2>().norm() > 0.2) yaw_goal_ = std::atan2(dir.y(), dir.x());
-        const double e = std::abs(wrapAngle(yaw_goal_ - yaw_));
+        const double e = std::abs(wrapPi(yaw_goal_ - yaw_));
         if (e < radians(15.0)) facing_ = true;  // small corrections are made on the move
         if (!slew() && !facing_) break;
         facing_ = true;

@@ -165,7 +165,7 @@ const autonomy::SensorFrame& SensorSuite::sample(const World& w) {
   if (imu_sched_.due(t_us)) sampleImu(w, t_us);
   if (compass_sched_.due(t_us)) {
     double h = yawOf(w.drone().q_WB) + def_.compass.heading_noise_rad * compass_rng_.normal();
-    h = std::atan2(std::sin(h), std::cos(h));
+    h = std::atan2(std::sin(h), std::cos(h));  // not wrapPi(): see docs/architecture.md, "Geometry"
     frame_.compass = autonomy::CompassSample{t_us, h};
   }
   if (battery_sched_.due(t_us)) {

@@ -82,8 +82,3 @@ TEST(PathFollower, PauseHoldsAndResumeFliesOnFromWhereTheVehicleIs) {
   EXPECT_LT((k.x.p_WB - Eigen::Vector3d(4, 0, 1)).norm(), 1e-9);
 }
 
-TEST(PathFollower, WrapAngleStaysInMinusPiToPi) {
-  EXPECT_NEAR(wrapAngle(3 * M_PI / 2), -M_PI / 2, 1e-12);
-  EXPECT_NEAR(wrapAngle(-3 * M_PI / 2), M_PI / 2, 1e-12);
-  EXPECT_NEAR(wrapAngle(M_PI), M_PI, 1e-12);
-}

@@ -54,6 +54,5 @@ class PathFollower {
 };
 
 // Wraps an angle to (-pi, pi].
-double wrapAngle(double a);
 
 }  // namespace adit::autonomy
