@@ -55,7 +55,7 @@ double depthMs(const adit::ScenarioDef& def, int width, int height, int frames) 
   s.depth.camera.height = height;
   adit::World world(def.world, 1);
   adit::Scene scene(def.world);
-  adit::SensorSuite sensors(s, &scene, adit::Rng(1));
+  adit::SensorSuite sensors(s, &scene, 1);
   std::vector<double> t;
   while (static_cast<int>(t.size()) < frames) {
     world.step();
@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
   adit::World world(def.world, 1);
   adit::Scene scene(def.world);
   adit::SensorsDef sd;
-  adit::SensorSuite sensors(sd, &scene, adit::Rng(1));
+  adit::SensorSuite sensors(sd, &scene, 1);
   for (int i = 0; i < 100; ++i) world.step(), sensors.sample(world);
   scene.update(world);
   const Eigen::Isometry3d T_W_C = world.drone().T_WB() * adit::forwardCamera(sd.rgb.p_BC, 0.0);

@@ -16,7 +16,7 @@ adit_test(autonomy_tests
   SOURCES autonomy/flight_controller_test.cpp autonomy/estimator_test.cpp autonomy/mapper_test.cpp
           autonomy/map_checker_test.cpp autonomy/rrt_planner_test.cpp autonomy/people_tracker_test.cpp
           autonomy/path_follower_test.cpp autonomy/inspection_planner_test.cpp
-          autonomy/geometry_test.cpp
+          autonomy/geometry_test.cpp autonomy/seed_tree_test.cpp
   LIBS adit_autonomy octomap)
 
 adit_test(engine_tests
@@ -85,6 +85,7 @@ endif()
 # Every shipped scenario at seed 1 ends with the exit code and in the state the table pins
 # (the tutorial's files in scenarios/examples/ must pass), and the table lists them all.
 file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/pinned/state_hashes.txt pinned_rows REGEX "^[^#]")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pinned/state_hashes.txt)
 foreach(row IN LISTS pinned_rows)
   separate_arguments(fields UNIX_COMMAND "${row}")
   list(GET fields 0 file)

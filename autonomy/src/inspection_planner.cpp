@@ -1,5 +1,6 @@
 #include "autonomy/inspection_planner.hpp"
 #include "autonomy/geometry.hpp"
+#include "autonomy/seed_tree.hpp"
 
 #include <octomap/OcTree.h>
 
@@ -32,7 +33,7 @@ Eigen::Vector3d leftOf(double yaw) { return {-std::sin(yaw), std::cos(yaw), 0.0}
 }  // namespace
 
 InspectionPlanner::InspectionPlanner(const PlannerDef& def, std::shared_ptr<const octomap::OcTree> map,
-                                     std::uint32_t seed)
+                                     std::uint64_t seed)
     : def_(def),
       map_(std::move(map)),
       checker_(std::make_unique<MapChecker>(def, map_)),
@@ -350,7 +351,7 @@ bool InspectionPlanner::rrtTo(const Eigen::Vector3d& from_W, const Eigen::Vector
   lo.z() = start_W_.z() + 0.4;
   hi.z() = std::max(from.z(), goal.z()) + 1.0;
   ++stats_.rrt_calls;
-  const RrtResult r = planRrt(*checker_, def_, from, goal, lo, hi, seed_ + 7919u * static_cast<std::uint32_t>(stats_.rrt_calls));
+  const RrtResult r = planRrt(*checker_, def_, from, goal, lo, hi, childSeed(seed_, static_cast<std::uint64_t>(stats_.rrt_calls)));
   stats_.rrt_solve_s.push_back(r.solve_s);
   if (!r.solved) {
     ++stats_.rrt_failures;

@@ -1,4 +1,5 @@
 #include "autonomy/rrt_planner.hpp"
+#include "autonomy/seed_tree.hpp"
 
 #include <chrono>
 #include <ompl/base/MotionValidator.h>
@@ -22,21 +23,22 @@ Eigen::Vector3d toEigen(const ob::State* s) {
   return {v->values[0], v->values[1], v->values[2]};
 }
 
-// OMPL's classes seed themselves from a process-wide generator; these take our seed.
+// OMPL's classes seed themselves from a process-wide generator; these take our seed (its
+// low 32 bits, all OMPL's generator uses: it is a well-mixed child of the run's seed).
 class SeededSampler : public ob::RealVectorStateSampler {
  public:
-  SeededSampler(const ob::StateSpace* space, std::uint32_t seed) : RealVectorStateSampler(space) {
-    rng_.setLocalSeed(seed);
+  SeededSampler(const ob::StateSpace* space, std::uint64_t seed) : RealVectorStateSampler(space) {
+    rng_.setLocalSeed(static_cast<std::uint32_t>(seed));
   }
 };
 class SeededRrt : public og::RRT {
  public:
-  SeededRrt(const ob::SpaceInformationPtr& si, std::uint32_t seed) : RRT(si) { rng_.setLocalSeed(seed); }
+  SeededRrt(const ob::SpaceInformationPtr& si, std::uint64_t seed) : RRT(si) { rng_.setLocalSeed(static_cast<std::uint32_t>(seed)); }
 };
 class SeededSimplifier : public og::PathSimplifier {
  public:
-  SeededSimplifier(const ob::SpaceInformationPtr& si, std::uint32_t seed) : PathSimplifier(si) {
-    rng_.setLocalSeed(seed);
+  SeededSimplifier(const ob::SpaceInformationPtr& si, std::uint64_t seed) : PathSimplifier(si) {
+    rng_.setLocalSeed(static_cast<std::uint32_t>(seed));
   }
 };
 
@@ -76,7 +78,7 @@ double pathLength(const std::vector<Eigen::Vector3d>& path) {
 
 RrtResult planRrt(const MapChecker& checker, const PlannerDef& def, const Eigen::Vector3d& start,
                   const Eigen::Vector3d& goal, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
-                  std::uint32_t seed) {
+                  std::uint64_t seed) {
   const auto t0 = std::chrono::steady_clock::now();
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   RrtResult r;
@@ -88,7 +90,7 @@ RrtResult planRrt(const MapChecker& checker, const PlannerDef& def, const Eigen:
   }
   space->setBounds(bounds);
   space->setStateSamplerAllocator(
-      [seed](const ob::StateSpace* s) { return std::make_shared<SeededSampler>(s, seed * 2654435761u + 1u); });
+      [seed](const ob::StateSpace* s) { return std::make_shared<SeededSampler>(s, childSeed(seed, 1)); });
   auto si = std::make_shared<ob::SpaceInformation>(space);
   si->setStateValidityChecker([&checker](const ob::State* s) { return checker.poseFree(toEigen(s)); });
   si->setMotionValidator(std::make_shared<BoxMotionValidator>(si, checker));
@@ -98,7 +100,7 @@ RrtResult planRrt(const MapChecker& checker, const PlannerDef& def, const Eigen:
   for (int i = 0; i < 3; ++i) s[i] = start[i], g[i] = goal[i];
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   pdef->setStartAndGoalStates(s, g, 0.05);
-  auto rrt = std::make_shared<SeededRrt>(si, seed);
+  auto rrt = std::make_shared<SeededRrt>(si, childSeed(seed, 2));
   rrt->setRange(def.rrt_range_m);
   rrt->setGoalBias(def.rrt_goal_bias);
   rrt->setProblemDefinition(pdef);
@@ -112,7 +114,7 @@ RrtResult planRrt(const MapChecker& checker, const PlannerDef& def, const Eigen:
   if (status == ob::PlannerStatus::EXACT_SOLUTION) {
     auto& path = *pdef->getSolutionPath()->as<og::PathGeometric>();
     for (std::size_t i = 0; i < path.getStateCount(); ++i) r.raw.push_back(toEigen(path.getState(i)));
-    SeededSimplifier simplifier(si, seed ^ 0x5eedu);
+    SeededSimplifier simplifier(si, childSeed(seed, 3));
     simplifier.reduceVertices(path, static_cast<unsigned>(def.reduce_vertices_steps));  // method 1
     simplifier.shortcutPath(path);                                                     // method 2
     for (std::size_t i = 0; i < path.getStateCount(); ++i) r.cleaned.push_back(toEigen(path.getState(i)));

@@ -18,6 +18,7 @@
 #include "cli/plot.hpp"
 #include "cli/stats.hpp"
 #include "cli/workers.hpp"
+#include "autonomy/seed_tree.hpp"
 #include "engine/state_hash.hpp"
 #include "sim/report.hpp"
 #include "engine/errors.hpp"
@@ -229,11 +230,9 @@ bool numeric(const json& v) { return v.is_number(); }
 }  // namespace
 
 std::uint64_t sweepRunSeed(std::uint64_t base, int index) {
-  std::uint64_t z = base * 0x9e3779b97f4a7c15ull + static_cast<std::uint64_t>(index) + 0x632be59bd9b4e019ull;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  z ^= z >> 31;
-  return z % 1'000'000'000'000ull;  // short enough to type in a replay command
+  // The base seed's children (the sweeps documented so far keep their seeds), cut short
+  // enough to type in a replay command.
+  return childSeed(base, static_cast<std::uint64_t>(index)) % 1'000'000'000'000ull;
 }
 
 json sweepSummary(const json& meta, const std::vector<json>& lines, const std::string& sprt_decision) {

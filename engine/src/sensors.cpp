@@ -91,16 +91,17 @@ bool RateSchedule::due(std::uint64_t t_us) {
   return true;
 }
 
-SensorSuite::SensorSuite(const SensorsDef& def, Scene* scene, Rng rng)
+SensorSuite::SensorSuite(const SensorsDef& def, Scene* scene, std::uint64_t run_seed)
     : def_(def),
       scene_(scene),
-      depth_rng_(rng.split()),
-      det_rng_(rng.split()),
-      vio_rng_(rng.split()),
-      imu_rng_(rng.split()),
-      compass_rng_(rng.split()),
-      battery_rng_(rng.split()),
-      wander_rng_(rng.split()),
+      depth_seed_(streamSeed(run_seed, Stream::Depth)),
+      depth_rng_(Rng::stream(depth_seed_, 0)),
+      det_rng_(Rng::stream(run_seed, Stream::Detector)),
+      vio_rng_(Rng::stream(run_seed, Stream::Vio)),
+      imu_rng_(Rng::stream(run_seed, Stream::Imu)),
+      compass_rng_(Rng::stream(run_seed, Stream::Compass)),
+      battery_rng_(Rng::stream(run_seed, Stream::Battery)),
+      wander_rng_(Rng::stream(run_seed, Stream::VioWander)),
       depth_sched_(def.depth.enabled ? def.depth.rate_hz : 0),
       rgb_sched_(def.rgb.enabled ? def.rgb.rate_hz : 0),
       det_sched_(def.detector.enabled ? def.detector.rate_hz : 0),
@@ -119,7 +120,6 @@ SensorSuite::SensorSuite(const SensorsDef& def, Scene* scene, Rng rng)
   depth_.max_range_m = def.depth.max_range_m;
   depth_.T_B_C = forwardCamera(def.depth.p_BC, def.depth.pitch_deg);
   depth_.depth_m.assign(static_cast<std::size_t>(c.width) * c.height, std::numeric_limits<float>::quiet_NaN());
-  depth_seed_ = depth_rng_.next();
   drift_dir_ = gaussian3(vio_rng_) / std::sqrt(3.0);
   if (def.vio.wander_m > 0) wander_ = Eigen::Vector2d(wander_rng_.normal(), wander_rng_.normal());
   const auto delay = static_cast<std::size_t>(std::llround(def.vio.latency_s * def.vio.rate_hz));

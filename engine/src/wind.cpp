@@ -26,9 +26,12 @@ Eigen::Vector3d fanMeanVelocity(const FanDef& f, const Eigen::Vector3d& p_W) {
   return u * d;
 }
 
-WindField::WindField(std::vector<FanDef> fans, Rng rng)
-    : fans_(std::move(fans)), gust_(fans_.size(), Eigen::Vector3d::Zero()), on_(fans_.size(), false), rng_(rng) {
-  for (auto& g : gust_) g = Eigen::Vector3d(rng_.normal(), rng_.normal(), rng_.normal());
+WindField::WindField(std::vector<FanDef> fans, std::uint64_t wind_seed)
+    : fans_(std::move(fans)), gust_(fans_.size(), Eigen::Vector3d::Zero()), on_(fans_.size(), false) {
+  for (std::size_t i = 0; i < fans_.size(); ++i) {  // each fan its own stream: adding one shifts no other
+    rng_.push_back(Rng::stream(wind_seed, i));
+    gust_[i] = Eigen::Vector3d(rng_[i].normal(), rng_[i].normal(), rng_[i].normal());
+  }
 }
 
 void WindField::step(double t_s, double dt) {
@@ -37,7 +40,7 @@ void WindField::step(double t_s, double dt) {
     // Exact discretisation of a unit-variance Ornstein-Uhlenbeck process.
     const double a = std::exp(-dt / fans_[i].turbulence_time_s);
     const double b = std::sqrt(1.0 - a * a);
-    for (int k = 0; k < 3; ++k) gust_[i][k] = a * gust_[i][k] + b * rng_.normal();
+    for (int k = 0; k < 3; ++k) gust_[i][k] = a * gust_[i][k] + b * rng_[i].normal();
   }
 }
 

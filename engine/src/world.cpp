@@ -88,7 +88,7 @@ struct World::Impl {
   bool crashed = false;
   std::string failure;
 
-  Impl(const WorldDef& d, std::uint64_t seed) : def(d), wind(d.fans, Rng(seed).split()) {}
+  Impl(const WorldDef& d, std::uint64_t seed) : def(d), wind(d.fans, streamSeed(seed, Stream::Wind)) {}
 
   btRigidBody* addBody(btCollisionShape* shape, const btTransform& pose, double mass, BodyInfo info,
                        int group, int mask) {

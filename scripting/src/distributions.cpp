@@ -38,7 +38,7 @@ bool sampleIfDistribution(lua_State* L, int index, const std::string& name, doub
   lua_pop(L, 1);
   std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a of the key path
   for (unsigned char c : name) h = (h ^ c) * 0x100000001b3ull;
-  Rng r(s->seed ^ h);
+  Rng r = Rng::stream(s->seed, h);
   if (kind == "uniform") {
     v = r.uniform(field(L, index, "a"), field(L, index, "b"));
   } else if (kind == "integer") {

@@ -7,6 +7,7 @@
 #include <limits>
 #include <set>
 
+#include "autonomy/seed_tree.hpp"
 #include "engine/materials.hpp"
 #include "engine/mesh.hpp"
 #include "scripting/distributions.hpp"
@@ -1172,7 +1173,7 @@ Draw loadOnce(const std::string& path, const Overrides& overrides, std::uint64_t
   // math.random draws from a fixed seed so a scenario file always builds the same world;
   // distributions draw from the run's seed (and the draw), apart from the world's streams.
   luaL_dostring(L, "math.randomseed(0)");
-  st->sampler = Sampler{seed ^ 0x5343454e4152494full ^ (static_cast<std::uint64_t>(draw) * 0x9e3779b97f4a7c15ull),
+  st->sampler = Sampler{childSeed(streamSeed(seed, Stream::Sampler), static_cast<std::uint64_t>(draw)),
                         &ld.def.parameters};
   installSampler(L, &st->sampler);
   ld.keys.values = &ld.overrides;

@@ -214,8 +214,7 @@ Simulation::Impl::Impl(const ScenarioDef& d, const RunOptions& o)
       scene(!o.video_path.empty() || sd.depth.enabled || sd.rgb.enabled || sd.detector.enabled
                 ? std::make_unique<Scene>(d.world)
                 : nullptr),
-      // The sensors draw from their own stream, apart from the world's.
-      sensors_owner(std::make_unique<SensorSuite>(sd, scene.get(), Rng(o.seed ^ 0x53454e534f5253ull))),
+      sensors_owner(std::make_unique<SensorSuite>(sd, scene.get(), o.seed)),
       sensors(*sensors_owner),
       video(!o.video_path.empty()),
       next_progress(wall0 + std::chrono::duration<double>(o.progress_every_s)),
@@ -224,7 +223,7 @@ Simulation::Impl::Impl(const ScenarioDef& d, const RunOptions& o)
       coverage(d.world),
       mocap_sched(d.mocap.rate_hz),
       // Motion capture: its own noise stream, so asking for it changes nothing else in the run.
-      mocap_rng(o.seed ^ 0x4d4f434150ull),
+      mocap_rng(Rng::stream(o.seed, Stream::Mocap)),
       body_half(0.5 * d.planner.collision_box_m) {
   const double start_yaw = radians(def.world.drone.start_yaw_deg);
   mission = def.script ? std::make_unique<MissionExecutor>(
@@ -294,7 +293,7 @@ void Simulation::Impl::checkStep(const MissionStepDef& s, const Eigen::Vector3d&
 // autonomy step.
 void Simulation::Impl::attachPlanner() {
   planner = std::make_unique<autonomy::InspectionPlanner>(def.planner, mapper->sharedTree(),
-                                                          static_cast<std::uint32_t>(opt.seed * 2654435761u + 17u));
+                                                          streamSeed(opt.seed, Stream::Planner));
   AutonomyLink link;
   link.begin = [this](double t_s, const autonomy::StateEstimate& xs, const Eigen::Vector3d& start) {
     autonomy_t0 = t_s;

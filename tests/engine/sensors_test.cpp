@@ -26,7 +26,7 @@ WorldDef wallAhead(double distance, const std::string& material) {
 
 struct Rig {
   explicit Rig(const WorldDef& d, const SensorsDef& s = {}, std::uint64_t seed = 1)
-      : def(d), world(def, seed), scene(def), sensors(s, &scene, Rng(seed)) {}
+      : def(d), world(def, seed), scene(def), sensors(s, &scene, seed) {}
   // Steps until a depth frame arrives.
   const autonomy::DepthImage& nextDepth() {
     while (true) {

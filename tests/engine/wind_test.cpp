@@ -51,7 +51,7 @@ TEST(Wind, NoWindBehindTheFan) { EXPECT_EQ(fanMeanVelocity(fan(), Eigen::Vector3
 
 TEST(Wind, TurbulenceHasTheConfiguredIntensityAndIsSeeded) {
   const FanDef f = fan();
-  WindField a({f}, Rng(7)), b({f}, Rng(7)), c({f}, Rng(8));
+  WindField a({f}, 7), b({f}, 7), c({f}, 8);
   const Eigen::Vector3d p(2, 0, 1);
   double sum = 0, sum2 = 0;
   const int n = 200000;
@@ -76,7 +76,7 @@ TEST(Wind, FansAddUpAndSwitchOnAtTheirTime) {
   FanDef f1 = fan(), f2 = fan();
   f1.turbulence_intensity = f2.turbulence_intensity = 0.0;
   f2.on_at_s = 5.0;
-  WindField w({f1, f2}, Rng(1));
+  WindField w({f1, f2}, 1);
   const Eigen::Vector3d p(2, 0, 1);
   w.step(1.0, 0.001);
   EXPECT_NEAR(w.airVelocity(p).x(), 3.0, 1e-12);

@@ -47,7 +47,8 @@ struct PlannerStats {
 
 class InspectionPlanner {
  public:
-  InspectionPlanner(const PlannerDef& def, std::shared_ptr<const octomap::OcTree> map, std::uint32_t seed);
+  // seed: the run's Stream::Planner seed; RRT call n plans with its child n.
+  InspectionPlanner(const PlannerDef& def, std::shared_ptr<const octomap::OcTree> map, std::uint64_t seed);
   ~InspectionPlanner();
   // Starts the mission from the current estimate: the start is below the vehicle.
   void begin(std::uint64_t t_us, const StateEstimate& x, const Eigen::Vector3d& start_W);
@@ -95,7 +96,7 @@ class InspectionPlanner {
   std::shared_ptr<const octomap::OcTree> map_;
   std::unique_ptr<MapChecker> checker_;
   PathFollower follower_;
-  std::uint32_t seed_;
+  std::uint64_t seed_;
   PlannerState state_ = PlannerState::Init;
   std::vector<PlannerState> entered_;
   bool finished_ = false;

@@ -24,7 +24,7 @@ struct RrtResult {
 // Plans from start to goal inside the box [lo, hi].
 RrtResult planRrt(const MapChecker& checker, const PlannerDef& def, const Eigen::Vector3d& start_W,
                   const Eigen::Vector3d& goal_W, const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W,
-                  std::uint32_t seed);
+                  std::uint64_t seed);
 
 double pathLength(const std::vector<Eigen::Vector3d>& path);
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "autonomy/seed_tree.hpp"
+
 namespace adit {
 
 class Rng {
@@ -37,14 +39,12 @@ class Rng {
     has_spare_ = true;
     return r * std::cos(6.283185307179586 * u2);
   }
-  // A child stream for a subsystem, independent of how much the parent is used later.
-  Rng split() { return Rng(next()); }
-  // Stream number `index` of a family keyed by `base`: the same stream however many of the
-  // others were used (the per-frame noise of a camera whose frames may be skipped).
-  static Rng stream(std::uint64_t base, std::uint64_t index) {
-    std::uint64_t x = base ^ (index * 0xD1B54A32D192ED03ull);
-    return Rng(splitmix(x));
-  }
+  // A named stream of the run (autonomy/seed_tree.hpp), the same however much any other
+  // stream is used.
+  static Rng stream(std::uint64_t run_seed, Stream s) { return Rng(streamSeed(run_seed, s)); }
+  // Member `index` of a family of streams (the per-frame noise of a camera whose frames may
+  // be skipped, one fan's turbulence): the same however many of the others were used.
+  static Rng stream(std::uint64_t family_seed, std::uint64_t index) { return Rng(childSeed(family_seed, index)); }
 
  private:
   static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }

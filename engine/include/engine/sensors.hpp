@@ -25,7 +25,8 @@ class RateSchedule {
 
 class SensorSuite {
  public:
-  SensorSuite(const SensorsDef& def, Scene* scene, Rng rng);
+  // Each sensor draws from its own stream of the run's seed (autonomy/seed_tree.hpp).
+  SensorSuite(const SensorsDef& def, Scene* scene, std::uint64_t run_seed);
   // Samples what is due after the world's latest step. scene may be null when no camera is on.
   const autonomy::SensorFrame& sample(const World& w);
   // Who reads the depth camera: asked with each due frame's number whether anyone will use

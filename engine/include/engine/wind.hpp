@@ -32,7 +32,8 @@ Eigen::Vector3d fanMeanVelocity(const FanDef& f, const Eigen::Vector3d& p_W);
 
 class WindField {
  public:
-  WindField(std::vector<FanDef> fans, Rng rng);
+  // wind_seed: the run's Stream::Wind seed; fan i draws from its child i.
+  WindField(std::vector<FanDef> fans, std::uint64_t wind_seed);
   void step(double t_s, double dt);  // advances the turbulence
   Eigen::Vector3d airVelocity(const Eigen::Vector3d& p_W) const;
   const std::vector<FanDef>& fans() const { return fans_; }
@@ -44,7 +45,7 @@ class WindField {
   std::vector<FanDef> fans_;
   std::vector<Eigen::Vector3d> gust_;  // unit-variance Ornstein-Uhlenbeck state per fan
   std::vector<bool> on_;
-  Rng rng_;
+  std::vector<Rng> rng_;
 };
 
 }  // namespace adit
