@@ -4,6 +4,7 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <cmath>
+#include <unordered_map>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -88,7 +89,20 @@ struct World::Impl {
   bool crashed = false;
   std::string failure;
 
-  Impl(const WorldDef& d, std::uint64_t seed) : def(d), wind(d.fans, streamSeed(seed, Stream::Wind)) {}
+  // Names resolve to indices once: events find their people, forklifts and fans here.
+  using NameIndex = std::unordered_map<std::string, std::vector<std::size_t>>;
+  NameIndex person_ids, forklift_ids, fan_ids;
+
+  Impl(const WorldDef& d, std::uint64_t seed) : def(d), wind(d.fans, streamSeed(seed, Stream::Wind)) {
+    for (std::size_t i = 0; i < def.persons.size(); ++i) person_ids[def.persons[i].name].push_back(i);
+    for (std::size_t i = 0; i < def.forklifts.size(); ++i) forklift_ids[def.forklifts[i].name].push_back(i);
+    for (std::size_t i = 0; i < def.fans.size(); ++i) fan_ids[def.fans[i].name].push_back(i);
+  }
+  static const std::vector<std::size_t>& ids(const NameIndex& index, const std::string& name) {
+    static const std::vector<std::size_t> none;
+    const auto it = index.find(name);
+    return it == index.end() ? none : it->second;
+  }
 
   btRigidBody* addBody(btCollisionShape* shape, const btTransform& pose, double mass, BodyInfo info,
                        int group, int mask) {
@@ -505,34 +519,28 @@ ActorPose World::personPose(std::size_t i) const { return impl_->personPose(i, t
 
 bool World::startActor(const std::string& name) {
   Impl& w = *impl_;
-  bool found = false;
-  for (std::size_t i = 0; i < w.def.persons.size(); ++i)
-    if (w.def.persons[i].name == name) w.person_clocks[i].start(time_s()), found = true;
-  for (std::size_t i = 0; i < w.def.forklifts.size(); ++i)
-    if (w.def.forklifts[i].name == name) w.forklift_clocks[i].start(time_s()), found = true;
-  return found;
+  const auto &people = Impl::ids(w.person_ids, name), &forklifts = Impl::ids(w.forklift_ids, name);
+  for (std::size_t i : people) w.person_clocks[i].start(time_s());
+  for (std::size_t i : forklifts) w.forklift_clocks[i].start(time_s());
+  return !people.empty() || !forklifts.empty();
 }
 
 bool World::stopActor(const std::string& name) {
   Impl& w = *impl_;
-  bool found = false;
-  for (std::size_t i = 0; i < w.def.persons.size(); ++i)
-    if (w.def.persons[i].name == name) w.person_clocks[i].stop(time_s()), found = true;
-  for (std::size_t i = 0; i < w.def.forklifts.size(); ++i)
-    if (w.def.forklifts[i].name == name) w.forklift_clocks[i].stop(time_s()), found = true;
-  return found;
+  const auto &people = Impl::ids(w.person_ids, name), &forklifts = Impl::ids(w.forklift_ids, name);
+  for (std::size_t i : people) w.person_clocks[i].stop(time_s());
+  for (std::size_t i : forklifts) w.forklift_clocks[i].stop(time_s());
+  return !people.empty() || !forklifts.empty();
 }
 
 bool World::setFan(const std::string& name, bool on, double speed_mps) {
   Impl& w = *impl_;
-  bool found = false;
-  for (std::size_t i = 0; i < w.wind.fans().size(); ++i) {
-    if (w.wind.fans()[i].name != name) continue;
-    found = true;
+  const auto& fans = Impl::ids(w.fan_ids, name);
+  for (std::size_t i : fans) {
     w.wind.switchFan(i, on, time_s());
     if (std::isfinite(speed_mps)) w.wind.setFanSpeed(i, speed_mps);
   }
-  return found;
+  return !fans.empty();
 }
 ActorPose World::forkliftPose(std::size_t i) const { return impl_->forkliftPose(i, time_s()); }
 

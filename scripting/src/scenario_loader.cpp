@@ -492,25 +492,21 @@ int lFan(lua_State* L, Loader& ld) {
   f.name = t.string("name", "fan" + std::to_string(ld.def.world.fans.size() + 1));
   f.p_W = t.vec3("at");
   f.dir_W = t.vec3("toward");
-  if (f.dir_W.norm() < 1e-9) throw InputError(t.keyPath("toward") + ": the direction must not be zero");
-  f.dir_W.normalize();
   f.speed_mps = t.number("speed");
-  if (f.speed_mps < 0) throw InputError(t.keyPath("speed") + ": must be >= 0");
   f.ref_distance_m = t.positive("ref_distance", f.ref_distance_m);
   f.outlet_radius_m = t.positive("radius", f.outlet_radius_m);
   f.spread_rate = t.positive("spread", f.spread_rate);
   f.turbulence_intensity = t.number("turbulence", f.turbulence_intensity);
-  if (f.turbulence_intensity < 0) throw InputError(t.keyPath("turbulence") + ": must be >= 0");
   f.turbulence_time_s = t.positive("turbulence_time", f.turbulence_time_s);
   f.turbulence_lateral = t.number("turbulence_lateral", f.turbulence_lateral);
-  if (!(f.turbulence_lateral >= 0 && f.turbulence_lateral <= 2))
-    throw InputError(t.keyPath("turbulence_lateral") + ": expected a ratio in [0, 2]");
   f.on_at_s = t.number("on_at", 0.0);
   if (!t.boolean("on", true)) {  // off until a scenario event switches it on
     if (t.has("on_at")) throw InputError(t.keyPath("on") + ": give either on = false or on_at, not both");
     f.on_at_s = std::numeric_limits<double>::infinity();
   }
   t.finish();
+  validateFan(f, path);  // the engine's checks, here with the fan's line
+  f.dir_W.normalize();
   ld.def.world.fans.push_back(f);
   return 0;
 }

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "engine/errors.hpp"
+
 using namespace adit;
 
 namespace {
@@ -82,4 +84,42 @@ TEST(Wind, FansAddUpAndSwitchOnAtTheirTime) {
   EXPECT_NEAR(w.airVelocity(p).x(), 3.0, 1e-12);
   w.step(5.0, 0.001);
   EXPECT_NEAR(w.airVelocity(p).x(), 6.0, 1e-12);
+}
+
+TEST(Wind, AFanThatCannotBlowIsRefusedFromCPlusPlusAsFromLua) {
+  FanDef f = fan();
+  f.speed_mps = -1;
+  try {
+    WindField w({fan(), f}, 1);
+    FAIL() << "a negative fan speed was accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "fan[2].speed: must be >= 0");
+  }
+  f = fan();
+  f.dir_W = Eigen::Vector3d::Zero();
+  EXPECT_THROW(WindField({f}, 1), InputError);
+  f = fan();
+  f.turbulence_time_s = 0;
+  EXPECT_THROW(WindField({f}, 1), InputError);
+  f = fan();
+  f.speed_mps = std::nan("");
+  EXPECT_THROW(WindField({f}, 1), InputError);
+}
+
+TEST(Wind, EventsChangeTheFansStateNeverItsDef) {
+  WindField w({fan()}, 1);
+  w.switchFan(0, false, 0.0);
+  w.setFanSpeed(0, 5.0);
+  EXPECT_EQ(w.fans()[0].speed_mps, 3.0);
+  EXPECT_EQ(w.fans()[0].on_at_s, 0.0);
+  EXPECT_EQ(w.state(0).speed_mps, 5.0);
+  EXPECT_TRUE(std::isinf(w.state(0).on_at_s));
+  w.step(1.0, 0.001);
+  EXPECT_EQ(w.airVelocity({2, 0, 1}), Eigen::Vector3d::Zero());  // off
+  w.switchFan(0, true, 1.0);
+  w.step(1.001, 0.001);
+  EXPECT_GT(w.airVelocity({2, 0, 1}).x(), 0.0);  // on again
+  // The jet blows at the state's speed: at the reference distance on the axis, 5 m/s.
+  EXPECT_NEAR(fanMeanVelocity(w.fans()[0], {2, 0, 1}, w.state(0).speed_mps).x(), 5.0, 1e-9);
+  EXPECT_THROW(w.setFanSpeed(0, -2.0), InputError);
 }
