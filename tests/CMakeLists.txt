@@ -31,9 +31,14 @@ adit_test(scripting_tests SOURCES scripting/table_reader_test.cpp scripting/scen
 adit_test(sim_tests SOURCES sim/mission_test.cpp sim/simulation_test.cpp sim/script_test.cpp sim/report_test.cpp e2e/scenarios_test.cpp
   LIBS adit_sim nlohmann_json::nlohmann_json PkgConfig::LIBAV)
 
+# adit with the tests' fault hooks (a run that aborts): built here, never installed.
+add_executable(adit_with_faults support/adit_with_faults.cpp)
+target_link_libraries(adit_with_faults PRIVATE adit_cli adit_warnings)
+
 adit_test(cli_tests SOURCES cli/stats_test.cpp e2e/cli_test.cpp
   LIBS adit_cli nlohmann_json::nlohmann_json PkgConfig::LIBAV)
-add_dependencies(cli_tests adit)
+add_dependencies(cli_tests adit adit_with_faults)
+target_compile_definitions(cli_tests PRIVATE ADIT_FAULTS_BINARY="$<TARGET_FILE:adit_with_faults>")
 
 # Layering: adit_autonomy must not link or include the engine, Bullet, Lua or OSMesa.
 # The engine sees only the interface headers of the autonomy, never its library.

@@ -126,8 +126,6 @@ void printExpectations(const RunResult& r) {
 
 int runCommand(const std::vector<std::string>& argv) {
   const Args a = parseArgs(argv, true);
-  // A testing hook for the sweep: a run with this seed dies as a crash would.
-  if (const char* s = std::getenv("ADIT_TEST_ABORT_SEED"); s != nullptr && std::to_string(a.seed) == s) std::abort();
   const ScenarioDef def = loadScenario(a.scenario, a.sets, a.seed);
   checkTableMetrics(def);
   const std::string out = a.out.empty() ? "runs/" + def.name + "-" + std::to_string(a.seed) : a.out;

@@ -287,7 +287,7 @@ TEST(Cli, SweepRecordsACrashAndResumesWithoutLosingOrRepeatingRuns) {
   const std::string dir = adit::test::tempDir("sweep_crash");
   // Run 2's process aborts (the test hook): recorded as a crash, the sweep goes on.
   const std::string crash_seed = std::to_string(adit::sweepRunSeed(5, 2));
-  const Result r = shell("ADIT_TEST_ABORT_SEED=" + crash_seed + " " + std::string(ADIT_BINARY) + " sweep " + kSweep +
+  const Result r = shell("ADIT_TEST_ABORT_SEED=" + crash_seed + " " + std::string(ADIT_FAULTS_BINARY) + " sweep " + kSweep +
                          " --runs 6 --seed 5 --no-plots --out " + dir);
   ASSERT_EQ(r.code, 0) << r.out;
   auto lines = jsonLines(dir + "/runs.jsonl");
@@ -342,4 +342,11 @@ TEST(Cli, SweepStoppedByCtrlCResumesWithNoLostOrRepeatedRun) {
   std::multiset<int> seen;
   for (const auto& l : jsonLines(dir + "/runs.jsonl")) seen.insert(l["index"].get<int>());
   EXPECT_EQ(seen, (std::multiset<int>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9}));
+}
+
+TEST(Cli, TheShippedBinaryHasNoFaultHooks) {
+  const std::string dir = adit::test::tempDir("no_fault_hooks");
+  const Result r = shell("ADIT_TEST_ABORT_SEED=1 " + std::string(ADIT_BINARY) + " run " + ADIT_SOURCE_DIR +
+                         "/scenarios/examples/01_hover.lua --seed 1 --quiet --out " + dir);
+  EXPECT_EQ(r.code, 0) << r.out;
 }
