@@ -2,6 +2,7 @@
 # plots, over the run harness in sim/. A library so the end-to-end tests can drive it.
 add_library(adit_cli STATIC
   src/commands.cpp
+  src/flags.cpp
   src/matrix.cpp
   src/sweep.cpp
   src/stats.cpp

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "cli/flags.hpp"
 #include "cli/matrix.hpp"
 #include "sim/mission.hpp"
 #include "cli/plot.hpp"
@@ -61,51 +62,23 @@ void parseSize(const std::string& s, int& w, int& h) {
     throw InputError("--video-size " + s + ": width and height must be even, 64..3840 x 64..2160");
 }
 
-std::uint64_t parseSeed(const std::string& s) {
-  if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 19)
-    throw InputError("--seed " + s + ": expected a non-negative integer");
-  return std::stoull(s);
-}
-
+// One scenario file and the flags of `run` (or `check`: only --seed and --set).
 Args parseArgs(const std::vector<std::string>& a, bool allow_run_flags) {
+  const Flags f = allow_run_flags ? Flags(a, {"--seed", "--set", "--out", "--video", "--video-size"}, {"--quiet", "--plot"})
+                                  : Flags(a, {"--seed", "--set"}, {});
+  if (f.positional().empty()) throw InputError("no scenario file given");
+  if (f.positional().size() > 1) throw InputError("unexpected argument '" + f.positional()[1] + "' (one scenario per run)");
   Args out;
-  static const std::vector<std::string> kRunFlags = {"--seed", "--set", "--out", "--quiet", "--video", "--video-size", "--plot"};
-  static const std::vector<std::string> kCheckFlags = {"--set", "--seed"};
-  const auto& flags = allow_run_flags ? kRunFlags : kCheckFlags;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const std::string& f = a[i];
-    auto value = [&]() -> const std::string& {
-      if (i + 1 >= a.size()) throw InputError(f + ": missing value");
-      return a[++i];
-    };
-    if (f.rfind("--", 0) == 0 && std::find(flags.begin(), flags.end(), f) == flags.end())
-      throw InputError("unknown option " + f + didYouMean(f, flags));
-    if (f == "--seed") {
-      out.seed = parseSeed(value());
-    } else if (f == "--set") {
-      const std::string& kv = value();
-      const auto eq = kv.find('=');
-      if (eq == std::string::npos || eq == 0) throw InputError("--set " + kv + ": expected key=value");
-      out.sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-    } else if (f == "--out") {
-      out.out = value();
-    } else if (f == "--quiet") {
-      out.quiet = true;
-    } else if (f == "--plot") {
-      out.plot = true;
-    } else if (f == "--video") {
-      out.video = value();
-      if (out.video.size() < 5 || out.video.substr(out.video.size() - 4) != ".mp4")
-        throw InputError("--video " + out.video + ": the file name must end in .mp4");
-    } else if (f == "--video-size") {
-      parseSize(value(), out.video_w, out.video_h);
-    } else if (out.scenario.empty()) {
-      out.scenario = f;
-    } else {
-      throw InputError("unexpected argument '" + f + "' (one scenario per run)");
-    }
-  }
-  if (out.scenario.empty()) throw InputError("no scenario file given");
+  out.scenario = f.positional().front();
+  out.seed = f.seed();
+  out.sets = f.sets();
+  out.out = f.text("--out");
+  out.quiet = f.has("--quiet");
+  out.plot = f.has("--plot");
+  out.video = f.text("--video");
+  if (f.has("--video") && (out.video.size() < 5 || out.video.substr(out.video.size() - 4) != ".mp4"))
+    throw InputError("--video " + out.video + ": the file name must end in .mp4");
+  if (f.has("--video-size")) parseSize(f.text("--video-size"), out.video_w, out.video_h);
   return out;
 }
 

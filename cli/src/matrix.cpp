@@ -10,6 +10,7 @@
 #include <sstream>
 #include <thread>
 
+#include "cli/flags.hpp"
 #include "cli/plot.hpp"
 #include "cli/workers.hpp"
 #include "engine/errors.hpp"
@@ -228,51 +229,15 @@ std::string combinationLabel(const Combination& c) {
 }
 
 int matrixCommand(const std::vector<std::string>& a) {
-  std::vector<std::string> files;
-  std::string out = "runs/matrix", junit;
-  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::string seed = "1";
-  double timeout_s = 3600.0;
-  Overrides sets;
-  bool plot = false;
-  static const std::vector<std::string> kFlags = {"--jobs", "--out", "--junit", "--seed", "--timeout", "--set", "--plot"};
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const std::string& f = a[i];
-    auto value = [&]() -> const std::string& {
-      if (i + 1 >= a.size()) throw InputError(f + ": missing value");
-      return a[++i];
-    };
-    if (f.rfind("--", 0) == 0 && std::find(kFlags.begin(), kFlags.end(), f) == kFlags.end())
-      throw InputError("unknown option " + f + didYouMean(f, kFlags));
-    if (f == "--jobs") {
-      const std::string& v = value();
-      if (v.empty() || v.find_first_not_of("0123456789") != std::string::npos || std::stoi(v) < 1 || v.size() > 4)
-        throw InputError("--jobs " + v + ": expected a whole number >= 1");
-      jobs = std::stoi(v);
-    } else if (f == "--out") {
-      out = value();
-    } else if (f == "--plot") {
-      plot = true;
-    } else if (f == "--junit") {
-      junit = value();
-    } else if (f == "--seed") {
-      seed = value();
-      if (seed.empty() || seed.find_first_not_of("0123456789") != std::string::npos || seed.size() > 19)
-        throw InputError("--seed " + seed + ": expected a non-negative integer");
-    } else if (f == "--timeout") {
-      const std::string& v = value();
-      char* end = nullptr;
-      timeout_s = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || !(timeout_s > 0)) throw InputError("--timeout " + v + ": expected seconds > 0");
-    } else if (f == "--set") {
-      const std::string& kv = value();
-      const auto eq = kv.find('=');
-      if (eq == std::string::npos || eq == 0) throw InputError("--set " + kv + ": expected key=value");
-      sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-    } else {
-      files.push_back(f);
-    }
-  }
+  const Flags flags(a, {"--jobs", "--out", "--junit", "--seed", "--timeout", "--set"}, {"--plot"});
+  const std::vector<std::string>& files = flags.positional();
+  const std::string out = flags.text("--out", "runs/matrix");
+  std::string junit = flags.text("--junit");
+  const int jobs = static_cast<int>(flags.count("--jobs", std::max(1u, std::thread::hardware_concurrency()), 1, 4096));
+  const std::string seed = std::to_string(flags.seed());
+  const double timeout_s = flags.seconds("--timeout", 3600.0);
+  const Overrides& sets = flags.sets();
+  const bool plot = flags.has("--plot");
   if (files.empty()) throw InputError("matrix: no scenario file given");
   if (junit.empty()) junit = out + "/junit.xml";
 

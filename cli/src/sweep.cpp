@@ -15,6 +15,7 @@
 #include <sstream>
 #include <thread>
 
+#include "cli/flags.hpp"
 #include "cli/plot.hpp"
 #include "cli/stats.hpp"
 #include "cli/workers.hpp"
@@ -51,85 +52,52 @@ struct Options {
   Overrides sets;
 };
 
-std::uint64_t parseUnsigned(const std::string& flag, const std::string& v, std::uint64_t max) {
-  if (v.empty() || v.size() > 19 || v.find_first_not_of("0123456789") != std::string::npos || std::stoull(v) > max)
-    throw InputError(flag + " " + v + ": expected a whole number up to " + std::to_string(max));
-  return std::stoull(v);
-}
-
 void parseShard(const std::string& v, int& i, int& n) {
   const auto slash = v.find('/');
   if (slash == std::string::npos) throw InputError("--shard " + v + ": expected I/N, e.g. 0/4");
-  i = static_cast<int>(parseUnsigned("--shard", v.substr(0, slash), 100000));
-  n = static_cast<int>(parseUnsigned("--shard", v.substr(slash + 1), 100000));
+  i = static_cast<int>(parseWhole("--shard", v.substr(0, slash), 100000));
+  n = static_cast<int>(parseWhole("--shard", v.substr(slash + 1), 100000));
   if (n < 1 || i >= n) throw InputError("--shard " + v + ": needs 0 <= I < N");
 }
 
+Sprt parseSprt(const std::string& v) {
+  const auto comma = v.find(',');
+  char *e1 = nullptr, *e2 = nullptr;
+  const std::string a0 = comma == std::string::npos ? v : v.substr(0, comma);
+  const std::string a1 = comma == std::string::npos ? "" : v.substr(comma + 1);
+  Sprt t;
+  t.p0 = std::strtod(a0.c_str(), &e1);
+  t.p1 = std::strtod(a1.c_str(), &e2);
+  if (comma == std::string::npos || *e1 != '\0' || *e2 != '\0' || !(t.p0 > 0) || !(t.p1 < 1) || !(t.p0 < t.p1))
+    throw InputError("--sprt " + v + ": expected p0,p1 with 0 < p0 < p1 < 1 (near-miss rates)");
+  return t;
+}
+
 Options parseOptions(const std::vector<std::string>& a) {
+  const Flags f(a, {"--runs", "--seed", "--jobs", "--out", "--timeout", "--shard", "--sprt", "--set"}, {"--no-plots"});
+  if (f.positional().size() > 1) throw InputError("unexpected argument '" + f.positional()[1] + "' (one scenario per sweep)");
   Options o;
-  bool shard_given = false;
-  static const std::vector<std::string> kFlags = {"--runs", "--seed", "--jobs", "--out", "--timeout",
-                                                  "--shard", "--sprt", "--set", "--no-plots"};
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const std::string& f = a[i];
-    auto value = [&]() -> const std::string& {
-      if (i + 1 >= a.size()) throw InputError(f + ": missing value");
-      return a[++i];
-    };
-    if (f.rfind("--", 0) == 0 && std::find(kFlags.begin(), kFlags.end(), f) == kFlags.end())
-      throw InputError("unknown option " + f + didYouMean(f, kFlags));
-    if (f == "--runs") {
-      o.runs = static_cast<int>(parseUnsigned(f, value(), 10'000'000));
-      if (o.runs < 1) throw InputError("--runs: at least 1");
-    } else if (f == "--seed") {
-      o.seed = parseUnsigned(f, value(), 999'999'999'999'999'999ull);
-    } else if (f == "--jobs") {
-      o.jobs = static_cast<int>(parseUnsigned(f, value(), 4096));
-      if (o.jobs < 1) throw InputError("--jobs 0: expected a whole number >= 1");
-    } else if (f == "--out") {
-      o.out = value();
-    } else if (f == "--timeout") {
-      const std::string& v = value();
-      char* end = nullptr;
-      o.timeout_s = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || !(o.timeout_s > 0)) throw InputError("--timeout " + v + ": expected seconds > 0");
-    } else if (f == "--shard") {
-      parseShard(value(), o.shard, o.shards);
-      shard_given = true;
-    } else if (f == "--sprt") {
-      const std::string& v = value();
-      const auto comma = v.find(',');
-      char *e1 = nullptr, *e2 = nullptr;
-      const std::string a0 = comma == std::string::npos ? v : v.substr(0, comma);
-      const std::string a1 = comma == std::string::npos ? "" : v.substr(comma + 1);
-      o.test.p0 = std::strtod(a0.c_str(), &e1);
-      o.test.p1 = std::strtod(a1.c_str(), &e2);
-      if (comma == std::string::npos || *e1 != '\0' || *e2 != '\0' || !(o.test.p0 > 0) || !(o.test.p1 < 1) ||
-          !(o.test.p0 < o.test.p1))
-        throw InputError("--sprt " + v + ": expected p0,p1 with 0 < p0 < p1 < 1 (near-miss rates)");
-      o.sprt = true;
-    } else if (f == "--set") {
-      const std::string& kv = value();
-      const auto eq = kv.find('=');
-      if (eq == std::string::npos || eq == 0) throw InputError("--set " + kv + ": expected key=value");
-      o.sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-    } else if (f == "--no-plots") {
-      o.plots = false;
-    } else if (o.scenario.empty()) {
-      o.scenario = f;
-    } else {
-      throw InputError("unexpected argument '" + f + "' (one scenario per sweep)");
-    }
-  }
+  if (!f.positional().empty()) o.scenario = f.positional().front();
+  o.runs = static_cast<int>(f.count("--runs", 100, 1, 10'000'000));
+  o.seed = f.seed();
+  o.jobs = static_cast<int>(f.count("--jobs", static_cast<std::uint64_t>(o.jobs), 1, 4096));
+  o.out = f.text("--out");
+  o.timeout_s = f.seconds("--timeout", o.timeout_s);
+  const bool shard_given = f.has("--shard");
+  if (shard_given) parseShard(f.text("--shard"), o.shard, o.shards);
+  o.sprt = f.has("--sprt");
+  if (o.sprt) o.test = parseSprt(f.text("--sprt"));
+  o.sets = f.sets();
+  o.plots = !f.has("--no-plots");
   if (o.scenario.empty()) throw InputError("sweep: no scenario file given");
   // A Slurm job array shards by itself.
   const char* task = std::getenv("SLURM_ARRAY_TASK_ID");
   const char* count = std::getenv("SLURM_ARRAY_TASK_COUNT");
   if (!shard_given && task != nullptr && count != nullptr && *task != '\0' && *count != '\0') {
     const char* min = std::getenv("SLURM_ARRAY_TASK_MIN");
-    const int base = min != nullptr && *min != '\0' ? static_cast<int>(parseUnsigned("SLURM_ARRAY_TASK_MIN", min, 100000)) : 0;
-    o.shards = static_cast<int>(parseUnsigned("SLURM_ARRAY_TASK_COUNT", count, 100000));
-    o.shard = static_cast<int>(parseUnsigned("SLURM_ARRAY_TASK_ID", task, 100000)) - base;
+    const int base = min != nullptr && *min != '\0' ? static_cast<int>(parseWhole("SLURM_ARRAY_TASK_MIN", min, 100000)) : 0;
+    o.shards = static_cast<int>(parseWhole("SLURM_ARRAY_TASK_COUNT", count, 100000));
+    o.shard = static_cast<int>(parseWhole("SLURM_ARRAY_TASK_ID", task, 100000)) - base;
     if (o.shards < 1 || o.shard < 0 || o.shard >= o.shards)
       throw InputError("SLURM_ARRAY_TASK_ID/COUNT: task " + std::string(task) + " of " + count + " is not a shard");
   }
@@ -550,21 +518,10 @@ int sweepCommand(const std::vector<std::string>& args) {
 }
 
 int mergeCommand(const std::vector<std::string>& a) {
-  std::vector<std::string> dirs;
-  std::string out;
-  bool plots = true;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (a[i] == "--out") {
-      if (i + 1 >= a.size()) throw InputError("--out: missing value");
-      out = a[++i];
-    } else if (a[i] == "--no-plots") {
-      plots = false;
-    } else if (a[i].rfind("--", 0) == 0) {
-      throw InputError("unknown option " + a[i] + didYouMean(a[i], {"--out", "--no-plots"}));
-    } else {
-      dirs.push_back(a[i]);
-    }
-  }
+  const Flags f(a, {"--out"}, {"--no-plots"});
+  const std::vector<std::string>& dirs = f.positional();
+  const std::string out = f.text("--out");
+  const bool plots = !f.has("--no-plots");
   if (dirs.empty() || out.empty()) throw InputError("merge: usage: adit merge SHARD_DIR... --out DIR");
   json meta;
   std::map<int, json> by_index;
