@@ -2,6 +2,14 @@ add_library(adit_scripting STATIC
   src/lua_state.cpp
   src/table_reader.cpp
   src/scenario_loader.cpp
+  src/load_helpers.cpp
+  src/wrap_scenario.cpp
+  src/wrap_world.cpp
+  src/wrap_onboard.cpp
+  src/wrap_mission.cpp
+  src/wrap_expect.cpp
+  src/wrap_matrix.cpp
+  src/wrap_modules.cpp
   src/distributions.cpp
   src/script.cpp
 )

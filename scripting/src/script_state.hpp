@@ -25,7 +25,4 @@ struct ScriptState {
   LuaPtr L;  // last, so the state closes before the rest goes
 };
 
-// "file:line: " of the innermost scenario-file frame (the prelude's own frames skipped).
-std::string userWhere(lua_State* L);
-
 }  // namespace adit

@@ -29,6 +29,12 @@ std::size_t editDistance(const std::string& a, const std::string& b) {
 }
 }  // namespace
 
+std::string joinNames(const std::vector<std::string>& names) {
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  return list;
+}
+
 std::string didYouMean(const std::string& word, const std::vector<std::string>& candidates) {
   std::string best;
   std::size_t best_d = std::max<std::size_t>(2, word.size() / 3) + 1;

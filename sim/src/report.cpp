@@ -318,10 +318,8 @@ void checkTableMetrics(const ScenarioDef& def) {
   for (std::size_t i = 0; i < def.matrix_table.size(); ++i) {
     const std::string& m = def.matrix_table[i];
     if (std::find(known.begin(), known.end(), m) != known.end()) continue;
-    std::string list;
-    for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
     throw InputError(withLocation(def, "matrix.table[" + std::to_string(i + 1) + "]: no metric '" + m + "'" +
-                                           didYouMean(m, known) + "; there are " + list));
+                                           didYouMean(m, known) + "; there are " + joinNames(known)));
   }
 }
 

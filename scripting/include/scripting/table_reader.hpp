@@ -12,6 +12,8 @@ struct lua_State;
 namespace adit {
 
 std::string didYouMean(const std::string& word, const std::vector<std::string>& candidates);
+// "a, b, c": a list of names for a message.
+std::string joinNames(const std::vector<std::string>& names);
 
 // --set key=value for any key a scenario sets, by its path (tunnel.profile.width,
 // person[2].speed, sensors.depth.noise): TableReader takes the override instead of the

@@ -1,0 +1,138 @@
+// The mission: the steps the prelude's constructors make (__adit_step) and mission { }.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "engine/errors.hpp"
+#include "loader.hpp"
+
+namespace adit::load {
+namespace {
+
+// A step as its constructor made it (takeoff(1), go_to{...}): checked here, at the line that
+// made it, and kept by index.
+MissionStepDef readStep(lua_State* L, int index, const std::string& kind, const std::string& key) {
+  TableReader s(L, index, key);
+  MissionStepDef m;
+  if (kind != "yaw") m.yaw_deg = s.number("yaw", m.yaw_deg);
+  if (kind == "takeoff") {
+    m.kind = StepKind::Takeoff;
+    m.height_m = s.positive("height", m.height_m);
+    m.speed_mps = s.positive("speed", 0.5);
+  } else if (kind == "go_to") {
+    m.kind = StepKind::GoTo;
+    m.target_W = s.vec3("at");
+    m.speed_mps = s.positive("speed", m.speed_mps);
+    m.tolerance_m = s.positive("tolerance", m.tolerance_m);
+    m.through_walls = s.boolean("through_walls", false);
+    m.measure_drift = s.boolean("measure_drift", false);
+  } else if (kind == "hold") {
+    m.kind = StepKind::Hold;
+    m.duration_s = s.positive("duration", 1.0);
+    m.settle_s = s.number("settle", 0.0);
+    if (!(m.settle_s >= 0)) throw InputError(s.keyPath("settle") + ": expected seconds >= 0");
+  } else if (kind == "land") {
+    m.kind = StepKind::Land;
+    m.speed_mps = s.positive("speed", 0.4);
+  } else if (kind == "yaw") {
+    m.kind = StepKind::Yaw;
+    m.yaw_deg = s.number("to");
+    m.yaw_rate_dps = s.positive("rate", m.yaw_rate_dps);
+  } else if (kind == "look_around") {
+    m.kind = StepKind::LookAround;
+    m.yaw_rate_dps = s.positive("rate", m.yaw_rate_dps);
+  } else if (kind == "autonomy") {
+    m.kind = StepKind::Autonomy;
+    m.behaviour = s.string("behaviour", "");
+    if (m.behaviour != "tunnel_inspection")
+      throw InputError("autonomy \"" + m.behaviour + "\": unknown behaviour" +
+                       didYouMean(m.behaviour, {"tunnel_inspection"}) + "; there is \"tunnel_inspection\"");
+  } else {
+    throw std::logic_error("readStep: unknown kind " + kind);
+  }
+  s.finish({"__name", "__step", "__where"});
+  return m;
+}
+
+// Checks a mission tree (steps, sequence, parallel, wait, wait_until, functions).
+void checkMissionTree(lua_State* L, int index, const std::string& key, Loader& ld, int depth) {
+  index = lua_absindex(L, index);
+  if (depth > 64) throw InputError(key + ": steps nested deeper than 64 (a sequence inside itself?)");
+  if (lua_type(L, index) == LUA_TFUNCTION) return;
+  const std::string kind = kindOf(L, index);
+  lua_getfield(L, index, "__step");
+  const bool is_step = lua_isinteger(L, -1);
+  lua_pop(L, 1);
+  if (is_step) return;
+  if (kind == "wait") {
+    TableReader w(L, index, key + " wait");
+    const double d = w.number("duration");
+    if (!(d >= 0)) throw InputError(key + ": wait(seconds): expected a duration >= 0");
+    lua_pushnumber(L, d);  // a sampled duration is fixed for the run
+    lua_setfield(L, index, "duration");
+    return;
+  }
+  if (kind == "wait_until") return;
+  if (kind == "sequence" || kind == "parallel" || (depth == 0 && kind.empty() && lua_istable(L, index))) {
+    const lua_Integer n = luaL_len(L, index);
+    for (lua_Integer i = 1; i <= n; ++i) {
+      lua_rawgeti(L, index, i);
+      const std::string sub = depth == 0 ? key + "[" + std::to_string(i) + "]" : key + "." + kind + "[" + std::to_string(i) + "]";
+      if (lua_type(L, -1) != LUA_TFUNCTION && !lua_istable(L, -1))
+        throw InputError(sub + ": expected a mission step (takeoff, go_to, hold, yaw, look_around, wait, land, "
+                               "autonomy, sequence, parallel) or a function, got " + luaTypeAndValue(L, -1));
+      checkMissionTree(L, -1, sub, ld, depth + 1);
+      lua_pop(L, 1);
+    }
+    if (depth == 0 && n == 0) throw InputError("mission { }: at least one step is needed");
+    return;
+  }
+  throw InputError(key + ": expected a mission step (takeoff, go_to, hold, yaw, look_around, wait, land, autonomy, "
+                         "sequence, parallel) or a function, got " + luaTypeAndValue(L, index));
+}
+
+}  // namespace
+
+int lMission(lua_State* L, Loader& ld) {
+  if (ld.have_mission) throw InputError("mission { } given twice");
+  if (!lua_istable(L, 1) || !kindOf(L, 1).empty())
+    throw InputError("mission { ... }: expected a list of steps, e.g. mission { takeoff(1), hold(5), land() }");
+  checkMissionTree(L, 1, "mission", ld, 0);
+  lua_pushstring(L, "sequence");
+  lua_setfield(L, 1, "__kind");
+  lua_pushvalue(L, 1);
+  ld.st->mission_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+  ld.have_mission = true;
+  return 0;
+}
+
+// __adit_step(kind, table): the prelude's step constructors end here.
+int lStep(lua_State* L) {
+  ScriptState& st = stateOf(L);
+  return guardedCall(L, [&st](lua_State* s) {
+    const std::string kind = luaL_checkstring(s, 1);
+    luaL_checktype(s, 2, LUA_TTABLE);
+    const int n = static_cast<int>(st.steps.size());
+    MissionStepDef m = readStep(s, 2, kind, kind + "#" + std::to_string(n + 1));
+    const std::string where = whereNow(s);
+    m.where = where;
+    if (m.kind == StepKind::Autonomy) {
+      if (st.loader == nullptr && !st.autonomy_planned)
+        throw InputError("autonomy \"" + m.behaviour + "\" made inside a mission function: make it while the scenario "
+                         "loads (e.g. local inspect = autonomy \"" + m.behaviour + "\" at the top of the file) so the "
+                         "planner and the map are set up for the run");
+      st.autonomy_planned = true;
+    }
+    st.steps.push_back(m);
+    lua_pushinteger(s, n);
+    lua_setfield(s, 2, "__step");
+    lua_pushstring(s, where.c_str());
+    lua_setfield(s, 2, "__where");
+    lua_pushvalue(s, 2);
+    return 1;
+  });
+}
+
+}  // namespace adit::load

@@ -1,0 +1,187 @@
+// The onboard side a scenario tunes: sensors, mapping and planner, and the mocap log and plot view.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "engine/errors.hpp"
+#include "loader.hpp"
+
+namespace adit::load {
+namespace {
+
+int rateOf(TableReader& t, int fallback) {
+  const int r = t.integer("rate", fallback);
+  if (r < 1 || r > 10000) throw InputError(t.keyPath("rate") + ": expected whole hertz in 1..10000");
+  return r;
+}
+
+double fraction(TableReader& t, const char* key, double fallback) {
+  const double v = t.number(key, fallback);
+  if (!(v >= 0.0 && v <= 1.0)) throw InputError(t.keyPath(key) + ": expected a fraction in [0, 1]");
+  return v;
+}
+
+void readCamera(TableReader& t, CameraModel& c) {
+  c.width = t.integer("width", c.width);
+  c.height = t.integer("height", c.height);
+  if (c.width < 8 || c.height < 8 || c.width > 4096 || c.height > 4096)
+    throw InputError(t.keyPath("width") + ": image size must be within 8..4096 pixels");
+  c.hfov_deg = t.positive("hfov", c.hfov_deg);
+  c.vfov_deg = t.positive("vfov", c.vfov_deg);
+  if (c.hfov_deg >= 170 || c.vfov_deg >= 170) throw InputError(t.keyPath("hfov") + ": field of view must be below 170 deg");
+}
+
+// Runs body on the sub-table `key` of t when present.
+template <class F>
+void sub(lua_State* L, TableReader& t, const char* key, F&& body) {
+  if (t.push(key) != LUA_TNIL) {
+    TableReader s(L, -1, t.keyPath(key));
+    body(s);
+    s.finish();
+  }
+  lua_pop(L, 1);
+}
+
+}  // namespace
+
+int lSensors(lua_State* L, Loader& ld) {
+  TableReader t(L, 1, "sensors");
+  SensorsDef& s = ld.def.sensors;
+  sub(L, t, "depth", [&](TableReader& r) {
+    DepthCameraDef& d = s.depth;
+    d.enabled = r.boolean("enabled", d.enabled);
+    d.rate_hz = rateOf(r, d.rate_hz);
+    readCamera(r, d.camera);
+    d.min_range_m = r.positive("min_range", d.min_range_m);
+    d.max_range_m = r.positive("max_range", d.max_range_m);
+    if (d.max_range_m <= d.min_range_m) throw InputError(r.keyPath("max_range") + ": must exceed min_range");
+    d.noise_base_m = r.number("noise", d.noise_base_m);
+    d.noise_quadratic_per_m = r.number("noise_per_m2", d.noise_quadratic_per_m);
+    d.reflective_dropout = fraction(r, "reflective_dropout", d.reflective_dropout);
+    d.reflective_garbage = fraction(r, "reflective_garbage", d.reflective_garbage);
+    d.absorbing_dropout = fraction(r, "absorbing_dropout", d.absorbing_dropout);
+    if (d.reflective_dropout + d.reflective_garbage > 1.0)
+      throw InputError(r.keyPath("reflective_garbage") + ": dropout + garbage must not exceed 1");
+    d.pitch_deg = r.number("pitch", d.pitch_deg);
+    d.p_BC = r.vec3("mount", d.p_BC);
+  });
+  sub(L, t, "rgb", [&](TableReader& r) {
+    s.rgb.enabled = r.boolean("enabled", s.rgb.enabled);
+    s.rgb.rate_hz = rateOf(r, s.rgb.rate_hz);
+    readCamera(r, s.rgb.camera);
+    s.rgb.p_BC = r.vec3("mount", s.rgb.p_BC);
+  });
+  sub(L, t, "detector", [&](TableReader& r) {
+    DetectorDef& d = s.detector;
+    d.enabled = r.boolean("enabled", d.enabled);
+    d.rate_hz = rateOf(r, d.rate_hz);
+    d.recall = fraction(r, "recall", d.recall);
+    d.false_positives_per_frame = r.number("false_positives", d.false_positives_per_frame);
+    if (d.false_positives_per_frame < 0 || d.false_positives_per_frame > 5)
+      throw InputError(r.keyPath("false_positives") + ": expected 0..5 per frame");
+    d.max_range_m = r.positive("max_range", d.max_range_m);
+    d.latency_s = r.number("latency", d.latency_s);
+    if (d.latency_s < 0 || d.latency_s > 5) throw InputError(r.keyPath("latency") + ": expected 0..5 s");
+    d.min_pixels = r.integer("min_pixels", d.min_pixels);
+  });
+  sub(L, t, "vio", [&](TableReader& r) {
+    VioDef& d = s.vio;
+    d.enabled = r.boolean("enabled", d.enabled);
+    d.rate_hz = rateOf(r, d.rate_hz);
+    d.position_noise_m = r.number("position_noise", d.position_noise_m);
+    d.velocity_noise_mps = r.number("velocity_noise", d.velocity_noise_mps);
+    d.attitude_noise_rad = r.number("attitude_noise", d.attitude_noise_rad);
+    d.drift_per_m = r.number("drift", d.drift_per_m);
+    d.yaw_drift_rad_per_m = r.number("yaw_drift", d.yaw_drift_rad_per_m);
+    d.tracking_loss = r.boolean("tracking_loss", d.tracking_loss);
+  });
+  sub(L, t, "imu", [&](TableReader& r) {
+    s.imu.enabled = r.boolean("enabled", s.imu.enabled);
+    s.imu.rate_hz = rateOf(r, s.imu.rate_hz);
+    s.imu.gyro_noise_density = r.number("gyro_noise", s.imu.gyro_noise_density);
+    s.imu.accel_noise_density = r.number("accel_noise", s.imu.accel_noise_density);
+    s.imu.gyro_bias_walk = r.number("gyro_bias_walk", s.imu.gyro_bias_walk);
+    s.imu.accel_bias_walk = r.number("accel_bias_walk", s.imu.accel_bias_walk);
+  });
+  sub(L, t, "compass", [&](TableReader& r) {
+    s.compass.enabled = r.boolean("enabled", s.compass.enabled);
+    s.compass.rate_hz = rateOf(r, s.compass.rate_hz);
+    s.compass.heading_noise_rad = r.number("noise", s.compass.heading_noise_rad);
+  });
+  sub(L, t, "battery", [&](TableReader& r) {
+    s.battery.enabled = r.boolean("enabled", s.battery.enabled);
+    s.battery.rate_hz = rateOf(r, s.battery.rate_hz);
+  });
+  t.finish();
+  return 0;
+}
+
+int lMocap(lua_State* L, Loader& ld) {
+  TableReader t(L, 1, "mocap");
+  MocapDef& m = ld.def.mocap;
+  m.rate_hz = t.integer("rate", 120);
+  if (m.rate_hz < 1 || m.rate_hz > 1000) throw InputError(t.keyPath("rate") + ": expected whole hertz in 1..1000");
+  m.noise_m = t.number("noise", 0.0002);
+  if (!(m.noise_m >= 0 && m.noise_m < 1)) throw InputError(t.keyPath("noise") + ": expected 0..1 m");
+  t.finish();
+  return 0;
+}
+
+int lPlot(lua_State* L, Loader& ld) {
+  TableReader t(L, 1, "plot");
+  ld.def.plot.view = t.string("view", ld.def.plot.view);
+  if (ld.def.plot.view != "top" && ld.def.plot.view != "side")
+    throw InputError(t.keyPath("view") + ": expected \"top\" (x-y) or \"side\" (x-z), got \"" + ld.def.plot.view + "\"" +
+                     didYouMean(ld.def.plot.view, {"top", "side"}));
+  t.finish();
+  return 0;
+}
+
+int lMapping(lua_State* L, Loader& ld) {
+  TableReader t(L, 1, "mapping");
+  autonomy::MapperDef& m = ld.def.mapping;
+  m.enabled = t.boolean("enabled", m.enabled);
+  m.resolution_m = t.positive("resolution", m.resolution_m);
+  if (m.resolution_m < 0.02 || m.resolution_m > 1.0) throw InputError(t.keyPath("resolution") + ": expected 0.02..1 m");
+  m.every_nth_frame = t.integer("every_nth_frame", m.every_nth_frame);
+  m.pixel_stride = t.integer("pixel_stride", m.pixel_stride);
+  if (m.every_nth_frame < 1 || m.pixel_stride < 1) throw InputError(t.keyPath("pixel_stride") + ": must be >= 1");
+  m.max_range_m = t.positive("max_range", m.max_range_m);
+  m.free_range_m = t.positive("free_range", m.free_range_m);
+  m.discretize = t.boolean("discretize", m.discretize);
+  t.finish();
+  return 0;
+}
+
+int lPlanner(lua_State* L, Loader& ld) {
+  TableReader t(L, 1, "planner");
+  autonomy::PlannerDef& p = ld.def.planner;
+  p.cruise_speed_mps = t.positive("cruise_speed", p.cruise_speed_mps);
+  p.yaw_rate_radps = t.positive("yaw_rate", p.yaw_rate_radps);
+  p.takeoff_height_m = t.positive("takeoff_height", p.takeoff_height_m);
+  p.collision_box_m = t.vec3("collision_box", p.collision_box_m);
+  if ((p.collision_box_m.array() <= 0).any()) throw InputError(t.keyPath("collision_box") + ": sizes must be > 0");
+  p.front_safe_m = t.positive("front_safe", p.front_safe_m);
+  p.side_safe_m = t.positive("side_safe", p.side_safe_m);
+  p.start_box_m = t.positive("start_box", p.start_box_m);
+  p.new_path_m = t.positive("new_path", p.new_path_m);
+  p.standoff_m = t.positive("standoff", p.standoff_m);
+  if (p.standoff_m > 3.0) throw InputError(t.keyPath("standoff") + ": at most 3 m (the depth camera's accurate range)");
+  p.row_overlap = t.number("row_overlap", p.row_overlap);
+  if (p.row_overlap < 0 || p.row_overlap >= 0.9) throw InputError(t.keyPath("row_overlap") + ": expected 0..0.9");
+  p.rrt_iterations = t.integer("rrt_iterations", p.rrt_iterations);
+  if (p.rrt_iterations < 1) throw InputError(t.keyPath("rrt_iterations") + ": must be >= 1");
+  p.reduce_vertices_steps = t.integer("reduce_vertices_steps", p.reduce_vertices_steps);
+  p.backward_max_m = t.positive("backward_max", p.backward_max_m);
+  p.stop_hover_s = t.positive("stop_hover", p.stop_hover_s);
+  p.person_keepout_m = t.positive("person_keepout", p.person_keepout_m);
+  p.person_retreat_m = t.positive("person_retreat", p.person_retreat_m);
+  p.walkway_pass_m = t.number("walkway_pass", p.walkway_pass_m);
+  if (p.walkway_pass_m < 0) throw InputError(t.keyPath("walkway_pass") + ": must be >= 0 (0 = off)");
+  t.finish();
+  return 0;
+}
+
+}  // namespace adit::load
