@@ -16,3 +16,12 @@ add_library(adit_scripting STATIC
 target_include_directories(adit_scripting PUBLIC include)
 target_link_libraries(adit_scripting PUBLIC adit_engine PRIVATE lua54 adit_warnings)
 target_compile_definitions(adit_scripting PRIVATE ADIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The Lua prelude is scripting/src/prelude.lua, embedded at build time.
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/prelude.lua.inc
+                   COMMAND ${CMAKE_COMMAND} -DIN=${CMAKE_CURRENT_SOURCE_DIR}/src/prelude.lua
+                           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/prelude.lua.inc -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_lua.cmake
+                   DEPENDS src/prelude.lua embed_lua.cmake
+                   COMMENT "Embedding the Lua prelude")
+target_sources(adit_scripting PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/prelude.lua.inc)
+target_include_directories(adit_scripting PRIVATE ${CMAKE_CURRENT_BINARY_DIR})

@@ -1,4 +1,3 @@
-R"LUA(
 -- The scenario language's Lua side: constructors return tagged tables that the C++ loader
 -- reads. Errors are raised at level 2 so they name the user's line.
 local function tag(kind, t) t.__kind = kind; return t end
@@ -487,4 +486,3 @@ function __adit_merge(base, over)
   end
   return base
 end
-)LUA"
