@@ -6,6 +6,7 @@ add_library(adit_sim STATIC
   src/mission.cpp
   src/monitors.cpp
   src/face_coverage.cpp
+  src/mapped_fraction.cpp
   src/simulation.cpp
   src/report.cpp
 )

@@ -46,22 +46,10 @@ struct Draw {
   ScenarioDef def;
 };
 
-// One load of the scenario file with the samples of draw `draw`. A failed require() leaves
-// st->rejected set and def empty.
-Draw loadOnce(const std::string& path, const Overrides& overrides, std::uint64_t seed, int draw, const LuaBudget& budget,
-              int* max_draws) {
-  Loader ld;
-  ld.def.file = path;
-  ld.def.name = fs::path(path).stem().string();
-  ld.overrides = overrides;
-  ld.dir = fs::path(path).parent_path();
-  auto st = std::make_unique<ScriptState>();
-  st->file = path;
-  st->budget = budget;
-  st->loader = &ld;
-  ld.st = st.get();
-  st->L = newSandboxedState(budget);
-  lua_State* L = st->L.get();
+// A fresh sandboxed state with the prelude, the entry points bound to `st`, and the
+// sampler of draw `draw`; overrides go to ld.keys.
+void prepareState(ScriptState& st, Loader& ld, std::uint64_t seed, int draw) {
+  lua_State* L = st.L.get();
   if (luaL_loadbufferx(L, kPrelude, std::strlen(kPrelude), "=adit", "t") != LUA_OK || lua_pcall(L, 0, 0, 0) != LUA_OK)
     throw std::logic_error(std::string("scenario prelude: ") + lua_tostring(L, -1));
   static const luaL_Reg api[] = {{"scenario", bound<lScenario>}, {"param", bound<lParam>},
@@ -77,7 +65,7 @@ Draw loadOnce(const std::string& path, const Overrides& overrides, std::uint64_t
                                  {"__adit_module", lModule},     {"__adit_did_you_mean", lDidYouMean},
                                  {nullptr, nullptr}};
   lua_pushglobaltable(L);
-  lua_pushlightuserdata(L, st.get());
+  lua_pushlightuserdata(L, &st);
   luaL_setfuncs(L, api, 1);
   lua_pop(L, 1);
   lua_newtable(L);
@@ -87,24 +75,16 @@ Draw loadOnce(const std::string& path, const Overrides& overrides, std::uint64_t
   // math.random draws from a fixed seed so a scenario file always builds the same world;
   // distributions draw from the run's seed (and the draw), apart from the world's streams.
   luaL_dostring(L, "math.randomseed(0)");
-  st->sampler = Sampler{childSeed(streamSeed(seed, Stream::Sampler), static_cast<std::uint64_t>(draw)),
-                        &ld.def.parameters};
-  installSampler(L, &st->sampler);
+  st.sampler = Sampler{childSeed(streamSeed(seed, Stream::Sampler), static_cast<std::uint64_t>(draw)), &ld.def.parameters};
+  installSampler(L, &st.sampler);
   ld.keys.values = &ld.overrides;
   installOverrides(L, &ld.keys);
   lockGlobalReads(L);  // a misspelt function or variable is an error with a suggestion
+}
 
-  if (luaL_loadfilex(L, path.c_str(), "t") != LUA_OK) throw InputError(lua_tostring(L, -1));
-  budgetEnter(L);
-  const int rc = lua_pcall(L, 0, 0, 0);
-  budgetLeave(L);
-  *max_draws = ld.max_draws;
-  if (st->rejected) return Draw{std::move(st), {}};  // even if the scenario caught the error
-  if (rc != LUA_OK) {
-    const std::string msg = luaFailure(L, -1);
-    throw InputError(memoryBudgetExceeded(L) ? path + ": " + msg + " while loading the scenario" : msg);
-  }
-  for (const auto& [k, v] : overrides) {
+// Every --set and matrix axis names a param() or a key the scenario read.
+void checkOverridesUsed(const Loader& ld, const std::string& path) {
+  for (const auto& [k, v] : ld.overrides) {
     if (ld.declared_params.count(k) || ld.keys.used(k)) continue;
     std::vector<std::string> names(ld.declared_params.begin(), ld.declared_params.end());
     const std::string list = joinNames(names);
@@ -116,15 +96,19 @@ Draw loadOnce(const std::string& path, const Overrides& overrides, std::uint64_t
   for (const auto& [axis, values] : ld.def.matrix) {
     if (ld.declared_params.count(axis) || ld.keys.paths.count(axis)) continue;
     std::vector<std::string> names(ld.declared_params.begin(), ld.declared_params.end());
-    throw InputError(ld.def.where_of["matrix"] + ": matrix." + axis + ": the scenario has no parameter or key '" + axis + "' for this axis" +
-                     didYouMean(axis, names) + " (declare it with param(\"" + axis + "\", default))");
+    throw InputError(ld.def.where_of.at("matrix") + ": matrix." + axis + ": the scenario has no parameter or key '" + axis +
+                     "' for this axis" + didYouMean(axis, names) + " (declare it with param(\"" + axis + "\", default))");
   }
+}
+
+// The checks and settings that need the whole scenario, once its file has run.
+void completeDef(Loader& ld, const ScriptState& st, const std::string& path) {
   for (const auto& [k, v] : ld.keys.applied) ld.def.parameters.emplace_back(k, v);
   if (!ld.have_drone) throw InputError(path + ": no drone { vehicle = ..., start = {...} } in the scenario");
   const std::string meshes = assetsDir() + "/meshes/";
   ld.def.world.appearance = {meshes + "person.obj", meshes + "forklift.obj", meshes + "drone.obj", meshes + "fan.obj"};
   if (!ld.have_mission) throw InputError(path + ": no mission { ... } in the scenario");
-  ld.def.mission = st->steps;
+  ld.def.mission = st.steps;
   for (const MissionStepDef& m : ld.def.mission)
     if (m.kind == StepKind::Autonomy && !ld.def.sensors.depth.enabled)
       throw InputError(m.where + ": autonomy \"" + m.behaviour +
@@ -133,9 +117,10 @@ Draw loadOnce(const std::string& path, const Overrides& overrides, std::uint64_t
     if (e.signal != Signal::MappedFraction || e.kind != ExpectDef::Kind::Predicate) continue;
     std::vector<std::string> names;
     for (const PropDef& p : ld.def.world.props) names.push_back(p.name);
-    if (std::find(names.begin(), names.end(), e.target) == names.end())
+    const auto it = std::find(names.begin(), names.end(), e.target);
+    if (it == names.end())
       throw InputError(e.where + ": " + e.name + ": no prop named '" + e.target + "'" + didYouMean(e.target, names));
-    const PropDef& p = ld.def.world.props[static_cast<std::size_t>(std::find(names.begin(), names.end(), e.target) - names.begin())];
+    const PropDef& p = ld.def.world.props[static_cast<std::size_t>(it - names.begin())];
     if (p.shape != PropShape::Box) throw InputError(e.where + ": " + e.name + ": only box props can be judged");
     if (!ld.def.sensors.depth.enabled || !ld.def.mapping.enabled)
       throw InputError(e.where + ": " + e.name + ": needs the depth camera and mapping on");
@@ -148,19 +133,56 @@ Draw loadOnce(const std::string& path, const Overrides& overrides, std::uint64_t
   done.name = "mission_completed";
   done.where = path;
   ld.def.expects.push_back(done);
-  // The world's names, for start(), stop(), fan_on() while the mission runs.
+}
+
+// The state as the run sees it: the world's names for start(), stop(), fan_on(), globals
+// locked, no more parameters recorded or overrides taken.
+void sealForRun(ScriptState& st, const ScenarioDef& def) {
+  lua_State* L = st.L.get();
   std::vector<std::string> actors, fans;
-  for (const PersonDef& p : ld.def.world.persons) actors.push_back(p.name);
-  for (const ForkliftDef& f : ld.def.world.forklifts) actors.push_back(f.name);
-  for (const FanDef& f : ld.def.world.fans) fans.push_back(f.name);
+  for (const PersonDef& p : def.world.persons) actors.push_back(p.name);
+  for (const ForkliftDef& f : def.world.forklifts) actors.push_back(f.name);
+  for (const FanDef& f : def.world.fans) fans.push_back(f.name);
   lua_getglobal(L, "__adit_names");
   setNameSet(L, "actors", actors);
   setNameSet(L, "fans", fans);
   lua_pop(L, 1);
   lockGlobalWrites(L);
-  st->loader = nullptr;
-  st->sampler.record = nullptr;  // steps made during the run sample but are not parameters
+  st.loader = nullptr;
+  st.sampler.record = nullptr;  // steps made during the run sample but are not parameters
   installOverrides(L, nullptr);
+}
+
+// One load of the scenario file with the samples of draw `draw`. A failed require() leaves
+// st->rejected set and def empty.
+Draw loadOnce(const std::string& path, const Overrides& overrides, std::uint64_t seed, int draw, const LuaBudget& budget,
+              int* max_draws) {
+  Loader ld;
+  ld.def.file = path;
+  ld.def.name = fs::path(path).stem().string();
+  ld.overrides = overrides;
+  ld.dir = fs::path(path).parent_path();
+  auto st = std::make_unique<ScriptState>();
+  st->file = path;
+  st->budget = budget;
+  st->loader = &ld;
+  ld.st = st.get();
+  st->L = newSandboxedState(budget);
+  prepareState(*st, ld, seed, draw);
+  lua_State* L = st->L.get();
+  if (luaL_loadfilex(L, path.c_str(), "t") != LUA_OK) throw InputError(lua_tostring(L, -1));
+  budgetEnter(L);
+  const int rc = lua_pcall(L, 0, 0, 0);
+  budgetLeave(L);
+  *max_draws = ld.max_draws;
+  if (st->rejected) return Draw{std::move(st), {}};  // even if the scenario caught the error
+  if (rc != LUA_OK) {
+    const std::string msg = luaFailure(L, -1);
+    throw InputError(memoryBudgetExceeded(L) ? path + ": " + msg + " while loading the scenario" : msg);
+  }
+  checkOverridesUsed(ld, path);
+  completeDef(ld, *st, path);
+  sealForRun(*st, ld.def);
   return Draw{std::move(st), std::move(ld.def)};
 }
 

@@ -15,6 +15,7 @@
 #include "autonomy/mapper.hpp"
 #include "autonomy/people_tracker.hpp"
 #include "sim/face_coverage.hpp"
+#include "sim/mapped_fraction.hpp"
 #include "sim/mission.hpp"
 #include "engine/sensors.hpp"
 #include "engine/video_frame.hpp"
@@ -67,32 +68,6 @@ void tally(SensorStats& st, const autonomy::SensorFrame& frame, const World& wor
     st.vio_error_m = (frame.vio->p_WB - world.drone().p_WB).norm();
   }
   if (frame.imu) ++st.imu_samples;
-}
-
-// Share of a box prop's surface the onboard map holds as occupied: its mid-plane across the
-// thinnest extent, sampled every 0.1 m (0.1 m in from the edges); a sample counts when a
-// voxel of its 3 x 3 x 3 neighbourhood is occupied (rays at grazing angles nick single voxels).
-double mappedFraction(const PropDef& p, const autonomy::Mapper& map) {
-  int thin = 0;
-  p.size_m.minCoeff(&thin);
-  const int a = (thin + 1) % 3, b = (thin + 2) % 3;
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(radians(p.yaw_deg), Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Eigen::Vector3d centre = p.p_W + Eigen::Vector3d(0, 0, 0.5 * p.size_m.z());
-  const double res = map.resolution();
-  int total = 0, hit = 0;
-  for (double u = -0.5 * p.size_m[a] + 0.1; u <= 0.5 * p.size_m[a] - 0.1 + 1e-9; u += 0.1)
-    for (double v = -0.5 * p.size_m[b] + 0.1; v <= 0.5 * p.size_m[b] - 0.1 + 1e-9; v += 0.1) {
-      Eigen::Vector3d q = Eigen::Vector3d::Zero();
-      q[a] = u, q[b] = v;
-      ++total;
-      bool found = false;
-      for (int i = -1; i <= 1 && !found; ++i)
-        for (int j = -1; j <= 1 && !found; ++j)
-          for (int k = -1; k <= 1 && !found; ++k)
-            found = map.occupancy(centre + R * (q + Eigen::Vector3d(i, j, k) * res)) == 1;
-      hit += found;
-    }
-  return total > 0 ? static_cast<double>(hit) / total : 0.0;
 }
 
 bool hasAutonomy(const ScenarioDef& def) {
