@@ -11,5 +11,5 @@ add_library(adit_sim STATIC
   src/report.cpp
 )
 target_include_directories(adit_sim PUBLIC include)
-target_link_libraries(adit_sim PUBLIC adit_scripting adit_engine adit_autonomy
+target_link_libraries(adit_sim PUBLIC adit_scripting adit_render adit_engine adit_autonomy
                                PRIVATE nlohmann_json::nlohmann_json adit_warnings)

@@ -19,11 +19,15 @@ adit_test(autonomy_tests
           autonomy/geometry_test.cpp autonomy/seed_tree_test.cpp
   LIBS adit_autonomy octomap)
 
+# The world's tests link the physics alone (no OSMesa, no libav); rendering has its own.
 adit_test(engine_tests
   SOURCES engine/battery_test.cpp engine/rotor_test.cpp engine/vehicle_def_test.cpp engine/wind_test.cpp
           engine/actors_test.cpp engine/tunnel_test.cpp engine/mesh_test.cpp engine/world_test.cpp
-          engine/renderer_test.cpp engine/sensors_test.cpp engine/video_writer_test.cpp engine/font_test.cpp
-  LIBS adit_engine PkgConfig::LIBAV)
+  LIBS adit_engine)
+
+adit_test(render_tests
+  SOURCES engine/renderer_test.cpp engine/sensors_test.cpp engine/video_writer_test.cpp engine/font_test.cpp
+  LIBS adit_render PkgConfig::LIBAV)
 
 adit_test(scripting_tests SOURCES scripting/table_reader_test.cpp scripting/scenario_loader_test.cpp
   LIBS adit_scripting lua54)

@@ -24,10 +24,14 @@ function(forbid_links file what)
   endforeach()
 endfunction()
 
-forbid_links(${LINKS_FILE} adit_autonomy adit_engine adit_scripting adit_cli bullet Bullet lua OSMesa osmesa assimp
-             engine/include scripting/include)
+forbid_links(${LINKS_FILE} adit_autonomy adit_engine adit_render adit_scripting adit_sim adit_cli bullet Bullet lua
+             OSMesa osmesa assimp engine/include scripting/include)
 forbid_includes(autonomy "(bt[A-Z][A-Za-z]*\\.h|Bullet|LinearMath|lua|lauxlib|GL/|osmesa|assimp|engine/|scripting/|cli/)"
                 "the autonomy library")
-forbid_links(${ENGINE_LINKS_FILE} adit_engine "adit_autonomy([^_]|$)" adit_scripting adit_cli lua)
+forbid_links(${ENGINE_LINKS_FILE} adit_engine "adit_autonomy([^_]|$)" adit_scripting adit_sim adit_cli lua
+             # the physics does not render: OSMesa and libav are adit_render's
+             adit_render osmesa OSMesa LIBAV)
+# The scenario language turns Lua into Defs: it sees no renderer, scene, sensor suite or video.
+forbid_includes(scripting "engine/(renderer|scene|sensors|video_frame|video_writer|font)\\.hpp" "the scripting library")
 forbid_includes(engine "(lua|lauxlib|scripting/|cli/|autonomy/(flight_controller|estimator|mapper)\\.hpp)" "the engine")
 message(STATUS "layering ok")

@@ -17,8 +17,6 @@
 
 namespace adit {
 
-double CameraModel::fx() const { return 0.5 * width / std::tan(radians(0.5 * hfov_deg)); }
-double CameraModel::fy() const { return 0.5 * height / std::tan(radians(0.5 * vfov_deg)); }
 
 namespace {
 struct GpuMesh {

@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "engine/camera_model.hpp"
 #include "engine/materials.hpp"
 #include "engine/triangle_mesh.hpp"
 
@@ -16,17 +17,6 @@ struct Label {
   SemanticClass cls = SemanticClass::None;
   std::uint8_t material = 0;
   std::uint8_t instance = 0;
-};
-
-// A pinhole camera; the camera frame is optical: z forward, x right, y down.
-struct CameraModel {
-  int width = 320, height = 240;
-  double hfov_deg = 70.0, vfov_deg = 55.0;
-  double near_m = 0.05, far_m = 60.0;
-  double fx() const;
-  double fy() const;
-  double cx() const { return 0.5 * width; }
-  double cy() const { return 0.5 * height; }
 };
 
 struct RenderOutput {

@@ -3,7 +3,7 @@
 // study's (L515 depth, T265 tracking, PX4 IMU and compass) and RotorS's ADIS16448 figures.
 #include <Eigen/Geometry>
 
-#include "engine/renderer.hpp"
+#include "engine/camera_model.hpp"
 
 namespace adit {
 
