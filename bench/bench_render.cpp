@@ -98,11 +98,11 @@ int main(int argc, char** argv) {
   adit::SensorSuite sensors(sd, &scene, 1);
   for (int i = 0; i < 100; ++i) world.step(), sensors.sample(world);
   scene.update(world);
-  const Eigen::Isometry3d T_W_C = world.drone().T_WB() * adit::forwardCamera(sd.rgb.p_BC, 0.0);
+  const Eigen::Isometry3d T_WC = world.drone().T_WB() * adit::forwardCamera(sd.rgb.p_BC, 0.0);
   adit::RenderOutput out;
   const double rgbseg = medianMs(frames, [&] {
-    scene.renderer().render(T_W_C, sd.rgb.camera, adit::Renderer::Pass::Lit, out);
-    scene.renderer().render(T_W_C, sd.rgb.camera, adit::Renderer::Pass::Labels, out);
+    scene.renderer().render(T_WC, sd.rgb.camera, adit::Renderer::Pass::Lit, out);
+    scene.renderer().render(T_WC, sd.rgb.camera, adit::Renderer::Pass::Labels, out);
   });
   std::printf("RGB + segmentation %dx%d: %.2f ms median\n", sd.rgb.camera.width, sd.rgb.camera.height, rgbseg);
 

@@ -160,8 +160,8 @@ void FlightController::attitudeLoop(const StateEstimate& x) {
   const Eigen::Quaterniond qe = q.inverse() * qd;
   const Eigen::Vector3d eq = 2.0 * (qe.w() >= 0 ? 1.0 : -1.0) * qe.vec();
   Eigen::Vector3d rate = eq.cwiseProduct(Eigen::Vector3d(def_.att_p_roll, def_.att_p_pitch, def_.att_p_yaw));
-  const double rp_max = radians(def_.max_rate_rp_deg_s);
-  const double y_max = radians(def_.max_rate_yaw_deg_s);
+  const double rp_max = radians(def_.max_rate_rp_degps);
+  const double y_max = radians(def_.max_rate_yaw_degps);
   rate.x() = std::clamp(rate.x(), -rp_max, rp_max);
   rate.y() = std::clamp(rate.y(), -rp_max, rp_max);
   rate.z() = std::clamp(rate.z(), -y_max, y_max);

@@ -613,13 +613,13 @@ void InspectionPlanner::step(const StateEstimate& x, int map_version) {
 void InspectionPlanner::observeDepth(const DepthImage& d, const StateEstimate& x) {
   if (!want_depth_ || !start_map_) return;
   want_depth_ = false;
-  const Eigen::Isometry3d T_W_C = T_WB(x) * d.T_B_C;
+  const Eigen::Isometry3d T_WC = T_WB(x) * d.T_BC;
   std::vector<Eigen::Vector3d> pts;
   for (int v = 4; v < d.height; v += 8)
     for (int u = 4; u < d.width; u += 8) {
       const float z = d.depth_m[static_cast<std::size_t>(v) * d.width + u];
       if (std::isnan(z) || z > 6.0f) continue;
-      pts.push_back(T_W_C * Eigen::Vector3d((u + 0.5 - d.cx) / d.fx * z, (v + 0.5 - d.cy) / d.fy * z, z));
+      pts.push_back(T_WC * Eigen::Vector3d((u + 0.5 - d.cx) / d.fx * z, (v + 0.5 - d.cy) / d.fy * z, z));
     }
   if (pts.size() < 50) return;
   auto score = [&](const Eigen::Vector3d& o) {

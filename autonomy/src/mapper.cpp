@@ -81,8 +81,8 @@ Mapper::~Mapper() = default;
 bool Mapper::insert(const DepthImage& d, const StateEstimate& x, const std::vector<Eigen::Vector3d>& people,
                     double person_radius_m) {
   if (!takesFrame(d.seq)) return false;
-  const Eigen::Isometry3d T_W_C = T_WB(x) * d.T_B_C;
-  const Eigen::Vector3d o = T_W_C.translation();
+  const Eigen::Isometry3d T_WC = T_WB(x) * d.T_BC;
+  const Eigen::Vector3d o = T_WC.translation();
   const octomap::point3d origin(static_cast<float>(o.x()), static_cast<float>(o.y()), static_cast<float>(o.z()));
   cells_->beginFrame();
   passed_.clear();
@@ -111,10 +111,10 @@ bool Mapper::insert(const DepthImage& d, const StateEstimate& x, const std::vect
       const Eigen::Vector3d ray((u + 0.5 - d.cx) / d.fx, (v + 0.5 - d.cy) / d.fy, 1.0);
       if (std::isnan(z)) {
         // No return: free space along the ray up to free_range (the endpoint stays unknown).
-        carve(T_W_C * (ray.normalized() * (def_.free_range_m + 2 * def_.resolution_m)));
+        carve(T_WC * (ray.normalized() * (def_.free_range_m + 2 * def_.resolution_m)));
         continue;
       }
-      const Eigen::Vector3d p = T_W_C * (ray * z);
+      const Eigen::Vector3d p = T_WC * (ray * z);
       if (!people.empty() && onPerson(p)) {
         // A person: free space up to them, nothing occupied (no ghost trail in the map).
         ++masked_;

@@ -7,10 +7,10 @@
 
 namespace adit::autonomy {
 
-Eigen::Vector3d detectionPoint(const Detection& d, const Eigen::Isometry3d& T_W_C, double body_depth_m) {
+Eigen::Vector3d detectionPoint(const Detection& d, const Eigen::Isometry3d& T_WC, double body_depth_m) {
   // Optical frame: z forward, x right, y down; azimuth is positive to the left, elevation up.
   const Eigen::Vector3d dir_C = Eigen::Vector3d(-std::tan(d.azimuth_rad), -std::tan(d.elevation_rad), 1.0).normalized();
-  return T_W_C * (dir_C * (d.range_m + body_depth_m));
+  return T_WC * (dir_C * (d.range_m + body_depth_m));
 }
 
 PeopleTracker::PeopleTracker(const TrackerDef& def) : def_(def) {}
@@ -30,10 +30,10 @@ void PeopleTracker::update(const DetectionSample& s, const StateEstimate& now) {
     if (d < nearest) nearest = d, at = &p;
   }
   const StateEstimate& x = *at;
-  const Eigen::Isometry3d T_W_C = T_WB(x) * s.T_B_C;
+  const Eigen::Isometry3d T_WC = T_WB(x) * s.T_BC;
   std::vector<bool> used(tracks_.size(), false);
   for (const Detection& d : s.detections) {
-    const Eigen::Vector3d p = detectionPoint(d, T_W_C, def_.body_depth_m);
+    const Eigen::Vector3d p = detectionPoint(d, T_WC, def_.body_depth_m);
     // Nearest unused track, by horizontal distance to its prediction.
     int best = -1;
     double best_d = def_.gate_m;

@@ -127,8 +127,8 @@ int runCommand(const std::vector<std::string>& argv) {
   if (a.plot) {
     PlotPanel p;
     p.title = def.name + (def.parameters.empty() ? "" : " [" + parameterLabel(def) + "]");
-    for (std::size_t i = 0; i < r.trajectory.size(); i += 10) p.path_W.push_back(r.trajectory[i].p_true);
-    if (!r.trajectory.empty()) p.path_W.push_back(r.trajectory.back().p_true);
+    for (std::size_t i = 0; i < r.trajectory.size(); i += 10) p.path_W.push_back(r.trajectory[i].p_WB_true);
+    if (!r.trajectory.empty()) p.path_W.push_back(r.trajectory.back().p_WB_true);
     plotted = plotTrajectories(out + "/trajectory.png", def.name + ", seed " + std::to_string(a.seed) + ", " +
                                                             (def.plot.view == "side" ? "side view" : "top view"),
                                def.plot.view, {p}, out, "adit run");

@@ -27,7 +27,7 @@ struct GpuMesh {
   Eigen::Vector3d lo_M = Eigen::Vector3d::Zero(), hi_M = Eigen::Vector3d::Zero();  // bounding box, model frame
   Eigen::Vector3f rgb;
   Label label;
-  Eigen::Matrix4d T_W_M = Eigen::Matrix4d::Identity();
+  Eigen::Matrix4d T_WM = Eigen::Matrix4d::Identity();
   bool visible = true;
 };
 }  // namespace
@@ -176,11 +176,11 @@ int Renderer::addMesh(const TriangleMesh& m, const Eigen::Vector3f& rgb, Label l
   return static_cast<int>(impl_->meshes.size()) - 1;
 }
 
-void Renderer::setPose(int handle, const Eigen::Isometry3d& T_W_M) { impl_->meshes.at(handle).T_W_M = T_W_M.matrix(); }
+void Renderer::setPose(int handle, const Eigen::Isometry3d& T_WM) { impl_->meshes.at(handle).T_WM = T_WM.matrix(); }
 void Renderer::setVisible(int handle, bool visible) { impl_->meshes.at(handle).visible = visible; }
 
-PixelRect Renderer::footprint(const Eigen::Isometry3d& T_W_C, const CameraModel& cam, SemanticClass cls) const {
-  const Eigen::Isometry3d T_C_W = T_W_C.inverse();
+PixelRect Renderer::footprint(const Eigen::Isometry3d& T_WC, const CameraModel& cam, SemanticClass cls) const {
+  const Eigen::Isometry3d T_CW = T_WC.inverse();
   const double fx = cam.fx(), fy = cam.fy(), cx = cam.cx(), cy = cam.cy();
   const PixelRect whole{0, 0, cam.width, cam.height};
   double u0 = 1e300, u1 = -1e300, v0 = 1e300, v1 = -1e300;
@@ -191,7 +191,7 @@ PixelRect Renderer::footprint(const Eigen::Isometry3d& T_W_C, const CameraModel&
     for (int c = 0; c < 8; ++c) {
       const Eigen::Vector3d p_M((c & 1) ? m.hi_M.x() : m.lo_M.x(), (c & 2) ? m.hi_M.y() : m.lo_M.y(),
                                 (c & 4) ? m.hi_M.z() : m.lo_M.z());
-      const Eigen::Vector3d p = T_C_W * (m.T_W_M.topLeftCorner<3, 3>() * p_M + m.T_W_M.topRightCorner<3, 1>());
+      const Eigen::Vector3d p = T_CW * (m.T_WM.topLeftCorner<3, 3>() * p_M + m.T_WM.topRightCorner<3, 1>());
       if (p.z() < cam.near_m) {
         ++behind;
         continue;
@@ -212,7 +212,7 @@ PixelRect Renderer::footprint(const Eigen::Isometry3d& T_W_C, const CameraModel&
   return r.empty() ? PixelRect{} : r;
 }
 
-void Renderer::render(const Eigen::Isometry3d& T_W_C, const CameraModel& cam, Pass pass, RenderOutput& out,
+void Renderer::render(const Eigen::Isometry3d& T_WC, const CameraModel& cam, Pass pass, RenderOutput& out,
                       bool want_depth, const PixelRect* only) {
   const int w = cam.width, h = cam.height;
   out.width = w;
@@ -252,11 +252,11 @@ void Renderer::render(const Eigen::Isometry3d& T_W_C, const CameraModel& cam, Pa
   Eigen::Matrix4d gl_from_optical = Eigen::Matrix4d::Identity();
   gl_from_optical(1, 1) = -1;
   gl_from_optical(2, 2) = -1;
-  const Eigen::Matrix4d view = gl_from_optical * T_W_C.inverse().matrix();
+  const Eigen::Matrix4d view = gl_from_optical * T_WC.inverse().matrix();
 
   // Cull meshes outside the frustum and draw the rest front to back, so the depth test
   // rejects hidden fragments early (llvmpipe's cost is mostly fill).
-  const Eigen::Isometry3d T_C_W = T_W_C.inverse();
+  const Eigen::Isometry3d T_CW = T_WC.inverse();
   const double sx = std::tan(radians(0.5 * cam.hfov_deg)), sy = std::tan(radians(0.5 * cam.vfov_deg));
   const double nx = 1.0 / std::sqrt(1 + sx * sx), ny = 1.0 / std::sqrt(1 + sy * sy);
   auto& order = impl_->order;
@@ -264,7 +264,7 @@ void Renderer::render(const Eigen::Isometry3d& T_W_C, const CameraModel& cam, Pa
   for (std::size_t i = 0; i < impl_->meshes.size(); ++i) {
     const GpuMesh& m = impl_->meshes[i];
     if (!m.visible) continue;
-    const Eigen::Vector3d c = T_C_W * (m.T_W_M.topLeftCorner<3, 3>() * m.centre_M + m.T_W_M.topRightCorner<3, 1>());
+    const Eigen::Vector3d c = T_CW * (m.T_WM.topLeftCorner<3, 3>() * m.centre_M + m.T_WM.topRightCorner<3, 1>());
     const double r = m.radius;
     // Signed distances to the four side planes (inside positive) and the near plane.
     if (c.z() + r < n || (c.z() * sx - c.x()) * nx < -r || (c.z() * sx + c.x()) * nx < -r ||
@@ -277,7 +277,7 @@ void Renderer::render(const Eigen::Isometry3d& T_W_C, const CameraModel& cam, Pa
   if (lit) glEnableClientState(GL_NORMAL_ARRAY);
   for (const auto& [dist, index] : order) {
     const GpuMesh& m = impl_->meshes[index];
-    const Eigen::Matrix4d mv = view * m.T_W_M;
+    const Eigen::Matrix4d mv = view * m.T_WM;
     glLoadMatrixd(mv.data());
     if (lit) glUniform3f(impl_->colour_loc, m.rgb.x(), m.rgb.y(), m.rgb.z());
     else glColor3ub(static_cast<GLubyte>(m.label.cls), m.label.material, m.label.instance);

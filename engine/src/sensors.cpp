@@ -118,7 +118,7 @@ SensorSuite::SensorSuite(const SensorsDef& def, Scene* scene, std::uint64_t run_
   depth_.cy = c.cy();
   depth_.min_range_m = def.depth.min_range_m;
   depth_.max_range_m = def.depth.max_range_m;
-  depth_.T_B_C = forwardCamera(def.depth.p_BC, def.depth.pitch_deg);
+  depth_.T_BC = forwardCamera(def.depth.p_BC, def.depth.pitch_deg);
   depth_.depth_m.assign(static_cast<std::size_t>(c.width) * c.height, std::numeric_limits<float>::quiet_NaN());
   drift_dir_ = gaussian3(vio_rng_) / std::sqrt(3.0);
   if (def.vio.wander_m > 0) wander_ = Eigen::Vector2d(wander_rng_.normal(), wander_rng_.normal());
@@ -149,8 +149,8 @@ const autonomy::SensorFrame& SensorSuite::sample(const World& w) {
     scene_->setDroneVisible(false);  // onboard cameras do not see their own frame
     if (depth_due) sampleDepth(w, t_us);
     if (rgb_due) {
-      const Eigen::Isometry3d T_W_C = w.drone().T_WB() * forwardCamera(def_.rgb.p_BC, 0.0);
-      scene_->renderer().render(T_W_C, def_.rgb.camera, Renderer::Pass::Lit, rgb_render_, false);
+      const Eigen::Isometry3d T_WC = w.drone().T_WB() * forwardCamera(def_.rgb.p_BC, 0.0);
+      scene_->renderer().render(T_WC, def_.rgb.camera, Renderer::Pass::Lit, rgb_render_, false);
     }
     if (det_due) sampleDetections(w, t_us);
     scene_->setDroneVisible(true);
@@ -178,8 +178,8 @@ const autonomy::SensorFrame& SensorSuite::sample(const World& w) {
 
 void SensorSuite::sampleDepth(const World& w, std::uint64_t t_us) {
   const DepthCameraDef& d = def_.depth;
-  const Eigen::Isometry3d T_W_C = w.drone().T_WB() * depth_.T_B_C;
-  scene_->renderer().render(T_W_C, d.camera, Renderer::Pass::Labels, depth_render_);
+  const Eigen::Isometry3d T_WC = w.drone().T_WB() * depth_.T_BC;
+  scene_->renderer().render(T_WC, d.camera, Renderer::Pass::Labels, depth_render_);
   ++depth_rendered_;
   depth_rng_ = Rng::stream(depth_seed_, depth_.seq);
   FastNormals gauss(depth_rng_);
@@ -237,12 +237,12 @@ void SensorSuite::sampleDepth(const World& w, std::uint64_t t_us) {
 void SensorSuite::sampleDetections(const World& w, std::uint64_t t_us) {
   const DetectorDef& d = def_.detector;
   const CameraModel& cam = def_.rgb.camera;
-  const Eigen::Isometry3d T_B_C = forwardCamera(def_.rgb.p_BC, 0.0);
+  const Eigen::Isometry3d T_BC = forwardCamera(def_.rgb.p_BC, 0.0);
   // Only where a person can be is drawn: the detector looks at nothing else, and the image is
   // the same there as a whole one. With nobody in view, nothing is drawn.
-  const Eigen::Isometry3d T_W_C = w.drone().T_WB() * T_B_C;
-  const PixelRect where = scene_->renderer().footprint(T_W_C, cam, SemanticClass::Person);
-  scene_->renderer().render(T_W_C, cam, Renderer::Pass::Labels, seg_render_, true, &where);
+  const Eigen::Isometry3d T_WC = w.drone().T_WB() * T_BC;
+  const PixelRect where = scene_->renderer().footprint(T_WC, cam, SemanticClass::Person);
+  scene_->renderer().render(T_WC, cam, Renderer::Pass::Labels, seg_render_, true, &where);
   // Group person pixels by instance: count, bounding box, nearest depth.
   struct Blob {
     int count = 0, x0 = 1 << 30, x1 = -1, y0 = 1 << 30, y1 = -1;
@@ -262,7 +262,7 @@ void SensorSuite::sampleDetections(const World& w, std::uint64_t t_us) {
     }
   autonomy::DetectionSample s;
   s.t_us = t_us;
-  s.T_B_C = T_B_C;
+  s.T_BC = T_BC;
   const double fx = cam.fx(), fy = cam.fy();
   for (const Blob& b : blobs) {
     if (b.count < d.min_pixels || b.min_z > d.max_range_m) continue;

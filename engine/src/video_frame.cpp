@@ -83,19 +83,19 @@ const Image& VideoComposer::compose(Scene& scene, const World& w, const SensorSu
   R.col(0) = right;
   R.col(1) = z.cross(right);
   R.col(2) = z;
-  Eigen::Isometry3d T_W_chase = Eigen::Isometry3d::Identity();
-  T_W_chase.translate(eye);
-  T_W_chase.rotate(R);
+  Eigen::Isometry3d T_WChase = Eigen::Isometry3d::Identity();
+  T_WChase.translate(eye);
+  T_WChase.rotate(R);
   scene.setDroneVisible(true);
-  scene.renderer().render(T_W_chase, chase_, Renderer::Pass::Lit, scratch_, false);
+  scene.renderer().render(T_WChase, chase_, Renderer::Pass::Lit, scratch_, false);
   blit(scratch_, 0, 0, false);
 
-  const Eigen::Isometry3d T_W_rgb = d.T_WB() * forwardCamera(rgb_mount_, 0.0);
+  const Eigen::Isometry3d T_WRgb = d.T_WB() * forwardCamera(rgb_mount_, 0.0);
   scene.setDroneVisible(false);
-  scene.renderer().render(T_W_rgb, rgb_, Renderer::Pass::Lit, scratch_, false);
+  scene.renderer().render(T_WRgb, rgb_, Renderer::Pass::Lit, scratch_, false);
   blit(scratch_, main_w_, 0, false);
   blitDepth(s.lastDepth(), main_w_, side_h_, side_w_, side_h_);
-  scene.renderer().render(T_W_rgb, rgb_, Renderer::Pass::Labels, scratch_, false);
+  scene.renderer().render(T_WRgb, rgb_, Renderer::Pass::Labels, scratch_, false);
   blit(scratch_, main_w_, 2 * side_h_, true);
   scene.setDroneVisible(true);
 

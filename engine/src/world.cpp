@@ -360,9 +360,9 @@ struct World::Impl {
     double shaft_W = 0.0;
     for (int i = 0; i < 4; ++i) {
       const double target = std::clamp(drone.command[i], 0.0, 1.0) * w_max;
-      drone.omega_rad_s[i] = motorLagStep(lag, drone.omega_rad_s[i], target);
+      drone.omega_radps[i] = motorLagStep(lag, drone.omega_radps[i], target);
       const Eigen::Vector3d v_hub_W = drone.v_WB + w_W.cross(R * rotors[i].p_B) - wind_W;
-      const RotorWrench rw = rotorWrench(rotor_model, rotors[i], drone.omega_rad_s[i], R.transpose() * v_hub_W);
+      const RotorWrench rw = rotorWrench(rotor_model, rotors[i], drone.omega_radps[i], R.transpose() * v_hub_W);
       f_B += rw.f_B;
       tau_B += rw.tau_B;
       shaft_W += rw.shaft_power_W;
@@ -568,7 +568,7 @@ std::uint64_t World::stateHash() const {
   h.add(w.drone.q_WB.coeffs());
   h.add(w.drone.v_WB);
   h.add(w.drone.w_WB_B);
-  for (double o : w.drone.omega_rad_s) h.add(o);
+  for (double o : w.drone.omega_radps) h.add(o);
   h.add(w.drone.battery.soc);
   h.add(static_cast<std::uint64_t>(w.contacts.size()));
   return h.value();

@@ -39,10 +39,10 @@ MissionStepDef readStep(lua_State* L, int index, const std::string& kind, const 
   } else if (kind == "yaw") {
     m.kind = StepKind::Yaw;
     m.yaw_deg = s.number("to");
-    m.yaw_rate_dps = s.positive("rate", m.yaw_rate_dps);
+    m.yaw_rate_degps = s.positive("rate", m.yaw_rate_degps);
   } else if (kind == "look_around") {
     m.kind = StepKind::LookAround;
-    m.yaw_rate_dps = s.positive("rate", m.yaw_rate_dps);
+    m.yaw_rate_degps = s.positive("rate", m.yaw_rate_degps);
   } else if (kind == "autonomy") {
     m.kind = StepKind::Autonomy;
     m.behaviour = s.string("behaviour", "");

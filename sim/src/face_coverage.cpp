@@ -48,12 +48,12 @@ FaceCoverage::FaceCoverage(const WorldDef& w, double spacing_m, double max_range
   seen_.assign(samples_.size(), 0);
 }
 
-void FaceCoverage::observe(const Eigen::Isometry3d& T_W_C, const autonomy::DepthImage& d) {
+void FaceCoverage::observe(const Eigen::Isometry3d& T_WC, const autonomy::DepthImage& d) {
   if (samples_.empty() || d.width <= 0) return;
-  const Eigen::Isometry3d T_C_W = T_W_C.inverse();
+  const Eigen::Isometry3d T_CW = T_WC.inverse();
   for (std::size_t i = 0; i < samples_.size(); ++i) {
     if (seen_[i]) continue;
-    const Eigen::Vector3d p = T_C_W * samples_[i];
+    const Eigen::Vector3d p = T_CW * samples_[i];
     if (p.z() <= 0.05 || p.norm() > max_range_m_) continue;
     const int u = static_cast<int>(std::floor(d.fx * p.x() / p.z() + d.cx));
     const int v = static_cast<int>(std::floor(d.fy * p.y() / p.z() + d.cy));

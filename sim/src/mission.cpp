@@ -232,7 +232,7 @@ bool MissionExecutor::fly(double t_s, const autonomy::StateEstimate& x) {
       finished = dt >= s.settle_s + s.duration_s;
       break;
     case StepKind::Yaw: {
-      const double w = radians(s.yaw_rate_dps);
+      const double w = radians(s.yaw_rate_degps);
       const double target = radians(s.yaw_deg);
       const double delta = wrapPi(target - yaw0_);
       const double turned = std::min(std::abs(delta), w * dt);
@@ -242,7 +242,7 @@ bool MissionExecutor::fly(double t_s, const autonomy::StateEstimate& x) {
     }
     case StepKind::LookAround: {
       double total = 0.0;
-      const double off = lookAroundOffset(dt, radians(s.yaw_rate_dps), &total);
+      const double off = lookAroundOffset(dt, radians(s.yaw_rate_degps), &total);
       sp_.yaw_rad = wrapPi(yaw0_ + off);
       finished = dt >= total && std::abs(wrapPi(yawOf(x.q_WB) - yaw0_)) < radians(5.0);
       break;

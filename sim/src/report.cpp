@@ -341,10 +341,10 @@ void writeRunFiles(const std::string& dir, const ScenarioDef& def, std::uint64_t
        "x_est,y_est,z_est,qw_est,qx_est,qy_est,qz_est,x_sp,y_sp,z_sp,yaw_sp,state\n";
   f.precision(9);
   for (const TrajectoryRow& t : r.trajectory) {
-    f << t.t_s << ',' << t.p_true.x() << ',' << t.p_true.y() << ',' << t.p_true.z() << ',' << t.q_true.w() << ','
-      << t.q_true.x() << ',' << t.q_true.y() << ',' << t.q_true.z() << ',' << t.p_est.x() << ',' << t.p_est.y() << ','
-      << t.p_est.z() << ',' << t.q_est.w() << ',' << t.q_est.x() << ',' << t.q_est.y() << ',' << t.q_est.z() << ','
-      << t.p_sp.x() << ',' << t.p_sp.y() << ',' << t.p_sp.z() << ',' << t.yaw_sp << ',' << t.state << '\n';
+    f << t.t_s << ',' << t.p_WB_true.x() << ',' << t.p_WB_true.y() << ',' << t.p_WB_true.z() << ',' << t.q_WB_true.w() << ','
+      << t.q_WB_true.x() << ',' << t.q_WB_true.y() << ',' << t.q_WB_true.z() << ',' << t.p_WB_est.x() << ',' << t.p_WB_est.y() << ','
+      << t.p_WB_est.z() << ',' << t.q_WB_est.w() << ',' << t.q_WB_est.x() << ',' << t.q_WB_est.y() << ',' << t.q_WB_est.z() << ','
+      << t.p_WB_sp.x() << ',' << t.p_WB_sp.y() << ',' << t.p_WB_sp.z() << ',' << t.yaw_sp_rad << ',' << t.state << '\n';
   }
   if (!f) throw InputError("cannot write " + dir + "/trajectory.csv");
   if (def.mocap.rate_hz > 0) {

@@ -348,7 +348,7 @@ void Simulation::Impl::onboard(const autonomy::SensorFrame& frame) {
 // The ground-truth side: face coverage, sensor tallies, the video and the monitors.
 void Simulation::Impl::observe(const autonomy::SensorFrame& frame) {
   if (frame.depth != nullptr && coverage.active())
-    coverage.observe(world->drone().T_WB() * frame.depth->T_B_C, *frame.depth);
+    coverage.observe(world->drone().T_WB() * frame.depth->T_BC, *frame.depth);
   tally(r.sensors, frame, *world, valid_sum);
   if (video && video_sched.due(world->tick() * world->dtMicros())) videoFrame();
   monitors.update(*world, *mission);

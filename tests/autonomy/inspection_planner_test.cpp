@@ -52,14 +52,14 @@ struct Flight {
   }
   // The forward camera's detector reports a person centred at p_W (exact bearing and range).
   void see(const Eigen::Vector3d& p_W) {
-    Eigen::Isometry3d T_B_C = Eigen::Isometry3d::Identity();
-    T_B_C.linear().col(0) = Eigen::Vector3d(0, -1, 0);
-    T_B_C.linear().col(1) = Eigen::Vector3d(0, 0, -1);
-    T_B_C.linear().col(2) = Eigen::Vector3d(1, 0, 0);
+    Eigen::Isometry3d T_BC = Eigen::Isometry3d::Identity();
+    T_BC.linear().col(0) = Eigen::Vector3d(0, -1, 0);
+    T_BC.linear().col(1) = Eigen::Vector3d(0, 0, -1);
+    T_BC.linear().col(2) = Eigen::Vector3d(1, 0, 0);
     DetectionSample s;
     s.t_us = t_us;
-    s.T_B_C = T_B_C;
-    const Eigen::Vector3d c = (x.q_WB * T_B_C.linear()).transpose() * (p_W - x.p_WB);
+    s.T_BC = T_BC;
+    const Eigen::Vector3d c = (x.q_WB * T_BC.linear()).transpose() * (p_W - x.p_WB);
     Detection d;
     d.azimuth_rad = -std::atan(c.x() / c.z());
     d.elevation_rad = -std::atan(c.y() / c.z());

@@ -30,7 +30,7 @@ DepthImage frame(float z) {
   R.col(0) = -Eigen::Vector3d::UnitY();
   R.col(1) = -Eigen::Vector3d::UnitZ();
   R.col(2) = Eigen::Vector3d::UnitX();
-  d.T_B_C = Eigen::Isometry3d(R);
+  d.T_BC = Eigen::Isometry3d(R);
   d.depth_m.assign(64 * 48, z);
   return d;
 }

@@ -42,7 +42,7 @@ TEST(PeopleTracker, ConfirmsAWalkerAndEstimatesItsVelocity) {
   for (int k = 0; k < 30; ++k) {
     DetectionSample s;
     s.t_us = static_cast<std::uint64_t>(k) * 100000;  // 10 Hz
-    s.T_B_C = opticalFrame();
+    s.T_BC = opticalFrame();
     const Eigen::Vector3d p(6.0 - 0.1 * k, 1.0, 0.0);  // walking toward the camera at 1 m/s
     s.detections.push_back(seen(p, def.body_depth_m));
     t.update(s, x);
@@ -65,7 +65,7 @@ TEST(PeopleTracker, KeepsTwoPeopleApartAndForgetsOnesNoLongerSeen) {
   for (int k = 0; k < 10; ++k) {
     DetectionSample s;
     s.t_us = static_cast<std::uint64_t>(k) * 100000;
-    s.T_B_C = opticalFrame();
+    s.T_BC = opticalFrame();
     s.detections.push_back(seen({5, 1.5, 0}, def.body_depth_m));
     s.detections.push_back(seen({5, -1.5, 0}, def.body_depth_m));
     t.update(s, x);

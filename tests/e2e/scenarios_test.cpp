@@ -68,5 +68,5 @@ TEST(Scenarios, AnAutonomousRunIsBitIdenticalWithTheSameSeed) {
   EXPECT_EQ(a.metrics.mission_states, b.metrics.mission_states);
   EXPECT_EQ(a.planner.path_length_m, b.planner.path_length_m);
   EXPECT_EQ(a.trajectory.size(), b.trajectory.size());
-  EXPECT_EQ(a.trajectory.back().p_true, b.trajectory.back().p_true);
+  EXPECT_EQ(a.trajectory.back().p_WB_true, b.trajectory.back().p_WB_true);
 }

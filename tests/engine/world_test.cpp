@@ -80,7 +80,7 @@ TEST(World, HoverThrustEqualsWeight) {
   EXPECT_NEAR(w.drone().v_WB.z(), v1, 2e-3);  // no vertical acceleration
   const double kf = thrustCoefficient(d.drone.vehicle);
   double thrust = 0;
-  for (double o : w.drone().omega_rad_s) thrust += kf * o * o;
+  for (double o : w.drone().omega_radps) thrust += kf * o * o;
   EXPECT_NEAR(thrust, d.drone.vehicle.mass_kg * kStandardGravity, 1e-3);
   EXPECT_NEAR(w.drone().w_WB_B.norm(), 0.0, 1e-6);
 }

@@ -35,7 +35,7 @@ struct FlightControllerDef {
   double min_collective = 0.08;  // fraction of full thrust kept while armed (MPC_THR_MIN)
   // attitude P (MC_ROLL_P, MC_PITCH_P, MC_YAW_P) and rate limits
   double att_p_roll = 4.0, att_p_pitch = 4.0, att_p_yaw = 2.8;
-  double max_rate_rp_deg_s = 220.0, max_rate_yaw_deg_s = 200.0;
+  double max_rate_rp_degps = 220.0, max_rate_yaw_degps = 200.0;
   // rate PID, normalised torque units (MC_ROLLRATE_*, MC_YAWRATE_*)
   double rate_p_rp = 0.15, rate_i_rp = 0.2, rate_d_rp = 0.003;
   double rate_p_yaw = 0.2, rate_i_yaw = 0.1, rate_d_yaw = 0.0;

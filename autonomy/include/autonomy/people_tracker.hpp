@@ -43,7 +43,7 @@ class PeopleTracker {
   std::size_t pose_count_ = 0;
 };
 
-// The world point a detection stands for, seen from camera pose T_W_C.
-Eigen::Vector3d detectionPoint(const Detection& d, const Eigen::Isometry3d& T_W_C, double body_depth_m);
+// The world point a detection stands for, seen from camera pose T_WC.
+Eigen::Vector3d detectionPoint(const Detection& d, const Eigen::Isometry3d& T_WC, double body_depth_m);
 
 }  // namespace adit::autonomy

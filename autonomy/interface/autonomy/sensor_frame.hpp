@@ -39,7 +39,7 @@ struct DepthImage {  // depth camera (L515): z-depth per pixel, NaN where there 
   int width = 0, height = 0;
   double fx = 0, fy = 0, cx = 0, cy = 0;
   double min_range_m = 0.0, max_range_m = 0.0;
-  Eigen::Isometry3d T_B_C = Eigen::Isometry3d::Identity();  // optical frame (z fwd, x right, y down)
+  Eigen::Isometry3d T_BC = Eigen::Isometry3d::Identity();  // optical frame (z fwd, x right, y down)
   std::vector<float> depth_m;
 };
 
@@ -53,7 +53,7 @@ struct Detection {  // one person seen by the onboard detector
 
 struct DetectionSample {
   std::uint64_t t_us = 0;      // capture time of the image the detections come from
-  Eigen::Isometry3d T_B_C = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_BC = Eigen::Isometry3d::Identity();
   std::vector<Detection> detections;
 };
 

@@ -45,17 +45,17 @@ class Renderer {
 
   // Adds a mesh in its model frame; returns its handle. Pose defaults to identity.
   int addMesh(const TriangleMesh& m, const Eigen::Vector3f& rgb, Label label);
-  void setPose(int handle, const Eigen::Isometry3d& T_W_M);
+  void setPose(int handle, const Eigen::Isometry3d& T_WM);
   void setVisible(int handle, bool visible);
   // want_depth = false skips reading back the depth buffer (out.depth_m is left empty).
   // With `only`, just the pixels inside it are drawn (each exactly as in a whole image); the
   // rest of out is background (label None, depth +inf).
-  void render(const Eigen::Isometry3d& T_W_C, const CameraModel& cam, Pass pass, RenderOutput& out,
+  void render(const Eigen::Isometry3d& T_WC, const CameraModel& cam, Pass pass, RenderOutput& out,
               bool want_depth = true, const PixelRect* only = nullptr);
   // The pixels where visible meshes of class cls can appear in this camera (the projections
   // of their bounding boxes, a pixel wider; the whole image when one reaches behind the
   // camera); empty when none is in view. Occlusion is not considered.
-  PixelRect footprint(const Eigen::Isometry3d& T_W_C, const CameraModel& cam, SemanticClass cls) const;
+  PixelRect footprint(const Eigen::Isometry3d& T_WC, const CameraModel& cam, SemanticClass cls) const;
 
  private:
   struct Impl;

@@ -33,7 +33,7 @@ struct DroneState {
   Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
   Eigen::Vector3d v_WB = Eigen::Vector3d::Zero();
   Eigen::Vector3d w_WB_B = Eigen::Vector3d::Zero();
-  std::array<double, 4> omega_rad_s{};
+  std::array<double, 4> omega_radps{};
   std::array<double, 4> command{};
   BatteryState battery;
   Eigen::Isometry3d T_WB() const {  // pose of the body in the world

@@ -30,7 +30,7 @@ struct MissionStepDef {
   double yaw_deg = std::numeric_limits<double>::quiet_NaN();  // NaN: keep the current heading
   double tolerance_m = 0.05;                      // goto/takeoff: arrival radius
   std::string behaviour;                          // autonomy: "tunnel_inspection"
-  double yaw_rate_dps = 30.0;                     // yaw, look_around
+  double yaw_rate_degps = 30.0;                     // yaw, look_around
   bool through_walls = false;                     // go_to: fly it even if the line hits a wall (crash tests)
   std::string where;                              // file:line where the step was made
 };

@@ -16,8 +16,8 @@ class FaceCoverage {
   // No samples unless the world has a tunnel with a dead end.
   explicit FaceCoverage(const WorldDef& w, double spacing_m = 0.2, double max_range_m = 3.0);
   bool active() const { return !samples_.empty(); }
-  // T_W_C: the true pose of the depth camera that took the frame.
-  void observe(const Eigen::Isometry3d& T_W_C, const autonomy::DepthImage& depth);
+  // T_WC: the true pose of the depth camera that took the frame.
+  void observe(const Eigen::Isometry3d& T_WC, const autonomy::DepthImage& depth);
   double fraction() const;
   std::size_t sampleCount() const { return samples_.size(); }
 

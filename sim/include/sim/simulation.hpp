@@ -20,9 +20,9 @@ namespace adit {
 
 struct TrajectoryRow {
   double t_s;
-  Eigen::Vector3d p_true, p_est, p_sp;
-  Eigen::Quaterniond q_true, q_est;
-  double yaw_sp;
+  Eigen::Vector3d p_WB_true, p_WB_est, p_WB_sp;  // the body in the world: true, estimated, setpoint
+  Eigen::Quaterniond q_WB_true, q_WB_est;
+  double yaw_sp_rad;
   const char* state;  // the mission step, or the planner's state during an autonomy step
 };
 
