@@ -23,9 +23,12 @@ int main(int argc, char** argv) {
   double sim_s = 60.0;
   bool tunnel = false;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--tunnel")) tunnel = true;
-    else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--seconds") && i + 1 < argc) sim_s = std::atof(argv[++i]);
+    if (!std::strcmp(argv[i], "--tunnel"))
+      tunnel = true;
+    else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc)
+      repeat = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--seconds") && i + 1 < argc)
+      sim_s = std::atof(argv[++i]);
     else {
       std::fprintf(stderr, "usage: bench_hover [--tunnel] [--repeat N] [--seconds S]\n");
       return 2;
@@ -88,8 +91,9 @@ int main(int argc, char** argv) {
   };
   std::printf("hover 1 kHz physics + control, %s: RTF median %.0f over %d runs (target >= 500)\n",
               tunnel ? "in the 40 m tunnel" : "open floor", median(rtf), repeat);
-  std::printf("breakdown of a step: physics %.0f %%, control %.0f %%, rendering 0 %%, mapping 0 %%, "
-              "planning 0 %%, scripting 0 %% (%.2f us per step)\n",
-              100 * median(physics_share), 100 * median(control_share), 1e6 / (1000.0 * median(rtf)));
+  std::printf(
+      "breakdown of a step: physics %.0f %%, control %.0f %%, rendering 0 %%, mapping 0 %%, "
+      "planning 0 %%, scripting 0 %% (%.2f us per step)\n",
+      100 * median(physics_share), 100 * median(control_share), 1e6 / (1000.0 * median(rtf)));
   return 0;
 }

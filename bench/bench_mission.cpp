@@ -28,9 +28,12 @@ int main(int argc, char** argv) {
   bool render_all = false;
   std::string file = std::string(ADIT_SOURCE_DIR) + "/scenarios/experiments/tunnel_inspection.lua";
   for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--runs") == 0 && i + 1 < argc) runs = std::max(1, std::atoi(argv[++i]));
-    else if (std::strcmp(argv[i], "--scenario") == 0 && i + 1 < argc) file = argv[++i];
-    else if (std::strcmp(argv[i], "--render-all-depth") == 0) render_all = true;
+    if (std::strcmp(argv[i], "--runs") == 0 && i + 1 < argc)
+      runs = std::max(1, std::atoi(argv[++i]));
+    else if (std::strcmp(argv[i], "--scenario") == 0 && i + 1 < argc)
+      file = argv[++i];
+    else if (std::strcmp(argv[i], "--render-all-depth") == 0)
+      render_all = true;
     else {
       std::fprintf(stderr, "usage: bench_mission [--runs N] [--scenario FILE.lua] [--render-all-depth]\n");
       return 2;
@@ -67,12 +70,14 @@ int main(int argc, char** argv) {
   std::printf("  rendering (depth, detector)  %6.1f s  %4.1f %%\n", median(render), 100 * median(render) / w);
   std::printf("  mapping (OctoMap inserts)    %6.1f s  %4.1f %%   %.2f ms per inserted frame\n", median(map),
               100 * median(map) / w, median(map_frame_ms));
-  std::printf("  planning (FSM, RRT, tracker) %6.1f s  %4.1f %%   tick median %.3f ms, max %.1f ms; RRT median %.1f ms\n",
-              median(plan), 100 * median(plan) / w, median(tick_med), median(tick_max), median(rrt_med));
+  std::printf(
+      "  planning (FSM, RRT, tracker) %6.1f s  %4.1f %%   tick median %.3f ms, max %.1f ms; RRT median %.1f ms\n",
+      median(plan), 100 * median(plan) / w, median(tick_med), median(tick_max), median(rrt_med));
   std::printf("  physics, control, rest       %6.1f s  %4.1f %%\n", median(rest), 100 * median(rest) / w);
   const adit::RunMetrics& m = last.metrics;
-  std::printf("mission: %.0f s, path %.1f m, min separation to people %.2f m, face coverage %.3f, landing error %.2f m\n",
-              last.planner.mission_time_s, last.planner.path_length_m, m.min_separation_to_people_m.value_or(-1),
-              m.face_coverage.value_or(-1), m.distance_from_start_at_land_m.value_or(-1));
+  std::printf(
+      "mission: %.0f s, path %.1f m, min separation to people %.2f m, face coverage %.3f, landing error %.2f m\n",
+      last.planner.mission_time_s, last.planner.path_length_m, m.min_separation_to_people_m.value_or(-1),
+      m.face_coverage.value_or(-1), m.distance_from_start_at_land_m.value_or(-1));
   return 0;
 }

@@ -81,8 +81,10 @@ double hoverRtf(const char* video) {
 int main(int argc, char** argv) {
   int frames = 60, repeat = 3;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) frames = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::atoi(argv[++i]);
+    if (!std::strcmp(argv[i], "--frames") && i + 1 < argc)
+      frames = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc)
+      repeat = std::atoi(argv[++i]);
     else {
       std::fprintf(stderr, "usage: bench_render [--frames N] [--repeat N]\n");
       return 2;

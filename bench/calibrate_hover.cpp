@@ -40,8 +40,8 @@ const char* const kLevelNames[kLevels] = {"0", "2.30", "2.71", "3.24"};
 // Published max drift from the hover point (m), per wind level at the drone.
 constexpr double kPublishedX[kLevels] = {0.189, 0.381, 0.471, 0.535};
 constexpr double kPublishedY[kLevels] = {0.288, 0.294, 0.283, 0.213};
-constexpr double kTolerance = 0.30;   // relative, per cell
-constexpr double kFlatRatio = 1.5;    // y: max / min over the levels (published: 1.38)
+constexpr double kTolerance = 0.30;  // relative, per cell
+constexpr double kFlatRatio = 1.5;   // y: max / min over the levels (published: 1.38)
 
 struct Param {
   const char* name;
@@ -76,7 +76,9 @@ std::vector<Param> candidates() {
   add("drag_area_xy_m2", "vehicle", 0.005, 0.3,
       std::pair<std::function<double(const ScenarioDef&)>, std::function<void(ScenarioDef&, double)>>{
           [](const ScenarioDef& d) { return d.world.drone.vehicle.drag_area_m2.x(); },
-          [](ScenarioDef& d, double v) { d.world.drone.vehicle.drag_area_m2.x() = d.world.drone.vehicle.drag_area_m2.y() = v; }});
+          [](ScenarioDef& d, double v) {
+            d.world.drone.vehicle.drag_area_m2.x() = d.world.drone.vehicle.drag_area_m2.y() = v;
+          }});
   add("fan.turbulence", "fan", 0.01, 0.6, fan(&adit::FanDef::turbulence_intensity));
   add("fan.turbulence_time", "fan", 0.05, 10.0, fan(&adit::FanDef::turbulence_time_s));
   add("fan.turbulence_lateral", "fan", 0.05, 1.5, fan(&adit::FanDef::turbulence_lateral));
@@ -156,17 +158,19 @@ const char* const kStraightLevels[kLevels] = {"0", "1.86", "2.36", "2.71"};
 
 void predictStraight(const Setup& s, const std::vector<const Param*>& params, const std::vector<double>& values) {
   const std::string file = std::string(ADIT_SOURCE_DIR) + "/scenarios/experiments/wind_straight.lua";
-  const Table t = evaluate(s, params, values, file, kStraightLevels, [](const adit::RunResult& r, double& a, double& b) {
-    if (r.verdict == adit::Verdict::Error || !r.metrics.max_drift_m || !r.metrics.intrinsic_drift_m) return false;
-    a = *r.metrics.intrinsic_drift_m;
-    b = r.metrics.max_drift_m->y();
-    return true;
-  });
-  std::printf("%s (prediction)\nwind at the drone | intrinsic drift y | max drift y from the line   (mean of seeds 1..%d)\n",
-              file.c_str(), s.seeds);
+  const Table t =
+      evaluate(s, params, values, file, kStraightLevels, [](const adit::RunResult& r, double& a, double& b) {
+        if (r.verdict == adit::Verdict::Error || !r.metrics.max_drift_m || !r.metrics.intrinsic_drift_m) return false;
+        a = *r.metrics.intrinsic_drift_m;
+        b = r.metrics.max_drift_m->y();
+        return true;
+      });
+  std::printf(
+      "%s (prediction)\nwind at the drone | intrinsic drift y | max drift y from the line   (mean of seeds 1..%d)\n",
+      file.c_str(), s.seeds);
   for (int i = 0; i < kLevels; ++i)
-    std::printf("%-17s | %.3f m           | %.3f m\n", i == 0 ? "none" : (std::string(kStraightLevels[i]) + " m/s").c_str(),
-                t.x[i], t.y[i]);
+    std::printf("%-17s | %.3f m           | %.3f m\n",
+                i == 0 ? "none" : (std::string(kStraightLevels[i]) + " m/s").c_str(), t.x[i], t.y[i]);
   if (!t.ok) std::printf("(a run ended in error or did not land)\n");
 }
 
@@ -190,11 +194,15 @@ bool accept(const Table& t, bool verbose) {
     const double ex = t.x[i] / kPublishedX[i] - 1.0, ey = t.y[i] / kPublishedY[i] - 1.0;
     if (std::abs(ex) > kTolerance) {
       ok = false;
-      if (verbose) std::printf("  wind %s: max drift x %.3f m is %+.0f %% off the published %.3f m\n", kLevelNames[i], t.x[i], 100 * ex, kPublishedX[i]);
+      if (verbose)
+        std::printf("  wind %s: max drift x %.3f m is %+.0f %% off the published %.3f m\n", kLevelNames[i], t.x[i],
+                    100 * ex, kPublishedX[i]);
     }
     if (std::abs(ey) > kTolerance) {
       ok = false;
-      if (verbose) std::printf("  wind %s: max drift y %.3f m is %+.0f %% off the published %.3f m\n", kLevelNames[i], t.y[i], 100 * ey, kPublishedY[i]);
+      if (verbose)
+        std::printf("  wind %s: max drift y %.3f m is %+.0f %% off the published %.3f m\n", kLevelNames[i], t.y[i],
+                    100 * ey, kPublishedY[i]);
     }
     if (i > 0 && !(t.x[i] > t.x[i - 1])) {
       ok = false;
@@ -212,8 +220,9 @@ bool accept(const Table& t, bool verbose) {
 void printTable(const Table& t, int seeds) {
   std::printf("wind at the drone | twin x  | published x | twin y  | published y   (mean of seeds 1..%d)\n", seeds);
   for (int i = 0; i < kLevels; ++i)
-    std::printf("%-17s | %.3f m | %.3f m     | %.3f m | %.3f m\n", i == 0 ? "none" : (std::string(kLevelNames[i]) + " m/s").c_str(),
-                t.x[i], kPublishedX[i], t.y[i], kPublishedY[i]);
+    std::printf("%-17s | %.3f m | %.3f m     | %.3f m | %.3f m\n",
+                i == 0 ? "none" : (std::string(kLevelNames[i]) + " m/s").c_str(), t.x[i], kPublishedX[i], t.y[i],
+                kPublishedY[i]);
   std::printf("misfit (sum of squared log ratios) %.4f\n", misfit(t));
   if (!t.ok) std::printf("(some runs did not finish their hold: the means are of those that did)\n");
 }
@@ -234,7 +243,8 @@ std::vector<double> currentValues(const Setup& s, const std::vector<const Param*
 }
 
 // Nelder-Mead on log(value), clamped to the bounds; returns the best point.
-std::vector<double> fit(const Setup& s, const std::vector<const Param*>& params, std::vector<double> start, int iterations) {
+std::vector<double> fit(const Setup& s, const std::vector<const Param*>& params, std::vector<double> start,
+                        int iterations) {
   const std::size_t n = params.size();
   auto toValues = [&](const std::vector<double>& z) {
     std::vector<double> v(n);
@@ -279,8 +289,10 @@ std::vector<double> fit(const Setup& s, const std::vector<const Param*>& params,
     if (fr < f[0]) {
       const std::vector<double> e = along(-2.0);
       const double fe = cost(e);
-      if (fe < fr) simplex[n] = e, f[n] = fe;
-      else simplex[n] = r, f[n] = fr;
+      if (fe < fr)
+        simplex[n] = e, f[n] = fe;
+      else
+        simplex[n] = r, f[n] = fr;
     } else if (fr < f[n - 1]) {
       simplex[n] = r, f[n] = fr;
     } else {
@@ -324,18 +336,25 @@ int main(int argc, char** argv) {
       return argv[++i];
     };
     try {
-      if (a == "--check" || a == "--sensitivity" || a == "--predict-straight") mode = a;
-      else if (a == "--fit") mode = a, fit_names = value();
-      else if (a == "--seeds") s.seeds = std::max(1, std::stoi(value()));
-      else if (a == "--jobs") s.jobs = std::max(1, std::stoi(value()));
-      else if (a == "--iterations") iterations = std::max(0, std::stoi(value()));
-      else if (a == "--scenario") s.file = value();
+      if (a == "--check" || a == "--sensitivity" || a == "--predict-straight")
+        mode = a;
+      else if (a == "--fit")
+        mode = a, fit_names = value();
+      else if (a == "--seeds")
+        s.seeds = std::max(1, std::stoi(value()));
+      else if (a == "--jobs")
+        s.jobs = std::max(1, std::stoi(value()));
+      else if (a == "--iterations")
+        iterations = std::max(0, std::stoi(value()));
+      else if (a == "--scenario")
+        s.file = value();
       else if (a == "--set") {
         const std::string kv = value();
         const auto eq = kv.find('=');
         if (eq == std::string::npos) throw std::runtime_error("--set " + kv + ": expected name=value");
         sets.emplace_back(kv.substr(0, eq), std::stod(kv.substr(eq + 1)));
-      } else return usage();
+      } else
+        return usage();
     } catch (const std::invalid_argument&) {
       std::fprintf(stderr, "calibrate_hover: %s: expected a number\n", a.c_str());
       return 2;
@@ -407,7 +426,8 @@ int main(int argc, char** argv) {
     printTable(t, s.seeds);
     std::printf("%s\n", accept(t, true) ? "PASS" : "FAIL");
     std::printf("write into the files (vehicle: assets/vehicles/*.lua; fan: scenarios/experiments/lib/study.lua):\n");
-    for (std::size_t k = 0; k < params.size(); ++k) std::printf("  %-24s %-8s %.4g\n", params[k]->name, params[k]->where, best[k]);
+    for (std::size_t k = 0; k < params.size(); ++k)
+      std::printf("  %-24s %-8s %.4g\n", params[k]->name, params[k]->where, best[k]);
     return 0;
   } catch (const adit::InputError& e) {
     std::fprintf(stderr, "calibrate_hover: %s\n", e.what());

@@ -28,7 +28,6 @@ Eigen::Vector3d logq(const Eigen::Quaterniond& q) {
   return aa.angle() * aa.axis();
 }
 
-
 }  // namespace
 
 Estimator::Estimator(const EstimatorDef& def) : def_(def) {}

@@ -39,11 +39,10 @@ FlightController::FlightController(const FlightControllerDef& def) : def_(def) {
   for (int i = 0; i < 4; ++i) {
     const double x = a.rotor_xy_B[i].x(), y = a.rotor_xy_B[i].y();
     A(0, i) = 1.0;
-    A(1, i) = y;                      // roll torque about +x
-    A(2, i) = -x;                     // pitch torque about +y
+    A(1, i) = y;                            // roll torque about +x
+    A(2, i) = -x;                           // pitch torque about +y
     A(3, i) = -a.spin[i] * a.km_over_kf_m;  // reaction torque about +z
-    tau_max_Nm_ += 0.5 * a.max_thrust_per_motor_N *
-                   Eigen::Vector3d(std::abs(y), std::abs(x), a.km_over_kf_m);
+    tau_max_Nm_ += 0.5 * a.max_thrust_per_motor_N * Eigen::Vector3d(std::abs(y), std::abs(x), a.km_over_kf_m);
   }
   mix_inv_ = A.inverse();
   reset();

@@ -65,9 +65,7 @@ void InspectionPlanner::enter(PlannerState s, const StateEstimate& x) {
       follower_.followPath({x.p_WB, home_W_}, false, heading_);  // settle at the hover point
       break;
     case PlannerState::AfterInfoGatherForward:
-    case PlannerState::AfterInfoGatherBackward:
-      lookAround(x);
-      break;
+    case PlannerState::AfterInfoGatherBackward: lookAround(x); break;
     case PlannerState::Inspection: {
       std::vector<Eigen::Vector3d> pts{follower_.target()};
       pts.insert(pts.end(), zigzag_.begin(), zigzag_.end());
@@ -77,8 +75,7 @@ void InspectionPlanner::enter(PlannerState s, const StateEstimate& x) {
     case PlannerState::Stop:
       follower_.hover(follower_.target(), follower_.yaw(), 0.5);  // settle first
       break;
-    default:
-      break;  // Forward, PreInspection, Backward: the caller has planned their path
+    default: break;  // Forward, PreInspection, Backward: the caller has planned their path
   }
 }
 
@@ -294,8 +291,9 @@ bool InspectionPlanner::planFace(const StateEstimate& x) {
   double h_down = across(-up, 4.0);
   if (h_down < 0) h_down = p0.z() - start_W_.z();
   if (l_left < 0 || l_right < 0 || h_up < 0) {
-    face_failure_ = std::string("no wall seen before the face within ") +
-                    (l_left < 0 ? "6 m to the left" : l_right < 0 ? "6 m to the right" : "8 m above");
+    face_failure_ = std::string("no wall seen before the face within ") + (l_left < 0    ? "6 m to the left"
+                                                                           : l_right < 0 ? "6 m to the right"
+                                                                                         : "8 m above");
     return false;
   }
   const double lmin = -l_right, lmax = l_left, zmin = p0.z() - h_down, zmax = p0.z() + h_up;
@@ -332,7 +330,8 @@ bool InspectionPlanner::planFace(const StateEstimate& x) {
   return !zigzag_.empty();
 }
 
-bool InspectionPlanner::rrtTo(const Eigen::Vector3d& from_W, const Eigen::Vector3d& goal, std::vector<Eigen::Vector3d>& path) {
+bool InspectionPlanner::rrtTo(const Eigen::Vector3d& from_W, const Eigen::Vector3d& goal,
+                              std::vector<Eigen::Vector3d>& path) {
   // A vehicle that stepped aside for someone may sit where its box touches unknown space:
   // plan from the nearest free point within 0.6 m at the same height.
   Eigen::Vector3d from = from_W;
@@ -351,7 +350,8 @@ bool InspectionPlanner::rrtTo(const Eigen::Vector3d& from_W, const Eigen::Vector
   lo.z() = start_W_.z() + 0.4;
   hi.z() = std::max(from.z(), goal.z()) + 1.0;
   ++stats_.rrt_calls;
-  const RrtResult r = planRrt(*checker_, def_, from, goal, lo, hi, childSeed(seed_, static_cast<std::uint64_t>(stats_.rrt_calls)));
+  const RrtResult r =
+      planRrt(*checker_, def_, from, goal, lo, hi, childSeed(seed_, static_cast<std::uint64_t>(stats_.rrt_calls)));
   stats_.rrt_solve_s.push_back(r.solve_s);
   if (!r.solved) {
     ++stats_.rrt_failures;
@@ -380,7 +380,9 @@ bool InspectionPlanner::planHomeLeg(const StateEstimate& x) {
   // walkway passing distance), then any.
   const double keep = std::min(def_.walkway_pass_m, walkwayDistance(p0, p0)) - 0.1;
   for (int pass = 0; pass < 2; ++pass) {
-    auto clear = [&](const Eigen::Vector3d& b) { return pass == 1 || walkway_.empty() || walkwayDistance(p0, b) >= keep; };
+    auto clear = [&](const Eigen::Vector3d& b) {
+      return pass == 1 || walkway_.empty() || walkwayDistance(p0, b) >= keep;
+    };
     if (dist <= def_.backward_max_m && clear(home_W_) && checker_->segmentFree(p0, home_W_)) {
       follower_.followPath({p0, home_W_}, true, 0.0);
       leg_reaches_home_ = true;
@@ -467,7 +469,8 @@ void InspectionPlanner::handlePeople(const StateEstimate& x, const std::vector<P
   // more room when it is dead ahead) until passing distance, and back off along the way
   // when it is closer than the retreat distance.
   double along = follower_.yaw();
-  if (rest.size() >= 2 && (rest[1] - rest[0]).head<2>().norm() > 1e-3) along = std::atan2(rest[1].y() - rest[0].y(), rest[1].x() - rest[0].x());
+  if (rest.size() >= 2 && (rest[1] - rest[0]).head<2>().norm() > 1e-3)
+    along = std::atan2(rest[1].y() - rest[0].y(), rest[1].x() - rest[0].x());
   const Eigen::Vector3d fwd = horizontal(along), side = leftOf(along);
   Eigen::Vector3d rel = x.p_WB - worst->p_W;
   rel.z() = 0.0;
@@ -480,7 +483,8 @@ void InspectionPlanner::handlePeople(const StateEstimate& x, const std::vector<P
     step += side * (dir * std::min(0.6, def_.person_pass_m - std::abs(lateral)));
   }
   Eigen::Vector3d back = Eigen::Vector3d::Zero();
-  if (rel.norm() < def_.person_retreat_m && ahead > 0) back = -fwd * std::min(0.6, def_.person_retreat_m - rel.norm() + 0.2);
+  if (rel.norm() < def_.person_retreat_m && ahead > 0)
+    back = -fwd * std::min(0.6, def_.person_retreat_m - rel.norm() + 0.2);
   const Eigen::Vector3d across = step;
   step += back;
   if (step.norm() < 1e-6) return;
@@ -495,7 +499,8 @@ void InspectionPlanner::handlePeople(const StateEstimate& x, const std::vector<P
   };
   // Both at once; else backing off alone, or stepping aside alone (against a wall, one of
   // them is blocked); else straight away from the person.
-  const Eigen::Vector3d away = rel.norm() > 1e-6 ? Eigen::Vector3d(rel.normalized() * 0.6) : Eigen::Vector3d(-fwd * 0.6);
+  const Eigen::Vector3d away =
+      rel.norm() > 1e-6 ? Eigen::Vector3d(rel.normalized() * 0.6) : Eigen::Vector3d(-fwd * 0.6);
   for (const Eigen::Vector3d& move : {step, back, across, away}) {
     if (move.norm() < 1e-6) continue;
     for (double f : {1.0, 0.5, 0.25}) {
@@ -535,8 +540,7 @@ void InspectionPlanner::step(const StateEstimate& x, int map_version) {
         follower_.hover(x.p_WB, follower_.yaw(), 0.0);
         headHome(x);
         return;
-      default:
-        break;  // look-arounds and the zigzag hold their ground
+      default: break;  // look-arounds and the zigzag hold their ground
     }
   }
   if (person_hold_ || !follower_.done()) return;
@@ -547,8 +551,10 @@ void InspectionPlanner::step(const StateEstimate& x, int map_version) {
         phase_ = 1;
       } else {
         start_map_ = std::make_unique<octomap::OcTree>(*map_);  // for localising back home
-        if (planForward(x, def_.forward_search_deg)) enter(PlannerState::Forward, x);
-        else enter(PlannerState::AfterInfoGatherForward, x);
+        if (planForward(x, def_.forward_search_deg))
+          enter(PlannerState::Forward, x);
+        else
+          enter(PlannerState::AfterInfoGatherForward, x);
       }
       break;
     case PlannerState::Forward:
@@ -570,19 +576,15 @@ void InspectionPlanner::step(const StateEstimate& x, int map_version) {
       stats_.stop_reason = zigzag_.empty() ? "no dead-end face found: " + face_failure_ : "no path to the face";
       headHome(x);
       break;
-    case PlannerState::PreInspection:
-      enter(PlannerState::Inspection, x);
-      break;
-    case PlannerState::Inspection:
-      headHome(x);
-      break;
+    case PlannerState::PreInspection: enter(PlannerState::Inspection, x); break;
+    case PlannerState::Inspection: headHome(x); break;
     case PlannerState::Backward:
-      if (leg_reaches_home_ && (x.p_WB - home_W_).norm() < 2 * def_.home_tolerance_m) enter(PlannerState::Stop, x);
-      else enter(PlannerState::AfterInfoGatherBackward, x);
+      if (leg_reaches_home_ && (x.p_WB - home_W_).norm() < 2 * def_.home_tolerance_m)
+        enter(PlannerState::Stop, x);
+      else
+        enter(PlannerState::AfterInfoGatherBackward, x);
       break;
-    case PlannerState::AfterInfoGatherBackward:
-      headHome(x);
-      break;
+    case PlannerState::AfterInfoGatherBackward: headHome(x); break;
     case PlannerState::Stop:
       // Back home: face into the tunnel as at the start, localise against the start map
       // (a depth frame matched to it), fly the correction, hover, done.
@@ -655,7 +657,8 @@ void InspectionPlanner::observeDepth(const DepthImage& d, const StateEstimate& x
   stats_.relocalised = true;
   stats_.relocalisation_m = -best;
   Eigen::Vector3d target = follower_.target() - best;
-  if (checker_->segmentFree(follower_.target(), target)) follower_.followPath({follower_.target(), target}, false, follower_.yaw());
+  if (checker_->segmentFree(follower_.target(), target))
+    follower_.followPath({follower_.target(), target}, false, follower_.yaw());
 }
 
 Setpoint InspectionPlanner::update(std::uint64_t t_us, const StateEstimate& x, const PeopleTracker& people,

@@ -97,7 +97,8 @@ bool MapChecker::segmentFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b)
   return boxFree(0.5 * (a + b), R, Eigen::Vector3d(0.5 * (len + box.x()), 0.5 * box.y(), 0.5 * box.z()));
 }
 
-double MapChecker::freeDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& dir, double max_m, double step_m) const {
+double MapChecker::freeDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& dir, double max_m,
+                                double step_m) const {
   double free = 0.0;
   for (double s = step_m; s <= max_m + 1e-9; s += step_m) {
     if (!segmentFree(p, p + dir * s)) break;

@@ -74,7 +74,10 @@ class Mapper::CellTable {
 };
 
 Mapper::Mapper(const MapperDef& def)
-    : def_(def), map_(std::make_shared<MapTree>(def.resolution_m)), tree_(map_), cells_(std::make_unique<CellTable>()),
+    : def_(def),
+      map_(std::make_shared<MapTree>(def.resolution_m)),
+      tree_(map_),
+      cells_(std::make_unique<CellTable>()),
       ray_(std::make_unique<octomap::KeyRay>()) {}
 Mapper::~Mapper() = default;
 
@@ -128,8 +131,10 @@ bool Mapper::insert(const DepthImage& d, const StateEstimate& x, const std::vect
       }
       octomap::OcTreeKey key;
       if (!tree_->coordToKeyChecked(p.x(), p.y(), p.z(), key)) continue;
-      if (cells_->markHit(key)) hit_.push_back(key);
-      else if (def_.discretize) continue;  // this cell's ray is cast already
+      if (cells_->markHit(key))
+        hit_.push_back(key);
+      else if (def_.discretize)
+        continue;  // this cell's ray is cast already
       carve(p);
     }
   // lazy_eval = false: OctoMap updates the inner nodes on every touched path, so collision

@@ -95,8 +95,7 @@ Setpoint PathFollower::update(double t_s, const StateEstimate& x) {
     return sp_;
   }
   switch (mode_) {
-    case Mode::Idle:
-      break;
+    case Mode::Idle: break;
     case Mode::Hover:
       slew();
       if (!hover_started_) hover_started_ = true, hover_until_ = t_s + hover_s_;
@@ -104,8 +103,10 @@ Setpoint PathFollower::update(double t_s, const StateEstimate& x) {
       break;
     case Mode::Turn:
       if (slew()) {
-        if (++turn_i_ >= deltas_.size()) done_ = true;
-        else yaw_goal_ = yaw_ + deltas_[turn_i_];
+        if (++turn_i_ >= deltas_.size())
+          done_ = true;
+        else
+          yaw_goal_ = yaw_ + deltas_[turn_i_];
       }
       break;
     case Mode::Path: {

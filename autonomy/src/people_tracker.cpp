@@ -67,9 +67,9 @@ void PeopleTracker::update(const DetectionSample& s, const StateEstimate& now) {
     ++t.hits;
   }
   const auto forget = static_cast<std::uint64_t>(def_.forget_s * 1e6);
-  tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
-                               [&](const PersonTrack& t) { return s.t_us > t.t_us + forget; }),
-                tracks_.end());
+  tracks_.erase(
+      std::remove_if(tracks_.begin(), tracks_.end(), [&](const PersonTrack& t) { return s.t_us > t.t_us + forget; }),
+      tracks_.end());
 }
 
 std::vector<PersonTrack> PeopleTracker::people(std::uint64_t t_us) const {

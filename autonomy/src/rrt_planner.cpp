@@ -33,7 +33,9 @@ class SeededSampler : public ob::RealVectorStateSampler {
 };
 class SeededRrt : public og::RRT {
  public:
-  SeededRrt(const ob::SpaceInformationPtr& si, std::uint64_t seed) : RRT(si) { rng_.setLocalSeed(static_cast<std::uint32_t>(seed)); }
+  SeededRrt(const ob::SpaceInformationPtr& si, std::uint64_t seed) : RRT(si) {
+    rng_.setLocalSeed(static_cast<std::uint32_t>(seed));
+  }
 };
 class SeededSimplifier : public og::PathSimplifier {
  public:
@@ -116,7 +118,7 @@ RrtResult planRrt(const MapChecker& checker, const PlannerDef& def, const Eigen:
     for (std::size_t i = 0; i < path.getStateCount(); ++i) r.raw.push_back(toEigen(path.getState(i)));
     SeededSimplifier simplifier(si, childSeed(seed, 3));
     simplifier.reduceVertices(path, static_cast<unsigned>(def.reduce_vertices_steps));  // method 1
-    simplifier.shortcutPath(path);                                                     // method 2
+    simplifier.shortcutPath(path);                                                      // method 2
     for (std::size_t i = 0; i < path.getStateCount(); ++i) r.cleaned.push_back(toEigen(path.getState(i)));
     r.solved = true;
     r.raw_length_m = pathLength(r.raw);

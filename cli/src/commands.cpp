@@ -64,10 +64,12 @@ void parseSize(const std::string& s, int& w, int& h) {
 
 // One scenario file and the flags of `run` (or `check`: only --seed and --set).
 Args parseArgs(const std::vector<std::string>& a, bool allow_run_flags) {
-  const Flags f = allow_run_flags ? Flags(a, {"--seed", "--set", "--out", "--video", "--video-size"}, {"--quiet", "--plot"})
-                                  : Flags(a, {"--seed", "--set"}, {});
+  const Flags f = allow_run_flags
+                      ? Flags(a, {"--seed", "--set", "--out", "--video", "--video-size"}, {"--quiet", "--plot"})
+                      : Flags(a, {"--seed", "--set"}, {});
   if (f.positional().empty()) throw InputError("no scenario file given");
-  if (f.positional().size() > 1) throw InputError("unexpected argument '" + f.positional()[1] + "' (one scenario per run)");
+  if (f.positional().size() > 1)
+    throw InputError("unexpected argument '" + f.positional()[1] + "' (one scenario per run)");
   Args out;
   out.scenario = f.positional().front();
   out.seed = f.seed();
@@ -115,8 +117,8 @@ int runCommand(const std::vector<std::string>& argv) {
   if (!a.quiet) {
     opt.progress_every_s = tty ? 0.5 : 10.0;
     opt.progress = [tty](double t, double dur, double wall) {
-      std::fprintf(stderr, "%s[adit] sim %.1f / %.1f s (%3.0f%%)  RTF %.0f%s", tty ? "\r" : "", t, dur,
-                   100.0 * t / dur, t / wall, tty ? "   " : "\n");
+      std::fprintf(stderr, "%s[adit] sim %.1f / %.1f s (%3.0f%%)  RTF %.0f%s", tty ? "\r" : "", t, dur, 100.0 * t / dur,
+                   t / wall, tty ? "   " : "\n");
       std::fflush(stderr);
     };
   }
@@ -129,15 +131,19 @@ int runCommand(const std::vector<std::string>& argv) {
     p.title = def.name + (def.parameters.empty() ? "" : " [" + parameterLabel(def) + "]");
     for (std::size_t i = 0; i < r.trajectory.size(); i += 10) p.path_W.push_back(r.trajectory[i].p_WB_true);
     if (!r.trajectory.empty()) p.path_W.push_back(r.trajectory.back().p_WB_true);
-    plotted = plotTrajectories(out + "/trajectory.png", def.name + ", seed " + std::to_string(a.seed) + ", " +
-                                                            (def.plot.view == "side" ? "side view" : "top view"),
-                               def.plot.view, {p}, out, "adit run");
+    plotted = plotTrajectories(
+        out + "/trajectory.png",
+        def.name + ", seed " + std::to_string(a.seed) + ", " + (def.plot.view == "side" ? "side view" : "top view"),
+        def.plot.view, {p}, out, "adit run");
   }
   if (!a.quiet) {
     std::printf("%s (seed %llu): %s after %.2f s simulated in %.2f s wall (RTF %.0f): %s\n", def.name.c_str(),
                 static_cast<unsigned long long>(a.seed),
-                r.verdict == Verdict::Pass ? "PASS" : r.verdict == Verdict::Fail ? "FAIL" : "ERROR", r.sim_time_s, r.wall_time_s,
-                r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0, r.end_reason.c_str());
+                r.verdict == Verdict::Pass   ? "PASS"
+                : r.verdict == Verdict::Fail ? "FAIL"
+                                             : "ERROR",
+                r.sim_time_s, r.wall_time_s, r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0,
+                r.end_reason.c_str());
     printExpectations(r);
     std::printf("state_hash %s\nreport: %s/report.json\n", hashHex(r.state_hash).c_str(), out.c_str());
     if (r.map_frames > 0) std::printf("map: %s/map.bt (%d depth frames)\n", out.c_str(), r.map_frames);
@@ -172,11 +178,10 @@ int checkCommand(const std::vector<std::string>& argv) {
   std::printf("  mission: %zu steps made while loading; %zu expectations\n", def.mission.size(), def.expects.size());
   for (const MissionStepDef& m : def.mission) std::printf("    %-10s %s\n", stepName(m.kind), m.where.c_str());
   for (const ExpectDef& e : def.expects) std::printf("  expect %s\n", e.name.c_str());
-  for (const auto& [k, v] : def.parameters)
-    std::printf("  param %s = %s\n", k.c_str(), v.c_str());
+  for (const auto& [k, v] : def.parameters) std::printf("  param %s = %s\n", k.c_str(), v.c_str());
   if (!def.parameters.empty())
-    std::printf("  (values for --seed %llu; draw %d: %d rejected by require())\n", static_cast<unsigned long long>(a.seed),
-                def.draws, def.draws - 1);
+    std::printf("  (values for --seed %llu; draw %d: %d rejected by require())\n",
+                static_cast<unsigned long long>(a.seed), def.draws, def.draws - 1);
   std::size_t combos = def.matrix.empty() ? 0 : 1;
   for (const auto& [axis, values] : def.matrix) {
     combos *= values.size();
@@ -195,7 +200,8 @@ int checkCommand(const std::vector<std::string>& argv) {
     for (const std::string& m : def.matrix_table) std::printf(" %s", m.c_str());
     std::printf("\n");
   }
-  if (def.mocap.rate_hz > 0) std::printf("  mocap: %d Hz, %.4g m noise -> mocap.csv\n", def.mocap.rate_hz, def.mocap.noise_m);
+  if (def.mocap.rate_hz > 0)
+    std::printf("  mocap: %d Hz, %.4g m noise -> mocap.csv\n", def.mocap.rate_hz, def.mocap.noise_m);
   return 0;
 }
 

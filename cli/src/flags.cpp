@@ -53,7 +53,8 @@ std::uint64_t Flags::seed(const std::string& flag, std::uint64_t fallback) const
   return has(flag) ? parseWhole(flag, text(flag), UINT64_MAX) : fallback;
 }
 
-std::uint64_t Flags::count(const std::string& flag, std::uint64_t fallback, std::uint64_t min, std::uint64_t max) const {
+std::uint64_t Flags::count(const std::string& flag, std::uint64_t fallback, std::uint64_t min,
+                           std::uint64_t max) const {
   if (!has(flag)) return fallback;
   const std::uint64_t n = parseWhole(flag, text(flag), max);
   if (n < min) throw InputError(flag + " " + text(flag) + ": expected a whole number >= " + std::to_string(min));

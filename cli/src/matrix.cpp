@@ -30,8 +30,10 @@ std::string xmlEscape(const std::string& s) {
       case '>': o += "&gt;"; break;
       case '"': o += "&quot;"; break;
       default:
-        if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t') o += ' ';
-        else o += c;
+        if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t')
+          o += ' ';
+        else
+          o += c;
     }
   }
   return o;
@@ -142,7 +144,7 @@ void writeJUnit(const std::string& path, const std::vector<Case>& cases) {
   fs::rename(tmp, path);
 }
 
-struct ScenarioInfo {  // what the summary of one scenario's combinations needs
+struct ScenarioInfo {              // what the summary of one scenario's combinations needs
   std::vector<std::string> table;  // metric paths to tabulate
   std::string view;                // plot view
 };
@@ -286,7 +288,10 @@ int matrixCommand(const std::vector<std::string>& a) {
     ++finished;
     if (c.status == "interrupted") return;
     std::printf("[%*d/%zu] %-5s %s%s%s  %.1f s%s%s\n", static_cast<int>(std::to_string(cases.size()).size()), finished,
-                cases.size(), c.status == "pass" ? "PASS" : c.status == "fail" ? "FAIL" : "ERROR",
+                cases.size(),
+                c.status == "pass"   ? "PASS"
+                : c.status == "fail" ? "FAIL"
+                                     : "ERROR",
                 c.scenario_name.c_str(), c.label.empty() ? "" : " ", c.label.c_str(), c.wall_s,
                 c.message.empty() ? "" : "  ", c.message.c_str());
     std::fflush(stdout);
@@ -312,8 +317,9 @@ int matrixCommand(const std::vector<std::string>& a) {
       std::vector<PlotPanel> panels;
       for (const Case* c : list)
         panels.push_back({c->label.empty() ? name : c->label, readTrajectoryCsv(c->out_dir + "/trajectory.csv")});
-      if (plotTrajectories(dir + "/trajectories.png", name + ", seed " + seed + ", " + (info.view == "side" ? "side view" : "top view"),
-                           info.view, panels, dir, "adit matrix"))
+      if (plotTrajectories(dir + "/trajectories.png",
+                           name + ", seed " + seed + ", " + (info.view == "side" ? "side view" : "top view"), info.view,
+                           panels, dir, "adit matrix"))
         std::printf("plot: %s/trajectories.png\n", dir.c_str());
     }
   }

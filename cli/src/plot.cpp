@@ -8,8 +8,8 @@
 namespace adit {
 
 std::string shellQuote(const std::string& s) {
-  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=,:") ==
-                        std::string::npos)
+  if (!s.empty() &&
+      s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=,:") == std::string::npos)
     return s;
   std::string o = "'";
   for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
@@ -52,11 +52,12 @@ bool plotTrajectories(const std::string& png, const std::string& title, const st
   const double aspect = (hi[b] - lo[b] + 2 * pad) / (hi.x() - lo.x() + 2 * pad);
   const bool equal = aspect > 0.25 && aspect < 4.0;
   const int cols = panels.size() <= 3 ? static_cast<int>(panels.size()) : 2;
-  const int rows = static_cast<int>((panels.size() + static_cast<std::size_t>(cols) - 1) / static_cast<std::size_t>(cols));
+  const int rows =
+      static_cast<int>((panels.size() + static_cast<std::size_t>(cols) - 1) / static_cast<std::size_t>(cols));
   std::ofstream g(work_dir + "/trajectories.gp");
   g << "set terminal png size " << 480 * cols << "," << 420 * rows + 40 << " noenhanced\n"
-    << "set output " << gpString(png) << "\nset grid\n" << (equal ? "set size ratio -1\n" : "")
-    << "set key top left box opaque\n"
+    << "set output " << gpString(png) << "\nset grid\n"
+    << (equal ? "set size ratio -1\n" : "") << "set key top left box opaque\n"
     << "set multiplot layout " << rows << "," << cols << " title " << gpString(title) << "\n"
     << "set xlabel 'x (m)'\nset ylabel '" << (side ? "z" : "y") << " (m)'\n"
     << "set xrange [" << lo.x() - pad << ":" << hi.x() + pad << "]\nset yrange [" << lo[b] - pad << ":" << hi[b] + pad
@@ -67,8 +68,9 @@ bool plotTrajectories(const std::string& png, const std::string& title, const st
     std::ofstream d(dat);
     for (const Eigen::Vector3d& q : p.path_W) d << q.x() << " " << q[b] << "\n";
     d << "\n\n";  // index 1: take-off, index 2: landing
-    if (!p.path_W.empty()) d << p.path_W.front().x() << " " << p.path_W.front()[b] << "\n\n\n"
-                             << p.path_W.back().x() << " " << p.path_W.back()[b] << "\n";
+    if (!p.path_W.empty())
+      d << p.path_W.front().x() << " " << p.path_W.front()[b] << "\n\n\n"
+        << p.path_W.back().x() << " " << p.path_W.back()[b] << "\n";
     g << "set title " << gpString(p.title) << "\n";
     if (p.path_W.empty()) {
       g << "set label 1 'no trajectory' at graph 0.5, 0.5 center\nplot NaN notitle\nunset label 1\n";

@@ -64,9 +64,7 @@ Interval clopperPearson(int k, int n, double alpha) {
   return r;
 }
 
-double Sprt::llr(int k, int n) const {
-  return k * std::log(p1 / p0) + (n - k) * std::log((1.0 - p1) / (1.0 - p0));
-}
+double Sprt::llr(int k, int n) const { return k * std::log(p1 / p0) + (n - k) * std::log((1.0 - p1) / (1.0 - p0)); }
 
 std::string Sprt::decide(int k, int n) const {
   const double upper = std::log((1.0 - beta) / alpha), lower = std::log(beta / (1.0 - alpha));

@@ -75,7 +75,8 @@ Sprt parseSprt(const std::string& v) {
 
 Options parseOptions(const std::vector<std::string>& a) {
   const Flags f(a, {"--runs", "--seed", "--jobs", "--out", "--timeout", "--shard", "--sprt", "--set"}, {"--no-plots"});
-  if (f.positional().size() > 1) throw InputError("unexpected argument '" + f.positional()[1] + "' (one scenario per sweep)");
+  if (f.positional().size() > 1)
+    throw InputError("unexpected argument '" + f.positional()[1] + "' (one scenario per sweep)");
   Options o;
   if (!f.positional().empty()) o.scenario = f.positional().front();
   o.runs = static_cast<int>(f.count("--runs", 100, 1, 10'000'000));
@@ -95,7 +96,8 @@ Options parseOptions(const std::vector<std::string>& a) {
   const char* count = std::getenv("SLURM_ARRAY_TASK_COUNT");
   if (!shard_given && task != nullptr && count != nullptr && *task != '\0' && *count != '\0') {
     const char* min = std::getenv("SLURM_ARRAY_TASK_MIN");
-    const int base = min != nullptr && *min != '\0' ? static_cast<int>(parseWhole("SLURM_ARRAY_TASK_MIN", min, 100000)) : 0;
+    const int base =
+        min != nullptr && *min != '\0' ? static_cast<int>(parseWhole("SLURM_ARRAY_TASK_MIN", min, 100000)) : 0;
     o.shards = static_cast<int>(parseWhole("SLURM_ARRAY_TASK_COUNT", count, 100000));
     o.shard = static_cast<int>(parseWhole("SLURM_ARRAY_TASK_ID", task, 100000)) - base;
     if (o.shards < 1 || o.shard < 0 || o.shard >= o.shards)
@@ -117,7 +119,10 @@ json runLine(int index, std::uint64_t seed, const std::string& dir, const JobRes
     }
   }
   const bool ran = (r.exit_code == 0 || r.exit_code == 1) && rep;
-  std::string status = ran ? (r.exit_code == 0 ? "pass" : "fail") : r.timed_out ? "timeout" : r.signal ? "crash" : "error";
+  std::string status = ran           ? (r.exit_code == 0 ? "pass" : "fail")
+                       : r.timed_out ? "timeout"
+                       : r.signal    ? "crash"
+                                     : "error";
   line["status"] = status;
   line["success"] = status == "pass";
   line["parameters"] = json::object();
@@ -245,8 +250,8 @@ json sweepSummary(const json& meta, const std::vector<json>& lines, const std::s
   s["failed_runs"] = json::array();
   for (const json& l : lines)
     if (!l.value("success", false))
-      s["failed_runs"].push_back({{"index", l["index"]}, {"status", l["status"]}, {"reason", l.value("reason", "")},
-                                  {"replay", l["replay"]}});
+      s["failed_runs"].push_back(
+          {{"index", l["index"]}, {"status", l["status"]}, {"reason", l.value("reason", "")}, {"replay", l["replay"]}});
   // How each failure rate depends on each sampled (numeric) parameter: four bins of equal count.
   std::set<std::string> params;
   for (const json& l : lines)
@@ -256,7 +261,8 @@ json sweepSummary(const json& meta, const std::vector<json>& lines, const std::s
   for (const std::string& p : params) {
     std::vector<std::pair<double, const json*>> v;
     for (const json& l : lines)
-      if (l["parameters"].contains(p) && numeric(l["parameters"][p])) v.emplace_back(l["parameters"][p].get<double>(), &l);
+      if (l["parameters"].contains(p) && numeric(l["parameters"][p]))
+        v.emplace_back(l["parameters"][p].get<double>(), &l);
     std::sort(v.begin(), v.end(), [](const std::pair<double, const json*>& a, const std::pair<double, const json*>& b) {
       return a.first != b.first ? a.first < b.first : (*a.second)["index"].get<int>() < (*b.second)["index"].get<int>();
     });
@@ -276,8 +282,12 @@ json sweepSummary(const json& meta, const std::vector<json>& lines, const std::s
           bnear += l["near_miss"].get<bool>();
         }
       }
-      bins.push_back({{"from", v[i0].first}, {"to", v[i1 - 1].first}, {"runs", bn},
-                      {"collision", rate(bc, bk)}, {"near_miss", rate(bnear, bk)}, {"mission_failure", rate(bn - bs, bn)}});
+      bins.push_back({{"from", v[i0].first},
+                      {"to", v[i1 - 1].first},
+                      {"runs", bn},
+                      {"collision", rate(bc, bk)},
+                      {"near_miss", rate(bnear, bk)},
+                      {"mission_failure", rate(bn - bs, bn)}});
     }
     s["by_parameter"][p] = bins;
   }
@@ -289,9 +299,10 @@ void printSummary(const json& s) {
               s["runs_planned"].get<int>());
   for (auto it = s["statuses"].begin(); it != s["statuses"].end(); ++it)
     std::printf(", %d %s", it.value().get<int>(), it.key().c_str());
-  std::printf("\n  %s\n  %s\n  %s\n", describeRate("collision", s["collision"]).c_str(),
-              describeRate("near miss (separation < " + fmt(s["near_miss_m"].get<double>(), 2) + " m)", s["near_miss"]).c_str(),
-              describeRate("mission success", s["mission_success"]).c_str());
+  std::printf(
+      "\n  %s\n  %s\n  %s\n", describeRate("collision", s["collision"]).c_str(),
+      describeRate("near miss (separation < " + fmt(s["near_miss_m"].get<double>(), 2) + " m)", s["near_miss"]).c_str(),
+      describeRate("mission success", s["mission_success"]).c_str());
   if (s.contains("sprt")) std::printf("  SPRT on the near-miss rate: %s\n", s["sprt"].get<std::string>().c_str());
   if (!s["worst_by_separation"].empty()) {
     std::printf("  closest runs:\n");
@@ -382,8 +393,9 @@ void writeHtml(const std::string& dir, const json& s, const std::vector<std::str
   h << "<!doctype html><html><head><meta charset='utf-8'><title>adit sweep: " << esc(s["scenario"].get<std::string>())
     << "</title><style>body{font-family:sans-serif;margin:2em;max-width:70em}td,th{padding:.2em .8em;text-align:left}"
        "code{background:#eee}</style></head><body>";
-  h << "<h1>Sweep of " << esc(s["scenario"].get<std::string>()) << "</h1><p>" << s["runs"].get<int>() << " runs (base seed "
-    << s["base_seed"] << ")</p><table><tr><th>outcome</th><th>k / n</th><th>estimate</th><th>95 % CI (Clopper-Pearson)</th></tr>";
+  h << "<h1>Sweep of " << esc(s["scenario"].get<std::string>()) << "</h1><p>" << s["runs"].get<int>()
+    << " runs (base seed " << s["base_seed"]
+    << ")</p><table><tr><th>outcome</th><th>k / n</th><th>estimate</th><th>95 % CI (Clopper-Pearson)</th></tr>";
   for (const char* k : {"collision", "near_miss", "mission_success"}) {
     const json& r = s[k];
     h << "<tr><td>" << k << "</td><td>" << r["k"] << " / " << r["n"] << "</td><td>"
@@ -396,7 +408,8 @@ void writeHtml(const std::string& dir, const json& s, const std::vector<std::str
   h << "<h2>Closest runs</h2><table><tr><th>run</th><th>separation (m)</th><th>status</th><th>replay</th></tr>";
   for (const auto& w : s["worst_by_separation"])
     h << "<tr><td>" << w["index"] << "</td><td>" << fmt(w["min_separation_m"].get<double>()) << "</td><td>"
-      << esc(w["status"].get<std::string>()) << "</td><td><code>" << esc(w["replay"].get<std::string>()) << "</code></td></tr>";
+      << esc(w["status"].get<std::string>()) << "</td><td><code>" << esc(w["replay"].get<std::string>())
+      << "</code></td></tr>";
   h << "</table>";
   for (const std::string& p : pngs) {
     std::ifstream in(dir + "/" + p, std::ios::binary);
@@ -429,8 +442,10 @@ int sweepCommand(const std::vector<std::string>& args) {
   std::error_code ec;
   fs::create_directories(out + "/runs", ec);
   if (ec) throw InputError("--out " + out + ": cannot create the directory: " + ec.message());
-  json meta = {{"scenario", def.name},  {"file", fs::absolute(o.scenario).string()}, {"base_seed", o.seed},
-               {"runs", o.runs},        {"shard", o.shard},  {"shards", o.shards}, {"sets", json::array()}};
+  json meta = {{"scenario", def.name}, {"file", fs::absolute(o.scenario).string()},
+               {"base_seed", o.seed},  {"runs", o.runs},
+               {"shard", o.shard},     {"shards", o.shards},
+               {"sets", json::array()}};
   for (const auto& [k, v] : o.sets) meta["sets"].push_back(k + "=" + v);
   const std::string meta_path = out + "/sweep.json";
   if (fs::exists(meta_path)) {  // resuming: it must be the same sweep
@@ -477,7 +492,8 @@ int sweepCommand(const std::vector<std::string>& args) {
   }
   const int mine = (o.runs - o.shard + o.shards - 1) / o.shards;
   std::printf("adit sweep: %s, runs %d of %d%s, %zu to do (%zu recorded), %d at a time -> %s\n", def.name.c_str(), mine,
-              o.runs, o.shards > 1 ? (" (shard " + std::to_string(o.shard) + "/" + std::to_string(o.shards) + ")").c_str() : "",
+              o.runs,
+              o.shards > 1 ? (" (shard " + std::to_string(o.shard) + "/" + std::to_string(o.shards) + ")").c_str() : "",
               jobs.size(), done.size(), o.jobs, out.c_str());
   std::fflush(stdout);
   std::string sprt_decision;
@@ -494,7 +510,8 @@ int sweepCommand(const std::vector<std::string>& args) {
         if (r.interrupted || !r.started) return;  // not run: a resumed sweep does it
         const int i = index_of[j];
         const std::string dir = out + "/runs/" + std::to_string(i);
-        std::string replay = "adit run " + shellQuote(o.scenario) + " --seed " + std::to_string(sweepRunSeed(o.seed, i));
+        std::string replay =
+            "adit run " + shellQuote(o.scenario) + " --seed " + std::to_string(sweepRunSeed(o.seed, i));
         for (const auto& [k, v] : o.sets) replay += " --set " + shellQuote(k + "=" + v);
         const json line = runLine(i, sweepRunSeed(o.seed, i), dir, r, replay);
         appendLine(lines_path, line);
@@ -540,7 +557,8 @@ int mergeCommand(const std::vector<std::string>& a) {
     } else {
       for (const char* k : {"file", "base_seed", "runs", "sets", "shards"})
         if (m[k] != meta[k])
-          throw InputError(d + ": a different sweep (" + std::string(k) + " " + m[k].dump() + " vs " + meta[k].dump() + ")");
+          throw InputError(d + ": a different sweep (" + std::string(k) + " " + m[k].dump() + " vs " + meta[k].dump() +
+                           ")");
     }
     if (!shards_seen.insert(m.value("shard", 0)).second)
       throw InputError(d + ": shard " + std::to_string(m.value("shard", 0)) + " given twice");

@@ -70,7 +70,8 @@ bool runJobs(const std::vector<Job>& jobs, int max_parallel,
              const std::function<void(std::size_t, const JobResult&)>& on_done,
              const std::function<bool()>& stop_launching) {
   g_stop = 0;
-  struct sigaction sa {}, old_int {}, old_term {};
+  struct sigaction sa {
+  }, old_int{}, old_term{};
   sa.sa_handler = onSignal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, &old_int);

@@ -53,18 +53,14 @@ ActorPose poseOnPath(const PathDef& path, double t_s) {
   // A two-point loop walks the line and back.
   const PathMode mode = path.mode == PathMode::Loop && !closed ? PathMode::BackAndForth : path.mode;
   switch (mode) {
-    case PathMode::Loop:
-      s = std::fmod(travelled, len);
-      break;
+    case PathMode::Loop: s = std::fmod(travelled, len); break;
     case PathMode::BackAndForth: {
       const double m = std::fmod(travelled, 2.0 * len);
       s = m <= len ? m : 2.0 * len - m;
       dir = m <= len ? 1.0 : -1.0;
       break;
     }
-    case PathMode::Once:
-      s = std::min(travelled, len);
-      break;
+    case PathMode::Once: s = std::min(travelled, len); break;
   }
   a = atArc(path.points, closed, s);
   const bool stopped = !moving || (path.mode == PathMode::Once && travelled >= len);

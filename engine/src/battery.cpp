@@ -8,8 +8,7 @@ namespace adit {
 
 double cellOpenCircuitVoltage(double soc) {
   // A typical LiPo discharge curve (resting voltage per cell), soc in steps of 10 %.
-  static constexpr std::array<double, 11> kV = {3.27, 3.61, 3.69, 3.71, 3.73, 3.77,
-                                                3.79, 3.84, 3.91, 4.02, 4.20};
+  static constexpr std::array<double, 11> kV = {3.27, 3.61, 3.69, 3.71, 3.73, 3.77, 3.79, 3.84, 3.91, 4.02, 4.20};
   const double x = std::clamp(soc, 0.0, 1.0) * 10.0;
   const int i = std::min(static_cast<int>(x), 9);
   return kV[i] + (kV[i + 1] - kV[i]) * (x - i);

@@ -17,7 +17,6 @@
 
 namespace adit {
 
-
 namespace {
 struct GpuMesh {
   GLuint vbo = 0;
@@ -88,7 +87,8 @@ struct Renderer::Impl {
 
   void makeCurrent() {
     if (OSMesaGetCurrentContext() == ctx) return;
-    if (!OSMesaMakeCurrent(ctx, window.data(), GL_UNSIGNED_BYTE, 1, 1)) throw std::runtime_error("OSMesaMakeCurrent failed");
+    if (!OSMesaMakeCurrent(ctx, window.data(), GL_UNSIGNED_BYTE, 1, 1))
+      throw std::runtime_error("OSMesaMakeCurrent failed");
   }
 
   const Fbo& fbo(int w, int h) {
@@ -199,8 +199,8 @@ PixelRect Renderer::footprint(const Eigen::Isometry3d& T_WC, const CameraModel& 
       const double u = cx + fx * p.x() / p.z(), v = cy + fy * p.y() / p.z();
       mu0 = std::min(mu0, u), mu1 = std::max(mu1, u), mv0 = std::min(mv0, v), mv1 = std::max(mv1, v);
     }
-    if (behind == 8) continue;       // wholly behind the near plane: never drawn
-    if (behind > 0) return whole;    // straddles it: its projection is unbounded
+    if (behind == 8) continue;     // wholly behind the near plane: never drawn
+    if (behind > 0) return whole;  // straddles it: its projection is unbounded
     u0 = std::min(u0, mu0), u1 = std::max(u1, mu1), v0 = std::min(v0, mv0), v1 = std::max(v1, mv1);
   }
   if (u0 > u1) return {};
@@ -279,8 +279,10 @@ void Renderer::render(const Eigen::Isometry3d& T_WC, const CameraModel& cam, Pas
     const GpuMesh& m = impl_->meshes[index];
     const Eigen::Matrix4d mv = view * m.T_WM;
     glLoadMatrixd(mv.data());
-    if (lit) glUniform3f(impl_->colour_loc, m.rgb.x(), m.rgb.y(), m.rgb.z());
-    else glColor3ub(static_cast<GLubyte>(m.label.cls), m.label.material, m.label.instance);
+    if (lit)
+      glUniform3f(impl_->colour_loc, m.rgb.x(), m.rgb.y(), m.rgb.z());
+    else
+      glColor3ub(static_cast<GLubyte>(m.label.cls), m.label.material, m.label.instance);
     glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
     glVertexPointer(3, GL_FLOAT, 6 * sizeof(float), nullptr);
     if (lit) glNormalPointer(GL_FLOAT, 6 * sizeof(float), reinterpret_cast<const void*>(3 * sizeof(float)));
@@ -308,7 +310,8 @@ void Renderer::render(const Eigen::Isometry3d& T_WC, const CameraModel& cam, Pas
   if (rw > 0 && rh > 0) glReadPixels(rect.x0, h - rect.y1, rw, rh, GL_RGBA, GL_UNSIGNED_BYTE, impl_->rgba_raw.data());
   const std::size_t row = static_cast<std::size_t>(rw) * 4;
   for (int j = 0; j < rh; ++j)
-    std::copy_n(&impl_->rgba_raw[j * row], row, &out.rgba[(static_cast<std::size_t>(rect.y1 - 1 - j) * w + rect.x0) * 4]);
+    std::copy_n(&impl_->rgba_raw[j * row], row,
+                &out.rgba[(static_cast<std::size_t>(rect.y1 - 1 - j) * w + rect.x0) * 4]);
   if (!want_depth) {
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     out.depth_m.clear();

@@ -18,10 +18,10 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 const std::array<float, 65536>& normalTable() {
   static const std::array<float, 65536> table = [] {
     std::array<float, 65536> t{};
-    const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
+    const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,  -2.759285104469687e+02,
                         1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
-    const double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
-                        6.680131188771972e+01,  -1.328068155288572e+01};
+    const double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02, 6.680131188771972e+01,
+                        -1.328068155288572e+01};
     const double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
                         -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
     const double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00, 3.754408661907416e+00};
@@ -70,7 +70,6 @@ class FastNormals {
 };
 
 Eigen::Vector3d gaussian3(Rng& r) { return Eigen::Vector3d(r.normal(), r.normal(), r.normal()); }
-
 
 }  // namespace
 
@@ -197,7 +196,8 @@ void SensorSuite::sampleDepth(const World& w, std::uint64_t t_us) {
   };
   // Cosine of the incidence angle at pixel i, from the surface normal of its neighbours.
   auto incidenceCos = [&](std::size_t i) {
-    const int u = static_cast<int>(i % static_cast<std::size_t>(W)), v = static_cast<int>(i / static_cast<std::size_t>(W));
+    const int u = static_cast<int>(i % static_cast<std::size_t>(W)),
+              v = static_cast<int>(i / static_cast<std::size_t>(W));
     const Eigen::Vector3d p = point(u, v);
     const Eigen::Vector3d du = u + 1 < W ? point(u + 1, v) - p : p - point(u - 1, v);
     const Eigen::Vector3d dv = v + 1 < H ? point(u, v + 1) - p : p - point(u, v - 1);
@@ -214,7 +214,8 @@ void SensorSuite::sampleDepth(const World& w, std::uint64_t t_us) {
       bool keep = true;
       if (cls == MaterialClass::Reflective && incidenceCos(i) < cos_specular) {
         const double u = depth_rng_.uniform();
-        if (u < d.reflective_dropout) keep = false;
+        if (u < d.reflective_dropout)
+          keep = false;
         else if (u < d.reflective_dropout + d.reflective_garbage) {
           // Multipath: the beam bounces off the mirror and returns from further away.
           out = static_cast<float>(std::min<double>(d.max_range_m, z * depth_rng_.uniform(1.2, 2.5)));

@@ -13,7 +13,6 @@
 namespace adit {
 namespace {
 
-
 Surface classify(const Eigen::Vector3d& inward_normal) {
   if (inward_normal.z() > 0.7) return Surface::Floor;
   if (inward_normal.z() < -0.3) return Surface::Ceiling;
@@ -287,10 +286,10 @@ TunnelMesh buildTunnel(const TunnelDef& t) {
         const Eigen::Vector3d c = ringPoint(s1, prof[jn]), d = ringPoint(s1, prof[j]);
         // Winding chosen so normals face into the tunnel.
         const Surface surf = classify((d - a).cross(c - a).normalized());
-        const int g = surf == Surface::Floor     ? kFloor
-                      : surf == Surface::Ceiling ? kCeiling
+        const int g = surf == Surface::Floor           ? kFloor
+                      : surf == Surface::Ceiling       ? kCeiling
                       : prof[j].x() + prof[jn].x() > 0 ? kLeft
-                                                        : kRight;
+                                                       : kRight;
         add(g, a, d, c);
         add(g, a, c, b);
       }
@@ -360,7 +359,7 @@ bool insideSweep(const ProfileDef& profile, const std::vector<Station>& centreli
   const Eigen::Vector3d left(-fwd.y(), fwd.x(), 0.0);
   const Eigen::Vector3d d = p_W - s.c_W;
   const double along = d.dot(fwd);
-  if (best == 0 && along < margin_m - 1e-9) return false;  // in front of the entrance
+  if (best == 0 && along < margin_m - 1e-9) return false;                       // in front of the entrance
   if (best + 1 == centreline.size() && along > -margin_m + 1e-9) return false;  // beyond the end
   const Eigen::Vector2d q(d.dot(left), d.z());
   const std::vector<Eigen::Vector2d> poly = profilePolygon(profile);
@@ -369,7 +368,8 @@ bool insideSweep(const ProfileDef& profile, const std::vector<Station>& centreli
   for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
     const Eigen::Vector2d& a = poly[i];
     const Eigen::Vector2d& b = poly[j];
-    if ((a.y() > q.y()) != (b.y() > q.y()) && q.x() < (b.x() - a.x()) * (q.y() - a.y()) / (b.y() - a.y()) + a.x()) in = !in;
+    if ((a.y() > q.y()) != (b.y() > q.y()) && q.x() < (b.x() - a.x()) * (q.y() - a.y()) / (b.y() - a.y()) + a.x())
+      in = !in;
     const Eigen::Vector2d ab = b - a;
     const double u = std::clamp((q - a).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
     nearest = std::min(nearest, (a + u * ab - q).norm());

@@ -9,12 +9,14 @@ namespace adit {
 std::array<std::uint8_t, 3> colourMap(double t) {
   t = std::clamp(t, 0.0, 1.0);
   // Piecewise-linear through blue, cyan, green, yellow, red (near = red, far = blue).
-  static const double stops[5][3] = {{0.95, 0.1, 0.1}, {1.0, 0.85, 0.1}, {0.2, 0.9, 0.3}, {0.1, 0.8, 0.95}, {0.15, 0.2, 0.8}};
+  static const double stops[5][3] = {
+      {0.95, 0.1, 0.1}, {1.0, 0.85, 0.1}, {0.2, 0.9, 0.3}, {0.1, 0.8, 0.95}, {0.15, 0.2, 0.8}};
   const double x = t * 4.0;
   const int i = std::min(static_cast<int>(x), 3);
   const double f = x - i;
   std::array<std::uint8_t, 3> c{};
-  for (int k = 0; k < 3; ++k) c[k] = static_cast<std::uint8_t>(255.0 * (stops[i][k] + (stops[i + 1][k] - stops[i][k]) * f));
+  for (int k = 0; k < 3; ++k)
+    c[k] = static_cast<std::uint8_t>(255.0 * (stops[i][k] + (stops[i + 1][k] - stops[i][k]) * f));
   return c;
 }
 
@@ -56,7 +58,8 @@ void VideoComposer::blitDepth(const autonomy::DepthImage& d, int x0, int y0, int
   const int ox = x0 + (w - dw) / 2, oy = y0 + (h - dh) / 2;
   for (int y = 0; y < dh; ++y)
     for (int x = 0; x < dw; ++x) {
-      const int sx = std::min(d.width - 1, static_cast<int>(x / s)), sy = std::min(d.height - 1, static_cast<int>(y / s));
+      const int sx = std::min(d.width - 1, static_cast<int>(x / s)),
+                sy = std::min(d.height - 1, static_cast<int>(y / s));
       const float z = d.depth_m[static_cast<std::size_t>(sy) * d.width + sx];
       std::uint8_t* p = frame_.at(ox + x, oy + y);
       if (std::isnan(z)) {
@@ -127,7 +130,8 @@ const Image& VideoComposer::compose(Scene& scene, const World& w, const SensorSu
   put(amber);
   std::snprintf(line, sizeof line, "T %.1f S   STATE %s", w.time_s(), info.state.c_str());
   put(white);
-  std::snprintf(line, sizeof line, "SPEED %.2f M/S   ALT %.2f M", d.v_WB.norm(), d.p_WB.z() - w.def().drone.start_W.z());
+  std::snprintf(line, sizeof line, "SPEED %.2f M/S   ALT %.2f M", d.v_WB.norm(),
+                d.p_WB.z() - w.def().drone.start_W.z());
   put(white);
   std::snprintf(line, sizeof line, "BATTERY %.0f %%  %.1f V", 100.0 * d.battery.soc, d.battery.voltage_V);
   put(white);

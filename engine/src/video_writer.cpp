@@ -99,8 +99,7 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, int fps
 VideoWriter::~VideoWriter() {
   try {
     close();
-  } catch (...) {
-  }
+  } catch (...) {}
 }
 
 void VideoWriter::addFrame(const std::uint8_t* rgb24) {

@@ -20,7 +20,8 @@ void validateFan(const FanDef& f, const std::string& path) {
   if (!(f.spread_rate > 0) || !std::isfinite(f.spread_rate)) bad("spread", "must be > 0");
   if (!(f.turbulence_intensity >= 0) || !std::isfinite(f.turbulence_intensity)) bad("turbulence", "must be >= 0");
   if (!(f.turbulence_time_s > 0) || !std::isfinite(f.turbulence_time_s)) bad("turbulence_time", "must be > 0");
-  if (!(f.turbulence_lateral >= 0 && f.turbulence_lateral <= 2)) bad("turbulence_lateral", "expected a ratio in [0, 2]");
+  if (!(f.turbulence_lateral >= 0 && f.turbulence_lateral <= 2))
+    bad("turbulence_lateral", "expected a ratio in [0, 2]");
   if (std::isnan(f.on_at_s)) bad("on_at", "must be a time");
 }
 

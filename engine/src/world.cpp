@@ -104,8 +104,8 @@ struct World::Impl {
     return it == index.end() ? none : it->second;
   }
 
-  btRigidBody* addBody(btCollisionShape* shape, const btTransform& pose, double mass, BodyInfo info,
-                       int group, int mask) {
+  btRigidBody* addBody(btCollisionShape* shape, const btTransform& pose, double mass, BodyInfo info, int group,
+                       int mask) {
     auto ms = std::make_unique<btDefaultMotionState>(pose);
     btVector3 inertia(0, 0, 0);
     btRigidBody::btRigidBodyConstructionInfo ci(mass, ms.get(), shape, inertia);
@@ -168,9 +168,7 @@ struct World::Impl {
           shape = makeShape<btCylinderShapeZ>(btVector3(p.radius_m, p.radius_m, p.height_m / 2));
           pose.getOrigin() += btVector3(0, 0, p.height_m / 2);
           break;
-        case PropShape::Mesh:
-          shape = meshShape(loadMeshFile(p.mesh_file, p.scale));
-          break;
+        case PropShape::Mesh: shape = meshShape(loadMeshFile(p.mesh_file, p.scale)); break;
       }
       addBody(shape, pose, 0.0, {p.name, BodyKind::Prop}, kStatic, kStaticMask);
     }
@@ -192,8 +190,7 @@ struct World::Impl {
       person_bodies.push_back(addKinematic(makeShape<btCapsuleShapeZ>(p.radius_m, cyl), {p.name, BodyKind::Person}));
       person_clocks.push_back(ActorClock{!p.path.wait_for_start});
     }
-    for (const ForkliftDef& f : def.forklifts)
-    {
+    for (const ForkliftDef& f : def.forklifts) {
       forklift_bodies.push_back(addKinematic(makeShape<btBoxShape>(bt(f.size_m / 2)), {f.name, BodyKind::Forklift}));
       forklift_clocks.push_back(ActorClock{!f.path.wait_for_start});
     }
@@ -253,8 +250,8 @@ struct World::Impl {
       compound->addChildShape(local, skid);
     }
     const Eigen::Vector3d p0 = def.drone.start_W + Eigen::Vector3d(0, 0, v.gear_height_m + 0.001);
-    drone_body = addBody(compound, poseYaw(p0, radians(def.drone.start_yaw_deg)), v.mass_kg,
-                         {"drone", BodyKind::Drone}, btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
+    drone_body = addBody(compound, poseYaw(p0, radians(def.drone.start_yaw_deg)), v.mass_kg, {"drone", BodyKind::Drone},
+                         btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
     drone_body->setMassProps(v.mass_kg, bt(v.inertia_kgm2));
     drone_body->updateInertiaTensor();
     drone_body->setActivationState(DISABLE_DEACTIVATION);  // vehicles never sleep
@@ -289,7 +286,8 @@ struct World::Impl {
       s << "drone.start (" << p0.x() << ", " << p0.y() << ", " << p0.z()
         << ") is not inside the tunnel (it would start in the rock or outside the portal); the tunnel's floor "
            "centre starts at ("
-        << def.tunnel->entrance_W.x() << ", " << def.tunnel->entrance_W.y() << ", " << def.tunnel->entrance_W.z() << ")";
+        << def.tunnel->entrance_W.x() << ", " << def.tunnel->entrance_W.y() << ", " << def.tunnel->entrance_W.z()
+        << ")";
       throw InputError(s.str());
     }
     // People and forklifts walk their paths through open space, not through walls.

@@ -53,7 +53,8 @@ bool sampleIfDistribution(lua_State* L, int index, const std::string& name, doub
     do {
       v = m + sd * r.normal();
     } while ((v < lo || v > hi) && ++tries < 10000);
-    if (v < lo || v > hi) throw InputError(name + ": truncnormal rejected 10000 samples; is [lo, hi] far from the mean?");
+    if (v < lo || v > hi)
+      throw InputError(name + ": truncnormal rejected 10000 samples; is [lo, hi] far from the mean?");
   } else if (kind == "choice") {
     lua_getfield(L, index, "values");
     lua_getfield(L, index, "weights");

@@ -30,7 +30,7 @@ struct Loader {
 
 namespace load {
 
-ScriptState& stateOf(lua_State* L);  // the state bound to the running C function
+ScriptState& stateOf(lua_State* L);    // the state bound to the running C function
 std::string trimWhere(std::string w);  // "file:line: " -> "file:line"
 std::string whereNow(lua_State* L);    // "file:line" of the scenario code calling now
 PathMode readMode(TableReader& t, PathMode fallback);
@@ -64,10 +64,10 @@ int lExpect(lua_State* L, Loader& ld);
 // wrap_matrix.cpp
 int lMatrix(lua_State* L, Loader& ld);
 // Called from the prelude: __adit_step, __adit_reject, __adit_module, __adit_did_you_mean.
-int lStep(lua_State* L);             // wrap_mission.cpp
-int lReject(lua_State* L);           // wrap_modules.cpp
-int lModule(lua_State* L);           // wrap_modules.cpp
-int lDidYouMean(lua_State* L);       // wrap_modules.cpp
+int lStep(lua_State* L);        // wrap_mission.cpp
+int lReject(lua_State* L);      // wrap_modules.cpp
+int lModule(lua_State* L);      // wrap_modules.cpp
+int lDidYouMean(lua_State* L);  // wrap_modules.cpp
 
 }  // namespace load
 }  // namespace adit

@@ -93,15 +93,18 @@ int unknownGlobal(lua_State* L) {
   }
   for (const char* lib : {"io", "os", "package", "debug", "dofile", "loadfile", "load", "rawset", "rawget"})
     if (std::string(name) == lib)
-      return luaL_error(L, "unknown name '%s': scenarios run sandboxed, without io, os, package, debug, load, dofile, "
-                        "loadfile, rawset and rawget (modules: require \"name\" from the scenario's folder)", name);
+      return luaL_error(L,
+                        "unknown name '%s': scenarios run sandboxed, without io, os, package, debug, load, dofile, "
+                        "loadfile, rawset and rawget (modules: require \"name\" from the scenario's folder)",
+                        name);
   const std::string hint = didYouMean(name, known);
   return luaL_error(L, "unknown name '%s'%s", name, hint.c_str());
 }
 
 int newGlobal(lua_State* L) {
   const char* name = lua_tostring(L, 2);
-  return luaL_error(L, "assignment to unknown global '%s' while the mission runs (globals are fixed once the "
+  return luaL_error(L,
+                    "assignment to unknown global '%s' while the mission runs (globals are fixed once the "
                     "scenario has loaded; use a local, or give the global a value at the top of the file)",
                     name != nullptr ? name : "?");
 }
@@ -125,9 +128,12 @@ LuaPtr newSandboxedState(const LuaBudget& budget) {
   }
   lua_State* s = L.get();
   lua_atpanic(s, [](lua_State* p) -> int { throw std::runtime_error(lua_tostring(p, -1)); });
-  static const luaL_Reg libs[] = {{LUA_GNAME, luaopen_base},       {LUA_TABLIBNAME, luaopen_table},
-                                  {LUA_STRLIBNAME, luaopen_string}, {LUA_MATHLIBNAME, luaopen_math},
-                                  {LUA_UTF8LIBNAME, luaopen_utf8},  {LUA_COLIBNAME, luaopen_coroutine},
+  static const luaL_Reg libs[] = {{LUA_GNAME, luaopen_base},
+                                  {LUA_TABLIBNAME, luaopen_table},
+                                  {LUA_STRLIBNAME, luaopen_string},
+                                  {LUA_MATHLIBNAME, luaopen_math},
+                                  {LUA_UTF8LIBNAME, luaopen_utf8},
+                                  {LUA_COLIBNAME, luaopen_coroutine},
                                   {nullptr, nullptr}};
   for (const luaL_Reg* lib = libs; lib->func != nullptr; ++lib) {
     luaL_requiref(s, lib->name, lib->func, 1);

@@ -52,17 +52,28 @@ void prepareState(ScriptState& st, Loader& ld, std::uint64_t seed, int draw) {
   lua_State* L = st.L.get();
   if (luaL_loadbufferx(L, kPrelude, std::strlen(kPrelude), "=adit", "t") != LUA_OK || lua_pcall(L, 0, 0, 0) != LUA_OK)
     throw std::logic_error(std::string("scenario prelude: ") + lua_tostring(L, -1));
-  static const luaL_Reg api[] = {{"scenario", bound<lScenario>}, {"param", bound<lParam>},
-                                 {"vehicle", bound<lVehicle>},   {"tunnel", bound<lTunnel>},
-                                 {"prop", bound<lProp>},         {"mesh", bound<lMesh>},
-                                 {"person", bound<lPerson>},     {"forklift", bound<lForklift>},
-                                 {"fan", bound<lFan>},           {"drone", bound<lDrone>},
-                                 {"mission", bound<lMission>},   {"expect", bound<lExpect>},
-                                 {"matrix", bound<lMatrix>},     {"sensors", bound<lSensors>},
-                                 {"mapping", bound<lMapping>},   {"planner", bound<lPlanner>},
-                                 {"mocap", bound<lMocap>},       {"plot", bound<lPlot>},
-                                 {"__adit_step", lStep},         {"__adit_reject", lReject},
-                                 {"__adit_module", lModule},     {"__adit_did_you_mean", lDidYouMean},
+  static const luaL_Reg api[] = {{"scenario", bound<lScenario>},
+                                 {"param", bound<lParam>},
+                                 {"vehicle", bound<lVehicle>},
+                                 {"tunnel", bound<lTunnel>},
+                                 {"prop", bound<lProp>},
+                                 {"mesh", bound<lMesh>},
+                                 {"person", bound<lPerson>},
+                                 {"forklift", bound<lForklift>},
+                                 {"fan", bound<lFan>},
+                                 {"drone", bound<lDrone>},
+                                 {"mission", bound<lMission>},
+                                 {"expect", bound<lExpect>},
+                                 {"matrix", bound<lMatrix>},
+                                 {"sensors", bound<lSensors>},
+                                 {"mapping", bound<lMapping>},
+                                 {"planner", bound<lPlanner>},
+                                 {"mocap", bound<lMocap>},
+                                 {"plot", bound<lPlot>},
+                                 {"__adit_step", lStep},
+                                 {"__adit_reject", lReject},
+                                 {"__adit_module", lModule},
+                                 {"__adit_did_you_mean", lDidYouMean},
                                  {nullptr, nullptr}};
   lua_pushglobaltable(L);
   lua_pushlightuserdata(L, &st);
@@ -75,7 +86,8 @@ void prepareState(ScriptState& st, Loader& ld, std::uint64_t seed, int draw) {
   // math.random draws from a fixed seed so a scenario file always builds the same world;
   // distributions draw from the run's seed (and the draw), apart from the world's streams.
   luaL_dostring(L, "math.randomseed(0)");
-  st.sampler = Sampler{childSeed(streamSeed(seed, Stream::Sampler), static_cast<std::uint64_t>(draw)), &ld.def.parameters};
+  st.sampler =
+      Sampler{childSeed(streamSeed(seed, Stream::Sampler), static_cast<std::uint64_t>(draw)), &ld.def.parameters};
   installSampler(L, &st.sampler);
   ld.keys.values = &ld.overrides;
   installOverrides(L, &ld.keys);
@@ -96,8 +108,9 @@ void checkOverridesUsed(const Loader& ld, const std::string& path) {
   for (const auto& [axis, values] : ld.def.matrix) {
     if (ld.declared_params.count(axis) || ld.keys.paths.count(axis)) continue;
     std::vector<std::string> names(ld.declared_params.begin(), ld.declared_params.end());
-    throw InputError(ld.def.where_of.at("matrix") + ": matrix." + axis + ": the scenario has no parameter or key '" + axis +
-                     "' for this axis" + didYouMean(axis, names) + " (declare it with param(\"" + axis + "\", default))");
+    throw InputError(ld.def.where_of.at("matrix") + ": matrix." + axis + ": the scenario has no parameter or key '" +
+                     axis + "' for this axis" + didYouMean(axis, names) + " (declare it with param(\"" + axis +
+                     "\", default))");
   }
 }
 
@@ -155,8 +168,8 @@ void sealForRun(ScriptState& st, const ScenarioDef& def) {
 
 // One load of the scenario file with the samples of draw `draw`. A failed require() leaves
 // st->rejected set and def empty.
-Draw loadOnce(const std::string& path, const Overrides& overrides, std::uint64_t seed, int draw, const LuaBudget& budget,
-              int* max_draws) {
+Draw loadOnce(const std::string& path, const Overrides& overrides, std::uint64_t seed, int draw,
+              const LuaBudget& budget, int* max_draws) {
   Loader ld;
   ld.def.file = path;
   ld.def.name = fs::path(path).stem().string();
@@ -228,8 +241,9 @@ ScenarioDef loadScenario(const std::string& path, const Overrides& overrides, st
       std::string msg = worst->first + " rejected " + std::to_string(worst->second) + " of " +
                         std::to_string(draw + 1) + " draws of the sampled values";
       if (rejected.size() > 1) msg += " (other requirements rejected the rest)";
-      msg += "; no draw satisfied every require() within the budget (scenario { max_draws = " +
-             std::to_string(max_draws) + " }): widen the distributions or relax the requirement";
+      msg +=
+          "; no draw satisfied every require() within the budget (scenario { max_draws = " + std::to_string(max_draws) +
+          " }): widen the distributions or relax the requirement";
       throw InputError(msg);
     }
   }

@@ -101,10 +101,14 @@ ScriptTick ScenarioScript::tick(const ScriptView& v, bool step_done) {
       lua_rawgeti(L, top + 5, i);
       WorldEvent e;
       const std::string kind = stringField(L, -1, "kind");
-      if (kind == "start") e.kind = WorldEvent::Kind::Start;
-      else if (kind == "stop") e.kind = WorldEvent::Kind::Stop;
-      else if (kind == "fan") e.kind = WorldEvent::Kind::Fan;
-      else throw std::logic_error("world event of unknown kind '" + kind + "'");  // the prelude makes only these
+      if (kind == "start")
+        e.kind = WorldEvent::Kind::Start;
+      else if (kind == "stop")
+        e.kind = WorldEvent::Kind::Stop;
+      else if (kind == "fan")
+        e.kind = WorldEvent::Kind::Fan;
+      else
+        throw std::logic_error("world event of unknown kind '" + kind + "'");  // the prelude makes only these
       e.name = stringField(L, -1, "name");
       lua_getfield(L, -1, "on");
       e.on = lua_toboolean(L, -1) != 0;

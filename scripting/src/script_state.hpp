@@ -20,9 +20,9 @@ struct ScriptState {
   Loader* loader = nullptr;  // set only while the scenario file runs
   bool rejected = false;     // a require(condition, reason) failed in this draw
   std::string reject_reason, reject_where;
-  int mission_ref = -2;      // LUA_NOREF
+  int mission_ref = -2;           // LUA_NOREF
   bool autonomy_planned = false;  // an autonomy step was made while loading (the planner is set up)
-  LuaPtr L;  // last, so the state closes before the rest goes
+  LuaPtr L;                       // last, so the state closes before the rest goes
 };
 
 }  // namespace adit

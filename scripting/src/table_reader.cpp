@@ -77,7 +77,8 @@ const char kOverridesKey = 0;
 double parseNumber(const std::string& path, const std::string& v) {
   char* end = nullptr;
   const double d = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || !std::isfinite(d)) throw InputError("--set " + path + "=" + v + ": expected a number");
+  if (v.empty() || *end != '\0' || !std::isfinite(d))
+    throw InputError("--set " + path + "=" + v + ": expected a number");
   return d;
 }
 }  // namespace
@@ -124,7 +125,8 @@ void TableReader::missing(const char* key, const char* expected) {
   }
   std::string hint;
   for (const auto& p : present)
-    if (!known_.count(p) && !didYouMean(p, {key}).empty()) hint = "; found unknown key '" + p + "' (did you mean '" + key + "'?)";
+    if (!known_.count(p) && !didYouMean(p, {key}).empty())
+      hint = "; found unknown key '" + p + "' (did you mean '" + key + "'?)";
   throw InputError(keyPath(key) + ": missing (" + expected + " is required)" + hint);
 }
 
@@ -147,11 +149,16 @@ double TableReader::number(const char* key, double fallback) {
     return fallback;
   }
   double v = 0.0;
-  if (t == LUA_TNUMBER) v = lua_tonumber(L_, -1);
-  else if (!sampleIfDistribution(L_, -1, keyPath(key), v)) typeError(key, "a number or a distribution");
+  if (t == LUA_TNUMBER)
+    v = lua_tonumber(L_, -1);
+  else if (!sampleIfDistribution(L_, -1, keyPath(key), v))
+    typeError(key, "a number or a distribution");
   lua_pop(L_, 1);
   if (!std::isfinite(v))
-    throw InputError(keyPath(key) + ": expected a finite number, got " + (std::isnan(v) ? "NaN" : v > 0 ? "inf" : "-inf"));
+    throw InputError(keyPath(key) + ": expected a finite number, got " +
+                     (std::isnan(v) ? "NaN"
+                      : v > 0       ? "inf"
+                                    : "-inf"));
   return v;
 }
 
@@ -175,7 +182,8 @@ int TableReader::integer(const char* key, int fallback) {
 
 bool TableReader::boolean(const char* key, bool fallback) {
   if (const std::string* o = override(key)) {
-    if (*o != "true" && *o != "false") throw InputError("--set " + keyPath(key) + "=" + *o + ": expected true or false");
+    if (*o != "true" && *o != "false")
+      throw InputError("--set " + keyPath(key) + "=" + *o + ": expected true or false");
     return *o == "true";
   }
   const int t = push(key);
@@ -205,10 +213,12 @@ std::string TableReader::string(const char* key, const std::string& fallback) {
 Eigen::Vector3d readVec3(lua_State* L, int index, const std::string& path, bool allow_2d) {
   index = lua_absindex(L, index);
   const char* expected = allow_2d ? "a vector {x, y} or {x, y, z}" : "a vector {x, y, z}";
-  if (!lua_istable(L, index)) throw InputError(path + ": expected " + std::string(expected) + ", got " + luaTypeAndValue(L, index));
+  if (!lua_istable(L, index))
+    throw InputError(path + ": expected " + std::string(expected) + ", got " + luaTypeAndValue(L, index));
   const lua_Integer n = luaL_len(L, index);
   if (n != 3 && !(allow_2d && n == 2))
-    throw InputError(path + ": expected " + std::string(expected) + ", got a table of " + std::to_string(n) + " values");
+    throw InputError(path + ": expected " + std::string(expected) + ", got a table of " + std::to_string(n) +
+                     " values");
   Eigen::Vector3d v = Eigen::Vector3d::Zero();
   for (int i = 1; i <= n; ++i) {
     const std::string item = path + "[" + std::to_string(i) + "]";

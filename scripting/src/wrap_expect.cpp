@@ -35,10 +35,23 @@ Signal signalFromId(const std::string& id, const std::string& key) {
 }
 
 const std::vector<std::string>& stateNames() {
-  static const std::vector<std::string> kStates = {"Init", "Forward", "AfterInfoGatherForward", "PreInspection",
-                                                   "Inspection", "Backward", "AfterInfoGatherBackward", "Stop",
-                                                   "Takeoff", "GoTo", "Hold", "Land", "Landed", "Autonomy",
-                                                   "Yaw", "LookAround", "Wait"};
+  static const std::vector<std::string> kStates = {"Init",
+                                                   "Forward",
+                                                   "AfterInfoGatherForward",
+                                                   "PreInspection",
+                                                   "Inspection",
+                                                   "Backward",
+                                                   "AfterInfoGatherBackward",
+                                                   "Stop",
+                                                   "Takeoff",
+                                                   "GoTo",
+                                                   "Hold",
+                                                   "Land",
+                                                   "Landed",
+                                                   "Autonomy",
+                                                   "Yaw",
+                                                   "LookAround",
+                                                   "Wait"};
   return kStates;
 }
 
@@ -53,7 +66,10 @@ void readPredicate(lua_State* L, int index, const std::string& key, ExpectDef& e
   }
   e.signal = signalFromId(p.string("signal", ""), key);
   const std::string op = p.string("op", "<");
-  e.op = op == "<" ? CompareOp::Less : op == "<=" ? CompareOp::LessEq : op == ">" ? CompareOp::Greater : CompareOp::GreaterEq;
+  e.op = op == "<"    ? CompareOp::Less
+         : op == "<=" ? CompareOp::LessEq
+         : op == ">"  ? CompareOp::Greater
+                      : CompareOp::GreaterEq;
   e.threshold = p.number("value");
   e.target = p.string("arg", "");
   if (e.name.empty()) e.name = p.string("name", "");
@@ -75,8 +91,9 @@ ExpectDef readExpectation(lua_State* L, int index, const std::string& key, const
   }
   const bool temporal = kind == "always" || kind == "eventually" || kind == "never" || kind == "within";
   if (kind != "no_collision" && kind != "returned_to_start" && kind != "states_in_order" && !temporal)
-    throw InputError(key + ": expected an expectation such as no_collision(), max_drift(\"x\"):below(0.05), "
-                           "always(separation_to_people():above(1.0)) or check(name, function), got " +
+    throw InputError(key +
+                     ": expected an expectation such as no_collision(), max_drift(\"x\"):below(0.05), "
+                     "always(separation_to_people():above(1.0)) or check(name, function), got " +
                      luaTypeAndValue(L, index));
   TableReader t(L, index, key);
   e.name = t.string("name", kind + "()");
@@ -92,7 +109,8 @@ ExpectDef readExpectation(lua_State* L, int index, const std::string& key, const
     for (lua_Integer j = 1; j <= luaL_len(L, -1); ++j) {
       const std::string sk = t.keyPath("states") + "[" + std::to_string(j) + "]";
       lua_rawgeti(L, -1, j);
-      if (lua_type(L, -1) != LUA_TSTRING) throw InputError(sk + ": expected a state name, got " + luaTypeAndValue(L, -1));
+      if (lua_type(L, -1) != LUA_TSTRING)
+        throw InputError(sk + ": expected a state name, got " + luaTypeAndValue(L, -1));
       const std::string st = lua_tostring(L, -1);
       lua_pop(L, 1);
       if (std::find(kStates.begin(), kStates.end(), st) == kStates.end())
@@ -101,8 +119,10 @@ ExpectDef readExpectation(lua_State* L, int index, const std::string& key, const
     }
     lua_pop(L, 1);
   } else {
-    e.temporal = kind == "always" ? Temporal::Always : kind == "eventually" ? Temporal::Eventually
-               : kind == "never" ? Temporal::Never : Temporal::Within;
+    e.temporal = kind == "always"       ? Temporal::Always
+                 : kind == "eventually" ? Temporal::Eventually
+                 : kind == "never"      ? Temporal::Never
+                                        : Temporal::Within;
     e.within_s = kind == "within" ? t.number("seconds") : t.number("seconds", 0.0);
     if (t.push("pred") != LUA_TTABLE || kindOf(L, -1) != "predicate")
       throw InputError(t.keyPath("pred") + ": expected a comparison such as separation_to_people():above(1.0)");

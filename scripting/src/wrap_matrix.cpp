@@ -62,7 +62,8 @@ int lMatrix(lua_State* L, Loader& ld) {
   }
   lua_pop(L, 1);
   if (lua_getfield(L, 1, "exclude") != LUA_TNIL) {
-    if (!lua_istable(L, -1)) throw InputError("matrix.exclude: expected a list of combinations, e.g. {{wind = 0, fan = \"off\"}}");
+    if (!lua_istable(L, -1))
+      throw InputError("matrix.exclude: expected a list of combinations, e.g. {{wind = 0, fan = \"off\"}}");
     const lua_Integer n = luaL_len(L, -1);
     for (lua_Integer i = 1; i <= n; ++i) {
       const std::string key = "matrix.exclude[" + std::to_string(i) + "]";

@@ -79,18 +79,23 @@ void checkMissionTree(lua_State* L, int index, const std::string& key, Loader& l
     const lua_Integer n = luaL_len(L, index);
     for (lua_Integer i = 1; i <= n; ++i) {
       lua_rawgeti(L, index, i);
-      const std::string sub = depth == 0 ? key + "[" + std::to_string(i) + "]" : key + "." + kind + "[" + std::to_string(i) + "]";
+      const std::string sub =
+          depth == 0 ? key + "[" + std::to_string(i) + "]" : key + "." + kind + "[" + std::to_string(i) + "]";
       if (lua_type(L, -1) != LUA_TFUNCTION && !lua_istable(L, -1))
-        throw InputError(sub + ": expected a mission step (takeoff, go_to, hold, yaw, look_around, wait, land, "
-                               "autonomy, sequence, parallel) or a function, got " + luaTypeAndValue(L, -1));
+        throw InputError(sub +
+                         ": expected a mission step (takeoff, go_to, hold, yaw, look_around, wait, land, "
+                         "autonomy, sequence, parallel) or a function, got " +
+                         luaTypeAndValue(L, -1));
       checkMissionTree(L, -1, sub, ld, depth + 1);
       lua_pop(L, 1);
     }
     if (depth == 0 && n == 0) throw InputError("mission { }: at least one step is needed");
     return;
   }
-  throw InputError(key + ": expected a mission step (takeoff, go_to, hold, yaw, look_around, wait, land, autonomy, "
-                         "sequence, parallel) or a function, got " + luaTypeAndValue(L, index));
+  throw InputError(key +
+                   ": expected a mission step (takeoff, go_to, hold, yaw, look_around, wait, land, autonomy, "
+                   "sequence, parallel) or a function, got " +
+                   luaTypeAndValue(L, index));
 }
 
 }  // namespace
@@ -120,8 +125,11 @@ int lStep(lua_State* L) {
     m.where = where;
     if (m.kind == StepKind::Autonomy) {
       if (st.loader == nullptr && !st.autonomy_planned)
-        throw InputError("autonomy \"" + m.behaviour + "\" made inside a mission function: make it while the scenario "
-                         "loads (e.g. local inspect = autonomy \"" + m.behaviour + "\" at the top of the file) so the "
+        throw InputError("autonomy \"" + m.behaviour +
+                         "\" made inside a mission function: make it while the scenario "
+                         "loads (e.g. local inspect = autonomy \"" +
+                         m.behaviour +
+                         "\" at the top of the file) so the "
                          "planner and the map are set up for the run");
       st.autonomy_planned = true;
     }

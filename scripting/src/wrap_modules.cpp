@@ -1,4 +1,5 @@
-// require("module") of Lua files next to the scenario or in assets/, require(condition, reason), and did-you-mean for the prelude.
+// require("module") of Lua files next to the scenario or in assets/, require(condition, reason), and did-you-mean for
+// the prelude.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -28,11 +29,13 @@ int lModule(lua_State* L) {
   ScriptState& st = stateOf(L);
   return guardedCall(L, [&st](lua_State* s) {
     const std::string name = luaL_checkstring(s, 1);
-    if (st.loader == nullptr) throw InputError("require(\"" + name + "\"): modules are loaded while the scenario loads");
+    if (st.loader == nullptr)
+      throw InputError("require(\"" + name + "\"): modules are loaded while the scenario loads");
     bool ok = !name.empty() && name.front() != '.' && name.back() != '.';
     for (char c : name) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' || c == '-');
     if (!ok || name.find("..") != std::string::npos)
-      throw InputError("require(\"" + name + "\"): a module name has letters, digits, '_', '-' and dots between "
+      throw InputError("require(\"" + name +
+                       "\"): a module name has letters, digits, '_', '-' and dots between "
                        "folders (no paths)");
     std::string rel = name;
     std::replace(rel.begin(), rel.end(), '.', '/');

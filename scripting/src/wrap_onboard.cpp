@@ -30,7 +30,8 @@ void readCamera(TableReader& t, CameraModel& c) {
     throw InputError(t.keyPath("width") + ": image size must be within 8..4096 pixels");
   c.hfov_deg = t.positive("hfov", c.hfov_deg);
   c.vfov_deg = t.positive("vfov", c.vfov_deg);
-  if (c.hfov_deg >= 170 || c.vfov_deg >= 170) throw InputError(t.keyPath("hfov") + ": field of view must be below 170 deg");
+  if (c.hfov_deg >= 170 || c.vfov_deg >= 170)
+    throw InputError(t.keyPath("hfov") + ": field of view must be below 170 deg");
 }
 
 // Runs body on the sub-table `key` of t when present.
@@ -133,8 +134,8 @@ int lPlot(lua_State* L, Loader& ld) {
   TableReader t(L, 1, "plot");
   ld.def.plot.view = t.string("view", ld.def.plot.view);
   if (ld.def.plot.view != "top" && ld.def.plot.view != "side")
-    throw InputError(t.keyPath("view") + ": expected \"top\" (x-y) or \"side\" (x-z), got \"" + ld.def.plot.view + "\"" +
-                     didYouMean(ld.def.plot.view, {"top", "side"}));
+    throw InputError(t.keyPath("view") + ": expected \"top\" (x-y) or \"side\" (x-z), got \"" + ld.def.plot.view +
+                     "\"" + didYouMean(ld.def.plot.view, {"top", "side"}));
   t.finish();
   return 0;
 }

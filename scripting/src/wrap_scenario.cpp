@@ -114,8 +114,9 @@ int lParam(lua_State* L, Loader& ld) {
   for (const auto& [k, v] : ld.overrides)
     if (k == name) value = v, overridden = true;
   if (!overridden) {
-    value = t == LUA_TNUMBER ? formatNumber(lua_tonumber(L, 2)) : t == LUA_TBOOLEAN ? (lua_toboolean(L, 2) ? "true" : "false")
-                                                                                 : lua_tostring(L, 2);
+    value = t == LUA_TNUMBER    ? formatNumber(lua_tonumber(L, 2))
+            : t == LUA_TBOOLEAN ? (lua_toboolean(L, 2) ? "true" : "false")
+                                : lua_tostring(L, 2);
     lua_pushvalue(L, 2);
   } else if (t == LUA_TNUMBER) {
     char* end = nullptr;
@@ -124,7 +125,8 @@ int lParam(lua_State* L, Loader& ld) {
       throw InputError("--set " + name + "=" + value + ": expected a number");
     lua_pushnumber(L, v);
   } else if (t == LUA_TBOOLEAN) {
-    if (value != "true" && value != "false") throw InputError("--set " + name + "=" + value + ": expected true or false");
+    if (value != "true" && value != "false")
+      throw InputError("--set " + name + "=" + value + ": expected true or false");
     lua_pushboolean(L, value == "true");
   } else {
     lua_pushstring(L, value.c_str());

@@ -24,10 +24,14 @@ ProfileDef readProfile(lua_State* L, TableReader& t) {
   }
   const std::string kind = kindOf(L, -1);
   TableReader r(L, -1, "tunnel.profile");
-  if (kind == "rectangle") p.kind = ProfileKind::Rectangle;
-  else if (kind == "horseshoe") p.kind = ProfileKind::Horseshoe;
-  else if (kind == "circle") p.kind = ProfileKind::Circle;
-  else throw InputError("tunnel.profile: expected rectangle{...}, horseshoe{...} or circle{...}");
+  if (kind == "rectangle")
+    p.kind = ProfileKind::Rectangle;
+  else if (kind == "horseshoe")
+    p.kind = ProfileKind::Horseshoe;
+  else if (kind == "circle")
+    p.kind = ProfileKind::Circle;
+  else
+    throw InputError("tunnel.profile: expected rectangle{...}, horseshoe{...} or circle{...}");
   if (p.kind == ProfileKind::Circle) {
     p.radius_m = r.number("radius", p.radius_m);
     p.invert_m = r.number("invert", 0.25 * p.radius_m);
@@ -113,11 +117,13 @@ int lTunnel(lua_State* L, Loader& ld) {
   d.dead_end = t.boolean("dead_end", d.dead_end);
   if (t.push("galleries") != LUA_TNIL) {
     if (!lua_istable(L, -1) || !kindOf(L, -1).empty())
-      throw InputError("tunnel.galleries: expected a list such as { gallery { at = 15, side = \"left\", length = 8 } }");
+      throw InputError(
+          "tunnel.galleries: expected a list such as { gallery { at = 15, side = \"left\", length = 8 } }");
     for (lua_Integer i = 1; i <= luaL_len(L, -1); ++i) {
       lua_rawgeti(L, -1, i);
       const std::string key = "tunnel.galleries[" + std::to_string(i) + "]";
-      if (kindOf(L, -1) != "gallery") throw InputError(key + ": expected gallery { at = ..., side = ..., length = ... }");
+      if (kindOf(L, -1) != "gallery")
+        throw InputError(key + ": expected gallery { at = ..., side = ..., length = ... }");
       TableReader g(L, -1, key);
       GalleryDef gd;
       gd.at_m = g.number("at");
@@ -284,8 +290,10 @@ int lDrone(lua_State* L, Loader& ld) {
   d.start_yaw_deg = t.number("yaw", 0.0);
   const std::string state = t.string("controller_state", "truth");
   if (state != "truth" && state != "estimator")
-    throw InputError("drone.controller_state: expected \"truth\" (fly on the true state) or \"estimator\" (on the "
-                     "onboard EKF), got \"" + state + "\"" + didYouMean(state, {"truth", "estimator"}));
+    throw InputError(
+        "drone.controller_state: expected \"truth\" (fly on the true state) or \"estimator\" (on the "
+        "onboard EKF), got \"" +
+        state + "\"" + didYouMean(state, {"truth", "estimator"}));
   ld.def.controller_state = state == "truth" ? ControllerState::Truth : ControllerState::Estimator;
   t.finish();
   ld.def.world.drone = d;

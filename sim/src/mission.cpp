@@ -34,8 +34,6 @@ Along trapezoid(double len, double v_max, double t) {
   return {len, 0};
 }
 
-
-
 // The look-around of DESIGN.md section 1: 90 deg clockwise, 180 anticlockwise, 90 clockwise.
 // Yaw offset from the start heading after t seconds at rate w, and the total duration.
 double lookAroundOffset(double t, double w, double* total) {
@@ -52,8 +50,10 @@ class ListSource : public StepSource {
   bool due(double, bool step_done) const override { return step_done || next_ == 0; }
   ScriptTick tick(double, bool) override {
     ScriptTick k;
-    if (next_ < static_cast<int>(steps_.size())) k.start_step = next_++;
-    else k.finished = true;
+    if (next_ < static_cast<int>(steps_.size()))
+      k.start_step = next_++;
+    else
+      k.finished = true;
     return k;
   }
   const MissionStepDef& step(int i) const override { return steps_[static_cast<std::size_t>(i)]; }

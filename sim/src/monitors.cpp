@@ -35,15 +35,17 @@ const char* opText(CompareOp op) {
   return "?";
 }
 
-double groundDistance(const World& w) {
-  return (w.drone().p_WB - w.def().drone.start_W).head<2>().norm();
-}
+double groundDistance(const World& w) { return (w.drone().p_WB - w.def().drone.start_W).head<2>().norm(); }
 
 }  // namespace
 
 Monitors::Monitors(const ScenarioDef& def, std::function<ScriptView()> view)
-    : view_(std::move(view)), def_(def), state_(def.expects.size(), 0), witness_(def.expects.size(), 0.0),
-      when_(def.expects.size(), -1.0), actual_(def.expects.size()) {
+    : view_(std::move(view)),
+      def_(def),
+      state_(def.expects.size(), 0),
+      witness_(def.expects.size(), 0.0),
+      when_(def.expects.size(), -1.0),
+      actual_(def.expects.size()) {
   for (std::size_t i = 0; i < def.expects.size(); ++i) {
     const ExpectDef& e = def.expects[i];
     if (e.kind == ExpectDef::Kind::UserCheck && !view_) throw std::logic_error("Monitors: user checks need a view");
@@ -71,8 +73,7 @@ double Monitors::signal(Signal s, const World& w) const {
     case Signal::Collisions: return w.collisionCount();
     case Signal::SeparationToPeople: return w.separationToPeople();
     case Signal::DistanceFromStart: return groundDistance(w);
-    case Signal::BatteryUsedPct:
-      return 100.0 * w.drone().battery.used_mAh / w.def().drone.vehicle.battery.capacity_mAh;
+    case Signal::BatteryUsedPct: return 100.0 * w.drone().battery.used_mAh / w.def().drone.vehicle.battery.capacity_mAh;
     case Signal::Altitude: return w.drone().p_WB.z() - w.def().drone.start_W.z();
     case Signal::Speed: return w.drone().v_WB.norm();
     case Signal::SimTime: return w.time_s();
@@ -119,7 +120,8 @@ void Monitors::update(const World& w, const MissionExecutor& mission) {
   }
   m_.max_speed_mps = std::max(m_.max_speed_mps, d.v_WB.norm());
   new_states_.clear();
-  for (; states_seen_ < mission.statesEntered().size(); ++states_seen_) new_states_.push_back(mission.statesEntered()[states_seen_]);
+  for (; states_seen_ < mission.statesEntered().size(); ++states_seen_)
+    new_states_.push_back(mission.statesEntered()[states_seen_]);
   const double t = w.time_s();
   const bool checks_due = t >= next_check_s_ - 1e-9;
   if (checks_due) next_check_s_ = t + kScriptPollPeriod_s;
@@ -171,8 +173,8 @@ std::vector<ExpectationResult> Monitors::finish(const World& w, const MissionExe
         r.actual = std::to_string(m_.collisions) + " collision" + (m_.collisions == 1 ? "" : "s");
         for (const ContactEvent& c : w.contacts())
           if (c.isCollision()) {
-            r.actual += std::string(", first: ") + contactKindName(c.kind) + " '" + c.other + "' at t=" +
-                        fmt(c.t_start_s) + " s, peak impulse " + fmt(c.peak_impulse_Ns) + " N s";
+            r.actual += std::string(", first: ") + contactKindName(c.kind) + " '" + c.other +
+                        "' at t=" + fmt(c.t_start_s) + " s, peak impulse " + fmt(c.peak_impulse_Ns) + " N s";
             break;
           }
         break;
@@ -195,7 +197,8 @@ std::vector<ExpectationResult> Monitors::finish(const World& w, const MissionExe
         r.expected = "entered in order: " + r.expected;
         r.passed = k == e.states.size();
         for (const std::string& s : m_.mission_states) r.actual += (r.actual.empty() ? "" : " -> ") + s;
-        if (!r.passed) r.actual = "missing '" + e.states[k] + "' after the first " + std::to_string(k) + ": " + r.actual;
+        if (!r.passed)
+          r.actual = "missing '" + e.states[k] + "' after the first " + std::to_string(k) + ": " + r.actual;
         break;
       }
       case ExpectDef::Kind::MissionCompleted:
@@ -207,9 +210,12 @@ std::vector<ExpectationResult> Monitors::finish(const World& w, const MissionExe
       case ExpectDef::Kind::UserCheck: {
         const bool user = e.kind == ExpectDef::Kind::UserCheck;
         const bool is_state = !user && e.signal == Signal::State;
-        const std::string cond = user ? "true" : is_state ? "in state " + e.target
-                                                          : std::string(opText(e.op)) + " " + fmt(e.threshold);
-        auto shown = [&](double v, const std::string& a) { return user ? (a.empty() ? std::string("") : " (" + a + ")") : is_state ? "" : " (" + fmt(v) + ")"; };
+        const std::string cond = user       ? "true"
+                                 : is_state ? "in state " + e.target
+                                            : std::string(opText(e.op)) + " " + fmt(e.threshold);
+        auto shown = [&](double v, const std::string& a) {
+          return user ? (a.empty() ? std::string("") : " (" + a + ")") : is_state ? "" : " (" + fmt(v) + ")";
+        };
         if (e.temporal == Temporal::AtEnd) {
           r.expected = cond + " at the end";
           if (user) {
@@ -232,11 +238,13 @@ std::vector<ExpectationResult> Monitors::finish(const World& w, const MissionExe
         } else if (e.temporal == Temporal::Never) {
           r.expected = "never " + cond;
           r.passed = state_[i] != -1;
-          r.actual = r.passed ? "never happened" : "happened at t=" + fmt(when_[i]) + " s" + shown(witness_[i], actual_[i]);
+          r.actual =
+              r.passed ? "never happened" : "happened at t=" + fmt(when_[i]) + " s" + shown(witness_[i], actual_[i]);
         } else if (e.temporal == Temporal::Within) {
           r.expected = cond + " by t=" + fmt(e.within_s) + " s";
           r.passed = state_[i] == 1;
-          r.actual = r.passed ? "at t=" + fmt(when_[i]) + " s" + shown(witness_[i], actual_[i]) : "not by t=" + fmt(e.within_s) + " s";
+          r.actual = r.passed ? "at t=" + fmt(when_[i]) + " s" + shown(witness_[i], actual_[i])
+                              : "not by t=" + fmt(e.within_s) + " s";
         } else {
           r.expected = cond + " at some time";
           r.passed = state_[i] == 1;

@@ -87,19 +87,33 @@ json diagnosticsOf(const ScenarioDef& def, const RunResult& r) {
   if (r.planner.ran) {
     const PlannerReport& pr = r.planner;
     const autonomy::PlannerStats& p = pr.stats;
-    j["planner"] = {{"final_state", pr.final_state}, {"stop_reason", p.stop_reason},
-                    {"mission_time_s", pr.mission_time_s}, {"path_length_m", pr.path_length_m},
-                    {"ticks", p.ticks}, {"tick_median_ms", 1e3 * pr.tickMedian_s()}, {"tick_max_ms", 1e3 * pr.tickMax_s()},
-                    {"rrt_calls", p.rrt_calls}, {"rrt_failures", p.rrt_failures},
-                    {"rrt_median_ms", 1e3 * pr.rrtMedian_s()}, {"rrt_max_ms", 1e3 * pr.rrtMax_s()},
-                    {"rrt_raw_length_m", p.rrt_raw_length_m}, {"rrt_cleaned_length_m", p.rrt_cleaned_length_m},
-                    {"replans", p.replans}, {"person_holds", p.person_holds}, {"person_retreats", p.person_retreats},
-                    {"zigzag_waypoints", p.zigzag_waypoints}, {"zigzag_skipped", p.zigzag_skipped},
+    j["planner"] = {{"final_state", pr.final_state},
+                    {"stop_reason", p.stop_reason},
+                    {"mission_time_s", pr.mission_time_s},
+                    {"path_length_m", pr.path_length_m},
+                    {"ticks", p.ticks},
+                    {"tick_median_ms", 1e3 * pr.tickMedian_s()},
+                    {"tick_max_ms", 1e3 * pr.tickMax_s()},
+                    {"rrt_calls", p.rrt_calls},
+                    {"rrt_failures", p.rrt_failures},
+                    {"rrt_median_ms", 1e3 * pr.rrtMedian_s()},
+                    {"rrt_max_ms", 1e3 * pr.rrtMax_s()},
+                    {"rrt_raw_length_m", p.rrt_raw_length_m},
+                    {"rrt_cleaned_length_m", p.rrt_cleaned_length_m},
+                    {"replans", p.replans},
+                    {"person_holds", p.person_holds},
+                    {"person_retreats", p.person_retreats},
+                    {"zigzag_waypoints", p.zigzag_waypoints},
+                    {"zigzag_skipped", p.zigzag_skipped},
                     {"zigzag_rows", p.zigzag_rows},
                     {"relocalisation_m", p.relocalised ? xyz(p.relocalisation_m) : json(nullptr)},
-                    {"face", {{"distance_m", p.face_distance_m}, {"width_m", p.face_width_m},
-                              {"bottom_m", p.face_bottom_m}, {"top_m", p.face_top_m}}},
-                    {"people_tracks", pr.people_tracks}, {"person_points_masked", pr.person_points_masked},
+                    {"face",
+                     {{"distance_m", p.face_distance_m},
+                      {"width_m", p.face_width_m},
+                      {"bottom_m", p.face_bottom_m},
+                      {"top_m", p.face_top_m}}},
+                    {"people_tracks", pr.people_tracks},
+                    {"person_points_masked", pr.person_points_masked},
                     {"wall_s", r.planner_s}};
   }
   if (r.video_frames > 0) j["video"] = {{"frames", r.video_frames}, {"wall_s", r.video_s}};
@@ -306,8 +320,10 @@ std::string tableMetricText(const RunReport& r, const std::string& path) {
     const std::optional<double> v = t.value(r.metrics);
     if (!v) return "-";
     char b[32];
-    if (t.integer) std::snprintf(b, sizeof b, "%lld", static_cast<long long>(*v));
-    else std::snprintf(b, sizeof b, "%.3f", *v);
+    if (t.integer)
+      std::snprintf(b, sizeof b, "%lld", static_cast<long long>(*v));
+    else
+      std::snprintf(b, sizeof b, "%.3f", *v);
     return b;
   }
   return "-";
@@ -341,10 +357,11 @@ void writeRunFiles(const std::string& dir, const ScenarioDef& def, std::uint64_t
        "x_est,y_est,z_est,qw_est,qx_est,qy_est,qz_est,x_sp,y_sp,z_sp,yaw_sp,state\n";
   f.precision(9);
   for (const TrajectoryRow& t : r.trajectory) {
-    f << t.t_s << ',' << t.p_WB_true.x() << ',' << t.p_WB_true.y() << ',' << t.p_WB_true.z() << ',' << t.q_WB_true.w() << ','
-      << t.q_WB_true.x() << ',' << t.q_WB_true.y() << ',' << t.q_WB_true.z() << ',' << t.p_WB_est.x() << ',' << t.p_WB_est.y() << ','
-      << t.p_WB_est.z() << ',' << t.q_WB_est.w() << ',' << t.q_WB_est.x() << ',' << t.q_WB_est.y() << ',' << t.q_WB_est.z() << ','
-      << t.p_WB_sp.x() << ',' << t.p_WB_sp.y() << ',' << t.p_WB_sp.z() << ',' << t.yaw_sp_rad << ',' << t.state << '\n';
+    f << t.t_s << ',' << t.p_WB_true.x() << ',' << t.p_WB_true.y() << ',' << t.p_WB_true.z() << ',' << t.q_WB_true.w()
+      << ',' << t.q_WB_true.x() << ',' << t.q_WB_true.y() << ',' << t.q_WB_true.z() << ',' << t.p_WB_est.x() << ','
+      << t.p_WB_est.y() << ',' << t.p_WB_est.z() << ',' << t.q_WB_est.w() << ',' << t.q_WB_est.x() << ','
+      << t.q_WB_est.y() << ',' << t.q_WB_est.z() << ',' << t.p_WB_sp.x() << ',' << t.p_WB_sp.y() << ',' << t.p_WB_sp.z()
+      << ',' << t.yaw_sp_rad << ',' << t.state << '\n';
   }
   if (!f) throw InputError("cannot write " + dir + "/trajectory.csv");
   if (def.mocap.rate_hz > 0) {

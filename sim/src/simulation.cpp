@@ -256,9 +256,11 @@ void Simulation::Impl::checkStep(const MissionStepDef& s, const Eigen::Vector3d&
   if (s.kind != StepKind::GoTo || s.through_walls) return;
   if (const auto hit = world->firstStaticHit(from, s.target_W)) {
     char buf[256];
-    std::snprintf(buf, sizeof buf, "go_to{%g, %g, %g}: the straight line from (%.2f, %.2f, %.2f) passes through '%s' at (%.2f, %.2f, %.2f)",
-                  s.target_W.x(), s.target_W.y(), s.target_W.z(), from.x(), from.y(), from.z(), hit->name.c_str(),
-                  hit->p_W.x(), hit->p_W.y(), hit->p_W.z());
+    std::snprintf(
+        buf, sizeof buf,
+        "go_to{%g, %g, %g}: the straight line from (%.2f, %.2f, %.2f) passes through '%s' at (%.2f, %.2f, %.2f)",
+        s.target_W.x(), s.target_W.y(), s.target_W.z(), from.x(), from.y(), from.z(), hit->name.c_str(), hit->p_W.x(),
+        hit->p_W.y(), hit->p_W.z());
     throw InputError((s.where.empty() ? std::string() : s.where + ": ") + buf +
                      " (if flying into it is the point, write go_to{..., through_walls = true})");
   }
@@ -483,8 +485,7 @@ RunResult Simulation::finish() {
 
 RunResult runScenario(const ScenarioDef& def, const RunOptions& opt) {
   Simulation sim(def, opt);
-  while (sim.tick()) {
-  }
+  while (sim.tick()) {}
   return sim.finish();
 }
 

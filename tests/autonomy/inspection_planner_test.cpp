@@ -130,8 +130,8 @@ TEST(InspectionPlanner, DeadEndLeadsToPreInspectionInspectionBackwardAndStop) {
   f.finish();
   ASSERT_TRUE(f.planner->finished());
   const auto seen = f.names();
-  EXPECT_TRUE(inOrder(seen, {"Init", "Forward", "AfterInfoGatherForward", "PreInspection", "Inspection", "Backward",
-                             "Stop"}));
+  EXPECT_TRUE(
+      inOrder(seen, {"Init", "Forward", "AfterInfoGatherForward", "PreInspection", "Inspection", "Backward", "Stop"}));
   EXPECT_EQ(seen.back(), "Stop");
   EXPECT_LT((f.x.p_WB - Eigen::Vector3d(0, 0, 1)).norm(), f.def.home_tolerance_m * 2);  // home
   EXPECT_GE(f.planner->stats().rrt_calls, 1);
@@ -151,7 +151,8 @@ TEST(InspectionPlanner, ZigzagCoversTheDeadEndFaceFromWithinThreeMetres) {
   std::vector<Eigen::Vector3d> poses;
   for (std::size_t i = 1; i < zz.size(); ++i)
     for (double s = 0; s <= 1.0; s += 0.02) poses.push_back(zz[i - 1] + s * (zz[i] - zz[i - 1]));
-  const double th = std::tan(0.5 * f.def.camera_hfov_deg * M_PI / 180), tv = std::tan(0.5 * f.def.camera_vfov_deg * M_PI / 180);
+  const double th = std::tan(0.5 * f.def.camera_hfov_deg * M_PI / 180),
+               tv = std::tan(0.5 * f.def.camera_vfov_deg * M_PI / 180);
   int covered = 0, total = 0;
   for (double y = -c.width_m / 2 + 0.1; y < c.width_m / 2; y += 0.2)
     for (double z = 0.1; z < c.height_m; z += 0.2) {
@@ -214,7 +215,8 @@ TEST(InspectionPlanner, BacksAwayFromAPersonAndHoldsUntilTheWayIsClear) {
   EXPECT_GT(min_d, 1.0);
   // Gone: the track is forgotten and the flight resumes.
   ASSERT_TRUE(f.until(PlannerState::AfterInfoGatherForward, 200));
-  EXPECT_GT(f.x.p_WB.x(), 14.0) << f.x.p_WB.transpose() << " " << f.planner->stats().person_retreats << " " << ::testing::PrintToString(f.names());
+  EXPECT_GT(f.x.p_WB.x(), 14.0) << f.x.p_WB.transpose() << " " << f.planner->stats().person_retreats << " "
+                                << ::testing::PrintToString(f.names());
 }
 
 namespace {

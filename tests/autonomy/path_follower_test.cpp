@@ -44,7 +44,7 @@ TEST(PathFollower, TurnsToFaceALegBeforeFlyingIt) {
   Kinematic k;
   f.setYaw(0.0);
   f.followPath({{0, 0, 1}, {0, 2, 1}}, true, 0.0);  // a leg to the left: yaw +90 deg first
-  for (int i = 0; i < 200; ++i) k.step(f);        // 2 s: still turning, not moving
+  for (int i = 0; i < 200; ++i) k.step(f);          // 2 s: still turning, not moving
   EXPECT_LT(k.x.p_WB.y(), 1e-9);
   EXPECT_NEAR(f.yaw(), 0.6, 0.02);
   while (!f.done() && k.t < 60) k.step(f);
@@ -81,4 +81,3 @@ TEST(PathFollower, PauseHoldsAndResumeFliesOnFromWhereTheVehicleIs) {
   while (!f.done() && k.t < 60) k.step(f);
   EXPECT_LT((k.x.p_WB - Eigen::Vector3d(4, 0, 1)).norm(), 1e-9);
 }
-

@@ -25,11 +25,11 @@ inline void setBox(octomap::OcTree& t, const Eigen::Vector3d& lo, const Eigen::V
 inline std::shared_ptr<octomap::OcTree> makeCorridor(const Corridor& c, double res = 0.1) {
   auto t = std::make_shared<octomap::OcTree>(res);
   const double w = 0.5 * c.width_m, x1 = c.x0_m + c.length_m;
-  setBox(*t, {c.x0_m, -w, 0.0}, {x1, w, c.height_m}, false);                     // the air inside
-  setBox(*t, {c.x0_m, -w - 0.2, -0.2}, {x1, w + 0.2, 0.0}, true);               // floor
+  setBox(*t, {c.x0_m, -w, 0.0}, {x1, w, c.height_m}, false);                          // the air inside
+  setBox(*t, {c.x0_m, -w - 0.2, -0.2}, {x1, w + 0.2, 0.0}, true);                     // floor
   setBox(*t, {c.x0_m, -w - 0.2, c.height_m}, {x1, w + 0.2, c.height_m + 0.2}, true);  // ceiling
-  setBox(*t, {c.x0_m, -w - 0.2, 0.0}, {x1, -w, c.height_m}, true);              // right wall
-  setBox(*t, {c.x0_m, w, 0.0}, {x1, w + 0.2, c.height_m}, true);                // left wall
+  setBox(*t, {c.x0_m, -w - 0.2, 0.0}, {x1, -w, c.height_m}, true);                    // right wall
+  setBox(*t, {c.x0_m, w, 0.0}, {x1, w + 0.2, c.height_m}, true);                      // left wall
   if (c.dead_end) setBox(*t, {x1, -w, 0.0}, {x1 + 0.2, w, c.height_m}, true);
   return t;
 }

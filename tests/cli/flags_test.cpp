@@ -35,7 +35,8 @@ TEST(Flags, ValuesSwitchesAndPositionalsAreTyped) {
 
 TEST(Flags, EverySubcommandTakesTheSameSeeds) {
   EXPECT_EQ(Flags({"--seed", "18446744073709551615"}, {"--seed"}, {}).seed(), UINT64_MAX);
-  EXPECT_EQ(error({"--seed", "18446744073709551616"}), "--seed 18446744073709551616: expected a whole number up to 18446744073709551615");
+  EXPECT_EQ(error({"--seed", "18446744073709551616"}),
+            "--seed 18446744073709551616: expected a whole number up to 18446744073709551615");
   EXPECT_EQ(error({"--seed", "-1"}), "--seed -1: expected a whole number up to 18446744073709551615");
   EXPECT_EQ(error({"--seed", "1e3"}), "--seed 1e3: expected a whole number up to 18446744073709551615");
 }

@@ -97,17 +97,17 @@ TEST(Cli, SetOverridesAParameterAndIsRecorded) {
 }
 
 TEST(Cli, MalformedScenarioExitsTwoWithFileAndLine) {
-  const std::string f = adit::test::tempFile("malformed.lua",
-                                             "scenario { name = 'm' }\nperson { path = {{0,0},{1,0}}, speed = \"fast\" }\n");
+  const std::string f = adit::test::tempFile(
+      "malformed.lua", "scenario { name = 'm' }\nperson { path = {{0,0},{1,0}}, speed = \"fast\" }\n");
   const Result r = runAdit("run " + f);
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("malformed.lua:2: person[1].speed: expected a number or a distribution, got \"fast\""), std::string::npos)
+  EXPECT_NE(r.out.find("malformed.lua:2: person[1].speed: expected a number or a distribution, got \"fast\""),
+            std::string::npos)
       << r.out;
 }
 
 TEST(Cli, UnderpoweredVehicleExitsTwoWithBothNumbers) {
-  const std::string f = adit::test::tempFile("heavy_cli.lua",
-                                             "local v = vehicle('prototype_v1', { mass_kg = 1.3 })\n");
+  const std::string f = adit::test::tempFile("heavy_cli.lua", "local v = vehicle('prototype_v1', { mass_kg = 1.3 })\n");
   const Result r = runAdit("check " + f);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("2500 g"), std::string::npos) << r.out;
@@ -139,15 +139,17 @@ TEST(Cli, CheckValidatesWithoutRunning) {
 
 TEST(Cli, MatrixRunsEveryCombinationInWorkersAndWritesJUnit) {
   const std::string out = adit::test::tempDir("matrix");
-  const Result r = runAdit("matrix " + std::string(ADIT_SOURCE_DIR) + "/tests/e2e/matrix_demo.lua --jobs 2 --out " + out);
-  EXPECT_EQ(r.code, 1) << r.out;  // not all passed
+  const Result r =
+      runAdit("matrix " + std::string(ADIT_SOURCE_DIR) + "/tests/e2e/matrix_demo.lua --jobs 2 --out " + out);
+  EXPECT_EQ(r.code, 1) << r.out;                                        // not all passed
   EXPECT_NE(r.out.find("3 combinations"), std::string::npos) << r.out;  // 4 minus the excluded one
   EXPECT_NE(r.out.find("PASS  matrix_demo height=1,mode=fine"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("FAIL  matrix_demo height=2,mode=fine"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("ERROR matrix_demo height=1,mode=broken"), std::string::npos) << r.out;
   std::ifstream in(out + "/junit.xml");
   const std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_NE(xml.find("<testsuite name=\"matrix_demo\" tests=\"3\" failures=\"1\" errors=\"1\""), std::string::npos) << xml;
+  EXPECT_NE(xml.find("<testsuite name=\"matrix_demo\" tests=\"3\" failures=\"1\" errors=\"1\""), std::string::npos)
+      << xml;
   EXPECT_NE(xml.find("name=\"matrix_demo[height=2,mode=fine]\""), std::string::npos) << xml;
   EXPECT_NE(xml.find("<failure message=\"always(altitude() &lt; 1.5)\">"), std::string::npos) << xml;
   EXPECT_NE(xml.find("matrix_demo.lua:10: attempt to index a nil value"), std::string::npos) << xml;
@@ -158,7 +160,8 @@ TEST(Cli, MatrixRunsEveryCombinationInWorkersAndWritesJUnit) {
   EXPECT_EQ(rep["parameters"]["mode"], "fine");
   // --jobs 1 gives the same results.
   const std::string out1 = adit::test::tempDir("matrix1");
-  const Result r1 = runAdit("matrix " + std::string(ADIT_SOURCE_DIR) + "/tests/e2e/matrix_demo.lua --jobs 1 --out " + out1);
+  const Result r1 =
+      runAdit("matrix " + std::string(ADIT_SOURCE_DIR) + "/tests/e2e/matrix_demo.lua --jobs 1 --out " + out1);
   EXPECT_EQ(r1.code, 1);
   EXPECT_EQ(report(out1 + "/matrix_demo/height=2_mode=fine")["state_hash"], rep["state_hash"]);
   // Bad input stops before anything runs.
@@ -261,10 +264,13 @@ TEST(Cli, SweepIsTheSameForAnyJobsAndShardingAndReplaysReproduce) {
   EXPECT_EQ(comparable(s1), comparable(s2));
   EXPECT_EQ(s1["runs"], 12);
   // Shards (one of them through Slurm's variables) merge into the same summary.
-  const std::string a = adit::test::tempDir("sweep_s0"), b = adit::test::tempDir("sweep_s1"), m = adit::test::tempDir("sweep_m");
+  const std::string a = adit::test::tempDir("sweep_s0"), b = adit::test::tempDir("sweep_s1"),
+                    m = adit::test::tempDir("sweep_m");
   ASSERT_EQ(runAdit("sweep " + kSweep + " --runs 12 --seed 9 --shard 0/2 --no-plots --out " + a).code, 0);
   ASSERT_EQ(shell("SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_COUNT=2 " + std::string(ADIT_BINARY) + " sweep " + kSweep +
-                  " --runs 12 --seed 9 --no-plots --out " + b).code, 0);
+                  " --runs 12 --seed 9 --no-plots --out " + b)
+                .code,
+            0);
   EXPECT_EQ(jsonLines(a + "/runs.jsonl").size(), 6u);
   const Result merged = runAdit("merge " + a + " " + b + " --no-plots --out " + m);
   ASSERT_EQ(merged.code, 0) << merged.out;
@@ -274,7 +280,8 @@ TEST(Cli, SweepIsTheSameForAnyJobsAndShardingAndReplaysReproduce) {
   ASSERT_EQ(lines.size(), 12u);
   EXPECT_TRUE(lines[3]["parameters"].contains("walker_speed"));
   const std::string replay_dir = adit::test::tempDir("sweep_replay");
-  const Result rep = shell(std::string(ADIT_BINARY) + lines[3]["replay"].get<std::string>().substr(4) + " --quiet --out " + replay_dir);
+  const Result rep = shell(std::string(ADIT_BINARY) + lines[3]["replay"].get<std::string>().substr(4) +
+                           " --quiet --out " + replay_dir);
   EXPECT_EQ(rep.code, 0) << rep.out;
   EXPECT_EQ(report(replay_dir)["state_hash"], lines[3]["state_hash"]);
   // The HTML report is self-contained.
@@ -287,14 +294,15 @@ TEST(Cli, SweepRecordsACrashAndResumesWithoutLosingOrRepeatingRuns) {
   const std::string dir = adit::test::tempDir("sweep_crash");
   // Run 2's process aborts (the test hook): recorded as a crash, the sweep goes on.
   const std::string crash_seed = std::to_string(adit::sweepRunSeed(5, 2));
-  const Result r = shell("ADIT_TEST_ABORT_SEED=" + crash_seed + " " + std::string(ADIT_FAULTS_BINARY) + " sweep " + kSweep +
-                         " --runs 6 --seed 5 --no-plots --out " + dir);
+  const Result r = shell("ADIT_TEST_ABORT_SEED=" + crash_seed + " " + std::string(ADIT_FAULTS_BINARY) + " sweep " +
+                         kSweep + " --runs 6 --seed 5 --no-plots --out " + dir);
   ASSERT_EQ(r.code, 0) << r.out;
   auto lines = jsonLines(dir + "/runs.jsonl");
   ASSERT_EQ(lines.size(), 6u);
   bool crashed = false;
   for (const auto& l : lines)
-    if (l["index"] == 2) crashed = l["status"] == "crash" && l["reason"].get<std::string>().find("signal") != std::string::npos;
+    if (l["index"] == 2)
+      crashed = l["status"] == "crash" && l["reason"].get<std::string>().find("signal") != std::string::npos;
   EXPECT_TRUE(crashed) << r.out;
   // Interrupted: drop the last two lines as if the sweep had been stopped, then resume.
   {
@@ -329,9 +337,12 @@ TEST(Cli, SweepStoppedByCtrlCResumesWithNoLostOrRepeatedRun) {
   const std::string dir = adit::test::tempDir("sweep_sigint");
   const std::string bin = ADIT_BINARY;
   // Start a sweep, send SIGINT once three runs are on record, then run the same command again.
-  const Result r = shell("mkdir -p " + dir + "; " + bin + " sweep " + kSweep + " --runs 10 --seed 4 --jobs 1 --no-plots --out " +
-                         dir + " > " + dir + "/first.log 2>&1 & pid=$!; for i in $(seq 1200); do "
-                         "[ -f " + dir + "/runs.jsonl ] && [ $(wc -l < " + dir + "/runs.jsonl) -ge 3 ] && break; sleep 0.05; done; "
+  const Result r = shell("mkdir -p " + dir + "; " + bin + " sweep " + kSweep +
+                         " --runs 10 --seed 4 --jobs 1 --no-plots --out " + dir + " > " + dir +
+                         "/first.log 2>&1 & pid=$!; for i in $(seq 1200); do "
+                         "[ -f " +
+                         dir + "/runs.jsonl ] && [ $(wc -l < " + dir +
+                         "/runs.jsonl) -ge 3 ] && break; sleep 0.05; done; "
                          "kill -INT $pid; wait $pid; echo EXIT=$?");
   EXPECT_NE(r.out.find("EXIT=130"), std::string::npos) << r.out;
   const auto first = jsonLines(dir + "/runs.jsonl");

@@ -64,7 +64,8 @@ TEST(Renderer, NothingInViewIsInfinitelyFar) {
 
 TEST(Renderer, CamerasOfDifferentSizesShareOneContext) {
   Renderer r;
-  r.addMesh(boxMesh(Eigen::Vector3d(0.2, 100, 100), Eigen::Vector3d(2.1, 0, 0)), {1, 0, 0}, {SemanticClass::Wall, 0, 0});
+  r.addMesh(boxMesh(Eigen::Vector3d(0.2, 100, 100), Eigen::Vector3d(2.1, 0, 0)), {1, 0, 0},
+            {SemanticClass::Wall, 0, 0});
   RenderOutput a, b;
   CameraModel small, large;
   large.width = 800;
@@ -82,7 +83,8 @@ namespace {
 // A wall 6 m ahead, a floor, and a person-sized box 4 m ahead, a little to the left.
 Renderer& personScene(Renderer& r) {
   r.addMesh(boxMesh(Eigen::Vector3d(0.2, 20, 10), Eigen::Vector3d(6.1, 0, 0)), {1, 1, 1}, {SemanticClass::Wall, 1, 0});
-  r.addMesh(boxMesh(Eigen::Vector3d(20, 20, 0.1), Eigen::Vector3d(0, 0, -0.6)), {1, 1, 1}, {SemanticClass::Floor, 2, 0});
+  r.addMesh(boxMesh(Eigen::Vector3d(20, 20, 0.1), Eigen::Vector3d(0, 0, -0.6)), {1, 1, 1},
+            {SemanticClass::Floor, 2, 0});
   r.addMesh(boxMesh(Eigen::Vector3d(0.3, 0.5, 1.75), Eigen::Vector3d(4, 0.6, 0.3)), {1, 1, 1},
             {SemanticClass::Person, 3, 1});
   return r;
@@ -107,7 +109,8 @@ TEST(Renderer, FootprintHoldsEveryPixelOfTheClassAndLittleElse) {
   // Tight: the box is a box, so its projection nearly fills the rectangle.
   EXPECT_GT(inside, 0.6 * (f.x1 - f.x0) * (f.y1 - f.y0));
   // Nobody of that class in view (turned away), or no such class at all: empty.
-  const Eigen::Isometry3d back = Eigen::Isometry3d(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ())) * lookingForward();
+  const Eigen::Isometry3d back =
+      Eigen::Isometry3d(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ())) * lookingForward();
   EXPECT_TRUE(r.footprint(back, cam, SemanticClass::Person).empty());
   EXPECT_TRUE(r.footprint(lookingForward(), cam, SemanticClass::Forklift).empty());
 }

@@ -46,7 +46,7 @@ TEST(RateSchedule, DeliversExactRatesInWholeMicroseconds) {
   RateSchedule s(30);
   int n = 0;
   for (std::uint64_t t = 1000; t < 10'000'000; t += 1000) n += s.due(t);
-  EXPECT_EQ(n, 300);  // 10 s at 30 Hz; the first sample (t = 0) is taken at the first tick
+  EXPECT_EQ(n, 300);               // 10 s at 30 Hz; the first sample (t = 0) is taken at the first tick
   EXPECT_TRUE(s.due(10'000'000));  // the 301st exactly at 10 s
 }
 
@@ -133,8 +133,10 @@ TEST(DepthSensor, ReflectiveWallGivesTheConfiguredDropoutAndGarbage) {
     for (std::size_t i = 0; i < d.depth_m.size(); ++i) {
       if (labels.rgba[4 * i] != static_cast<std::uint8_t>(SemanticClass::Prop)) continue;
       ++n;
-      if (std::isnan(d.depth_m[i])) ++dropped;
-      else if (std::abs(d.depth_m[i] - 3.0) > 0.2) ++garbage;
+      if (std::isnan(d.depth_m[i]))
+        ++dropped;
+      else if (std::abs(d.depth_m[i] - 3.0) > 0.2)
+        ++garbage;
     }
   }
   EXPECT_NEAR(static_cast<double>(dropped) / n, 0.4, 0.01);

@@ -41,8 +41,8 @@ TEST(Tunnel, NormalsFaceInwardsAndSurfacesAreClassified) {
     for (const auto& m : tm.pieces)
       for (std::size_t i = 0; i < m.triangles.size(); ++i) {
         const Eigen::Vector3d n = normal(m, m.triangles[i]);
-        const Eigen::Vector3d c = (m.vertices[m.triangles[i][0]] + m.vertices[m.triangles[i][1]] +
-                                   m.vertices[m.triangles[i][2]]) / 3.0;
+        const Eigen::Vector3d c =
+            (m.vertices[m.triangles[i][0]] + m.vertices[m.triangles[i][1]] + m.vertices[m.triangles[i][2]]) / 3.0;
         // Inward: from the surface towards the tunnel's axis (or back from the dead end).
         const Eigen::Vector3d axis_point(std::clamp(c.x(), 0.0, 9.99), 0.0, 1.0);
         EXPECT_GT(n.dot(axis_point - c), -1e-9);

@@ -137,7 +137,7 @@ TEST(World, GuardRingTouchingAnObstacleIsAContact) {
   EXPECT_EQ(c.kind, ContactKind::Prop);
   const Eigen::Vector2d offset = (c.p_W - w.drone().p_WB).head<2>();
   EXPECT_GT(offset.norm(), 0.5 * v.frame_size_m.head<2>().norm());  // outside the frame: the ring
-  EXPECT_GT(c.p_W.z(), w.drone().p_WB.z());  // the rings are above the centre of mass
+  EXPECT_GT(c.p_W.z(), w.drone().p_WB.z());                         // the rings are above the centre of mass
 }
 
 TEST(World, MeshPropIsACollisionBody) {
@@ -344,11 +344,11 @@ TEST(World, ASideGalleryOpensTheWallAndLeavesNoGapIntoTheRock) {
     const auto h = w.firstStaticHit(a, b);
     return h ? h->p_W.y() : std::numeric_limits<double>::infinity();
   };
-  EXPECT_NEAR(hitY({10, 0, 1}, {10, 20, 1}), 8.0, 1e-6);   // through the opening to the gallery's end face
-  EXPECT_NEAR(hitY({10, 0, 1}, {10, -20, 1}), -2.0, 1e-6); // the other wall is whole
-  EXPECT_NEAR(hitY({8, 0, 1}, {8, 20, 1}), 2.0, 1e-6);     // beside the opening
+  EXPECT_NEAR(hitY({10, 0, 1}, {10, 20, 1}), 8.0, 1e-6);       // through the opening to the gallery's end face
+  EXPECT_NEAR(hitY({10, 0, 1}, {10, -20, 1}), -2.0, 1e-6);     // the other wall is whole
+  EXPECT_NEAR(hitY({8, 0, 1}, {8, 20, 1}), 2.0, 1e-6);         // beside the opening
   EXPECT_NEAR(hitY({10, 0, 2.8}, {10, 20, 2.8}), 1.97, 0.03);  // above it the main arch stays
-  const auto up = w.firstStaticHit({10, 5, 1}, {10, 5, 10});  // the gallery's own ceiling
+  const auto up = w.firstStaticHit({10, 5, 1}, {10, 5, 10});   // the gallery's own ceiling
   ASSERT_TRUE(up.has_value());
   EXPECT_NEAR(up->p_W.z(), 2.5, 1e-6);
   // Rays from around the junction in every direction end on a surface: no gap into the rock.
@@ -361,7 +361,7 @@ TEST(World, ASideGalleryOpensTheWallAndLeavesNoGapIntoTheRock) {
   const TunnelMesh m = buildTunnel(t);
   EXPECT_TRUE(insideTunnel(t, m, {10, 5, 0.1}));   // in the gallery
   EXPECT_FALSE(insideTunnel(t, m, {12, 5, 0.1}));  // beside it, in the rock
-  t.galleries[0].height_m = 3.0;                    // above the horseshoe's vertical wall (2.5 m)
+  t.galleries[0].height_m = 3.0;                   // above the horseshoe's vertical wall (2.5 m)
   EXPECT_THROW(buildTunnel(t), InputError);
 }
 

@@ -30,9 +30,10 @@ std::string loadError(const std::string& name, const std::string& body, const Ov
 }  // namespace
 
 TEST(ScenarioLoader, LoadsTheShippedScenarios) {
-  for (const char* f : {"hover.lua", "experiments/wind_hover.lua", "wall_crash.lua", "experiments/tunnel_inspection.lua", "experiments/forklift_tunnel.lua",
-                        "experiments/reflective_mapping.lua", "experiments/position_mode.lua",
-                        "experiments/wind_straight.lua", "experiments/mockup_tunnel.lua", "experiments/large_hall.lua"}) {
+  for (const char* f :
+       {"hover.lua", "experiments/wind_hover.lua", "wall_crash.lua", "experiments/tunnel_inspection.lua",
+        "experiments/forklift_tunnel.lua", "experiments/reflective_mapping.lua", "experiments/position_mode.lua",
+        "experiments/wind_straight.lua", "experiments/mockup_tunnel.lua", "experiments/large_hall.lua"}) {
     const ScenarioDef d = loadScenario(std::string(ADIT_SOURCE_DIR) + "/scenarios/" + f);
     EXPECT_FALSE(d.mission.empty()) << f;
     EXPECT_EQ(d.world.drone.vehicle.name.rfind("prototype_v", 0), 0u) << f;
@@ -67,7 +68,8 @@ expect { no_collision(), always(separation_to_people():above(1.0)), returned_to_
 }
 
 TEST(ScenarioLoader, ParametersTakeDefaultsOrOverridesAndAreRecorded) {
-  const std::string body = std::string("local w = param('wind', 2.3)\nfan { at = {0,0,1}, toward = {1,0,0}, speed = w }\n") + kMinimal;
+  const std::string body =
+      std::string("local w = param('wind', 2.3)\nfan { at = {0,0,1}, toward = {1,0,0}, speed = w }\n") + kMinimal;
   ScenarioDef d = loadScenario(tempFile("p.lua", body));
   EXPECT_NEAR(d.world.fans[0].speed_mps, 2.3, 1e-12);
   d = loadScenario(tempFile("p.lua", body), {{"wind", "3.24"}});
@@ -84,12 +86,16 @@ TEST(ScenarioLoader, UnknownOverrideIsRefusedWithASuggestion) {
 }
 
 TEST(ScenarioLoader, WrongTypeNamesFileLineAndKey) {
-  const std::string e = loadError("bad_speed.lua", std::string(kMinimal) + "person { path = {{0,0},{1,0}}, speed = \"fast\" }\n");
-  EXPECT_NE(e.find("bad_speed.lua:4: person[1].speed: expected a number or a distribution, got \"fast\""), std::string::npos) << e;
+  const std::string e =
+      loadError("bad_speed.lua", std::string(kMinimal) + "person { path = {{0,0},{1,0}}, speed = \"fast\" }\n");
+  EXPECT_NE(e.find("bad_speed.lua:4: person[1].speed: expected a number or a distribution, got \"fast\""),
+            std::string::npos)
+      << e;
 }
 
 TEST(ScenarioLoader, UnknownKeyGetsDidYouMean) {
-  const std::string e = loadError("typo.lua", std::string(kMinimal) + "fan { at = {0,0,1}, towards = {1,0,0}, speed = 2 }\n");
+  const std::string e =
+      loadError("typo.lua", std::string(kMinimal) + "fan { at = {0,0,1}, towards = {1,0,0}, speed = 2 }\n");
   EXPECT_NE(e.find("typo.lua:4:"), std::string::npos) << e;
   EXPECT_NE(e.find("did you mean 'toward'"), std::string::npos) << e;
 }
@@ -100,7 +106,8 @@ TEST(ScenarioLoader, SyntaxErrorNamesFileAndLine) {
 }
 
 TEST(ScenarioLoader, UnderpoweredVehicleIsRefusedAtTheLineThatLoadsIt) {
-  const std::string e = loadError("heavy.lua", "scenario { name = 'h' }\nlocal v = vehicle('prototype_v1', { mass_kg = 1.4 })\n");
+  const std::string e =
+      loadError("heavy.lua", "scenario { name = 'h' }\nlocal v = vehicle('prototype_v1', { mass_kg = 1.4 })\n");
   EXPECT_NE(e.find("heavy.lua:2:"), std::string::npos) << e;
   EXPECT_NE(e.find("underpowered"), std::string::npos) << e;
   EXPECT_NE(e.find("2800 g"), std::string::npos) << e;
@@ -113,9 +120,10 @@ TEST(ScenarioLoader, UnknownVehicleListsTheAvailableOnes) {
 }
 
 TEST(ScenarioLoader, NegativeSizesAndImpossibleTunnelsAreRefused) {
-  EXPECT_NE(loadError("neg.lua", "tunnel { profile = rectangle { width = -4, height = 3 }, segments = { straight(5) } }\n")
-                .find("neg.lua:1: profile.width must be a positive number"),
-            std::string::npos);
+  EXPECT_NE(
+      loadError("neg.lua", "tunnel { profile = rectangle { width = -4, height = 3 }, segments = { straight(5) } }\n")
+          .find("neg.lua:1: profile.width must be a positive number"),
+      std::string::npos);
   EXPECT_NE(loadError("bend.lua", "tunnel { segments = { straight(5), bend { radius = 1, angle = 30 } } }\n")
                 .find("tighter than the tunnel"),
             std::string::npos);
@@ -147,8 +155,8 @@ TEST(ScenarioLoader, EndlessLoopHitsTheInstructionBudget) {
 
 TEST(ScenarioLoader, MeshFilesResolveNextToTheScenario) {
   adit::test::tempFile("crate.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\n");
-  const ScenarioDef d = loadScenario(tempFile("with_mesh.lua", std::string(kMinimal) +
-                                                                   "mesh { file = 'crate.obj', at = {3, 0, 0}, scale = 2 }\n"));
+  const ScenarioDef d = loadScenario(
+      tempFile("with_mesh.lua", std::string(kMinimal) + "mesh { file = 'crate.obj', at = {3, 0, 0}, scale = 2 }\n"));
   ASSERT_EQ(d.world.props.size(), 1u);
   EXPECT_EQ(d.world.props[0].name, "crate");
   EXPECT_EQ(d.world.props[0].scale, Eigen::Vector3d(2, 2, 2));
@@ -157,8 +165,9 @@ TEST(ScenarioLoader, MeshFilesResolveNextToTheScenario) {
 TEST(ScenarioLoader, ControllerStateIsTruthOrEstimator) {
   const ScenarioDef d = loadScenario(tempFile("est_ok.lua", std::string(kMinimal) + "\n"));
   EXPECT_EQ(d.controller_state, ControllerState::Truth);
-  const std::string body = "scenario { name = 'e' }\ndrone { vehicle = 'prototype_v1', controller_state = 'estimator' }\n"
-                           "mission { takeoff(1.0), land() }\n";
+  const std::string body =
+      "scenario { name = 'e' }\ndrone { vehicle = 'prototype_v1', controller_state = 'estimator' }\n"
+      "mission { takeoff(1.0), land() }\n";
   EXPECT_EQ(loadScenario(tempFile("est.lua", body)).controller_state, ControllerState::Estimator);
   const std::string e = loadError("est_bad.lua", "drone { vehicle = 'prototype_v1', controller_state = 'estimate' }\n");
   EXPECT_NE(e.find("est_bad.lua:1: drone.controller_state"), std::string::npos) << e;
@@ -233,8 +242,9 @@ TEST(Distributions, BadParametersNameTheLine) {
             std::string::npos);
   EXPECT_NE(loadError("d2.lua", "local c = choice {}\n").find("d2.lua:1: choice{...}: needs at least one value"),
             std::string::npos);
-  EXPECT_NE(loadError("d3.lua", "local n = normal(1, uniform(0, 1))\n").find("d3.lua:1: normal(mean, sd): expected numbers"),
-            std::string::npos);
+  EXPECT_NE(
+      loadError("d3.lua", "local n = normal(1, uniform(0, 1))\n").find("d3.lua:1: normal(mean, sd): expected numbers"),
+      std::string::npos);
   const std::string e = loadError("d4.lua", "scenario { name = uniform(1, 2) }\n");
   EXPECT_NE(e.find("scenario.name: expected a string"), std::string::npos) << e;
 }
@@ -249,11 +259,11 @@ TEST(ScenarioLoader, AutonomyStepAndItsJudgesAreReadAndChecked) {
 drone { vehicle = vehicle "prototype_v1", start = {0, 0, 0} }
 prop { name = "panel", at = {3, 0, 0}, size = {2, 0.05, 2}, material = "steel" }
 )";
-  const ScenarioDef d = loadScenario(tempFile("auto.lua", std::string(head) +
-                                                           "mission { takeoff(1), autonomy \"tunnel_inspection\", land() }\n"
-                                                           "planner { cruise_speed = 0.4, standoff = 2.5 }\n"
-                                                           "expect { states_in_order { \"Init\", \"Stop\" }, "
-                                                           "mapped_fraction(\"panel\"):below(0.5), face_coverage():at_least(0.9) }\n"));
+  const ScenarioDef d = loadScenario(tempFile(
+      "auto.lua", std::string(head) + "mission { takeoff(1), autonomy \"tunnel_inspection\", land() }\n"
+                                      "planner { cruise_speed = 0.4, standoff = 2.5 }\n"
+                                      "expect { states_in_order { \"Init\", \"Stop\" }, "
+                                      "mapped_fraction(\"panel\"):below(0.5), face_coverage():at_least(0.9) }\n"));
   ASSERT_EQ(d.mission.size(), 3u);
   EXPECT_EQ(d.mission[1].kind, StepKind::Autonomy);
   EXPECT_EQ(d.mission[1].behaviour, "tunnel_inspection");
@@ -267,13 +277,18 @@ prop { name = "panel", at = {3, 0, 0}, size = {2, 0.05, 2}, material = "steel" }
   EXPECT_EQ(d.expects[1].target, "panel");
   EXPECT_EQ(d.expects[2].signal, Signal::FaceCoverage);
 
-  auto err = [&](const std::string& name, const std::string& tail) { return loadError(name, std::string(head) + tail); };
+  auto err = [&](const std::string& name, const std::string& tail) {
+    return loadError(name, std::string(head) + tail);
+  };
   std::string e = err("behaviour.lua", "mission { autonomy \"tunnel_inspektion\" }\n");
   EXPECT_NE(e.find("behaviour.lua:4: autonomy \"tunnel_inspektion\": unknown behaviour (did you mean "
-                   "'tunnel_inspection'?)"), std::string::npos) << e;
+                   "'tunnel_inspection'?)"),
+            std::string::npos)
+      << e;
   e = err("state.lua", "mission { autonomy \"tunnel_inspection\" }\nexpect { states_in_order { \"Inspektion\" } }\n");
   EXPECT_NE(e.find("state.lua:5: expect[1].states[1]: unknown state 'Inspektion' (did you mean 'Inspection'?)"),
-            std::string::npos) << e;
+            std::string::npos)
+      << e;
   e = err("prop.lua", "mission { hold(1) }\nexpect { mapped_fraction(\"panle\"):above(0.5) }\n");
   EXPECT_NE(e.find("no prop named 'panle' (did you mean 'panel'?)"), std::string::npos) << e;
   e = err("always.lua", "mission { hold(1) }\nexpect { always(mapped_fraction(\"panel\"):above(0.5)) }\n");
@@ -299,11 +314,13 @@ require(a > b + 0.5, "a well above b")
   EXPECT_GE(d.draws, 1);
   EXPECT_EQ(d.parameters, again.parameters);  // the redraws follow the seed
   EXPECT_EQ(d.draws, again.draws);
-  const std::string e = loadError("never.lua", std::string("scenario { max_draws = 50 }\nlocal a = param('a', uniform(0, 1))\n"
-                                                           "require(a > 2, 'a above 2')\n") +
-                                                   "drone { vehicle = vehicle 'prototype_v1' }\nmission { takeoff(1), land() }\n");
+  const std::string e =
+      loadError("never.lua", std::string("scenario { max_draws = 50 }\nlocal a = param('a', uniform(0, 1))\n"
+                                         "require(a > 2, 'a above 2')\n") +
+                                 "drone { vehicle = vehicle 'prototype_v1' }\nmission { takeoff(1), land() }\n");
   EXPECT_NE(e.find("never.lua:3: require(..., \"a above 2\") rejected 50 of 50 draws"), std::string::npos) << e;
-  EXPECT_NE(loadError("noreason.lua", std::string("require(true)\n") + kMinimal).find("give the reason"), std::string::npos);
+  EXPECT_NE(loadError("noreason.lua", std::string("require(true)\n") + kMinimal).find("give the reason"),
+            std::string::npos);
 }
 
 TEST(ScenarioLoader, ModulesComeFromTheScenarioFolderOnly) {
@@ -314,7 +331,8 @@ assert(require "lib_walkers" == w, "a module is loaded once")
 person { at = {5, 1}, speed = w.speed() }
 )") + kMinimal));
   EXPECT_NEAR(d.world.persons[0].path.speed_mps, 1.25, 1e-12);
-  EXPECT_NE(loadError("nomod.lua", std::string("local w = require 'no_such_module'\n") + kMinimal).find("nomod.lua:1: require(\"no_such_module\"): no module"),
+  EXPECT_NE(loadError("nomod.lua", std::string("local w = require 'no_such_module'\n") + kMinimal)
+                .find("nomod.lua:1: require(\"no_such_module\"): no module"),
             std::string::npos);
 }
 
@@ -324,7 +342,8 @@ tunnel { profile = rectangle { width = 4, height = 4 }, segments = { straight(20
 person { at = {5, 1}, speed = uniform(0.5, 1.5) }
 )") + kMinimal;
   const std::string f = tempFile("paths.lua", body);
-  const ScenarioDef d = loadScenario(f, {{"tunnel.profile.width", "5.5"}, {"person[1].speed", "2"}, {"drone.start", "1,0,0"}});
+  const ScenarioDef d =
+      loadScenario(f, {{"tunnel.profile.width", "5.5"}, {"person[1].speed", "2"}, {"drone.start", "1,0,0"}});
   EXPECT_EQ(d.world.tunnel->profile.width_m, 5.5);
   EXPECT_EQ(d.world.persons[0].path.speed_mps, 2.0);
   EXPECT_EQ(d.world.drone.start_W, Eigen::Vector3d(1, 0, 0));
@@ -333,21 +352,24 @@ person { at = {5, 1}, speed = uniform(0.5, 1.5) }
   EXPECT_TRUE(recorded);
   EXPECT_NE(loadError("paths2.lua", body, {{"tunnel.profile.widht", "5"}}).find("did you mean 'tunnel.profile.width'"),
             std::string::npos);
-  EXPECT_NE(loadError("paths3.lua", body, {{"tunnel.profile.width", "wide"}}).find("expected a number"), std::string::npos);
+  EXPECT_NE(loadError("paths3.lua", body, {{"tunnel.profile.width", "wide"}}).find("expected a number"),
+            std::string::npos);
 }
 
 TEST(ScenarioLoader, MatrixAxesNeedAParameterAndExclusionsNeedKnownValues) {
   const std::string head = std::string("param('wind', 0)\nparam('fan', 'off')\n") + kMinimal;
   const ScenarioDef d = loadScenario(tempFile("mx.lua", head + "matrix { wind = {0, 2.3}, fan = {'off', 'on'}, "
-                                                                "exclude = { { wind = 0, fan = 'on' } } }\n"));
+                                                               "exclude = { { wind = 0, fan = 'on' } } }\n"));
   ASSERT_EQ(d.matrix_exclude.size(), 1u);
   EXPECT_EQ(d.matrix_exclude[0].at("fan"), "on");
   EXPECT_NE(loadError("mx2.lua", head + "matrix { wnd = {0, 1} }\n").find("matrix.wnd: the scenario has no parameter"),
             std::string::npos);
-  EXPECT_NE(loadError("mx3.lua", head + "matrix { wind = {0, 1}, exclude = { { wind = 5 } } }\n").find("not one of the axis' values"),
+  EXPECT_NE(loadError("mx3.lua", head + "matrix { wind = {0, 1}, exclude = { { wind = 5 } } }\n")
+                .find("not one of the axis' values"),
             std::string::npos);
-  EXPECT_NE(loadError("mx4.lua", head + "matrix { wind = {0, 1}, exclude = { { fan = 'on' } } }\n").find("no axis 'fan'"),
-            std::string::npos);
+  EXPECT_NE(
+      loadError("mx4.lua", head + "matrix { wind = {0, 1}, exclude = { { fan = 'on' } } }\n").find("no axis 'fan'"),
+      std::string::npos);
 }
 
 TEST(ScenarioLoader, TemporalChecksAndStatesAreRead) {
@@ -366,9 +388,11 @@ expect { never(state "Land"), within(12, state "Hold"), battery_left():above(20)
   EXPECT_EQ(d.expects[3].name, "always(low)");
   EXPECT_EQ(d.expects[4].kind, ExpectDef::Kind::UserCheck);
   EXPECT_EQ(d.expects[4].temporal, Temporal::AtEnd);
-  EXPECT_NE(loadError("st.lua", std::string(kMinimal) + "expect { eventually(state 'Inspektion') }\n").find("did you mean 'Inspection'"),
+  EXPECT_NE(loadError("st.lua", std::string(kMinimal) + "expect { eventually(state 'Inspektion') }\n")
+                .find("did you mean 'Inspection'"),
             std::string::npos);
-  EXPECT_NE(loadError("uc.lua", std::string(kMinimal) + "expect { always(function() return true end) }\n").find("needs a name"),
+  EXPECT_NE(loadError("uc.lua", std::string(kMinimal) + "expect { always(function() return true end) }\n")
+                .find("needs a name"),
             std::string::npos);
 }
 
@@ -379,8 +403,9 @@ drone { vehicle = vehicle("prototype_v1", { vio = { wander_m = 0.2, wander_time_
 fan { at = {-2, 0, 1}, toward = {1, 0, 0}, speed = 2, turbulence_lateral = 0.5 }
 mission { takeoff(1.0), hold { duration = 2, settle = 1 }, go_to { at = {1, 0, 1}, measure_drift = true }, land() }
 )";
-  const ScenarioDef d = loadScenario(tempFile("wt.lua", head + "mocap { rate = 120, noise = 0.001 }\nplot { view = 'side' }\n"
-                                                               "matrix { wind = {0, 2}, table = { 'max_drift_m.x', 'intrinsic_drift_m' } }\n"));
+  const ScenarioDef d = loadScenario(
+      tempFile("wt.lua", head + "mocap { rate = 120, noise = 0.001 }\nplot { view = 'side' }\n"
+                                "matrix { wind = {0, 2}, table = { 'max_drift_m.x', 'intrinsic_drift_m' } }\n"));
   EXPECT_DOUBLE_EQ(d.world.drone.vehicle.vio_wander_m, 0.2);
   EXPECT_DOUBLE_EQ(d.world.drone.vehicle.vio_wander_time_s, 3.0);
   EXPECT_DOUBLE_EQ(d.world.drone.vehicle.vio_latency_s, 0.01);
@@ -394,7 +419,8 @@ mission { takeoff(1.0), hold { duration = 2, settle = 1 }, go_to { at = {1, 0, 1
   EXPECT_NE(loadError("wt1.lua", head + "plot { view = 'sid' }\n").find("did you mean 'side'"), std::string::npos);
   EXPECT_NE(loadError("wt2.lua", head + "mocap { rate = 0 }\n").find("mocap.rate"), std::string::npos);
   // Table metric names are checked against the report format (tests/sim/report_test.cpp).
-  EXPECT_NE(loadError("wt4.lua", std::string(kMinimal) + "fan { at = {0, 0, 1}, toward = {1, 0, 0}, speed = 1, turbulence_lateral = -1 }\n")
+  EXPECT_NE(loadError("wt4.lua", std::string(kMinimal) +
+                                     "fan { at = {0, 0, 1}, toward = {1, 0, 0}, speed = 1, turbulence_lateral = -1 }\n")
                 .find("turbulence_lateral"),
             std::string::npos);
 }

@@ -91,7 +91,8 @@ TEST(Report, ATableMetricTheReportDoesNotHaveIsAnErrorAtTheMatrixLine) {
     checkTableMetrics(def);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("s.lua:8: matrix.table[2]: no metric 'max_drift_m.w' (did you mean 'max_drift_m.x'?)"),
+    EXPECT_NE(std::string(e.what()).find(
+                  "s.lua:8: matrix.table[2]: no metric 'max_drift_m.w' (did you mean 'max_drift_m.x'?)"),
               std::string::npos)
         << e.what();
   }

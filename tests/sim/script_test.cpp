@@ -21,7 +21,8 @@ drone { vehicle = vehicle "prototype_v1", start = {1, 0, 0} }
 sensors { depth = { enabled = false }, rgb = { enabled = false }, detector = { enabled = false } }
 )";
 
-RunResult runText(const std::string& name, const std::string& body, const LuaBudget& budget = {}, std::uint64_t seed = 1) {
+RunResult runText(const std::string& name, const std::string& body, const LuaBudget& budget = {},
+                  std::uint64_t seed = 1) {
   const ScenarioDef d = loadScenario(tempFile(name, std::string(kWorld) + body), {}, seed, budget);
   return runScenario(d, RunOptions{});
 }
@@ -129,9 +130,10 @@ TEST(Script, BudgetsStopAnEndlessLoopAMemoryBombAndASlowLoop) {
   EXPECT_TRUE(r.input_error);
   EXPECT_NE(r.end_reason.find("loop.lua:7: instruction budget exceeded"), std::string::npos) << r.end_reason;
   small.max_wall_s = 30.0;  // allocating 32 MiB takes a while under the sanitizers
-  r = runText("bomb.lua",
-              "mission { takeoff(1), function() local t = {} for i = 1, 1e9 do t[i] = string.rep('x', 65536) .. i end end }\n",
-              small);
+  r = runText(
+      "bomb.lua",
+      "mission { takeoff(1), function() local t = {} for i = 1, 1e9 do t[i] = string.rep('x', 65536) .. i end end }\n",
+      small);
   EXPECT_TRUE(r.input_error);
   EXPECT_NE(r.end_reason.find("memory budget exceeded"), std::string::npos) << r.end_reason;
   small.max_instructions = 200'000'000;  // few instructions, each slow: only the clock stops it
@@ -173,7 +175,8 @@ expect { check("the function ran once in this run", function() return counter ==
 TEST(Script, AGoToThroughAWallIsAnErrorUnlessItSaysSo) {
   RunResult r = runText("wall.lua", "mission { takeoff(1), go_to { 5, 4, 1 }, land() }\n");
   EXPECT_TRUE(r.input_error);
-  EXPECT_NE(r.end_reason.find("wall.lua:7: go_to{5, 4, 1}: the straight line from (1.00, 0.00, 1.00) passes through 'tunnel'"),
+  EXPECT_NE(r.end_reason.find(
+                "wall.lua:7: go_to{5, 4, 1}: the straight line from (1.00, 0.00, 1.00) passes through 'tunnel'"),
             std::string::npos)
       << r.end_reason;
   r = runText("wall2.lua", "mission { takeoff(1), go_to { 5, 4, 1, through_walls = true, speed = 2 }, land() }\n");

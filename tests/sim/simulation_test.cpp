@@ -154,7 +154,8 @@ scenario { name = "vio_reach", duration = 200 }
 drone { vehicle = vehicle "prototype_v1", start = {0, 0, 0} }
 sensors { depth = { enabled = false }, detector = { enabled = false } }
 mission { takeoff(1.0), go_to { reach, 0, 1, speed = 3 }, go_to { 0, 0, 1, speed = 3 }, land() }
-)"), {{"reach", std::to_string(reach)}});
+)"),
+                                   {{"reach", std::to_string(reach)}});
       d.world.drone.vehicle.vio_wander_m = 0.0;  // the drift with distance alone, not the wander in time
       RunOptions o;
       o.seed = seed;
@@ -168,7 +169,7 @@ mission { takeoff(1.0), go_to { reach, 0, 1, speed = 3 }, go_to { 0, 0, 1, speed
   // The drift direction decorrelates over ~10 m flown, so the error grows more slowly than
   // the distance (about 11 m against 66 m flown here: seeds 1..8 give 0.11 m and 0.30 m).
   EXPECT_GT(far, 2 * near);
-  EXPECT_GT(far, 0.1);   // ~1 % of 60 m, give or take the wandering direction
+  EXPECT_GT(far, 0.1);  // ~1 % of 60 m, give or take the wandering direction
   EXPECT_LT(far, 1.5);
 }
 

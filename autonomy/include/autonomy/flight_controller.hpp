@@ -11,17 +11,17 @@ struct AirframeDef {
   double mass_kg = 1.2;
   double max_thrust_per_motor_N = 6.13;
   double km_over_kf_m = 0.016;
-  double thrust_reference_voltage_V = 14.8;  // max_thrust_per_motor_N holds at this voltage
+  double thrust_reference_voltage_V = 14.8;     // max_thrust_per_motor_N holds at this voltage
   std::array<Eigen::Vector2d, 4> rotor_xy_B{};  // rotor positions, body frame (x fwd, y left)
-  std::array<int, 4> spin{};                     // +1 counter-clockwise seen from above
+  std::array<int, 4> spin{};                    // +1 counter-clockwise seen from above
 };
 
 struct FlightControllerDef {
   AirframeDef airframe;
   // loop rates (integer microsecond periods)
-  std::uint32_t rate_period_us = 2000;      // 500 Hz
-  std::uint32_t attitude_period_us = 4000;  // 250 Hz
-  std::uint32_t position_period_us = 10000; // 100 Hz
+  std::uint32_t rate_period_us = 2000;       // 500 Hz
+  std::uint32_t attitude_period_us = 4000;   // 250 Hz
+  std::uint32_t position_period_us = 10000;  // 100 Hz
   // position P (MPC_XY_P, MPC_Z_P)
   double pos_p_xy = 0.95, pos_p_z = 1.0;
   // velocity PID, acceleration units (MPC_XY_VEL_*_ACC, MPC_Z_VEL_*_ACC)

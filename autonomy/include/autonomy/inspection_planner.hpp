@@ -24,20 +24,28 @@ class OcTree;
 
 namespace adit::autonomy {
 
-enum class PlannerState { Init, Forward, AfterInfoGatherForward, PreInspection, Inspection, Backward,
-                          AfterInfoGatherBackward, Stop };
+enum class PlannerState {
+  Init,
+  Forward,
+  AfterInfoGatherForward,
+  PreInspection,
+  Inspection,
+  Backward,
+  AfterInfoGatherBackward,
+  Stop
+};
 const char* plannerStateName(PlannerState s);
 
 struct PlannerStats {
   int ticks = 0;
-  std::vector<double> tick_s;      // wall time per tick (reports only)
+  std::vector<double> tick_s;  // wall time per tick (reports only)
   int rrt_calls = 0, rrt_failures = 0;
   std::vector<double> rrt_solve_s;
   double rrt_raw_length_m = 0.0, rrt_cleaned_length_m = 0.0;
   int replans = 0;
   int person_holds = 0, person_retreats = 0;
   int zigzag_waypoints = 0, zigzag_skipped = 0;
-  double face_distance_m = 0.0;    // from where PreInspection started
+  double face_distance_m = 0.0;                                      // from where PreInspection started
   double face_width_m = 0.0, face_bottom_m = 0.0, face_top_m = 0.0;  // extent found in the map
   int zigzag_rows = 0;
   bool relocalised = false;
@@ -100,11 +108,11 @@ class InspectionPlanner {
   PlannerState state_ = PlannerState::Init;
   std::vector<PlannerState> entered_;
   bool finished_ = false;
-  int phase_ = 0;                  // step within the current state
+  int phase_ = 0;  // step within the current state
   std::uint64_t tick_period_us_ = 33333, next_tick_us_ = 0;
   double t_s_ = 0.0;
   Eigen::Vector3d start_W_ = Eigen::Vector3d::Zero(), home_W_ = Eigen::Vector3d::Zero();
-  double heading_ = 0.0;           // the way forward
+  double heading_ = 0.0;  // the way forward
   double start_heading_ = 0.0;
   double cruise_z_ = 1.0;
   Eigen::Vector3d face_point_W_ = Eigen::Vector3d::Zero();

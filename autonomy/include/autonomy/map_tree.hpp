@@ -67,7 +67,8 @@ class MapTree : public octomap::OcTree {
       while (q < e && static_cast<unsigned>(q->path >> shift & 7) == pos) ++q;
       bool child_created = false;
       if (!nodeChildExists(node, pos)) {
-        if (!nodeHasChildren(node) && !just_created) expandNode(node);  // a pruned node
+        if (!nodeHasChildren(node) && !just_created)
+          expandNode(node);  // a pruned node
         else {
           createNodeChild(node, pos);
           child_created = true;

@@ -15,7 +15,7 @@ namespace octomap {
 class OcTree;
 class OcTreeKey;
 class KeyRay;
-}
+}  // namespace octomap
 
 namespace adit::autonomy {
 
@@ -33,7 +33,9 @@ class Mapper {
               double person_radius_m = 0.45);
   // Whether insert() takes the depth frame numbered seq (DepthImage::seq). The camera's
   // frames it does not take need not be made at all.
-  bool takesFrame(std::uint64_t seq) const { return seq % static_cast<std::uint64_t>(std::max(1, def_.every_nth_frame)) == 0; }
+  bool takesFrame(std::uint64_t seq) const {
+    return seq % static_cast<std::uint64_t>(std::max(1, def_.every_nth_frame)) == 0;
+  }
   // Space the vehicle itself occupies is free: marks the box around c_W.
   void markFree(const Eigen::Vector3d& c_W, const Eigen::Vector3d& half_extent_m);
   const octomap::OcTree& tree() const;

@@ -37,11 +37,11 @@ class PathFollower {
   Mode mode_ = Mode::Idle;
   double speed_, yaw_rate_;
   std::vector<Eigen::Vector3d> pts_;
-  std::size_t leg_ = 0;   // flying from pts_[leg_] to pts_[leg_ + 1]
-  double s_ = 0.0;        // carrot distance along the current leg
-  double v_ = 0.0;        // carrot speed (ramped)
+  std::size_t leg_ = 0;  // flying from pts_[leg_] to pts_[leg_ + 1]
+  double s_ = 0.0;       // carrot distance along the current leg
+  double v_ = 0.0;       // carrot speed (ramped)
   bool along_ = true;
-  bool facing_ = false;   // turned to face the current leg
+  bool facing_ = false;  // turned to face the current leg
   std::vector<double> deltas_;
   std::size_t turn_i_ = 0;
   double yaw_ = 0.0, yaw_goal_ = 0.0;

@@ -18,7 +18,7 @@ struct RrtResult {
   std::vector<Eigen::Vector3d> cleaned;  // after reduceVertices then shortcutPath
   int iterations = 0;                    // RRT iterations used
   double raw_length_m = 0.0, cleaned_length_m = 0.0;
-  double solve_s = 0.0;                  // wall time, for reports only
+  double solve_s = 0.0;  // wall time, for reports only
 };
 
 // Plans from start to goal inside the box [lo, hi].

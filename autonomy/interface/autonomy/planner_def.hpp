@@ -6,58 +6,58 @@
 namespace adit::autonomy {
 
 struct PlannerDef {
-  double tick_hz = 30.0;                 // the FSM's rate
-  double takeoff_height_m = 1.0;         // Init hovers here above the start
+  double tick_hz = 30.0;          // the FSM's rate
+  double takeoff_height_m = 1.0;  // Init hovers here above the start
   Eigen::Vector3d collision_box_m{0.75, 0.75, 0.3};
-  double front_safe_m = 2.0;             // free space demanded beyond a new path's end
-  double side_safe_m = 1.5;              // zigzag keeps this far from the side walls
+  double front_safe_m = 2.0;  // free space demanded beyond a new path's end
+  double side_safe_m = 1.5;   // zigzag keeps this far from the side walls
   double cruise_speed_mps = 0.3;
   double yaw_rate_radps = 0.3;
-  double start_box_m = 1.0;              // cube around the start treated as free
-  double new_path_m = 1.0;               // Forward: length of one "new path" segment
-  double forward_search_deg = 30.0;      // Forward: headings tried either side of the current one
-  double gather_search_deg = 75.0;       // AfterInfoGatherForward: wider search after looking around
-  double gather_sidestep_m = 1.5;        // ... and from points up to this far to either side
-  double unknown_cell_m = 0.2;           // unknown space is judged on cells of this size
+  double start_box_m = 1.0;          // cube around the start treated as free
+  double new_path_m = 1.0;           // Forward: length of one "new path" segment
+  double forward_search_deg = 30.0;  // Forward: headings tried either side of the current one
+  double gather_search_deg = 75.0;   // AfterInfoGatherForward: wider search after looking around
+  double gather_sidestep_m = 1.5;    // ... and from points up to this far to either side
+  double unknown_cell_m = 0.2;       // unknown space is judged on cells of this size
   // RRT (OMPL), stopped on iteration counts, never on wall time
   int rrt_iterations = 20000;
   double rrt_range_m = 1.5;
   double rrt_goal_bias = 0.1;
-  int reduce_vertices_steps = 1000;      // clean-up method 1
-  double motion_check_m = 0.05;          // resolution of straight-segment checks
+  int reduce_vertices_steps = 1000;  // clean-up method 1
+  double motion_check_m = 0.05;      // resolution of straight-segment checks
   // zigzag over the dead-end face
   // <= 3 m, the depth camera's accurate range; 2.3 m lets the footprint reach the side walls
   // of a 4 m tunnel while the vehicle keeps the side safe distance.
   double standoff_m = 2.3;
   double camera_hfov_deg = 70.0, camera_vfov_deg = 55.0;
   double row_overlap = 0.3;
-  double min_height_m = 0.8;             // lowest zigzag row above the floor
-  double ceiling_margin_m = 0.9;         // highest row this far below the face's top
+  double min_height_m = 0.8;      // lowest zigzag row above the floor
+  double ceiling_margin_m = 0.9;  // highest row this far below the face's top
   // Backward and Stop
-  double backward_max_m = 15.0;          // longest straight leg before looking around again
+  double backward_max_m = 15.0;  // longest straight leg before looking around again
   double home_tolerance_m = 0.3;
   double stop_hover_s = 3.0;
   // people
   // Distances between the vehicle's centre and a person's centre, on the floor plane.
   // 1.0 m of separation to the body (radius ~0.25 m) plus the tracker's error.
-  double person_keepout_m = 1.45;        // hold when a tracked person is predicted this close
-  double person_retreat_m = 1.25;        // back away when one is closer than this
-  double person_pass_m = 1.7;            // new paths keep this far to the side of people ahead
+  double person_keepout_m = 1.45;  // hold when a tracked person is predicted this close
+  double person_retreat_m = 1.25;  // back away when one is closer than this
+  double person_pass_m = 1.7;      // new paths keep this far to the side of people ahead
   // New paths keep this far, where the tunnel allows, from where people were seen walking:
   // they come back, and from behind, where the cameras do not look. 0 = off, the default
   // (it costs face coverage in narrow tunnels; its sweep is in docs/validation.md).
   double walkway_pass_m = 0.0;
   double person_lookahead_s = 2.0;
-  double person_clear_s = 1.5;           // resume after the way has been clear this long
-  double person_radius_m = 0.45;         // depth points this close to a track are the person's
+  double person_clear_s = 1.5;    // resume after the way has been clear this long
+  double person_radius_m = 0.45;  // depth points this close to a track are the person's
 };
 
 struct TrackerDef {
-  double gate_m = 1.0;              // a detection this close to a track's prediction updates it
-  int confirm_hits = 2;             // detections before a track counts
-  double forget_s = 3.0;            // a track not seen for this long is dropped
-  double alpha = 0.5, beta = 0.2;   // alpha-beta filter gains
-  double body_depth_m = 0.15;       // the detector's range is to the surface; centre is behind it
+  double gate_m = 1.0;             // a detection this close to a track's prediction updates it
+  int confirm_hits = 2;            // detections before a track counts
+  double forget_s = 3.0;           // a track not seen for this long is dropped
+  double alpha = 0.5, beta = 0.2;  // alpha-beta filter gains
+  double body_depth_m = 0.15;      // the detector's range is to the surface; centre is behind it
 };
 
 }  // namespace adit::autonomy

@@ -19,8 +19,8 @@ constexpr std::uint64_t childSeed(std::uint64_t parent, std::uint64_t index) {
 
 // The streams of a run. Numbers are part of the determinism contract: append, never reuse.
 enum class Stream : std::uint64_t {
-  Wind = 1,       // per fan: childSeed(stream, fan index)
-  Depth = 2,      // per frame: childSeed(stream, frame number)
+  Wind = 1,   // per fan: childSeed(stream, fan index)
+  Depth = 2,  // per frame: childSeed(stream, frame number)
   Detector = 3,
   Vio = 4,
   VioWander = 5,
@@ -28,8 +28,8 @@ enum class Stream : std::uint64_t {
   Compass = 7,
   Battery = 8,
   Mocap = 9,
-  Planner = 10,   // per RRT call: childSeed(stream, call number)
-  Sampler = 11,   // per draw, then per key path: childSeed(childSeed(stream, draw), fnv1a(path))
+  Planner = 10,  // per RRT call: childSeed(stream, call number)
+  Sampler = 11,  // per draw, then per key path: childSeed(childSeed(stream, draw), fnv1a(path))
 };
 // A sweep's run i has the seed childSeed(base seed, i) mod 10^12 (adit sweep).
 

@@ -43,16 +43,16 @@ struct DepthImage {  // depth camera (L515): z-depth per pixel, NaN where there 
   std::vector<float> depth_m;
 };
 
-struct Detection {  // one person seen by the onboard detector
+struct Detection {             // one person seen by the onboard detector
   double azimuth_rad = 0.0;    // left of the optical axis is positive
   double elevation_rad = 0.0;  // above the optical axis is positive
   double range_m = 0.0;
-  double height_m = 0.0;       // apparent height
+  double height_m = 0.0;  // apparent height
   double confidence = 0.0;
 };
 
 struct DetectionSample {
-  std::uint64_t t_us = 0;      // capture time of the image the detections come from
+  std::uint64_t t_us = 0;  // capture time of the image the detections come from
   Eigen::Isometry3d T_BC = Eigen::Isometry3d::Identity();
   std::vector<Detection> detections;
 };

@@ -15,7 +15,7 @@ struct StateEstimate {
   Eigen::Vector3d v_WB = Eigen::Vector3d::Zero();
   Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
   Eigen::Vector3d w_WB_B = Eigen::Vector3d::Zero();  // body rates, body frame
-  double battery_voltage_V = 0.0;  // measured pack voltage; 0 = unknown (no compensation)
+  double battery_voltage_V = 0.0;                    // measured pack voltage; 0 = unknown (no compensation)
 };
 
 // A trajectory setpoint, as PX4's TrajectorySetpoint: position, velocity feed-forward, yaw.

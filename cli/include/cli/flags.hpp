@@ -23,7 +23,7 @@ class Flags {
   // A whole number in [min, max].
   std::uint64_t count(const std::string& flag, std::uint64_t fallback, std::uint64_t min, std::uint64_t max) const;
   double seconds(const std::string& flag, double fallback) const;  // > 0
-  const Overrides& sets() const { return sets_; }  // every --set key=value, in order
+  const Overrides& sets() const { return sets_; }                  // every --set key=value, in order
   const std::vector<std::string>& positional() const { return positional_; }
 
  private:

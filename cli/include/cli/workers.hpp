@@ -27,7 +27,8 @@ struct JobResult {
 // thread). Returns false when interrupted.
 // stop_launching, when given, is asked before each start: true ends the pool once the running
 // jobs finish (the rest are reported as interrupted = false, exit_code = -1, never started).
-bool runJobs(const std::vector<Job>& jobs, int max_parallel, const std::function<void(std::size_t, const JobResult&)>& on_done,
+bool runJobs(const std::vector<Job>& jobs, int max_parallel,
+             const std::function<void(std::size_t, const JobResult&)>& on_done,
              const std::function<bool()>& stop_launching = {});
 
 // This program's own path, for workers that run `adit run ...`.

@@ -42,7 +42,7 @@ struct ForkliftDef {
   std::string name = "forklift";
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  // parked position (ground point), if no path
   double yaw_deg = 0.0;
-  PathDef path;                                      // empty: parked
+  PathDef path;  // empty: parked
   Eigen::Vector3d size_m = Eigen::Vector3d(2.5, 1.2, 2.1);
 };
 

@@ -9,10 +9,10 @@
 namespace adit {
 
 struct RotorModel {
-  double kf = 0.0;          // N / (rad/s)^2
-  double km = 0.0;          // N m / (rad/s)^2
-  double k_inflow = 0.0;    // N / ((rad/s) (m/s)): thrust lost per axial speed
-  double k_drag = 0.0;      // N / ((rad/s) (m/s))
+  double kf = 0.0;        // N / (rad/s)^2
+  double km = 0.0;        // N m / (rad/s)^2
+  double k_inflow = 0.0;  // N / ((rad/s) (m/s)): thrust lost per axial speed
+  double k_drag = 0.0;    // N / ((rad/s) (m/s))
   double tau_up_s = 0.012, tau_down_s = 0.025;
 };
 

@@ -20,10 +20,10 @@ struct DepthCameraDef {  // Intel RealSense L515
   double reflective_dropout = 0.8, reflective_garbage = 0.15;
   double absorbing_dropout = 0.9;
   Eigen::Vector3d p_BC = Eigen::Vector3d(0.10, 0.0, 0.0);  // mounted at the front, looking forward
-  double pitch_deg = 0.0;                                   // + looks down
+  double pitch_deg = 0.0;                                  // + looks down
 };
 
-struct RgbCameraDef {  // the L515's RGB sensor, also the detector's image
+struct RgbCameraDef {    // the L515's RGB sensor, also the detector's image
   bool enabled = false;  // raw RGB frames for the loop; the video renders its own
   int rate_hz = 10;
   CameraModel camera{424, 240, 70.0, 43.0, 0.05, 60.0};
@@ -33,7 +33,7 @@ struct RgbCameraDef {  // the L515's RGB sensor, also the detector's image
 struct DetectorDef {  // a learned person detector on the RGB stream
   bool enabled = true;
   int rate_hz = 10;
-  double recall = 0.9;                // chance a visible person is reported in a frame
+  double recall = 0.9;  // chance a visible person is reported in a frame
   double false_positives_per_frame = 0.02;
   double max_range_m = 10.0;
   double latency_s = 0.1;
@@ -45,7 +45,7 @@ struct VioDef {  // Intel RealSense T265
   bool enabled = true;
   int rate_hz = 200;
   double position_noise_m = 0.003, velocity_noise_mps = 0.01, attitude_noise_rad = 0.002;
-  double drift_per_m = 0.01;          // position drift grows ~1 % of the distance flown
+  double drift_per_m = 0.01;  // position drift grows ~1 % of the distance flown
   double yaw_drift_rad_per_m = 0.001;
   double drift_correlation_m = 10.0;  // distance over which the drift direction wanders
   bool tracking_loss = false;         // lose tracking when the view is featureless
@@ -61,8 +61,8 @@ struct VioDef {  // Intel RealSense T265
 struct ImuDef {  // ADIS16448 figures from RotorS
   bool enabled = true;
   int rate_hz = 500;
-  double gyro_noise_density = 3.39e-4, gyro_bias_walk = 3.88e-5;   // rad/s/sqrt(Hz), rad/s^2/sqrt(Hz)
-  double accel_noise_density = 4.0e-3, accel_bias_walk = 6.0e-3;   // m/s^2/sqrt(Hz), m/s^3/sqrt(Hz)
+  double gyro_noise_density = 3.39e-4, gyro_bias_walk = 3.88e-5;  // rad/s/sqrt(Hz), rad/s^2/sqrt(Hz)
+  double accel_noise_density = 4.0e-3, accel_bias_walk = 6.0e-3;  // m/s^2/sqrt(Hz), m/s^3/sqrt(Hz)
 };
 
 struct CompassDef {

@@ -11,10 +11,10 @@ enum class ProfileKind { Rectangle, Horseshoe, Circle };
 
 struct ProfileDef {
   ProfileKind kind = ProfileKind::Horseshoe;
-  double width_m = 4.0;    // rectangle, horseshoe
-  double height_m = 4.5;   // rectangle, horseshoe (floor to crown)
-  double radius_m = 2.0;   // circle
-  double invert_m = 0.5;   // circle: depth of the flat floor above the circle's bottom
+  double width_m = 4.0;   // rectangle, horseshoe
+  double height_m = 4.5;  // rectangle, horseshoe (floor to crown)
+  double radius_m = 2.0;  // circle
+  double invert_m = 0.5;  // circle: depth of the flat floor above the circle's bottom
   int arc_segments = 16;
 };
 
@@ -30,12 +30,12 @@ struct SegmentDef {
 // A side gallery: a rectangular tunnel leaving a straight stretch of the main tunnel at a
 // right angle, through an opening cut in the main wall.
 struct GalleryDef {
-  double at_m = 10.0;      // arc length along the main centreline of the gallery's centreline
-  int side = 1;            // +1 left, -1 right (seen looking along the main tunnel)
+  double at_m = 10.0;  // arc length along the main centreline of the gallery's centreline
+  int side = 1;        // +1 left, -1 right (seen looking along the main tunnel)
   double length_m = 8.0;
   double width_m = 3.0, height_m = 3.0;
   bool dead_end = true;
-  std::string material;    // empty: the main tunnel's wall material
+  std::string material;  // empty: the main tunnel's wall material
 };
 
 struct TunnelDef {

@@ -18,26 +18,26 @@ struct VehicleDef {
   std::string name = "unnamed";
   double mass_kg = 1.2;
   Eigen::Vector3d inertia_kgm2 = Eigen::Vector3d(0.0045, 0.0050, 0.0080);  // principal, body axes
-  double diagonal_m = 0.25;          // motor-to-motor diagonal
-  double rotor_height_m = 0.03;      // rotor plane above the centre of mass
-  double prop_diameter_m = 0.1524;   // 6 in
-  double prop_pitch_m = 0.1143;      // 4.5 in
-  double motor_kv = 2450.0;          // rpm per volt
+  double diagonal_m = 0.25;                                                // motor-to-motor diagonal
+  double rotor_height_m = 0.03;                                            // rotor plane above the centre of mass
+  double prop_diameter_m = 0.1524;                                         // 6 in
+  double prop_pitch_m = 0.1143;                                            // 4.5 in
+  double motor_kv = 2450.0;                                                // rpm per volt
   double motor_loaded_speed_fraction = 0.8;  // full-throttle speed / (KV * V) with the prop on
-  double motor_efficiency = 0.8;     // shaft power / electrical power
+  double motor_efficiency = 0.8;             // shaft power / electrical power
   double static_thrust_total_kg = 2.5;       // published, all four motors, at the reference voltage
   double thrust_reference_voltage_V = 14.8;  // voltage the static thrust figure refers to
   double km_over_kf_m = 0.016;
   double motor_tau_up_s = 0.012, motor_tau_down_s = 0.025;
-  double rotor_drag_coefficient = 1.0e-5;     // N per (rad/s) per (m/s) of in-plane air speed
+  double rotor_drag_coefficient = 1.0e-5;                            // N per (rad/s) per (m/s) of in-plane air speed
   Eigen::Vector3d drag_area_m2 = Eigen::Vector3d(0.03, 0.03, 0.06);  // Cd * A per body axis
   // Collision shape: frame box, one guard ring per propeller, two landing skids.
   Eigen::Vector3d frame_size_m = Eigen::Vector3d(0.16, 0.10, 0.06);
   double guard_radius_m = 0.086;
   double guard_height_m = 0.03;
-  double gear_height_m = 0.08;       // centre of mass above the skid bottoms
-  double gear_span_m = 0.14;         // distance between the two skids
-  double crash_impulse_Ns = 0.6;     // a contact above this peak impulse is a crash
+  double gear_height_m = 0.08;    // centre of mass above the skid bottoms
+  double gear_span_m = 0.14;      // distance between the two skids
+  double crash_impulse_Ns = 0.6;  // a contact above this peak impulse is a crash
   BatteryDef battery;
   // The tracking camera's (VIO) slow error as mounted on this vehicle: see VioDef. The
   // run's sensor suite takes these from the vehicle.

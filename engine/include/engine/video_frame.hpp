@@ -12,8 +12,8 @@ namespace adit {
 
 struct OverlayInfo {
   std::string scenario;
-  std::string state;              // mission or planner state
-  double closest_person_m = -1;   // < 0: no people
+  std::string state;             // mission or planner state
+  double closest_person_m = -1;  // < 0: no people
 };
 
 class VideoComposer {

@@ -21,9 +21,9 @@ const char* contactKindName(ContactKind k);
 struct ContactEvent {
   std::string other;
   ContactKind kind = ContactKind::Wall;
-  double t_start_s = 0.0, t_end_s = -1.0;  // t_end < 0: still touching
-  double peak_impulse_Ns = 0.0;             // largest summed impulse in one step
-  bool crash = false;                       // peak above the vehicle's crash threshold
+  double t_start_s = 0.0, t_end_s = -1.0;         // t_end < 0: still touching
+  double peak_impulse_Ns = 0.0;                   // largest summed impulse in one step
+  bool crash = false;                             // peak above the vehicle's crash threshold
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  // first contact point
   bool isCollision() const { return crash || kind == ContactKind::Person; }
 };

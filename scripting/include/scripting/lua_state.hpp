@@ -11,7 +11,6 @@
 
 namespace adit {
 
-
 // Only the safe standard library: base (without dofile, loadfile, load, require),
 // string (without dump), table, math, utf8. Instruction, memory and wall-clock budgets end
 // runaway scripts with an error naming the limit and the line.

@@ -21,28 +21,37 @@ enum class StepKind { Takeoff, GoTo, Hold, Land, Autonomy, Yaw, LookAround };
 
 struct MissionStepDef {
   StepKind kind = StepKind::Hold;
-  double height_m = 1.0;                          // takeoff
-  Eigen::Vector3d target_W = Eigen::Vector3d::Zero();  // goto
-  double speed_mps = 0.5;                         // goto, takeoff, land
-  double duration_s = 0.0;                        // hold
-  double settle_s = 0.0;                          // hold: time first allowed to settle, not measured
-  bool measure_drift = false;                     // go_to: drift from the straight line counts in max_drift
+  double height_m = 1.0;                                      // takeoff
+  Eigen::Vector3d target_W = Eigen::Vector3d::Zero();         // goto
+  double speed_mps = 0.5;                                     // goto, takeoff, land
+  double duration_s = 0.0;                                    // hold
+  double settle_s = 0.0;                                      // hold: time first allowed to settle, not measured
+  bool measure_drift = false;                                 // go_to: drift from the straight line counts in max_drift
   double yaw_deg = std::numeric_limits<double>::quiet_NaN();  // NaN: keep the current heading
-  double tolerance_m = 0.05;                      // goto/takeoff: arrival radius
-  std::string behaviour;                          // autonomy: "tunnel_inspection"
-  double yaw_rate_degps = 30.0;                     // yaw, look_around
-  bool through_walls = false;                     // go_to: fly it even if the line hits a wall (crash tests)
-  std::string where;                              // file:line where the step was made
+  double tolerance_m = 0.05;                                  // goto/takeoff: arrival radius
+  std::string behaviour;                                      // autonomy: "tunnel_inspection"
+  double yaw_rate_degps = 30.0;                               // yaw, look_around
+  bool through_walls = false;  // go_to: fly it even if the line hits a wall (crash tests)
+  std::string where;           // file:line where the step was made
 };
 
 enum class Signal {
-  MaxDriftX, MaxDriftY, MaxDriftZ, MaxDriftXY,  // from the hold point, over all holds
-  Collisions, SeparationToPeople, DistanceFromStart, BatteryUsedPct, Altitude, Speed, SimTime,
-  FaceCoverage,   // fraction of the dead-end face seen by the depth camera from within 3 m
-  MappedFraction, // fraction of a named prop's surface occupied in the final onboard map
-  BatteryLeftPct, // state of charge, percent
-  IntrinsicDrift, // |y of the landing point - y of the start|, once landed (the straight wind test)
-  State           // 1 while the mission (or planner) is in the named state, else 0
+  MaxDriftX,
+  MaxDriftY,
+  MaxDriftZ,
+  MaxDriftXY,  // from the hold point, over all holds
+  Collisions,
+  SeparationToPeople,
+  DistanceFromStart,
+  BatteryUsedPct,
+  Altitude,
+  Speed,
+  SimTime,
+  FaceCoverage,    // fraction of the dead-end face seen by the depth camera from within 3 m
+  MappedFraction,  // fraction of a named prop's surface occupied in the final onboard map
+  BatteryLeftPct,  // state of charge, percent
+  IntrinsicDrift,  // |y of the landing point - y of the start|, once landed (the straight wind test)
+  State            // 1 while the mission (or planner) is in the named state, else 0
 };
 enum class CompareOp { Less, LessEq, Greater, GreaterEq };
 enum class Temporal { AtEnd, Always, Eventually, Never, Within };
@@ -50,14 +59,14 @@ enum class Temporal { AtEnd, Always, Eventually, Never, Within };
 struct ExpectDef {
   enum class Kind { NoCollision, Predicate, ReturnedToStart, MissionCompleted, StatesInOrder, UserCheck };
   Kind kind = Kind::Predicate;
-  std::string name;     // as written, for the report
-  std::string where;    // file:line of the expect block
+  std::string name;   // as written, for the report
+  std::string where;  // file:line of the expect block
   Signal signal = Signal::SimTime;
   std::string target;  // mapped_fraction: the prop's name
   CompareOp op = CompareOp::Less;
   double threshold = 0.0;
   Temporal temporal = Temporal::AtEnd;
-  double tolerance_m = 0.5;  // returned_to_start
+  double tolerance_m = 0.5;         // returned_to_start
   std::vector<std::string> states;  // states_in_order: entered in this order (others may come between)
   double within_s = 0.0;            // within(t, ...): must hold by this sim time
   int check = -1;                   // user check: index of the Lua function in the scenario's script
@@ -93,8 +102,8 @@ struct ScenarioDef {
   std::vector<MissionStepDef> mission;  // every step the scenario made while loading
   std::vector<ExpectDef> expects;
   ControllerState controller_state = ControllerState::Truth;
-  std::vector<std::pair<std::string, std::string>> parameters;  // every param() and --set of this run
-  std::map<std::string, std::vector<std::string>> matrix;       // axes, for `adit matrix`
+  std::vector<std::pair<std::string, std::string>> parameters;     // every param() and --set of this run
+  std::map<std::string, std::vector<std::string>> matrix;          // axes, for `adit matrix`
   std::vector<std::map<std::string, std::string>> matrix_exclude;  // combinations left out
   std::vector<std::string> matrix_table;  // metrics `adit matrix` tabulates (paths: sim/report.hpp)
   MocapDef mocap;
@@ -115,7 +124,8 @@ using Overrides = std::vector<std::pair<std::string, std::string>>;
 // the scenario or the assets it names.
 struct LuaBudget;
 ScenarioDef loadScenario(const std::string& path, const Overrides& overrides = {}, std::uint64_t seed = 1);
-ScenarioDef loadScenario(const std::string& path, const Overrides& overrides, std::uint64_t seed, const LuaBudget& budget);
+ScenarioDef loadScenario(const std::string& path, const Overrides& overrides, std::uint64_t seed,
+                         const LuaBudget& budget);
 
 // msg prefixed with "file:line: " of the world item it starts with (or "file: ").
 std::string withLocation(const ScenarioDef& def, const std::string& msg);

@@ -34,13 +34,13 @@ struct WorldEvent {
   enum class Kind { Start, Stop, Fan };
   Kind kind = Kind::Start;
   std::string name;
-  bool on = true;                                          // fan
+  bool on = true;                                               // fan
   double speed_mps = std::numeric_limits<double>::quiet_NaN();  // fan: NaN keeps the speed
 };
 
 struct ScriptTick {
-  int start_step = -1;   // index of a vehicle step to fly from now (-1: none)
-  bool finished = false; // the mission (not the events) has run to its end
+  int start_step = -1;    // index of a vehicle step to fly from now (-1: none)
+  bool finished = false;  // the mission (not the events) has run to its end
   std::vector<WorldEvent> events;
 };
 

@@ -49,7 +49,9 @@ class MissionExecutor {
   void attach(AutonomyLink link) { link_ = std::move(link); }
   // Called as each step starts, with where the setpoint is; may throw InputError (a go_to
   // through a wall, say).
-  void setStepCheck(std::function<void(const MissionStepDef&, const Eigen::Vector3d& from_W)> f) { check_ = std::move(f); }
+  void setStepCheck(std::function<void(const MissionStepDef&, const Eigen::Vector3d& from_W)> f) {
+    check_ = std::move(f);
+  }
   // Throws InputError when the scenario's script fails (its message names file:line).
   autonomy::Setpoint update(double t_s, const autonomy::StateEstimate& x);
   bool done() const { return done_; }

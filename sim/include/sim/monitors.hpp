@@ -31,7 +31,7 @@ struct RunMetrics {
   std::optional<Eigen::Vector3d> max_drift_m;
   std::optional<double> intrinsic_drift_m;  // |y at landing - y at the start|, once landed
   double max_speed_mps = 0.0;
-  std::optional<double> face_coverage;  // fraction of the dead-end face seen from within 3 m
+  std::optional<double> face_coverage;            // fraction of the dead-end face seen from within 3 m
   std::map<std::string, double> mapped_fraction;  // per judged prop: surface occupied in the final map
 };
 
@@ -56,15 +56,15 @@ class Monitors {
   };
   Eval evaluate(std::size_t i, const World& w, const MissionExecutor& m);
   std::function<ScriptView()> view_;
-  double next_check_s_ = 0.0;           // user checks run every kScriptPollPeriod_s
-  std::size_t states_seen_ = 0;         // mission states already looked at by state "Name"
-  std::vector<std::string> new_states_; // entered since the last update
+  double next_check_s_ = 0.0;            // user checks run every kScriptPollPeriod_s
+  std::size_t states_seen_ = 0;          // mission states already looked at by state "Name"
+  std::vector<std::string> new_states_;  // entered since the last update
   const ScenarioDef& def_;
   RunMetrics m_;
   Eigen::Vector3d drift_ = Eigen::Vector3d::Zero();
   double drift_xy_ = 0.0;
   bool held_ = false;
-  std::vector<int> state_;      // per expectation: 0 undecided, 1 decided pass, -1 decided fail
+  std::vector<int> state_;       // per expectation: 0 undecided, 1 decided pass, -1 decided fail
   std::vector<double> witness_;  // value at the deciding moment (or worst so far)
   std::vector<double> when_;
   std::vector<std::string> actual_;  // user checks: actual at the deciding moment

@@ -26,8 +26,8 @@ struct RunReport {
   std::string end_reason;
   double sim_time_s = 0.0, wall_time_s = 0.0, real_time_factor = 0.0;
   std::uint64_t state_hash = 0;
-  int draws = 1;            // samplings it took to satisfy the scenario's require()s
-  double near_miss_m = 1.0; // what a sweep counts as a near miss
+  int draws = 1;             // samplings it took to satisfy the scenario's require()s
+  double near_miss_m = 1.0;  // what a sweep counts as a near miss
   std::map<std::string, ParameterValue> parameters;
   std::vector<ExpectationResult> expectations;
   RunMetrics metrics;

@@ -35,7 +35,7 @@ struct MocapRow {  // one motion-capture sample of the ground truth
 struct SensorStats {
   int depth_frames_rendered = 0;  // of depth_frames, those someone used (the rest are not made)
   int depth_frames = 0, detection_samples = 0, detections = 0, vio_samples = 0, imu_samples = 0;
-  int vio_lost = 0;  // VIO samples without tracking
+  int vio_lost = 0;                   // VIO samples without tracking
   double depth_valid_fraction = 0.0;  // mean share of pixels with a return
   double vio_error_m = 0.0;           // |VIO - truth| at the end
   double distance_flown_m = 0.0;
@@ -49,8 +49,8 @@ struct PlannerReport {
   bool ran = false;
   autonomy::PlannerStats stats;
   int people_tracks = 0, person_points_masked = 0;
-  double path_length_m = 0.0;      // flown by the follower's setpoint
-  double mission_time_s = 0.0;     // from the autonomy step's start to its end
+  double path_length_m = 0.0;   // flown by the follower's setpoint
+  double mission_time_s = 0.0;  // from the autonomy step's start to its end
   std::string final_state;
   // Wall time per FSM tick and per RRT solve.
   double tickMedian_s() const;
