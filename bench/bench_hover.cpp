@@ -58,14 +58,7 @@ int main(int argc, char** argv) {
       const bool timed = (k & 15) == 0;
       Clock::time_point a, b, c;
       if (timed) a = Clock::now();
-      const adit::DroneState& d = world.drone();
-      adit::autonomy::StateEstimate x;
-      x.t_us = world.tick() * world.dtMicros();
-      x.p_WB = d.p_WB;
-      x.v_WB = d.v_WB;
-      x.q_WB = d.q_WB;
-      x.w_WB_B = d.w_WB_B;
-      x.battery_voltage_V = d.battery.voltage_V;
+      const adit::autonomy::StateEstimate x = adit::truthEstimate(world);
       world.setMotorCommand(fc.update(x, sp).u);
       if (timed) b = Clock::now();
       world.step();

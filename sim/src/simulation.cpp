@@ -38,7 +38,6 @@ autonomy::AirframeDef airframeFor(const VehicleDef& v) {
   return a;
 }
 
-namespace {
 autonomy::StateEstimate truthEstimate(const World& w) {
   const DroneState& d = w.drone();
   autonomy::StateEstimate x;
@@ -50,6 +49,8 @@ autonomy::StateEstimate truthEstimate(const World& w) {
   x.battery_voltage_V = d.battery.voltage_V;
   return x;
 }
+
+namespace {
 // Counts what the sensors delivered, for the report.
 void tally(SensorStats& st, const autonomy::SensorFrame& frame, const World& world, double& valid_sum) {
   if (frame.depth != nullptr) {

@@ -99,6 +99,8 @@ struct RunOptions {
 
 // The airframe configuration the flight controller is set up with, from the vehicle file.
 autonomy::AirframeDef airframeFor(const VehicleDef& v);
+// The world's true state as the controller's input (drone { controller_state = "truth" }).
+autonomy::StateEstimate truthEstimate(const World& w);
 
 // One run of a scenario. `def` must outlive the Simulation. Constructing it builds the
 // world (an InputError naming the scenario's line when the world cannot be built).
