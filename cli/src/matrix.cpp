@@ -197,6 +197,52 @@ void writeTable(const std::string& dir, const std::string& name, const ScenarioI
   std::printf("  (table: %s/table.csv, table.md)\n", dir.c_str());
 }
 
+// Every combination of every scenario, each checked to load; infos gets what each
+// scenario's summary needs.
+std::vector<Case> expandCases(const std::vector<std::string>& files, const Overrides& sets, const std::string& seed,
+                              const std::string& out, std::map<std::string, ScenarioInfo>& infos) {
+  std::vector<Case> cases;
+  for (const std::string& file : files) {
+    const ScenarioDef def = loadScenario(file, sets, std::stoull(seed));
+    checkTableMetrics(def);
+    infos[def.name] = ScenarioInfo{def.matrix_table, def.plot.view};
+    for (const Combination& c : expandMatrix(def)) {
+      Overrides o = sets;
+      for (const auto& [k, v] : c) o.emplace_back(k, v);
+      loadScenario(file, o, std::stoull(seed));  // every combination must load
+      Case k;
+      k.scenario_file = file;
+      k.scenario_name = def.name;
+      k.combo = c;
+      k.label = combinationLabel(c);
+      k.out_dir = (fs::path(out) / def.name / folderName(k.label)).string();
+      cases.push_back(k);
+    }
+  }
+  return cases;
+}
+
+// Per scenario, the table of its metrics and, with a seed to name (--plot), the figure.
+void writeSummaries(const std::vector<Case>& cases, const std::map<std::string, ScenarioInfo>& infos,
+                    const std::string& out, const std::string& plot_seed) {
+  std::map<std::string, std::vector<const Case*>> by_scenario;
+  for (const Case& c : cases) by_scenario[c.scenario_name].push_back(&c);
+  for (const auto& [name, list] : by_scenario) {
+    const std::string dir = (fs::path(out) / name).string();
+    const ScenarioInfo& info = infos.at(name);
+    if (!info.table.empty()) writeTable(dir, name, info, list);
+    if (!plot_seed.empty()) {
+      std::vector<PlotPanel> panels;
+      for (const Case* c : list)
+        panels.push_back({c->label.empty() ? name : c->label, readTrajectoryCsv(c->out_dir + "/trajectory.csv")});
+      if (plotTrajectories(dir + "/trajectories.png",
+                           name + ", seed " + plot_seed + ", " + (info.view == "side" ? "side view" : "top view"),
+                           info.view, panels, dir, "adit matrix"))
+        std::printf("plot: %s/trajectories.png\n", dir.c_str());
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<Combination> expandMatrix(const ScenarioDef& def) {
@@ -244,25 +290,8 @@ int matrixCommand(const std::vector<std::string>& a) {
   if (junit.empty()) junit = out + "/junit.xml";
 
   // Expand every scenario first: a bad scenario or combination stops before anything runs.
-  std::vector<Case> cases;
   std::map<std::string, ScenarioInfo> infos;
-  for (const std::string& file : files) {
-    const ScenarioDef def = loadScenario(file, sets, std::stoull(seed));
-    checkTableMetrics(def);
-    infos[def.name] = ScenarioInfo{def.matrix_table, def.plot.view};
-    for (const Combination& c : expandMatrix(def)) {
-      Overrides o = sets;
-      for (const auto& [k, v] : c) o.emplace_back(k, v);
-      loadScenario(file, o, std::stoull(seed));  // every combination must load
-      Case k;
-      k.scenario_file = file;
-      k.scenario_name = def.name;
-      k.combo = c;
-      k.label = combinationLabel(c);
-      k.out_dir = (fs::path(out) / def.name / folderName(k.label)).string();
-      cases.push_back(k);
-    }
-  }
+  std::vector<Case> cases = expandCases(files, sets, seed, out, infos);
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throw InputError("--out " + out + ": cannot create the directory: " + ec.message());
@@ -307,22 +336,7 @@ int matrixCommand(const std::vector<std::string>& a) {
   }
   std::printf("adit matrix: %d passed, %d failed, %d errors%s; JUnit: %s\n", pass, fail, error,
               skipped ? (", " + std::to_string(skipped) + " not run (interrupted)").c_str() : "", junit.c_str());
-  std::map<std::string, std::vector<const Case*>> by_scenario;
-  for (const Case& c : cases) by_scenario[c.scenario_name].push_back(&c);
-  for (const auto& [name, list] : by_scenario) {
-    const std::string dir = (fs::path(out) / name).string();
-    const ScenarioInfo& info = infos[name];
-    if (!info.table.empty()) writeTable(dir, name, info, list);
-    if (plot) {
-      std::vector<PlotPanel> panels;
-      for (const Case* c : list)
-        panels.push_back({c->label.empty() ? name : c->label, readTrajectoryCsv(c->out_dir + "/trajectory.csv")});
-      if (plotTrajectories(dir + "/trajectories.png",
-                           name + ", seed " + seed + ", " + (info.view == "side" ? "side view" : "top view"), info.view,
-                           panels, dir, "adit matrix"))
-        std::printf("plot: %s/trajectories.png\n", dir.c_str());
-    }
-  }
+  writeSummaries(cases, infos, out, plot ? seed : "");
   if (!complete) return 130;
   return pass == static_cast<int>(cases.size()) ? 0 : 1;
 }
