@@ -11,5 +11,6 @@ add_library(adit_sim STATIC
   src/report.cpp
 )
 target_include_directories(adit_sim PUBLIC include)
-target_link_libraries(adit_sim PUBLIC adit_scripting adit_render adit_engine adit_autonomy
-                               PRIVATE nlohmann_json::nlohmann_json adit_warnings)
+# nlohmann_json is public: sim/report.hpp's RunReport converts to and from its json.
+target_link_libraries(adit_sim PUBLIC adit_scripting adit_render adit_engine adit_autonomy nlohmann_json::nlohmann_json
+                               PRIVATE adit_warnings)
