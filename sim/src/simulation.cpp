@@ -134,8 +134,7 @@ struct Simulation::Impl {
   Monitors monitors;
   SensorsDef sd;  // the scenario's sensors with the vehicle's tracking-camera error
   std::unique_ptr<Scene> scene;
-  std::unique_ptr<SensorSuite> sensors_owner;
-  SensorSuite& sensors;
+  SensorSuite sensors;
   const bool video;
   std::unique_ptr<VideoWriter> writer;
   std::unique_ptr<VideoComposer> composer;
@@ -190,8 +189,7 @@ Simulation::Impl::Impl(const ScenarioDef& d, const RunOptions& o)
       scene(!o.video_path.empty() || sd.depth.enabled || sd.rgb.enabled || sd.detector.enabled
                 ? std::make_unique<Scene>(d.world)
                 : nullptr),
-      sensors_owner(std::make_unique<SensorSuite>(sd, scene.get(), o.seed)),
-      sensors(*sensors_owner),
+      sensors(sd, scene.get(), o.seed),
       video(!o.video_path.empty()),
       next_progress(wall0 + std::chrono::duration<double>(o.progress_every_s)),
       on_ekf(d.controller_state == ControllerState::Estimator),
