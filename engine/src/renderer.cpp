@@ -109,6 +109,11 @@ struct Renderer::Impl {
       throw std::runtime_error("renderer: incomplete framebuffer " + std::to_string(w) + "x" + std::to_string(h));
     return fbos.emplace(std::make_pair(w, h), f).first->second;
   }
+
+  PixelRect begin(const CameraModel& cam, const PixelRect* only);
+  void draw(const Eigen::Isometry3d& T_WC, const CameraModel& cam, bool lit);
+  void readColour(const PixelRect& rect, RenderOutput& out);
+  void readDepth(const PixelRect& rect, const CameraModel& cam, RenderOutput& out);
 };
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
@@ -212,14 +217,12 @@ PixelRect Renderer::footprint(const Eigen::Isometry3d& T_WC, const CameraModel& 
   return r.empty() ? PixelRect{} : r;
 }
 
-void Renderer::render(const Eigen::Isometry3d& T_WC, const CameraModel& cam, Pass pass, RenderOutput& out,
-                      bool want_depth, const PixelRect* only) {
+// Binds the camera's framebuffer, clears it and limits drawing to `only` (when given);
+// returns the rectangle that will be drawn.
+PixelRect Renderer::Impl::begin(const CameraModel& cam, const PixelRect* only) {
   const int w = cam.width, h = cam.height;
-  out.width = w;
-  out.height = h;
-  out.rgba.resize(static_cast<std::size_t>(w) * h * 4);
-  impl_->makeCurrent();
-  glBindFramebuffer(GL_FRAMEBUFFER, impl_->fbo(w, h).fb);
+  makeCurrent();
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo(w, h).fb);
   glViewport(0, 0, w, h);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
@@ -234,7 +237,12 @@ void Renderer::render(const Eigen::Isometry3d& T_WC, const CameraModel& cam, Pas
     glEnable(GL_SCISSOR_TEST);  // GL rows run bottom-up
     glScissor(rect.x0, h - rect.y1, rect.x1 - rect.x0, rect.y1 - rect.y0);
   }
+  return rect;
+}
 
+// Culls meshes outside the frustum and draws the rest front to back, so the depth test
+// rejects hidden fragments early (llvmpipe's cost is mostly fill).
+void Renderer::Impl::draw(const Eigen::Isometry3d& T_WC, const CameraModel& cam, bool lit) {
   const double n = cam.near_m, f = cam.far_m;
   glMatrixMode(GL_PROJECTION);
   glLoadIdentity();
@@ -244,25 +252,21 @@ void Renderer::render(const Eigen::Isometry3d& T_WC, const CameraModel& cam, Pas
 
   glMatrixMode(GL_MODELVIEW);
   glLoadIdentity();
-  const bool lit = pass == Pass::Lit;
   glDisable(GL_LIGHTING);
   glShadeModel(GL_FLAT);
-  glUseProgram(lit ? impl_->program : 0);  // labels: fixed function, exact flat colours
+  glUseProgram(lit ? program : 0);  // labels: fixed function, exact flat colours
   // GL eye frame from the optical frame: y and z flip.
   Eigen::Matrix4d gl_from_optical = Eigen::Matrix4d::Identity();
   gl_from_optical(1, 1) = -1;
   gl_from_optical(2, 2) = -1;
   const Eigen::Matrix4d view = gl_from_optical * T_WC.inverse().matrix();
 
-  // Cull meshes outside the frustum and draw the rest front to back, so the depth test
-  // rejects hidden fragments early (llvmpipe's cost is mostly fill).
   const Eigen::Isometry3d T_CW = T_WC.inverse();
   const double sx = std::tan(radians(0.5 * cam.hfov_deg)), sy = std::tan(radians(0.5 * cam.vfov_deg));
   const double nx = 1.0 / std::sqrt(1 + sx * sx), ny = 1.0 / std::sqrt(1 + sy * sy);
-  auto& order = impl_->order;
   order.clear();
-  for (std::size_t i = 0; i < impl_->meshes.size(); ++i) {
-    const GpuMesh& m = impl_->meshes[i];
+  for (std::size_t i = 0; i < meshes.size(); ++i) {
+    const GpuMesh& m = meshes[i];
     if (!m.visible) continue;
     const Eigen::Vector3d c = T_CW * (m.T_WM.topLeftCorner<3, 3>() * m.centre_M + m.T_WM.topRightCorner<3, 1>());
     const double r = m.radius;
@@ -276,11 +280,11 @@ void Renderer::render(const Eigen::Isometry3d& T_WC, const CameraModel& cam, Pas
   glEnableClientState(GL_VERTEX_ARRAY);
   if (lit) glEnableClientState(GL_NORMAL_ARRAY);
   for (const auto& [dist, index] : order) {
-    const GpuMesh& m = impl_->meshes[index];
+    const GpuMesh& m = meshes[index];
     const Eigen::Matrix4d mv = view * m.T_WM;
     glLoadMatrixd(mv.data());
     if (lit)
-      glUniform3f(impl_->colour_loc, m.rgb.x(), m.rgb.y(), m.rgb.z());
+      glUniform3f(colour_loc, m.rgb.x(), m.rgb.y(), m.rgb.z());
     else
       glColor3ub(static_cast<GLubyte>(m.label.cls), m.label.material, m.label.instance);
     glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
@@ -292,47 +296,63 @@ void Renderer::render(const Eigen::Isometry3d& T_WC, const CameraModel& cam, Pas
   glDisableClientState(GL_VERTEX_ARRAY);
   glDisableClientState(GL_NORMAL_ARRAY);
   glUseProgram(0);
-
   glDisable(GL_SCISSOR_TEST);
+}
 
-  // Read back the drawn rectangle (GL rows run bottom-up) and flip it to top-down; outside
-  // it, background.
+// Reads back the drawn rectangle (GL rows run bottom-up) and flips it to top-down; outside
+// it, background.
+void Renderer::Impl::readColour(const PixelRect& rect, RenderOutput& out) {
+  const int w = out.width, h = out.height;
   const int rw = rect.x1 - rect.x0, rh = rect.y1 - rect.y0;
-  const bool part = rw < w || rh < h;
-  if (part) {
+  if (rw < w || rh < h) {
     std::uint8_t* p = out.rgba.data();
     const std::size_t len = out.rgba.size();
     for (std::size_t i = 0; i < len; i += 4) p[i] = 0, p[i + 1] = 0, p[i + 2] = 0, p[i + 3] = 255;
   }
-  auto& raw = impl_->depth_raw;
-  impl_->rgba_raw.resize(static_cast<std::size_t>(rw) * rh * 4);
+  rgba_raw.resize(static_cast<std::size_t>(rw) * rh * 4);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  if (rw > 0 && rh > 0) glReadPixels(rect.x0, h - rect.y1, rw, rh, GL_RGBA, GL_UNSIGNED_BYTE, impl_->rgba_raw.data());
+  if (rw > 0 && rh > 0) glReadPixels(rect.x0, h - rect.y1, rw, rh, GL_RGBA, GL_UNSIGNED_BYTE, rgba_raw.data());
   const std::size_t row = static_cast<std::size_t>(rw) * 4;
   for (int j = 0; j < rh; ++j)
-    std::copy_n(&impl_->rgba_raw[j * row], row,
-                &out.rgba[(static_cast<std::size_t>(rect.y1 - 1 - j) * w + rect.x0) * 4]);
-  if (!want_depth) {
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    out.depth_m.clear();
-    return;
-  }
+    std::copy_n(&rgba_raw[j * row], row, &out.rgba[(static_cast<std::size_t>(rect.y1 - 1 - j) * w + rect.x0) * 4]);
+}
+
+// Reads back the depth of the drawn rectangle as metres along the optical axis; outside it
+// and where nothing was drawn, infinity.
+void Renderer::Impl::readDepth(const PixelRect& rect, const CameraModel& cam, RenderOutput& out) {
+  const int w = out.width, h = out.height;
+  const int rw = rect.x1 - rect.x0, rh = rect.y1 - rect.y0;
   const float inf = std::numeric_limits<float>::infinity();
   out.depth_m.resize(static_cast<std::size_t>(w) * h);
-  if (part) std::fill(out.depth_m.begin(), out.depth_m.end(), inf);
-  raw.resize(static_cast<std::size_t>(rw) * rh);
-  if (rw > 0 && rh > 0) glReadPixels(rect.x0, h - rect.y1, rw, rh, GL_DEPTH_COMPONENT, GL_FLOAT, raw.data());
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  if (rw < w || rh < h) std::fill(out.depth_m.begin(), out.depth_m.end(), inf);
+  depth_raw.resize(static_cast<std::size_t>(rw) * rh);
+  if (rw > 0 && rh > 0) glReadPixels(rect.x0, h - rect.y1, rw, rh, GL_DEPTH_COMPONENT, GL_FLOAT, depth_raw.data());
   // Window depth d in [0, 1] to z: n f / (f - (f - n) d), in float (the buffer has 24 bits).
+  const double n = cam.near_m, f = cam.far_m;
   const float nf = static_cast<float>(n * f), ff = static_cast<float>(f), fn = static_cast<float>(f - n);
   for (int j = 0; j < rh; ++j) {
-    const float* src = &raw[static_cast<std::size_t>(j) * rw];
+    const float* src = &depth_raw[static_cast<std::size_t>(j) * rw];
     float* dst = &out.depth_m[static_cast<std::size_t>(rect.y1 - 1 - j) * w + rect.x0];
     for (int x = 0; x < rw; ++x) {
       const float d = src[x];
       dst[x] = d >= 1.0f ? inf : nf / (ff - fn * d);
     }
   }
+}
+
+void Renderer::render(const Eigen::Isometry3d& T_WC, const CameraModel& cam, Pass pass, RenderOutput& out,
+                      bool want_depth, const PixelRect* only) {
+  out.width = cam.width;
+  out.height = cam.height;
+  out.rgba.resize(static_cast<std::size_t>(cam.width) * cam.height * 4);
+  const PixelRect rect = impl_->begin(cam, only);
+  impl_->draw(T_WC, cam, pass == Pass::Lit);
+  impl_->readColour(rect, out);
+  if (want_depth)
+    impl_->readDepth(rect, cam, out);
+  else
+    out.depth_m.clear();
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
 }  // namespace adit

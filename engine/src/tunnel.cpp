@@ -162,26 +162,36 @@ void validateGalleries(const TunnelDef& t) {
 
 }  // namespace
 
-TunnelMesh buildTunnel(const TunnelDef& t) {
-  validateTunnel(t);
-  validateGalleries(t);
+namespace {
+
+// A tunnel given as a mesh file: placed at the entrance, turned by yaw, every triangle a wall.
+TunnelMesh meshTunnel(const TunnelDef& t) {
   TunnelMesh out;
-  if (!t.mesh_file.empty()) {
-    TriangleMesh m = loadMeshFile(t.mesh_file, t.mesh_scale);
-    const double c = std::cos(radians(t.yaw_deg)), s = std::sin(radians(t.yaw_deg));
-    for (Eigen::Vector3d& v : m.vertices)
-      v = t.entrance_W + Eigen::Vector3d(c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z());
-    m.surface.assign(m.triangles.size(), Surface::Wall);
-    out.pieces.push_back(std::move(m));
-    out.piece_material.push_back(t.wall_material.empty() ? t.material : t.wall_material);
-    out.chunk_count = 1;
-    return out;
-  }
-  // Centreline stations.
-  Station st{t.entrance_W, radians(t.yaw_deg)};
-  out.centreline.push_back(st);
-  std::vector<double> arc{0.0};
+  TriangleMesh m = loadMeshFile(t.mesh_file, t.mesh_scale);
+  const double c = std::cos(radians(t.yaw_deg)), s = std::sin(radians(t.yaw_deg));
+  for (Eigen::Vector3d& v : m.vertices)
+    v = t.entrance_W + Eigen::Vector3d(c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z());
+  m.surface.assign(m.triangles.size(), Surface::Wall);
+  out.pieces.push_back(std::move(m));
+  out.piece_material.push_back(t.wall_material.empty() ? t.material : t.wall_material);
+  out.chunk_count = 1;
+  return out;
+}
+
+// The centreline stations with their arc length, the segment each interval belongs to, and
+// which stations the wall quads must break at (the edges of gallery openings).
+struct Stations {
+  std::vector<Station> at;
+  std::vector<double> arc;
   std::vector<int> seg_of;  // segment index of each interval between stations
+  std::vector<char> is_break;
+};
+
+Stations centrelineStations(const TunnelDef& t) {
+  Stations out;
+  Station st{t.entrance_W, radians(t.yaw_deg)};
+  out.at.push_back(st);
+  out.arc.push_back(0.0);
   for (const SegmentDef& s : t.segments) {
     const double len = s.kind == SegmentKind::Bend ? radians(s.radius_m * std::abs(s.angle_deg)) : s.length_m;
     const int n = std::max(1, static_cast<int>(std::ceil(len / t.station_spacing_m)));
@@ -196,36 +206,41 @@ TunnelMesh buildTunnel(const TunnelDef& t) {
         st.c_W += ds * Eigen::Vector3d(std::cos(st.heading_rad), std::sin(st.heading_rad), 0);
         if (s.kind == SegmentKind::Slope) st.c_W.z() += ds * std::tan(radians(s.angle_deg));
       }
-      out.centreline.push_back(st);
-      arc.push_back(arc.back() + ds);
-      seg_of.push_back(static_cast<int>(&s - t.segments.data()));
+      out.at.push_back(st);
+      out.arc.push_back(out.arc.back() + ds);
+      out.seg_of.push_back(static_cast<int>(&s - t.segments.data()));
     }
   }
-  out.length_m = arc.back();
+  out.is_break.assign(out.at.size(), 0);
+  return out;
+}
 
-  // Galleries: stations exactly at the edges of each opening (the wall quads break there),
-  // and profile vertices at each gallery's height on the vertical walls.
-  std::vector<char> is_break(out.centreline.size(), 0);
+// Stations exactly at the edges and centre of each gallery opening (the wall quads break there).
+void breakAtGalleries(const TunnelDef& t, Stations& st) {
   for (const GalleryDef& g : t.galleries)
     for (const double b : {g.at_m - g.width_m / 2, g.at_m, g.at_m + g.width_m / 2}) {
       std::size_t k = 0;
-      while (k + 1 < arc.size() && arc[k + 1] < b - 1e-6) ++k;
-      if (std::abs(arc[k] - b) < 1e-6 || k + 1 >= arc.size()) {
-        is_break[k] = 1;
+      while (k + 1 < st.arc.size() && st.arc[k + 1] < b - 1e-6) ++k;
+      if (std::abs(st.arc[k] - b) < 1e-6 || k + 1 >= st.arc.size()) {
+        st.is_break[k] = 1;
         continue;
       }
-      if (std::abs(arc[k + 1] - b) < 1e-6) {
-        is_break[k + 1] = 1;
+      if (std::abs(st.arc[k + 1] - b) < 1e-6) {
+        st.is_break[k + 1] = 1;
         continue;
       }
-      const double u = (b - arc[k]) / (arc[k + 1] - arc[k]);
-      Station mid = out.centreline[k];
-      mid.c_W += u * (out.centreline[k + 1].c_W - out.centreline[k].c_W);
-      out.centreline.insert(out.centreline.begin() + static_cast<long>(k) + 1, mid);
-      arc.insert(arc.begin() + static_cast<long>(k) + 1, b);
-      seg_of.insert(seg_of.begin() + static_cast<long>(k), seg_of[k]);
-      is_break.insert(is_break.begin() + static_cast<long>(k) + 1, 1);
+      const double u = (b - st.arc[k]) / (st.arc[k + 1] - st.arc[k]);
+      Station mid = st.at[k];
+      mid.c_W += u * (st.at[k + 1].c_W - st.at[k].c_W);
+      st.at.insert(st.at.begin() + static_cast<long>(k) + 1, mid);
+      st.arc.insert(st.arc.begin() + static_cast<long>(k) + 1, b);
+      st.seg_of.insert(st.seg_of.begin() + static_cast<long>(k), st.seg_of[k]);
+      st.is_break.insert(st.is_break.begin() + static_cast<long>(k) + 1, 1);
     }
+}
+
+// The profile with a vertex at each gallery's height on the vertical wall it opens from.
+std::vector<Eigen::Vector2d> profileWithGalleries(const TunnelDef& t) {
   std::vector<Eigen::Vector2d> prof = profilePolygon(t.profile);
   const double half_w = t.profile.width_m / 2;
   for (const GalleryDef& g : t.galleries) {
@@ -238,9 +253,32 @@ TunnelMesh buildTunnel(const TunnelDef& t) {
       }
     }
   }
-  // Whether the wall quad between stations k and k2, profile edge j -> jn, is cut away by a gallery.
+  return prof;
+}
+
+Eigen::Vector3d ringPoint(const Station& s, const Eigen::Vector2d& q) {
+  const Eigen::Vector3d lat(-std::sin(s.heading_rad), std::cos(s.heading_rad), 0);
+  return Eigen::Vector3d(s.c_W + lat * q.x() + Eigen::Vector3d::UnitZ() * q.y());
+}
+
+// One chunk's pieces by surface and side (floor, left wall, right wall, ceiling, end face).
+// Each piece has a thin AABB, so the broadphase culls all but the surfaces the drone is near.
+enum Group { kFloor, kLeft, kRight, kCeiling, kEnd, kGroups };
+using ChunkGroups = std::array<TriangleMesh, kGroups>;
+
+void addFace(TriangleMesh& m, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const int i = static_cast<int>(m.vertices.size());
+  m.vertices.insert(m.vertices.end(), {a, b, c});
+  addTriangle(m, i, i + 1, i + 2);
+}
+
+// The lining between stations k0 and k1, without the quads cut away by gallery openings.
+void chunkLining(const TunnelDef& t, const Stations& st, const std::vector<Eigen::Vector2d>& prof, int k0, int k1,
+                 ChunkGroups& groups) {
+  const double half_w = t.profile.width_m / 2;
+  // Whether the wall quad between stations k and k2, profile edge a -> b, is cut away by a gallery.
   auto opening = [&](int k, int k2, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    const double mid = 0.5 * (arc[static_cast<std::size_t>(k)] + arc[static_cast<std::size_t>(k2)]);
+    const double mid = 0.5 * (st.arc[static_cast<std::size_t>(k)] + st.arc[static_cast<std::size_t>(k2)]);
     for (const GalleryDef& g : t.galleries)
       if (std::abs(mid - g.at_m) < g.width_m / 2 && std::abs(a.x() - g.side * half_w) < 1e-9 &&
           std::abs(b.x() - g.side * half_w) < 1e-9 && std::max(a.y(), b.y()) <= g.height_m + 1e-9)
@@ -248,68 +286,61 @@ TunnelMesh buildTunnel(const TunnelDef& t) {
     return false;
   };
   const int np = static_cast<int>(prof.size());
-  auto ringPoint = [&](const Station& s, const Eigen::Vector2d& q) {
-    const Eigen::Vector3d lat(-std::sin(s.heading_rad), std::cos(s.heading_rad), 0);
-    return Eigen::Vector3d(s.c_W + lat * q.x() + Eigen::Vector3d::UnitZ() * q.y());
-  };
+  for (int k = k0; k < k1;) {
+    // Intervals of one straight or slope segment are coplanar: one quad spans them all
+    // (a tenth of the triangles to render and collide with); bends keep every station.
+    int k2 = k + 1;
+    if (t.segments[static_cast<std::size_t>(st.seg_of[k])].kind != SegmentKind::Bend)
+      while (k2 < k1 && st.seg_of[k2] == st.seg_of[k] && !st.is_break[static_cast<std::size_t>(k2)]) ++k2;
+    const Station& s0 = st.at[k];
+    const Station& s1 = st.at[k2];
+    const int k_from = k;
+    k = k2;
+    for (int j = 0; j < np; ++j) {
+      const int jn = (j + 1) % np;
+      if (!t.galleries.empty() && opening(k_from, k2, prof[j], prof[jn])) continue;
+      const Eigen::Vector3d a = ringPoint(s0, prof[j]), b = ringPoint(s0, prof[jn]);
+      const Eigen::Vector3d c = ringPoint(s1, prof[jn]), d = ringPoint(s1, prof[j]);
+      // Winding chosen so normals face into the tunnel.
+      const Surface surf = classify((d - a).cross(c - a).normalized());
+      const int g = surf == Surface::Floor           ? kFloor
+                    : surf == Surface::Ceiling       ? kCeiling
+                    : prof[j].x() + prof[jn].x() > 0 ? kLeft
+                                                     : kRight;
+      addFace(groups[g], a, d, c);
+      addFace(groups[g], a, c, b);
+    }
+  }
+}
 
-  // Split into chunks of about chunk_length_m of arc, and each chunk into pieces by surface
-  // and side (floor, left wall, right wall, ceiling, end face). Each piece has a thin AABB,
-  // so the broadphase culls all but the surfaces the drone is really near.
-  enum Group { kFloor, kLeft, kRight, kCeiling, kEnd, kGroups };
-  const int last = static_cast<int>(out.centreline.size()) - 1;
+// The dead end: a fan of triangles from the last ring's centroid, facing back into the tunnel.
+void endFace(const Station& s, const std::vector<Eigen::Vector2d>& prof, TriangleMesh& m) {
+  const int np = static_cast<int>(prof.size());
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (int j = 0; j < np; ++j) centroid += ringPoint(s, prof[j]);
+  centroid /= np;
+  const Eigen::Vector3d fwd(std::cos(s.heading_rad), std::sin(s.heading_rad), 0);
+  for (int j = 0; j < np; ++j) {
+    Eigen::Vector3d a = ringPoint(s, prof[j]), b = ringPoint(s, prof[(j + 1) % np]);
+    if ((a - centroid).cross(b - centroid).dot(fwd) > 0) std::swap(a, b);
+    addFace(m, centroid, a, b);
+    m.surface.back() = Surface::Wall;
+  }
+}
+
+// Split into chunks of about chunk_length_m of arc, each into pieces by group.
+void addChunks(const TunnelDef& t, const Stations& st, const std::vector<Eigen::Vector2d>& prof, TunnelMesh& out) {
+  auto pick = [&](const std::string& m) { return m.empty() ? t.material : m; };
+  const std::array<std::string, kGroups> mats = {pick(t.floor_material), pick(t.wall_material), pick(t.wall_material),
+                                                 pick(t.ceiling_material), pick(t.face_material)};
+  const int last = static_cast<int>(st.at.size()) - 1;
   int k0 = 0;
   while (k0 < last) {
     int k1 = k0 + 1;
-    while (k1 < last && arc[k1] - arc[k0] < t.chunk_length_m) ++k1;
-    std::array<TriangleMesh, kGroups> groups;
-    auto add = [&](int g, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-      TriangleMesh& m = groups[g];
-      const int i = static_cast<int>(m.vertices.size());
-      m.vertices.insert(m.vertices.end(), {a, b, c});
-      addTriangle(m, i, i + 1, i + 2);
-    };
-    for (int k = k0; k < k1;) {
-      // Intervals of one straight or slope segment are coplanar: one quad spans them all
-      // (a tenth of the triangles to render and collide with); bends keep every station.
-      int k2 = k + 1;
-      if (t.segments[static_cast<std::size_t>(seg_of[k])].kind != SegmentKind::Bend)
-        while (k2 < k1 && seg_of[k2] == seg_of[k] && !is_break[static_cast<std::size_t>(k2)]) ++k2;
-      const Station& s0 = out.centreline[k];
-      const Station& s1 = out.centreline[k2];
-      const int k_from = k;
-      k = k2;
-      for (int j = 0; j < np; ++j) {
-        const int jn = (j + 1) % np;
-        if (!t.galleries.empty() && opening(k_from, k2, prof[j], prof[jn])) continue;
-        const Eigen::Vector3d a = ringPoint(s0, prof[j]), b = ringPoint(s0, prof[jn]);
-        const Eigen::Vector3d c = ringPoint(s1, prof[jn]), d = ringPoint(s1, prof[j]);
-        // Winding chosen so normals face into the tunnel.
-        const Surface surf = classify((d - a).cross(c - a).normalized());
-        const int g = surf == Surface::Floor           ? kFloor
-                      : surf == Surface::Ceiling       ? kCeiling
-                      : prof[j].x() + prof[jn].x() > 0 ? kLeft
-                                                       : kRight;
-        add(g, a, d, c);
-        add(g, a, c, b);
-      }
-    }
-    if (k1 == last && t.dead_end) {
-      const Station& s = out.centreline[last];
-      Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-      for (int j = 0; j < np; ++j) centroid += ringPoint(s, prof[j]);
-      centroid /= np;
-      const Eigen::Vector3d fwd(std::cos(s.heading_rad), std::sin(s.heading_rad), 0);
-      for (int j = 0; j < np; ++j) {
-        Eigen::Vector3d a = ringPoint(s, prof[j]), b = ringPoint(s, prof[(j + 1) % np]);
-        if ((a - centroid).cross(b - centroid).dot(fwd) > 0) std::swap(a, b);  // face back into the tunnel
-        add(kEnd, centroid, a, b);
-        groups[kEnd].surface.back() = Surface::Wall;
-      }
-    }
-    auto pick = [&](const std::string& m) { return m.empty() ? t.material : m; };
-    const std::array<std::string, kGroups> mats = {pick(t.floor_material), pick(t.wall_material), pick(t.wall_material),
-                                                   pick(t.ceiling_material), pick(t.face_material)};
+    while (k1 < last && st.arc[k1] - st.arc[k0] < t.chunk_length_m) ++k1;
+    ChunkGroups groups;
+    chunkLining(t, st, prof, k0, k1, groups);
+    if (k1 == last && t.dead_end) endFace(st.at[last], prof, groups[kEnd]);
     for (int g = 0; g < kGroups; ++g)
       if (!groups[g].triangles.empty()) {
         out.pieces.push_back(std::move(groups[g]));
@@ -318,11 +349,15 @@ TunnelMesh buildTunnel(const TunnelDef& t) {
     ++out.chunk_count;
     k0 = k1;
   }
-  // The galleries: rectangular tunnels of their own, from the opening in the main wall.
+}
+
+// The galleries: rectangular tunnels of their own, from the opening in the main wall.
+void addGalleries(const TunnelDef& t, const Stations& st, TunnelMesh& out) {
+  const double half_w = t.profile.width_m / 2;
   for (const GalleryDef& g : t.galleries) {
     std::size_t k = 0;
-    while (k + 1 < arc.size() && arc[k] < g.at_m - 1e-6) ++k;
-    const Station& s = out.centreline[k];
+    while (k + 1 < st.arc.size() && st.arc[k] < g.at_m - 1e-6) ++k;
+    const Station& s = st.at[k];
     const Eigen::Vector3d lat(-std::sin(s.heading_rad), std::cos(s.heading_rad), 0);
     TunnelDef gt;
     gt.profile.kind = ProfileKind::Rectangle;
@@ -344,6 +379,21 @@ TunnelMesh buildTunnel(const TunnelDef& t) {
     out.gallery_profiles.push_back(gt.profile);
     out.gallery_centrelines.push_back(std::move(gm.centreline));
   }
+}
+
+}  // namespace
+
+TunnelMesh buildTunnel(const TunnelDef& t) {
+  validateTunnel(t);
+  validateGalleries(t);
+  if (!t.mesh_file.empty()) return meshTunnel(t);
+  Stations st = centrelineStations(t);
+  TunnelMesh out;
+  out.length_m = st.arc.back();
+  breakAtGalleries(t, st);
+  addChunks(t, st, profileWithGalleries(t), out);
+  addGalleries(t, st, out);
+  out.centreline = std::move(st.at);
   return out;
 }
 

@@ -151,6 +151,98 @@ void Monitors::update(const World& w, const MissionExecutor& mission) {
   }
 }
 
+namespace {
+
+ExpectationResult judgeNoCollision(const World& w, int collisions) {
+  ExpectationResult r;
+  r.expected = "0 collisions";
+  r.passed = collisions == 0;
+  r.actual = std::to_string(collisions) + " collision" + (collisions == 1 ? "" : "s");
+  for (const ContactEvent& c : w.contacts())
+    if (c.isCollision()) {
+      r.actual += std::string(", first: ") + contactKindName(c.kind) + " '" + c.other + "' at t=" + fmt(c.t_start_s) +
+                  " s, peak impulse " + fmt(c.peak_impulse_Ns) + " N s";
+      break;
+    }
+  return r;
+}
+
+ExpectationResult judgeReturned(const ExpectDef& e, const std::optional<double>& distance_m) {
+  ExpectationResult r;
+  r.expected = "landed within " + fmt(e.tolerance_m) + " m of the start";
+  if (distance_m) {
+    r.passed = *distance_m <= e.tolerance_m;
+    r.actual = "landed " + fmt(*distance_m) + " m from the start";
+  } else {
+    r.actual = "did not land";
+  }
+  return r;
+}
+
+// The states must appear in this order; others may come between them.
+ExpectationResult judgeStatesInOrder(const ExpectDef& e, const std::vector<std::string>& entered) {
+  ExpectationResult r;
+  std::size_t k = 0;
+  for (const std::string& s : entered)
+    if (k < e.states.size() && s == e.states[k]) ++k;
+  for (const std::string& s : e.states) r.expected += (r.expected.empty() ? "" : " -> ") + s;
+  r.expected = "entered in order: " + r.expected;
+  r.passed = k == e.states.size();
+  for (const std::string& s : entered) r.actual += (r.actual.empty() ? "" : " -> ") + s;
+  if (!r.passed) r.actual = "missing '" + e.states[k] + "' after the first " + std::to_string(k) + ": " + r.actual;
+  return r;
+}
+
+}  // namespace
+
+// A predicate or a user check, judged by its temporal operator from what observe() recorded.
+ExpectationResult Monitors::judgeTemporal(std::size_t i, const World& w, const MissionExecutor& mission) const {
+  const ExpectDef& e = def_.expects[i];
+  ExpectationResult r;
+  const bool user = e.kind == ExpectDef::Kind::UserCheck;
+  const bool is_state = !user && e.signal == Signal::State;
+  const std::string cond = user       ? "true"
+                           : is_state ? "in state " + e.target
+                                      : std::string(opText(e.op)) + " " + fmt(e.threshold);
+  auto shown = [&](double v, const std::string& a) {
+    return user ? (a.empty() ? std::string("") : " (" + a + ")") : is_state ? "" : " (" + fmt(v) + ")";
+  };
+  if (e.temporal == Temporal::AtEnd) {
+    r.expected = cond + " at the end";
+    if (user) {
+      const auto [ok, a] = def_.script->check(e.check, view_());
+      r.passed = ok;
+      r.actual = std::string(ok ? "true" : "false") + shown(0, a);
+    } else if (is_state) {
+      r.passed = e.target == mission.currentStateName();
+      r.actual = std::string("in state ") + mission.currentStateName();
+    } else {
+      const double v = signal(e, w);
+      r.passed = compare(e.op, v, e.threshold);
+      r.actual = fmt(v);
+    }
+  } else if (e.temporal == Temporal::Always) {
+    r.expected = cond + " at all times";
+    r.passed = state_[i] != -1;
+    r.actual = r.passed ? (user || is_state ? "held throughout" : "worst " + fmt(witness_[i]))
+                        : "violated at t=" + fmt(when_[i]) + " s" + shown(witness_[i], actual_[i]);
+  } else if (e.temporal == Temporal::Never) {
+    r.expected = "never " + cond;
+    r.passed = state_[i] != -1;
+    r.actual = r.passed ? "never happened" : "happened at t=" + fmt(when_[i]) + " s" + shown(witness_[i], actual_[i]);
+  } else if (e.temporal == Temporal::Within) {
+    r.expected = cond + " by t=" + fmt(e.within_s) + " s";
+    r.passed = state_[i] == 1;
+    r.actual = r.passed ? "at t=" + fmt(when_[i]) + " s" + shown(witness_[i], actual_[i])
+                        : "not by t=" + fmt(e.within_s) + " s";
+  } else {
+    r.expected = cond + " at some time";
+    r.passed = state_[i] == 1;
+    r.actual = r.passed ? "at t=" + fmt(when_[i]) + " s" + shown(witness_[i], actual_[i]) : "never";
+  }
+  return r;
+}
+
 std::vector<ExpectationResult> Monitors::finish(const World& w, const MissionExecutor& mission, bool completed) {
   m_.collisions = w.collisionCount();
   m_.mission_states = mission.statesEntered();
@@ -165,94 +257,27 @@ std::vector<ExpectationResult> Monitors::finish(const World& w, const MissionExe
   for (std::size_t i = 0; i < def_.expects.size(); ++i) {
     const ExpectDef& e = def_.expects[i];
     ExpectationResult r;
-    r.name = e.name;
     switch (e.kind) {
-      case ExpectDef::Kind::NoCollision: {
-        r.expected = "0 collisions";
-        r.passed = m_.collisions == 0;
-        r.actual = std::to_string(m_.collisions) + " collision" + (m_.collisions == 1 ? "" : "s");
-        for (const ContactEvent& c : w.contacts())
-          if (c.isCollision()) {
-            r.actual += std::string(", first: ") + contactKindName(c.kind) + " '" + c.other +
-                        "' at t=" + fmt(c.t_start_s) + " s, peak impulse " + fmt(c.peak_impulse_Ns) + " N s";
-            break;
-          }
+      case ExpectDef::Kind::NoCollision:
+        r = judgeNoCollision(w, m_.collisions);
         break;
-      }
       case ExpectDef::Kind::ReturnedToStart:
-        r.expected = "landed within " + fmt(e.tolerance_m) + " m of the start";
-        if (mission.landed()) {
-          r.passed = *m_.distance_from_start_at_land_m <= e.tolerance_m;
-          r.actual = "landed " + fmt(*m_.distance_from_start_at_land_m) + " m from the start";
-        } else {
-          r.actual = "did not land";
-        }
+        r = judgeReturned(e, mission.landed() ? m_.distance_from_start_at_land_m : std::nullopt);
         break;
-      case ExpectDef::Kind::StatesInOrder: {
-        // The states must appear in this order; others may come between them.
-        std::size_t k = 0;
-        for (const std::string& s : m_.mission_states)
-          if (k < e.states.size() && s == e.states[k]) ++k;
-        for (const std::string& s : e.states) r.expected += (r.expected.empty() ? "" : " -> ") + s;
-        r.expected = "entered in order: " + r.expected;
-        r.passed = k == e.states.size();
-        for (const std::string& s : m_.mission_states) r.actual += (r.actual.empty() ? "" : " -> ") + s;
-        if (!r.passed)
-          r.actual = "missing '" + e.states[k] + "' after the first " + std::to_string(k) + ": " + r.actual;
+      case ExpectDef::Kind::StatesInOrder:
+        r = judgeStatesInOrder(e, m_.mission_states);
         break;
-      }
       case ExpectDef::Kind::MissionCompleted:
         r.expected = "every mission step completed";
         r.passed = completed;
         r.actual = completed ? "completed" : "stopped in " + mission.currentState();
         break;
       case ExpectDef::Kind::Predicate:
-      case ExpectDef::Kind::UserCheck: {
-        const bool user = e.kind == ExpectDef::Kind::UserCheck;
-        const bool is_state = !user && e.signal == Signal::State;
-        const std::string cond = user       ? "true"
-                                 : is_state ? "in state " + e.target
-                                            : std::string(opText(e.op)) + " " + fmt(e.threshold);
-        auto shown = [&](double v, const std::string& a) {
-          return user ? (a.empty() ? std::string("") : " (" + a + ")") : is_state ? "" : " (" + fmt(v) + ")";
-        };
-        if (e.temporal == Temporal::AtEnd) {
-          r.expected = cond + " at the end";
-          if (user) {
-            const auto [ok, a] = def_.script->check(e.check, view_());
-            r.passed = ok;
-            r.actual = std::string(ok ? "true" : "false") + shown(0, a);
-          } else if (is_state) {
-            r.passed = e.target == mission.currentStateName();
-            r.actual = std::string("in state ") + mission.currentStateName();
-          } else {
-            const double v = signal(e, w);
-            r.passed = compare(e.op, v, e.threshold);
-            r.actual = fmt(v);
-          }
-        } else if (e.temporal == Temporal::Always) {
-          r.expected = cond + " at all times";
-          r.passed = state_[i] != -1;
-          r.actual = r.passed ? (user || is_state ? "held throughout" : "worst " + fmt(witness_[i]))
-                              : "violated at t=" + fmt(when_[i]) + " s" + shown(witness_[i], actual_[i]);
-        } else if (e.temporal == Temporal::Never) {
-          r.expected = "never " + cond;
-          r.passed = state_[i] != -1;
-          r.actual =
-              r.passed ? "never happened" : "happened at t=" + fmt(when_[i]) + " s" + shown(witness_[i], actual_[i]);
-        } else if (e.temporal == Temporal::Within) {
-          r.expected = cond + " by t=" + fmt(e.within_s) + " s";
-          r.passed = state_[i] == 1;
-          r.actual = r.passed ? "at t=" + fmt(when_[i]) + " s" + shown(witness_[i], actual_[i])
-                              : "not by t=" + fmt(e.within_s) + " s";
-        } else {
-          r.expected = cond + " at some time";
-          r.passed = state_[i] == 1;
-          r.actual = r.passed ? "at t=" + fmt(when_[i]) + " s" + shown(witness_[i], actual_[i]) : "never";
-        }
+      case ExpectDef::Kind::UserCheck:
+        r = judgeTemporal(i, w, mission);
         break;
-      }
     }
+    r.name = e.name;
     out.push_back(r);
   }
   return out;

@@ -49,6 +49,7 @@ class Monitors {
  private:
   double signal(Signal s, const World& w) const;
   double signal(const ExpectDef& e, const World& w) const;
+  ExpectationResult judgeTemporal(std::size_t i, const World& w, const MissionExecutor& mission) const;
   struct Eval {
     bool ok = false;
     double v = 0.0;
