@@ -3,11 +3,13 @@ add_library(adit_engine STATIC
   src/battery.cpp
   src/rotor.cpp
   src/vehicle_def.cpp
+  src/sensors_def.cpp
   src/tunnel.cpp
   src/mesh.cpp
   src/wind.cpp
   src/actors.cpp
   src/world.cpp
+  src/world_def.cpp
   src/state_hash.cpp
   src/materials.cpp
   src/primitives.cpp

@@ -16,13 +16,14 @@ adit_test(autonomy_tests
   SOURCES autonomy/flight_controller_test.cpp autonomy/estimator_test.cpp autonomy/mapper_test.cpp
           autonomy/map_checker_test.cpp autonomy/rrt_planner_test.cpp autonomy/people_tracker_test.cpp
           autonomy/path_follower_test.cpp autonomy/inspection_planner_test.cpp
-          autonomy/geometry_test.cpp autonomy/seed_tree_test.cpp
+          autonomy/geometry_test.cpp autonomy/seed_tree_test.cpp autonomy/def_validation_test.cpp
   LIBS adit_autonomy octomap)
 
 # The world's tests link the physics alone (no OSMesa, no libav); rendering has its own.
 adit_test(engine_tests
   SOURCES engine/battery_test.cpp engine/rotor_test.cpp engine/vehicle_def_test.cpp engine/wind_test.cpp
           engine/actors_test.cpp engine/tunnel_test.cpp engine/mesh_test.cpp engine/world_test.cpp
+          engine/def_validation_test.cpp
   LIBS adit_engine)
 
 adit_test(render_tests

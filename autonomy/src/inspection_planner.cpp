@@ -34,7 +34,7 @@ Eigen::Vector3d leftOf(double yaw) { return {-std::sin(yaw), std::cos(yaw), 0.0}
 
 InspectionPlanner::InspectionPlanner(const PlannerDef& def, std::shared_ptr<const octomap::OcTree> map,
                                      std::uint64_t seed)
-    : def_(def),
+    : def_(validated(def, "planner", validatePlanner)),
       map_(std::move(map)),
       checker_(std::make_unique<MapChecker>(def, map_)),
       follower_(def.cruise_speed_mps, def.yaw_rate_radps),

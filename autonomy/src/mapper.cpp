@@ -74,8 +74,8 @@ class Mapper::CellTable {
 };
 
 Mapper::Mapper(const MapperDef& def)
-    : def_(def),
-      map_(std::make_shared<MapTree>(def.resolution_m)),
+    : def_(validated(def, "mapping", validateMapper)),
+      map_(std::make_shared<MapTree>(def_.resolution_m)),
       tree_(map_),
       cells_(std::make_unique<CellTable>()),
       ray_(std::make_unique<octomap::KeyRay>()) {}

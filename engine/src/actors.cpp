@@ -1,6 +1,9 @@
 #include "engine/actors.hpp"
 
 #include <cmath>
+#include <string>
+
+#include "engine/errors.hpp"
 
 namespace adit {
 namespace {
@@ -67,6 +70,30 @@ ActorPose poseOnPath(const PathDef& path, double t_s) {
   a.v_W = stopped ? Eigen::Vector3d::Zero() : Eigen::Vector3d(a.v_W * dir * path.speed_mps);
   if (dir < 0) a.yaw_rad += 3.14159265358979323846;
   return a;
+}
+
+void validatePath(const PathDef& p, const std::string& path) {
+  const DefCheck c(path);
+  for (std::size_t i = 0; i < p.points.size(); ++i)
+    if (!p.points[i].allFinite()) c.fail("path", "point " + std::to_string(i + 1) + " must be finite");
+  c.atLeastZero("speed", p.speed_mps);
+  c.atLeastZero("start_delay", p.start_delay_s);
+}
+
+void validatePerson(const PersonDef& p, const std::string& path) {
+  const DefCheck c(path);
+  if (p.path.points.empty()) c.fail("at", "a person needs a place (at) or a path");
+  validatePath(p.path, path);
+  c.positive("radius", p.radius_m);
+  c.positive("height", p.height_m);
+}
+
+void validateForklift(const ForkliftDef& f, const std::string& path) {
+  const DefCheck c(path);
+  c.finite("at", f.p_W);
+  c.finite("yaw", f.yaw_deg);
+  validatePath(f.path, path);
+  c.extents("size", f.size_m);
 }
 
 }  // namespace adit

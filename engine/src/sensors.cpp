@@ -1,4 +1,5 @@
 #include "engine/sensors.hpp"
+#include "engine/errors.hpp"
 #include "autonomy/geometry.hpp"
 
 #include <algorithm>
@@ -73,17 +74,6 @@ Eigen::Vector3d gaussian3(Rng& r) { return Eigen::Vector3d(r.normal(), r.normal(
 
 }  // namespace
 
-Eigen::Isometry3d forwardCamera(const Eigen::Vector3d& p_BC, double pitch_deg) {
-  Eigen::Matrix3d R0;
-  R0.col(0) = -Eigen::Vector3d::UnitY();  // image right = body right
-  R0.col(1) = -Eigen::Vector3d::UnitZ();  // image down = body down
-  R0.col(2) = Eigen::Vector3d::UnitX();   // optical axis = body forward
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translate(p_BC);
-  T.rotate(Eigen::AngleAxisd(radians(pitch_deg), Eigen::Vector3d::UnitY()) * R0);
-  return T;
-}
-
 bool RateSchedule::due(std::uint64_t t_us) {
   if (rate_ == 0 || t_us * rate_ < n_ * 1000000ull) return false;
   ++n_;
@@ -91,7 +81,7 @@ bool RateSchedule::due(std::uint64_t t_us) {
 }
 
 SensorSuite::SensorSuite(const SensorsDef& def, Scene* scene, std::uint64_t run_seed)
-    : def_(def),
+    : def_(validated(def, "sensors", validateSensors)),
       scene_(scene),
       depth_seed_(streamSeed(run_seed, Stream::Depth)),
       depth_rng_(Rng::stream(depth_seed_, 0)),

@@ -89,11 +89,16 @@ struct World::Impl {
   bool crashed = false;
   std::string failure;
 
+  static const WorldDef& checked(const WorldDef& d) {
+    validateWorld(d);
+    return d;
+  }
+
   // Names resolve to indices once: events find their people, forklifts and fans here.
   using NameIndex = std::unordered_map<std::string, std::vector<std::size_t>>;
   NameIndex person_ids, forklift_ids, fan_ids;
 
-  Impl(const WorldDef& d, std::uint64_t seed) : def(d), wind(d.fans, streamSeed(seed, Stream::Wind)) {
+  Impl(const WorldDef& d, std::uint64_t seed) : def(checked(d)), wind(d.fans, streamSeed(seed, Stream::Wind)) {
     for (std::size_t i = 0; i < def.persons.size(); ++i) person_ids[def.persons[i].name].push_back(i);
     for (std::size_t i = 0; i < def.forklifts.size(); ++i) forklift_ids[def.forklifts[i].name].push_back(i);
     for (std::size_t i = 0; i < def.fans.size(); ++i) fan_ids[def.fans[i].name].push_back(i);
@@ -466,13 +471,8 @@ struct World::Impl {
 
 World::World(const WorldDef& def, std::uint64_t seed) : impl_(std::make_unique<Impl>(def, seed)) {
   Impl& w = *impl_;
-  if (!(def.physics_rate_hz >= 100.0 && def.physics_rate_hz <= 20000.0))
-    throw InputError("physics_rate must be within 100..20000 Hz");
   w.dt_us = static_cast<std::uint32_t>(std::lround(1e6 / def.physics_rate_hz));
-  if (std::abs(w.dt_us * def.physics_rate_hz - 1e6) > 1e-6)
-    throw InputError("physics_rate must divide one second into whole microseconds");
   w.dt = w.dt_us * 1e-6;
-  validateVehicle(def.drone.vehicle);
   w.world.setGravity(btVector3(0, 0, -kStandardGravity));
   w.world.setForceUpdateAllAabbs(false);  // static bodies never move: keep their AABBs
   w.buildStatic();

@@ -60,10 +60,8 @@ PathDef readPathDef(lua_State* L, TableReader& t, PathMode fallback) {
   PathDef p;
   p.points = readPath(L, t, "path");
   p.speed_mps = t.number("speed", p.speed_mps);
-  if (p.speed_mps < 0) throw InputError(t.keyPath("speed") + ": must be >= 0");
   p.mode = readMode(t, fallback);
-  p.start_delay_s = t.number("start_delay", 0.0);
-  if (p.start_delay_s < 0) throw InputError(t.keyPath("start_delay") + ": must be >= 0");
+  p.start_delay_s = t.number("start_delay", 0.0);  // checked by validatePath
   p.wait_for_start = t.boolean("wait_for_start", false);
   return p;
 }

@@ -11,27 +11,14 @@
 namespace adit::load {
 namespace {
 
-int rateOf(TableReader& t, int fallback) {
-  const int r = t.integer("rate", fallback);
-  if (r < 1 || r > 10000) throw InputError(t.keyPath("rate") + ": expected whole hertz in 1..10000");
-  return r;
-}
-
-double fraction(TableReader& t, const char* key, double fallback) {
-  const double v = t.number(key, fallback);
-  if (!(v >= 0.0 && v <= 1.0)) throw InputError(t.keyPath(key) + ": expected a fraction in [0, 1]");
-  return v;
-}
+// The ranges are checked by the Defs' validate(), after reading.
+int rateOf(TableReader& t, int fallback) { return t.integer("rate", fallback); }
 
 void readCamera(TableReader& t, CameraModel& c) {
   c.width = t.integer("width", c.width);
   c.height = t.integer("height", c.height);
-  if (c.width < 8 || c.height < 8 || c.width > 4096 || c.height > 4096)
-    throw InputError(t.keyPath("width") + ": image size must be within 8..4096 pixels");
-  c.hfov_deg = t.positive("hfov", c.hfov_deg);
-  c.vfov_deg = t.positive("vfov", c.vfov_deg);
-  if (c.hfov_deg >= 170 || c.vfov_deg >= 170)
-    throw InputError(t.keyPath("hfov") + ": field of view must be below 170 deg");
+  c.hfov_deg = t.number("hfov", c.hfov_deg);
+  c.vfov_deg = t.number("vfov", c.vfov_deg);
 }
 
 // Runs body on the sub-table `key` of t when present.
@@ -55,16 +42,13 @@ int lSensors(lua_State* L, Loader& ld) {
     d.enabled = r.boolean("enabled", d.enabled);
     d.rate_hz = rateOf(r, d.rate_hz);
     readCamera(r, d.camera);
-    d.min_range_m = r.positive("min_range", d.min_range_m);
-    d.max_range_m = r.positive("max_range", d.max_range_m);
-    if (d.max_range_m <= d.min_range_m) throw InputError(r.keyPath("max_range") + ": must exceed min_range");
+    d.min_range_m = r.number("min_range", d.min_range_m);
+    d.max_range_m = r.number("max_range", d.max_range_m);
     d.noise_base_m = r.number("noise", d.noise_base_m);
     d.noise_quadratic_per_m = r.number("noise_per_m2", d.noise_quadratic_per_m);
-    d.reflective_dropout = fraction(r, "reflective_dropout", d.reflective_dropout);
-    d.reflective_garbage = fraction(r, "reflective_garbage", d.reflective_garbage);
-    d.absorbing_dropout = fraction(r, "absorbing_dropout", d.absorbing_dropout);
-    if (d.reflective_dropout + d.reflective_garbage > 1.0)
-      throw InputError(r.keyPath("reflective_garbage") + ": dropout + garbage must not exceed 1");
+    d.reflective_dropout = r.number("reflective_dropout", d.reflective_dropout);
+    d.reflective_garbage = r.number("reflective_garbage", d.reflective_garbage);
+    d.absorbing_dropout = r.number("absorbing_dropout", d.absorbing_dropout);
     d.pitch_deg = r.number("pitch", d.pitch_deg);
     d.p_BC = r.vec3("mount", d.p_BC);
   });
@@ -78,13 +62,10 @@ int lSensors(lua_State* L, Loader& ld) {
     DetectorDef& d = s.detector;
     d.enabled = r.boolean("enabled", d.enabled);
     d.rate_hz = rateOf(r, d.rate_hz);
-    d.recall = fraction(r, "recall", d.recall);
+    d.recall = r.number("recall", d.recall);
     d.false_positives_per_frame = r.number("false_positives", d.false_positives_per_frame);
-    if (d.false_positives_per_frame < 0 || d.false_positives_per_frame > 5)
-      throw InputError(r.keyPath("false_positives") + ": expected 0..5 per frame");
-    d.max_range_m = r.positive("max_range", d.max_range_m);
+    d.max_range_m = r.number("max_range", d.max_range_m);
     d.latency_s = r.number("latency", d.latency_s);
-    if (d.latency_s < 0 || d.latency_s > 5) throw InputError(r.keyPath("latency") + ": expected 0..5 s");
     d.min_pixels = r.integer("min_pixels", d.min_pixels);
   });
   sub(L, t, "vio", [&](TableReader& r) {
@@ -116,6 +97,7 @@ int lSensors(lua_State* L, Loader& ld) {
     s.battery.rate_hz = rateOf(r, s.battery.rate_hz);
   });
   t.finish();
+  validateSensors(s);
   return 0;
 }
 
@@ -144,44 +126,39 @@ int lMapping(lua_State* L, Loader& ld) {
   TableReader t(L, 1, "mapping");
   autonomy::MapperDef& m = ld.def.mapping;
   m.enabled = t.boolean("enabled", m.enabled);
-  m.resolution_m = t.positive("resolution", m.resolution_m);
-  if (m.resolution_m < 0.02 || m.resolution_m > 1.0) throw InputError(t.keyPath("resolution") + ": expected 0.02..1 m");
+  m.resolution_m = t.number("resolution", m.resolution_m);
   m.every_nth_frame = t.integer("every_nth_frame", m.every_nth_frame);
   m.pixel_stride = t.integer("pixel_stride", m.pixel_stride);
-  if (m.every_nth_frame < 1 || m.pixel_stride < 1) throw InputError(t.keyPath("pixel_stride") + ": must be >= 1");
-  m.max_range_m = t.positive("max_range", m.max_range_m);
-  m.free_range_m = t.positive("free_range", m.free_range_m);
+  m.max_range_m = t.number("max_range", m.max_range_m);
+  m.free_range_m = t.number("free_range", m.free_range_m);
   m.discretize = t.boolean("discretize", m.discretize);
   t.finish();
+  autonomy::validateMapper(m);
   return 0;
 }
 
 int lPlanner(lua_State* L, Loader& ld) {
   TableReader t(L, 1, "planner");
   autonomy::PlannerDef& p = ld.def.planner;
-  p.cruise_speed_mps = t.positive("cruise_speed", p.cruise_speed_mps);
-  p.yaw_rate_radps = t.positive("yaw_rate", p.yaw_rate_radps);
-  p.takeoff_height_m = t.positive("takeoff_height", p.takeoff_height_m);
+  p.cruise_speed_mps = t.number("cruise_speed", p.cruise_speed_mps);
+  p.yaw_rate_radps = t.number("yaw_rate", p.yaw_rate_radps);
+  p.takeoff_height_m = t.number("takeoff_height", p.takeoff_height_m);
   p.collision_box_m = t.vec3("collision_box", p.collision_box_m);
-  if ((p.collision_box_m.array() <= 0).any()) throw InputError(t.keyPath("collision_box") + ": sizes must be > 0");
-  p.front_safe_m = t.positive("front_safe", p.front_safe_m);
-  p.side_safe_m = t.positive("side_safe", p.side_safe_m);
-  p.start_box_m = t.positive("start_box", p.start_box_m);
-  p.new_path_m = t.positive("new_path", p.new_path_m);
-  p.standoff_m = t.positive("standoff", p.standoff_m);
-  if (p.standoff_m > 3.0) throw InputError(t.keyPath("standoff") + ": at most 3 m (the depth camera's accurate range)");
+  p.front_safe_m = t.number("front_safe", p.front_safe_m);
+  p.side_safe_m = t.number("side_safe", p.side_safe_m);
+  p.start_box_m = t.number("start_box", p.start_box_m);
+  p.new_path_m = t.number("new_path", p.new_path_m);
+  p.standoff_m = t.number("standoff", p.standoff_m);
   p.row_overlap = t.number("row_overlap", p.row_overlap);
-  if (p.row_overlap < 0 || p.row_overlap >= 0.9) throw InputError(t.keyPath("row_overlap") + ": expected 0..0.9");
   p.rrt_iterations = t.integer("rrt_iterations", p.rrt_iterations);
-  if (p.rrt_iterations < 1) throw InputError(t.keyPath("rrt_iterations") + ": must be >= 1");
   p.reduce_vertices_steps = t.integer("reduce_vertices_steps", p.reduce_vertices_steps);
-  p.backward_max_m = t.positive("backward_max", p.backward_max_m);
-  p.stop_hover_s = t.positive("stop_hover", p.stop_hover_s);
-  p.person_keepout_m = t.positive("person_keepout", p.person_keepout_m);
-  p.person_retreat_m = t.positive("person_retreat", p.person_retreat_m);
+  p.backward_max_m = t.number("backward_max", p.backward_max_m);
+  p.stop_hover_s = t.number("stop_hover", p.stop_hover_s);
+  p.person_keepout_m = t.number("person_keepout", p.person_keepout_m);
+  p.person_retreat_m = t.number("person_retreat", p.person_retreat_m);
   p.walkway_pass_m = t.number("walkway_pass", p.walkway_pass_m);
-  if (p.walkway_pass_m < 0) throw InputError(t.keyPath("walkway_pass") + ": must be >= 0 (0 = off)");
   t.finish();
+  autonomy::validatePlanner(p);
   return 0;
 }
 

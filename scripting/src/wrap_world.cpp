@@ -177,16 +177,16 @@ int lProp(lua_State* L, Loader& ld) {
   if (shape == "box") {
     p.shape = PropShape::Box;
     p.size_m = t.vec3("size", p.size_m);
-    if (!(p.size_m.minCoeff() > 0)) throw InputError(t.keyPath("size") + ": every extent must be positive");
   } else if (shape == "cylinder") {
     p.shape = PropShape::Cylinder;
-    p.radius_m = t.positive("radius", p.radius_m);
-    p.height_m = t.positive("height", p.height_m);
+    p.radius_m = t.number("radius", p.radius_m);
+    p.height_m = t.number("height", p.height_m);
   } else {
     throw InputError(t.keyPath("shape") + ": expected \"box\" or \"cylinder\" (meshes: mesh { file = ... }), got \"" +
                      shape + "\"");
   }
   t.finish();
+  validateProp(p, path);
   ld.def.world.props.push_back(p);
   return 0;
 }
@@ -205,8 +205,8 @@ int lMesh(lua_State* L, Loader& ld) {
   p.yaw_deg = t.number("yaw", 0.0);
   p.material = readMaterial(t, "material", p.material);
   p.scale = readScale(L, t, p.scale);
-  if (!(p.scale.minCoeff() > 0)) throw InputError(t.keyPath("scale") + ": must be positive");
   t.finish();
+  validateProp(p, path);
   ld.def.world.props.push_back(p);
   return 0;
 }
@@ -219,9 +219,10 @@ int lPerson(lua_State* L, Loader& ld) {
   p.name = t.string("name", "person" + std::to_string(ld.def.world.persons.size() + 1));
   p.path = readPathDef(L, t, PathMode::Loop);
   if (p.path.points.empty()) p.path.points.push_back(t.vec3("at", true));
-  p.radius_m = t.positive("radius", p.radius_m);
-  p.height_m = t.positive("height", p.height_m);
+  p.radius_m = t.number("radius", p.radius_m);
+  p.height_m = t.number("height", p.height_m);
   t.finish({"at"});
+  validatePerson(p, path);
   ld.def.world.persons.push_back(p);
   return 0;
 }
@@ -236,8 +237,8 @@ int lForklift(lua_State* L, Loader& ld) {
   if (f.path.points.empty()) f.p_W = t.vec3("at", true);
   f.yaw_deg = t.number("yaw", 0.0);
   f.size_m = t.vec3("size", f.size_m);
-  if (!(f.size_m.minCoeff() > 0)) throw InputError(t.keyPath("size") + ": every extent must be positive");
   t.finish({"at"});
+  validateForklift(f, path);
   ld.def.world.forklifts.push_back(f);
   return 0;
 }

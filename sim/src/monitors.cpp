@@ -258,24 +258,18 @@ std::vector<ExpectationResult> Monitors::finish(const World& w, const MissionExe
     const ExpectDef& e = def_.expects[i];
     ExpectationResult r;
     switch (e.kind) {
-      case ExpectDef::Kind::NoCollision:
-        r = judgeNoCollision(w, m_.collisions);
-        break;
+      case ExpectDef::Kind::NoCollision: r = judgeNoCollision(w, m_.collisions); break;
       case ExpectDef::Kind::ReturnedToStart:
         r = judgeReturned(e, mission.landed() ? m_.distance_from_start_at_land_m : std::nullopt);
         break;
-      case ExpectDef::Kind::StatesInOrder:
-        r = judgeStatesInOrder(e, m_.mission_states);
-        break;
+      case ExpectDef::Kind::StatesInOrder: r = judgeStatesInOrder(e, m_.mission_states); break;
       case ExpectDef::Kind::MissionCompleted:
         r.expected = "every mission step completed";
         r.passed = completed;
         r.actual = completed ? "completed" : "stopped in " + mission.currentState();
         break;
       case ExpectDef::Kind::Predicate:
-      case ExpectDef::Kind::UserCheck:
-        r = judgeTemporal(i, w, mission);
-        break;
+      case ExpectDef::Kind::UserCheck: r = judgeTemporal(i, w, mission); break;
     }
     r.name = e.name;
     out.push_back(r);

@@ -1,5 +1,8 @@
 #pragma once
 // Parameters of the onboard map, plain data so scenarios can set them.
+#include <string>
+
+#include "autonomy/def_check.hpp"
 
 namespace adit::autonomy {
 
@@ -12,5 +15,15 @@ struct MapperDef {
   double free_range_m = 4.0;  // pixels with no return carve free space this far
   bool discretize = true;     // OctoMap's voxel-level deduplication (3-10x faster)
 };
+
+// Throws InputError naming path.key for values the mapper cannot work with.
+inline void validateMapper(const MapperDef& m, const std::string& path = "mapping") {
+  const DefCheck c(path);
+  c.within("resolution", m.resolution_m, 0.02, 1.0, "expected 0.02..1 m");
+  if (m.every_nth_frame < 1) c.fail("every_nth_frame", "must be >= 1");
+  if (m.pixel_stride < 1) c.fail("pixel_stride", "must be >= 1");
+  c.positive("max_range", m.max_range_m);
+  c.positive("free_range", m.free_range_m);
+}
 
 }  // namespace adit::autonomy

@@ -2,6 +2,9 @@
 // Parameters of the tunnel-inspection planner and the people tracker, plain data so scenarios
 // can set them. Defaults are DESIGN.md section 1's (the published CMU implementation's).
 #include <Eigen/Core>
+#include <string>
+
+#include "autonomy/def_check.hpp"
 
 namespace adit::autonomy {
 
@@ -59,5 +62,30 @@ struct TrackerDef {
   double alpha = 0.5, beta = 0.2;  // alpha-beta filter gains
   double body_depth_m = 0.15;      // the detector's range is to the surface; centre is behind it
 };
+
+// Throws InputError naming path.key for values the planner cannot work with.
+inline void validatePlanner(const PlannerDef& p, const std::string& path = "planner") {
+  const DefCheck c(path);
+  c.positive("tick_hz", p.tick_hz);
+  c.positive("cruise_speed", p.cruise_speed_mps);
+  c.positive("yaw_rate", p.yaw_rate_radps);
+  c.positive("takeoff_height", p.takeoff_height_m);
+  if (!p.collision_box_m.allFinite() || (p.collision_box_m.array() <= 0).any())
+    c.fail("collision_box", "sizes must be > 0");
+  c.positive("front_safe", p.front_safe_m);
+  c.positive("side_safe", p.side_safe_m);
+  c.positive("start_box", p.start_box_m);
+  c.positive("new_path", p.new_path_m);
+  c.positive("standoff", p.standoff_m);
+  if (p.standoff_m > 3.0) c.fail("standoff", "at most 3 m (the depth camera's accurate range)");
+  if (!(p.row_overlap >= 0 && p.row_overlap < 0.9)) c.fail("row_overlap", "expected 0..0.9");
+  if (p.rrt_iterations < 1) c.fail("rrt_iterations", "must be >= 1");
+  if (p.reduce_vertices_steps < 0) c.fail("reduce_vertices_steps", "must be >= 0");
+  c.positive("backward_max", p.backward_max_m);
+  c.positive("stop_hover", p.stop_hover_s);
+  c.positive("person_keepout", p.person_keepout_m);
+  c.positive("person_retreat", p.person_retreat_m);
+  c.atLeastZero("walkway_pass", p.walkway_pass_m, "must be >= 0 (0 = off)");
+}
 
 }  // namespace adit::autonomy

@@ -52,6 +52,12 @@ struct ActorPose {
   Eigen::Vector3d v_W = Eigen::Vector3d::Zero();
 };
 
+// Throw InputError naming path.key ("person[2].radius") for values an actor cannot have.
+// World's constructor calls them; so does the scenario loader.
+void validatePath(const PathDef& p, const std::string& path);
+void validatePerson(const PersonDef& p, const std::string& path);
+void validateForklift(const ForkliftDef& f, const std::string& path);
+
 // Where an actor is at time t on its path (pure function of t).
 ActorPose poseOnPath(const PathDef& path, double t_s);
 double pathLength(const PathDef& path);  // closed for Loop

@@ -1,12 +1,4 @@
 #pragma once
-#include <stdexcept>
-#include <string>
-
-namespace adit {
-
-// Bad input from the user (scenario, vehicle, asset, flag): exit code 2.
-struct InputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-}  // namespace adit
+// InputError (bad input: exit code 2) lives in the interface, so the onboard Defs' validate()
+// throws the same type.
+#include "autonomy/def_check.hpp"

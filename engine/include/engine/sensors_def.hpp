@@ -2,6 +2,7 @@
 // The onboard sensors as configured: rates in whole hertz, noise, mounting. Defaults are the
 // study's (L515 depth, T265 tracking, PX4 IMU and compass) and RotorS's ADIS16448 figures.
 #include <Eigen/Geometry>
+#include <string>
 
 #include "engine/camera_model.hpp"
 
@@ -86,6 +87,10 @@ struct SensorsDef {
   CompassDef compass;
   BatterySensorDef battery;
 };
+
+// Throws InputError naming path.key ("sensors.depth.max_range") for values the sensors
+// cannot work with. SensorSuite's constructor calls it; so does the scenario loader.
+void validateSensors(const SensorsDef& s, const std::string& path = "sensors");
 
 // Camera pose in the body frame for a camera looking along body x (optical frame:
 // z forward, x right, y down), pitched down by pitch_deg.

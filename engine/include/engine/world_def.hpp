@@ -26,6 +26,9 @@ struct PropDef {
   std::string material = "steel";
 };
 
+// Throws InputError naming path.key ("prop[3].size") for a prop that cannot be built.
+void validateProp(const PropDef& p, const std::string& path);
+
 struct DroneDef {
   VehicleDef vehicle;
   Eigen::Vector3d start_W = Eigen::Vector3d(0, 0, 0);  // ground point under the vehicle
@@ -50,5 +53,9 @@ struct WorldDef {
   double max_speed_mps = 40.0;  // beyond this the run is a numerical blow-up
   double world_radius_m = 2000.0;
 };
+
+// The world's own checks (physics rate, vehicle) and every prop's, person's, forklift's and
+// fan's validate(). World's constructor calls it.
+void validateWorld(const WorldDef& def);
 
 }  // namespace adit

@@ -1,0 +1,45 @@
+// The checks a WorldDef must pass before a world is built from it.
+#include "engine/world_def.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "engine/errors.hpp"
+
+namespace adit {
+
+void validateProp(const PropDef& p, const std::string& path) {
+  const DefCheck c(path);
+  c.finite("at", p.p_W);
+  c.finite("yaw", p.yaw_deg);
+  switch (p.shape) {
+    case PropShape::Box: c.extents("size", p.size_m); break;
+    case PropShape::Cylinder:
+      c.positive("radius", p.radius_m);
+      c.positive("height", p.height_m);
+      break;
+    case PropShape::Mesh:
+      if (p.mesh_file.empty()) c.fail("file", "missing (a mesh file path is required)");
+      if (!p.scale.allFinite() || !(p.scale.minCoeff() > 0)) c.fail("scale", "must be positive");
+      break;
+  }
+}
+
+void validateWorld(const WorldDef& def) {
+  if (!(def.physics_rate_hz >= 100.0 && def.physics_rate_hz <= 20000.0))
+    throw InputError("physics_rate must be within 100..20000 Hz");
+  const double dt_us = std::round(1e6 / def.physics_rate_hz);
+  if (std::abs(dt_us * def.physics_rate_hz - 1e6) > 1e-6)
+    throw InputError("physics_rate must divide one second into whole microseconds");
+  validateVehicle(def.drone.vehicle);
+  for (std::size_t i = 0; i < def.props.size(); ++i) validateProp(def.props[i], "prop[" + std::to_string(i + 1) + "]");
+  for (std::size_t i = 0; i < def.persons.size(); ++i)
+    validatePerson(def.persons[i], "person[" + std::to_string(i + 1) + "]");
+  for (std::size_t i = 0; i < def.forklifts.size(); ++i)
+    validateForklift(def.forklifts[i], "forklift[" + std::to_string(i + 1) + "]");
+  for (std::size_t i = 0; i < def.fans.size(); ++i) validateFan(def.fans[i], "fan[" + std::to_string(i + 1) + "]");
+  if (!def.drone.start_W.allFinite() || !std::isfinite(def.drone.start_yaw_deg))
+    throw InputError("drone.start: must be finite");
+}
+
+}  // namespace adit
