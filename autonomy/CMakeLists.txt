@@ -16,6 +16,8 @@ add_library(adit_autonomy STATIC
   src/people_tracker.cpp
   src/path_follower.cpp
   src/inspection_planner.cpp
+  src/inspection_people.cpp
+  src/inspection_face.cpp
 )
 target_include_directories(adit_autonomy PUBLIC include)
 target_link_libraries(adit_autonomy PUBLIC adit_autonomy_interface PRIVATE octomap fcl ompl_lib adit_warnings)

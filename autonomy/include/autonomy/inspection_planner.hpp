@@ -81,8 +81,18 @@ class InspectionPlanner {
  private:
   void enter(PlannerState s, const StateEstimate& x);
   void step(const StateEstimate& x, int map_version);
+  bool replanIfBlocked(const StateEstimate& x, int map_version);
+  void afterGatherForward(const StateEstimate& x);
+  void stopAtHome();
   bool planForward(const StateEstimate& x, double search_deg);
   bool planFace(const StateEstimate& x);
+  struct FaceExtent {
+    double lmin = 0, lmax = 0;  // across the tunnel, left positive, from the face's centre line
+    double zmin = 0, zmax = 0;  // world heights
+  };
+  double firstHitWide(const Eigen::Vector3d& from, const Eigen::Vector3d& dir, double max_m) const;
+  bool measureFace(const Eigen::Vector3d& p0, FaceExtent& e);
+  void layZigzag(const FaceExtent& e);
   bool planHomeLeg(const StateEstimate& x);
   // Backward on the next leg home, else Stop (with "no path to the start" unless a reason
   // was given already).
@@ -97,6 +107,11 @@ class InspectionPlanner {
   bool rrtTo(const Eigen::Vector3d& from, const Eigen::Vector3d& goal, std::vector<Eigen::Vector3d>& path);
   void lookAround(const StateEstimate& x);
   void handlePeople(const StateEstimate& x, const std::vector<PersonTrack>& people);
+  const PersonTrack* closestComing(const StateEstimate& x, const std::vector<PersonTrack>& people,
+                                   const std::vector<Eigen::Vector3d>& rest) const;
+  void resumeWhenClear(const StateEstimate& x);
+  void stepAside(const StateEstimate& x, const PersonTrack& worst, const std::vector<PersonTrack>& people,
+                 const std::vector<Eigen::Vector3d>& rest);
   bool pathStillFree() const;
   double heightAboveStart(const Eigen::Vector3d& p) const { return p.z() - start_W_.z(); }
 

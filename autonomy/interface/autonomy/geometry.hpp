@@ -23,6 +23,10 @@ inline double yawOf(const Eigen::Quaterniond& q_WB) {
 }
 
 // The angle a wrapped into (-pi, pi]: exact (std::remainder), and pi, not -pi, at the boundary.
+// Unit vectors on the floor plane: along a heading, and to its left.
+inline Eigen::Vector3d horizontal(double yaw_rad) { return {std::cos(yaw_rad), std::sin(yaw_rad), 0.0}; }
+inline Eigen::Vector3d leftOf(double yaw_rad) { return {-std::sin(yaw_rad), std::cos(yaw_rad), 0.0}; }
+
 inline double wrapPi(double a) {
   const double r = std::remainder(a, 2.0 * kPi);
   return r <= -kPi ? r + 2.0 * kPi : r;

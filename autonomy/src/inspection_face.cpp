@@ -1,0 +1,120 @@
+// The planner at the dead end: measuring the face from the map and laying the zigzag over it.
+#include "autonomy/geometry.hpp"
+#include "autonomy/inspection_planner.hpp"
+
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace adit::autonomy {
+
+// The first occupied voxel along a ray, probed 0.5 m across: far walls are mapped by sparse
+// rays, with holes between them. -1 when none within max_m.
+double InspectionPlanner::firstHitWide(const Eigen::Vector3d& from, const Eigen::Vector3d& dir, double max_m) const {
+  const double res = map_->getResolution();
+  auto occupied = [&](const Eigen::Vector3d& q) {
+    const octomap::OcTreeNode* n = map_->search(q.x(), q.y(), q.z());
+    return n != nullptr && map_->isNodeOccupied(n);
+  };
+  Eigen::Vector3d e1 = dir.cross(Eigen::Vector3d::UnitZ());
+  if (e1.norm() < 1e-6) e1 = Eigen::Vector3d::UnitX();
+  e1.normalize();
+  const Eigen::Vector3d e2 = dir.cross(e1);
+  for (double s = 0.0; s <= max_m; s += 0.5 * res)
+    for (int i = -2; i <= 2; ++i)
+      for (int j = -2; j <= 2; ++j)
+        if (occupied(from + dir * s + (e1 * i + e2 * j) * res)) return s;
+  return -1.0;
+}
+
+// The face ahead of p0 and its extent; false (with face_failure_) when the map does not show it.
+bool InspectionPlanner::measureFace(const Eigen::Vector3d& p0, FaceExtent& e) {
+  // The face is square to the tunnel: face along the way the last Forward paths went.
+  if (trail_.size() >= 2) {
+    const Eigen::Vector3d along = trail_.back() - trail_[trail_.size() - std::min<std::size_t>(trail_.size(), 5)];
+    if (along.head<2>().norm() > 0.5) heading_ = std::atan2(along.y(), along.x());
+  }
+  const Eigen::Vector3d dir = horizontal(heading_), left = leftOf(heading_);
+  // The face: the first occupied voxel straight ahead.
+  const double D = firstHitWide(p0, dir, 10.0);
+  if (D < 0) {
+    face_failure_ = "nothing occupied within 10 m ahead";
+    return false;
+  }
+  stats_.face_distance_m = D;
+  face_point_W_ = p0 + dir * D;
+  // Its extent: the tunnel's cross-section just before it, from the first occupied voxels
+  // to either side, below and above (the walls there were seen while looking around).
+  // Sparse rays leave holes, so each direction is probed at a few places before the face;
+  // an unseen floor is taken to be at the start's height.
+  const double d = std::min(def_.standoff_m, 3.0);
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  auto across = [&](const Eigen::Vector3d& dir_W, double max_m) {
+    for (double back : {0.5, 0.25, 0.75, 1.0, 1.5}) {
+      const double h = firstHitWide(p0 + dir * std::max(0.0, D - back * d), dir_W, max_m);
+      if (h >= 0) return h;
+    }
+    return -1.0;
+  };
+  const double l_left = across(left, 6.0), l_right = across(-left, 6.0), h_up = across(up, 8.0);
+  double h_down = across(-up, 4.0);
+  if (h_down < 0) h_down = p0.z() - start_W_.z();
+  if (l_left < 0 || l_right < 0 || h_up < 0) {
+    face_failure_ = std::string("no wall seen before the face within ") + (l_left < 0    ? "6 m to the left"
+                                                                           : l_right < 0 ? "6 m to the right"
+                                                                                         : "8 m above");
+    return false;
+  }
+  e = {-l_right, l_left, p0.z() - h_down, p0.z() + h_up};
+  stats_.face_width_m = e.lmax - e.lmin;
+  stats_.face_bottom_m = e.zmin;
+  stats_.face_top_m = e.zmax;
+  return true;
+}
+
+// Rows across the face at the standoff, alternating direction, spaced by the camera's
+// vertical footprint less the overlap; waypoints the map shows blocked are skipped.
+void InspectionPlanner::layZigzag(const FaceExtent& e) {
+  const Eigen::Vector3d dir = horizontal(heading_), left = leftOf(heading_);
+  const double d = std::min(def_.standoff_m, 3.0);
+  const double vfp = 2 * d * std::tan(radians(0.5 * def_.camera_vfov_deg));
+  const double spacing = std::max(0.2, (1.0 - def_.row_overlap) * vfp);
+  const double z_lo = std::max(start_W_.z() + def_.min_height_m, e.zmin + 0.5 * vfp);
+  const double z_hi = std::max(z_lo, std::min(e.zmax - def_.ceiling_margin_m, e.zmax - 0.5 * vfp));
+  std::vector<double> rows;
+  for (double z = z_lo; z < z_hi - 0.1; z += spacing) rows.push_back(z);
+  rows.push_back(z_hi);
+  stats_.zigzag_rows = static_cast<int>(rows.size());
+  double a = e.lmin + def_.side_safe_m, b = e.lmax - def_.side_safe_m;
+  if (a > b) a = b = 0.5 * (e.lmin + e.lmax);
+  const Eigen::Vector3d c = face_point_W_ - dir * d;
+  zigzag_.clear();
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const double first = i % 2 == 0 ? b : a, second = i % 2 == 0 ? a : b;
+    for (double l : {first, second}) {
+      Eigen::Vector3d w = c + left * l;
+      w.z() = rows[i];
+      if (!zigzag_.empty() && (w - zigzag_.back()).norm() < 0.05) continue;
+      ++stats_.zigzag_waypoints;
+      if (!checker_->poseFree(w, heading_) || (!zigzag_.empty() && !checker_->segmentFree(zigzag_.back(), w))) {
+        ++stats_.zigzag_skipped;
+        continue;
+      }
+      zigzag_.push_back(w);
+    }
+  }
+  if (zigzag_.empty()) face_failure_ = "every zigzag waypoint is blocked";
+}
+
+bool InspectionPlanner::planFace(const StateEstimate&) {
+  FaceExtent e;
+  if (!measureFace(follower_.target(), e)) return false;
+  layZigzag(e);
+  return !zigzag_.empty();
+}
+
+}  // namespace adit::autonomy

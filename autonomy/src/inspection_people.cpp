@@ -1,0 +1,218 @@
+// The planner around people: new paths that pass them and their walkways, and holding or
+// stepping aside when one is predicted to come too close.
+#include "autonomy/geometry.hpp"
+#include "autonomy/inspection_planner.hpp"
+
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace adit::autonomy {
+
+bool InspectionPlanner::avoidPeople(const Eigen::Vector3d& from, Eigen::Vector3d& end, double heading) const {
+  const Eigen::Vector3d fwd = horizontal(heading), left = leftOf(heading);
+  if (def_.walkway_pass_m <= 0) {
+    // Without walkways: step to the other side of the line of the people ahead, as far as
+    // the map allows.
+    double shift = 0.0;
+    for (const PersonTrack& p : people_) {
+      const Eigen::Vector3d rel = p.p_W - end;
+      const double ahead = rel.dot(fwd), side = rel.dot(left);
+      if (ahead < -1.5 || ahead > 4.0 || std::abs(side) >= def_.person_pass_m) continue;
+      const double want = (side >= 0 ? -1.0 : 1.0) * (def_.person_pass_m - std::abs(side));
+      if (std::abs(want) > std::abs(shift)) shift = want;
+    }
+    if (shift == 0.0) return false;
+    shift = std::clamp(shift, -0.8, 0.8);
+    for (double f : {1.0, 0.75, 0.5, 0.25}) {
+      const Eigen::Vector3d moved = end + left * (shift * f);
+      if (checker_->segmentFree(from, moved)) {
+        end = moved;
+        return true;
+      }
+    }
+    return false;
+  }
+  // What shifting the leg's end sideways by s costs: how far it leaves the end inside the
+  // passing distance of the tracked people ahead (weighted most) and of the places near it
+  // where people were seen walking, plus a little for the shift itself.
+  std::vector<double> tracks, walks;  // lateral offsets (to the left) from the end
+  for (const PersonTrack& p : people_) {
+    const Eigen::Vector3d rel = p.p_W - end;
+    const double ahead = rel.dot(fwd), side = rel.dot(left);
+    if (ahead >= -1.5 && ahead <= 4.0 && std::abs(side) < def_.person_pass_m) tracks.push_back(side);
+  }
+  // Only walkways along the leg count: stepping aside does not help against someone who
+  // crosses the tunnel.
+  for (const WalkwayPoint& w : walkway_) {
+    if (std::abs(w.dir_W.dot(fwd)) < 0.85 && w.dir_W.squaredNorm() > 0.25) continue;
+    const Eigen::Vector3d rel = w.p_W - end;
+    const double ahead = rel.dot(fwd), side = rel.dot(left);
+    if (std::abs(ahead) <= 3.0 && std::abs(side) < def_.walkway_pass_m) walks.push_back(side);
+  }
+  if (tracks.empty() && walks.empty()) return false;
+  auto cost = [&](double s) {
+    double t = 0.0, w = 0.0;
+    for (double side : tracks) t = std::max(t, def_.person_pass_m - std::abs(side - s));
+    for (double side : walks) w = std::max(w, def_.walkway_pass_m - std::abs(side - s));
+    return 4.0 * t + w + 0.02 * std::abs(s);
+  };
+  // Shifts of up to 0.8 m either way, cheapest first; the first the map allows, with a
+  // metre to the wall on that side, wins if it is better than staying.
+  std::vector<std::pair<double, double>> shifts;  // (cost, shift)
+  for (int k = -8; k <= 8; ++k) shifts.emplace_back(cost(0.1 * k), 0.1 * k);
+  std::sort(shifts.begin(), shifts.end());
+  const double stay = cost(0.0);
+  for (const auto& [c, shift] : shifts) {
+    if (c >= stay - 1e-9) break;
+    const Eigen::Vector3d moved = end + left * shift;
+    if (std::abs(shift) > 1e-9 && checker_->rayClearance(moved, shift > 0 ? left : Eigen::Vector3d(-left), 1.0) < 1.0)
+      continue;
+    if (checker_->segmentFree(from, moved)) {
+      end = moved;
+      return true;
+    }
+  }
+  return false;
+}
+
+void InspectionPlanner::recordWalkways(const std::vector<PersonTrack>& people) {
+  if (def_.walkway_pass_m <= 0) return;
+  for (const PersonTrack& p : people) {
+    if (p.hits < PersonTrack::kVelocityHits || walkway_.size() >= 5000) continue;  // steady tracks only
+    Eigen::Vector3d q = p.p_W, v = p.v_W;
+    q.z() = 0.0, v.z() = 0.0;
+    bool known = false;
+    for (const WalkwayPoint& w : walkway_)
+      if ((w.p_W - q).squaredNorm() < 0.16) {
+        known = true;
+        break;
+      }
+    if (!known) walkway_.push_back({q, v.norm() > 0.2 ? Eigen::Vector3d(v.normalized()) : Eigen::Vector3d::Zero()});
+  }
+}
+
+double InspectionPlanner::walkwayDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+  const Eigen::Vector2d a2 = a.head<2>(), ab = (b - a).head<2>();
+  const double len2 = ab.squaredNorm();
+  double best = std::numeric_limits<double>::infinity();
+  const Eigen::Vector3d along =
+      len2 > 0 ? Eigen::Vector3d(Eigen::Vector3d(ab.x(), ab.y(), 0.0) / std::sqrt(len2)) : Eigen::Vector3d::Zero();
+  for (const WalkwayPoint& w : walkway_) {
+    if (len2 > 0 && std::abs(w.dir_W.dot(along)) < 0.85 && w.dir_W.squaredNorm() > 0.25) continue;  // crossing it
+    const Eigen::Vector2d aw = w.p_W.head<2>() - a2;
+    const double t = len2 > 0 ? std::clamp(aw.dot(ab) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, (aw - ab * t).norm());
+  }
+  return best;
+}
+
+// The person predicted to come closest, inside the keep-out distance, while the vehicle goes
+// on as planned; null when none does.
+const PersonTrack* InspectionPlanner::closestComing(const StateEstimate& x, const std::vector<PersonTrack>& people,
+                                                    const std::vector<Eigen::Vector3d>& rest) const {
+  Eigen::Vector3d v_plan = Eigen::Vector3d::Zero();
+  if (!person_hold_ && rest.size() >= 2 && (rest[1] - rest[0]).norm() > 1e-6)
+    v_plan = (rest[1] - rest[0]).normalized() * def_.cruise_speed_mps;
+  const PersonTrack* worst = nullptr;
+  double worst_d = def_.person_keepout_m;
+  for (const PersonTrack& p : people)
+    for (double tau = 0.0; tau <= def_.person_lookahead_s + 1e-9; tau += 0.25) {
+      const double d = ((p.p_W + p.v_W * tau) - (x.p_WB + v_plan * tau)).head<2>().norm();
+      if (d < worst_d) worst_d = d, worst = &p;
+    }
+  return worst;
+}
+
+// Ends a hold once the way has been clear for person_clear_s.
+void InspectionPlanner::resumeWhenClear(const StateEstimate& x) {
+  if (!person_hold_) return;
+  if (clear_since_ < 0) clear_since_ = t_s_;
+  if (t_s_ - clear_since_ < def_.person_clear_s) return;
+  person_hold_ = false;
+  // Going along the tunnel, a new leg starts from where the vehicle stepped aside: resuming
+  // the old line would lead back past the person (who may stand there) and into the next hold.
+  if (state_ == PlannerState::Forward) {
+    follower_.hover(x.p_WB, follower_.yaw(), 0.0);
+    if (!planForward(x, def_.forward_search_deg)) enter(PlannerState::AfterInfoGatherForward, x);
+  } else if (state_ == PlannerState::Backward) {
+    follower_.hover(x.p_WB, follower_.yaw(), 0.0);
+    headHome(x);
+  } else {
+    follower_.resume(x.p_WB);
+  }
+}
+
+// Gets out of the way across the tunnel: to the side away from the person (the side with
+// more room when it is dead ahead) until passing distance, and back off along the way when
+// it is closer than the retreat distance. Never steps toward anyone else.
+void InspectionPlanner::stepAside(const StateEstimate& x, const PersonTrack& worst,
+                                  const std::vector<PersonTrack>& people, const std::vector<Eigen::Vector3d>& rest) {
+  double along = follower_.yaw();
+  if (rest.size() >= 2 && (rest[1] - rest[0]).head<2>().norm() > 1e-3)
+    along = std::atan2(rest[1].y() - rest[0].y(), rest[1].x() - rest[0].x());
+  const Eigen::Vector3d fwd = horizontal(along), side = leftOf(along);
+  Eigen::Vector3d rel = x.p_WB - worst.p_W;
+  rel.z() = 0.0;
+  const double lateral = rel.dot(side), ahead = -rel.dot(fwd);  // person ahead: > 0
+  Eigen::Vector3d step = Eigen::Vector3d::Zero();
+  if (std::abs(lateral) < def_.person_pass_m) {
+    double dir = lateral >= 0 ? 1.0 : -1.0;
+    if (std::abs(lateral) < 0.2)
+      dir = checker_->rayClearance(x.p_WB, side, 3.0) >= checker_->rayClearance(x.p_WB, -side, 3.0) ? 1.0 : -1.0;
+    step += side * (dir * std::min(0.6, def_.person_pass_m - std::abs(lateral)));
+  }
+  Eigen::Vector3d back = Eigen::Vector3d::Zero();
+  if (rel.norm() < def_.person_retreat_m && ahead > 0)
+    back = -fwd * std::min(0.6, def_.person_retreat_m - rel.norm() + 0.2);
+  const Eigen::Vector3d across = step;
+  step += back;
+  if (step.norm() < 1e-6) return;
+  // No one may end up nearer than they are now, or nearer than the passing distance.
+  auto clearOfOthers = [&](const Eigen::Vector3d& target) {
+    for (const PersonTrack& p : people) {
+      const double now = (x.p_WB - p.p_W).head<2>().norm(), then = (target - p.p_W).head<2>().norm();
+      if (then < std::min(now, def_.person_pass_m) - 1e-6) return false;
+    }
+    return true;
+  };
+  // Both at once; else backing off alone, or stepping aside alone (against a wall, one of
+  // them is blocked); else straight away from the person.
+  const Eigen::Vector3d away =
+      rel.norm() > 1e-6 ? Eigen::Vector3d(rel.normalized() * 0.6) : Eigen::Vector3d(-fwd * 0.6);
+  for (const Eigen::Vector3d& move : {step, back, across, away}) {
+    if (move.norm() < 1e-6) continue;
+    for (double f : {1.0, 0.5, 0.25}) {
+      Eigen::Vector3d target = x.p_WB + move * f;
+      target.z() = follower_.target().z();
+      if (clearOfOthers(target) && checker_->segmentFree(x.p_WB, target)) {
+        follower_.pause(target);
+        ++stats_.person_retreats;
+        return;
+      }
+    }
+  }
+}
+
+void InspectionPlanner::handlePeople(const StateEstimate& x, const std::vector<PersonTrack>& people) {
+  const std::vector<Eigen::Vector3d> rest = follower_.remaining();
+  const PersonTrack* worst = closestComing(x, people, rest);
+  if (worst == nullptr) {
+    resumeWhenClear(x);
+    return;
+  }
+  if (!person_hold_) {
+    person_hold_ = true;
+    ++stats_.person_holds;
+    follower_.pause(x.p_WB);
+  }
+  clear_since_ = -1.0;
+  if (state_ == PlannerState::Stop) return;  // at home, about to land: hold, do not wander off
+  stepAside(x, *worst, people, rest);
+}
+
+}  // namespace adit::autonomy
