@@ -68,26 +68,9 @@ Eigen::Vector3d readScale(lua_State* L, TableReader& t, const Eigen::Vector3d& f
   return t.vec3("scale", fallback);
 }
 
-}  // namespace
-
-int lTunnel(lua_State* L, Loader& ld) {
-  if (ld.have_tunnel) throw InputError("tunnel { } given twice (one tunnel per scenario)");
-  ld.def.where_of["tunnel"] = whereNow(L);
-  TableReader t(L, 1, "tunnel");
-  TunnelDef d;
-  if (t.has("mesh")) {  // a modelled or surveyed tunnel
-    d.mesh_file = meshFileAt(ld, t, "mesh");
-    d.mesh_scale = readScale(L, t, d.mesh_scale);
-    for (const char* k : {"profile", "segments", "dead_end", "chunk_length"})
-      if (t.has(k)) throw InputError(t.keyPath(k) + ": a mesh tunnel takes its shape from the mesh; leave out " + k);
-  }
-  d.profile = readProfile(L, t);
-  if (!d.mesh_file.empty()) {
-    lua_pushnil(L);  // no segments: skip the sweep
-  } else if (t.push("segments") != LUA_TTABLE) {
-    lua_pop(L, 1);
-    throw InputError("tunnel.segments: expected a list such as {straight(20), bend{radius = 30, angle = 15}}");
-  }
+// tunnel.segments, the list on top of the stack (nil for a mesh tunnel).
+std::vector<SegmentDef> readSegments(lua_State* L) {
+  std::vector<SegmentDef> out;
   const lua_Integer n = lua_istable(L, -1) ? luaL_len(L, -1) : 0;
   for (lua_Integer i = 1; i <= n; ++i) {
     lua_rawgeti(L, -1, i);
@@ -110,39 +93,43 @@ int lTunnel(lua_State* L, Loader& ld) {
       throw InputError(key + ": expected straight(length), bend{radius, angle} or slope{length, angle}");
     }
     s.finish();
-    d.segments.push_back(seg);
+    out.push_back(seg);
     lua_pop(L, 1);
   }
-  lua_pop(L, 1);
-  d.dead_end = t.boolean("dead_end", d.dead_end);
-  if (t.push("galleries") != LUA_TNIL) {
-    if (!lua_istable(L, -1) || !kindOf(L, -1).empty())
-      throw InputError(
-          "tunnel.galleries: expected a list such as { gallery { at = 15, side = \"left\", length = 8 } }");
-    for (lua_Integer i = 1; i <= luaL_len(L, -1); ++i) {
-      lua_rawgeti(L, -1, i);
-      const std::string key = "tunnel.galleries[" + std::to_string(i) + "]";
-      if (kindOf(L, -1) != "gallery")
-        throw InputError(key + ": expected gallery { at = ..., side = ..., length = ... }");
-      TableReader g(L, -1, key);
-      GalleryDef gd;
-      gd.at_m = g.number("at");
-      const std::string side = g.string("side", "left");
-      if (side != "left" && side != "right")
-        throw InputError(g.keyPath("side") + ": expected \"left\" or \"right\", got \"" + side + "\"" +
-                         didYouMean(side, {"left", "right"}));
-      gd.side = side == "left" ? 1 : -1;
-      gd.length_m = g.positive("length", gd.length_m);
-      gd.width_m = g.positive("width", gd.width_m);
-      gd.height_m = g.positive("height", gd.height_m);
-      gd.dead_end = g.boolean("dead_end", gd.dead_end);
-      gd.material = readMaterial(g, "material", "");
-      g.finish();
-      d.galleries.push_back(gd);
-      lua_pop(L, 1);
-    }
+  return out;
+}
+
+// tunnel.galleries, the list on top of the stack.
+std::vector<GalleryDef> readGalleries(lua_State* L) {
+  if (!lua_istable(L, -1) || !kindOf(L, -1).empty())
+    throw InputError("tunnel.galleries: expected a list such as { gallery { at = 15, side = \"left\", length = 8 } }");
+  std::vector<GalleryDef> out;
+  for (lua_Integer i = 1; i <= luaL_len(L, -1); ++i) {
+    lua_rawgeti(L, -1, i);
+    const std::string key = "tunnel.galleries[" + std::to_string(i) + "]";
+    if (kindOf(L, -1) != "gallery") throw InputError(key + ": expected gallery { at = ..., side = ..., length = ... }");
+    TableReader g(L, -1, key);
+    GalleryDef gd;
+    gd.at_m = g.number("at");
+    const std::string side = g.string("side", "left");
+    if (side != "left" && side != "right")
+      throw InputError(g.keyPath("side") + ": expected \"left\" or \"right\", got \"" + side + "\"" +
+                       didYouMean(side, {"left", "right"}));
+    gd.side = side == "left" ? 1 : -1;
+    gd.length_m = g.positive("length", gd.length_m);
+    gd.width_m = g.positive("width", gd.width_m);
+    gd.height_m = g.positive("height", gd.height_m);
+    gd.dead_end = g.boolean("dead_end", gd.dead_end);
+    gd.material = readMaterial(g, "material", "");
+    g.finish();
+    out.push_back(gd);
+    lua_pop(L, 1);
   }
-  lua_pop(L, 1);
+  return out;
+}
+
+// tunnel.material and tunnel.materials { floor, walls, ceiling, face }.
+void readTunnelMaterials(lua_State* L, TableReader& t, TunnelDef& d) {
   d.material = readMaterial(t, "material", d.material);
   if (t.push("materials") != LUA_TNIL) {
     TableReader m(L, -1, "tunnel.materials");
@@ -153,6 +140,34 @@ int lTunnel(lua_State* L, Loader& ld) {
     m.finish();
   }
   lua_pop(L, 1);
+}
+
+}  // namespace
+
+int lTunnel(lua_State* L, Loader& ld) {
+  if (ld.have_tunnel) throw InputError("tunnel { } given twice (one tunnel per scenario)");
+  ld.def.where_of["tunnel"] = whereNow(L);
+  TableReader t(L, 1, "tunnel");
+  TunnelDef d;
+  if (t.has("mesh")) {  // a modelled or surveyed tunnel
+    d.mesh_file = meshFileAt(ld, t, "mesh");
+    d.mesh_scale = readScale(L, t, d.mesh_scale);
+    for (const char* k : {"profile", "segments", "dead_end", "chunk_length"})
+      if (t.has(k)) throw InputError(t.keyPath(k) + ": a mesh tunnel takes its shape from the mesh; leave out " + k);
+  }
+  d.profile = readProfile(L, t);
+  if (!d.mesh_file.empty()) {
+    lua_pushnil(L);  // no segments: skip the sweep
+  } else if (t.push("segments") != LUA_TTABLE) {
+    lua_pop(L, 1);
+    throw InputError("tunnel.segments: expected a list such as {straight(20), bend{radius = 30, angle = 15}}");
+  }
+  d.segments = readSegments(L);
+  lua_pop(L, 1);
+  d.dead_end = t.boolean("dead_end", d.dead_end);
+  if (t.push("galleries") != LUA_TNIL) d.galleries = readGalleries(L);
+  lua_pop(L, 1);
+  readTunnelMaterials(L, t, d);
   d.entrance_W = t.vec3("at", d.entrance_W);
   d.yaw_deg = t.number("yaw", d.yaw_deg);
   d.chunk_length_m = t.positive("chunk_length", d.chunk_length_m);

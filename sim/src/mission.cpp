@@ -182,30 +182,63 @@ autonomy::Setpoint MissionExecutor::update(double t_s, const autonomy::StateEsti
   return sp_;
 }
 
+// Climbs above the start to the step's height; done once settled: within tolerance and slow
+// for a continuous second; in gusts that may never come, so also 5 s after the climb when
+// within 0.25 m of the height.
+bool MissionExecutor::flyTakeoff(const MissionStepDef& s, double t_s, double dt, const autonomy::StateEstimate& x) {
+  sp_.armed = true;
+  landed_ = false;
+  const double target_z = ground_start_W_.z() + s.height_m;
+  const double climb = std::max(0.0, target_z - p0_.z());
+  const Along a = trapezoid(climb, s.speed_mps, dt - kSpoolUp_s);
+  sp_.p_WB = Eigen::Vector3d(p0_.x(), p0_.y(), p0_.z() + a.s);
+  sp_.v_ff_WB.z() = a.v;
+  const bool settled = a.s >= climb && std::abs(x.p_WB.z() - target_z) < s.tolerance_m && x.v_WB.norm() < 0.1;
+  if (settled && still_since_ < 0) still_since_ = t_s;
+  if (!settled) still_since_ = -1.0;
+  if (a.s >= climb && climbed_at_ < 0) climbed_at_ = t_s;
+  return (still_since_ >= 0 && t_s - still_since_ >= 1.0) ||
+         (climbed_at_ >= 0 && t_s - climbed_at_ >= 5.0 && std::abs(x.p_WB.z() - target_z) < 0.25);
+}
+
+// Hands the setpoint to the onboard stack and logs the planner states it enters.
+bool MissionExecutor::flyAutonomy(double t_s, const autonomy::StateEstimate& x) {
+  const autonomy::Setpoint p = link_.update(t_s, x);
+  sp_.armed = true;
+  sp_.p_WB = p.p_WB;
+  sp_.v_ff_WB = p.v_ff_WB;
+  sp_.yaw_rad = p.yaw_rad;
+  for (const std::size_t n = link_.state_count(); planner_states_ < n; ++planner_states_)
+    states_.push_back(link_.state_name(planner_states_));
+  return link_.finished();
+}
+
+// Descends at the step's speed; the land detector: commanded well below the vehicle, which
+// no longer moves down, for a second.
+bool MissionExecutor::flyLand(const MissionStepDef& s, double t_s, double dt, const autonomy::StateEstimate& x) {
+  const double v = std::min(s.speed_mps, kAccel_mps2 * dt);
+  sp_.p_WB.z() = p0_.z() - (v < s.speed_mps ? 0.5 * kAccel_mps2 * dt * dt
+                                            : s.speed_mps * dt - 0.5 * s.speed_mps * s.speed_mps / kAccel_mps2);
+  sp_.v_ff_WB.z() = -v;
+  const bool still = std::abs(x.v_WB.z()) < 0.05 && x.p_WB.z() - sp_.p_WB.z() > 0.3;
+  if (still && still_since_ < 0) still_since_ = t_s;
+  if (!still) still_since_ = -1.0;
+  if (still_since_ < 0 || t_s - still_since_ <= 1.0) return false;
+  landed_ = true;
+  sp_.armed = false;
+  sp_.p_WB = x.p_WB;
+  sp_.v_ff_WB.setZero();
+  states_.push_back("Landed");
+  return true;
+}
+
 bool MissionExecutor::fly(double t_s, const autonomy::StateEstimate& x) {
   const MissionStepDef& s = *cur_;
   const double dt = t_s - t0_;
   bool finished = false;
   sp_.v_ff_WB.setZero();
   switch (s.kind) {
-    case StepKind::Takeoff: {
-      sp_.armed = true;
-      landed_ = false;
-      const double target_z = ground_start_W_.z() + s.height_m;
-      const double climb = std::max(0.0, target_z - p0_.z());
-      const Along a = trapezoid(climb, s.speed_mps, dt - kSpoolUp_s);
-      sp_.p_WB = Eigen::Vector3d(p0_.x(), p0_.y(), p0_.z() + a.s);
-      sp_.v_ff_WB.z() = a.v;
-      // Done once settled: within tolerance and slow for a continuous second; in gusts that
-      // may never come, so also 5 s after the climb when within 0.25 m of the height.
-      const bool settled = a.s >= climb && std::abs(x.p_WB.z() - target_z) < s.tolerance_m && x.v_WB.norm() < 0.1;
-      if (settled && still_since_ < 0) still_since_ = t_s;
-      if (!settled) still_since_ = -1.0;
-      if (a.s >= climb && climbed_at_ < 0) climbed_at_ = t_s;
-      finished = (still_since_ >= 0 && t_s - still_since_ >= 1.0) ||
-                 (climbed_at_ >= 0 && t_s - climbed_at_ >= 5.0 && std::abs(x.p_WB.z() - target_z) < 0.25);
-      break;
-    }
+    case StepKind::Takeoff: finished = flyTakeoff(s, t_s, dt, x); break;
     case StepKind::GoTo: {
       const Eigen::Vector3d d = s.target_W - p0_;
       const double len = d.norm();
@@ -216,17 +249,7 @@ bool MissionExecutor::fly(double t_s, const autonomy::StateEstimate& x) {
       finished = a.s >= len && (x.p_WB - s.target_W).norm() < s.tolerance_m;
       break;
     }
-    case StepKind::Autonomy: {
-      const autonomy::Setpoint p = link_.update(t_s, x);
-      sp_.armed = true;
-      sp_.p_WB = p.p_WB;
-      sp_.v_ff_WB = p.v_ff_WB;
-      sp_.yaw_rad = p.yaw_rad;
-      for (const std::size_t n = link_.state_count(); planner_states_ < n; ++planner_states_)
-        states_.push_back(link_.state_name(planner_states_));
-      finished = link_.finished();
-      break;
-    }
+    case StepKind::Autonomy: finished = flyAutonomy(t_s, x); break;
     case StepKind::Hold:
       holding_ = dt >= s.settle_s;
       finished = dt >= s.settle_s + s.duration_s;
@@ -247,25 +270,7 @@ bool MissionExecutor::fly(double t_s, const autonomy::StateEstimate& x) {
       finished = dt >= total && std::abs(wrapPi(yawOf(x.q_WB) - yaw0_)) < radians(5.0);
       break;
     }
-    case StepKind::Land: {
-      const double v = std::min(s.speed_mps, kAccel_mps2 * dt);
-      sp_.p_WB.z() = p0_.z() - (v < s.speed_mps ? 0.5 * kAccel_mps2 * dt * dt
-                                                : s.speed_mps * dt - 0.5 * s.speed_mps * s.speed_mps / kAccel_mps2);
-      sp_.v_ff_WB.z() = -v;
-      // Land detector: commanded well below the vehicle, which no longer moves down.
-      const bool still = std::abs(x.v_WB.z()) < 0.05 && x.p_WB.z() - sp_.p_WB.z() > 0.3;
-      if (still && still_since_ < 0) still_since_ = t_s;
-      if (!still) still_since_ = -1.0;
-      if (still_since_ >= 0 && t_s - still_since_ > 1.0) {
-        landed_ = true;
-        sp_.armed = false;
-        sp_.p_WB = x.p_WB;
-        sp_.v_ff_WB.setZero();
-        states_.push_back("Landed");
-        finished = true;
-      }
-      break;
-    }
+    case StepKind::Land: finished = flyLand(s, t_s, dt, x); break;
   }
   if (finished && s.kind != StepKind::Land) sp_.v_ff_WB.setZero();
   return finished;

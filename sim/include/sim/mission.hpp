@@ -66,6 +66,9 @@ class MissionExecutor {
  private:
   void start(const MissionStepDef& s, double t_s, const autonomy::StateEstimate& x);
   bool fly(double t_s, const autonomy::StateEstimate& x);  // true when the current step has finished
+  bool flyTakeoff(const MissionStepDef& s, double t_s, double dt, const autonomy::StateEstimate& x);
+  bool flyAutonomy(double t_s, const autonomy::StateEstimate& x);
+  bool flyLand(const MissionStepDef& s, double t_s, double dt, const autonomy::StateEstimate& x);
   std::unique_ptr<StepSource> source_;
   Eigen::Vector3d ground_start_W_;
   const MissionStepDef* cur_ = nullptr;
