@@ -16,6 +16,7 @@
 //   options: --seeds N (default 4: seeds 1..N), --jobs N, --iterations N (fit, default 60),
 //            --scenario FILE, --set name=value (start a fit or check from another value)
 #include <algorithm>
+#include <optional>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -320,15 +321,16 @@ int usage() {
   return 2;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  Setup s;
-  s.file = std::string(ADIT_SOURCE_DIR) + "/scenarios/experiments/wind_hover.lua";
-  s.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+// What the command line asked for.
+struct Args {
+  Setup setup;
   std::string mode, fit_names;
   int iterations = 60;
   std::vector<std::pair<std::string, double>> sets;
+};
+
+// Fills a from the command line; returns an exit code when it cannot (bad flags: 2).
+std::optional<int> parseArgs(int argc, char** argv, Args& r) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -337,22 +339,22 @@ int main(int argc, char** argv) {
     };
     try {
       if (a == "--check" || a == "--sensitivity" || a == "--predict-straight")
-        mode = a;
+        r.mode = a;
       else if (a == "--fit")
-        mode = a, fit_names = value();
+        r.mode = a, r.fit_names = value();
       else if (a == "--seeds")
-        s.seeds = std::max(1, std::stoi(value()));
+        r.setup.seeds = std::max(1, std::stoi(value()));
       else if (a == "--jobs")
-        s.jobs = std::max(1, std::stoi(value()));
+        r.setup.jobs = std::max(1, std::stoi(value()));
       else if (a == "--iterations")
-        iterations = std::max(0, std::stoi(value()));
+        r.iterations = std::max(0, std::stoi(value()));
       else if (a == "--scenario")
-        s.file = value();
+        r.setup.file = value();
       else if (a == "--set") {
         const std::string kv = value();
         const auto eq = kv.find('=');
         if (eq == std::string::npos) throw std::runtime_error("--set " + kv + ": expected name=value");
-        sets.emplace_back(kv.substr(0, eq), std::stod(kv.substr(eq + 1)));
+        r.sets.emplace_back(kv.substr(0, eq), std::stod(kv.substr(eq + 1)));
       } else
         return usage();
     } catch (const std::invalid_argument&) {
@@ -363,17 +365,76 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (mode.empty()) return usage();
+  if (r.mode.empty()) return usage();
+  return std::nullopt;
+}
+
+// Each parameter halved and doubled, the change in the hover table printed.
+void sensitivity(const Setup& s, const std::vector<Param>& all, const std::vector<const Param*>& fixed,
+                 const std::vector<double>& fixed_values) {
+  const Table base = evaluate(s, fixed, fixed_values);
+  printTable(base, s.seeds);
+  std::printf("\nparameter (x0.5 / x2)          | x none  | x 3.24  | y none  | y 3.24  (change in m)\n");
+  for (const Param& p : all) {
+    auto ps = fixed;
+    auto vs = fixed_values;
+    const bool already = std::find(ps.begin(), ps.end(), &p) != ps.end();
+    if (!already) ps.push_back(&p), vs.push_back(currentValues(s, {&p})[0]);
+    const std::size_t k = static_cast<std::size_t>(std::find(ps.begin(), ps.end(), &p) - ps.begin());
+    const double v0 = vs[k];
+    for (double f : {0.5, 2.0}) {
+      vs[k] = std::clamp(v0 * f, p.lo, p.hi);
+      if (v0 == 0.0) vs[k] = f == 0.5 ? p.lo : p.hi;
+      const Table t = evaluate(s, ps, vs);
+      std::printf("%-24s %-5s | %+.3f  | %+.3f  | %+.3f  | %+.3f  (%s = %.4g)%s\n", p.name, f < 1 ? "x0.5" : "x2",
+                  t.x[0] - base.x[0], t.x[3] - base.x[3], t.y[0] - base.y[0], t.y[3] - base.y[3], p.name, vs[k],
+                  t.ok ? "" : "  some runs failed");
+      std::fflush(stdout);
+    }
+  }
+}
+
+// Fits the named parameters (with the --set ones held) and prints where to write them.
+void fitNamed(const Setup& s, const Args& a, const std::vector<Param>& all, std::vector<const Param*> params,
+              std::vector<double> start) {
+  std::size_t from = 0;
+  while (from <= a.fit_names.size()) {
+    const std::size_t comma = std::min(a.fit_names.find(',', from), a.fit_names.size());
+    const Param* p = findParam(all, a.fit_names.substr(from, comma - from));
+    if (std::find(params.begin(), params.end(), p) == params.end()) {
+      params.push_back(p);
+      start.push_back(currentValues(s, {p})[0]);
+    }
+    from = comma + 1;
+  }
+  const std::vector<double> best = fit(s, params, start, a.iterations);
+  const Table t = evaluate(s, params, best);
+  std::printf("\nfitted:\n");
+  printTable(t, s.seeds);
+  std::printf("%s\n", accept(t, true) ? "PASS" : "FAIL");
+  std::printf("write into the files (vehicle: assets/vehicles/*.lua; fan: scenarios/experiments/lib/study.lua):\n");
+  for (std::size_t k = 0; k < params.size(); ++k)
+    std::printf("  %-24s %-8s %.4g\n", params[k]->name, params[k]->where, best[k]);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  a.setup.file = std::string(ADIT_SOURCE_DIR) + "/scenarios/experiments/wind_hover.lua";
+  a.setup.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (const std::optional<int> rc = parseArgs(argc, argv, a)) return *rc;
+  const Setup& s = a.setup;
   try {
     const std::vector<Param> all = candidates();
     std::vector<const Param*> fixed;
     std::vector<double> fixed_values;
-    for (const auto& [name, v] : sets) {
+    for (const auto& [name, v] : a.sets) {
       fixed.push_back(findParam(all, name));
       fixed_values.push_back(v);
     }
-    if (mode != "--predict-straight") std::printf("%s, %d seeds, %d jobs\n", s.file.c_str(), s.seeds, s.jobs);
-    if (mode == "--check") {
+    if (a.mode != "--predict-straight") std::printf("%s, %d seeds, %d jobs\n", s.file.c_str(), s.seeds, s.jobs);
+    if (a.mode == "--check") {
       const Table t = evaluate(s, fixed, fixed_values);
       printTable(t, s.seeds);
       const bool ok = accept(t, true);
@@ -381,53 +442,12 @@ int main(int argc, char** argv) {
                   100 * kTolerance);
       return ok ? 0 : 1;
     }
-    if (mode == "--predict-straight") {
+    if (a.mode == "--predict-straight")
       predictStraight(s, fixed, fixed_values);
-      return 0;
-    }
-    if (mode == "--sensitivity") {
-      const Table base = evaluate(s, fixed, fixed_values);
-      printTable(base, s.seeds);
-      std::printf("\nparameter (x0.5 / x2)          | x none  | x 3.24  | y none  | y 3.24  (change in m)\n");
-      for (const Param& p : all) {
-        auto ps = fixed;
-        auto vs = fixed_values;
-        const bool already = std::find(ps.begin(), ps.end(), &p) != ps.end();
-        if (!already) ps.push_back(&p), vs.push_back(currentValues(s, {&p})[0]);
-        const std::size_t k = static_cast<std::size_t>(std::find(ps.begin(), ps.end(), &p) - ps.begin());
-        const double v0 = vs[k];
-        for (double f : {0.5, 2.0}) {
-          vs[k] = std::clamp(v0 * f, p.lo, p.hi);
-          if (v0 == 0.0) vs[k] = f == 0.5 ? p.lo : p.hi;
-          const Table t = evaluate(s, ps, vs);
-          std::printf("%-24s %-5s | %+.3f  | %+.3f  | %+.3f  | %+.3f  (%s = %.4g)%s\n", p.name, f < 1 ? "x0.5" : "x2",
-                      t.x[0] - base.x[0], t.x[3] - base.x[3], t.y[0] - base.y[0], t.y[3] - base.y[3], p.name, vs[k],
-                      t.ok ? "" : "  some runs failed");
-          std::fflush(stdout);
-        }
-      }
-      return 0;
-    }
-    std::vector<const Param*> params = fixed;
-    std::vector<double> start = fixed_values;
-    std::size_t from = 0;
-    while (from <= fit_names.size()) {
-      const std::size_t comma = std::min(fit_names.find(',', from), fit_names.size());
-      const Param* p = findParam(all, fit_names.substr(from, comma - from));
-      if (std::find(params.begin(), params.end(), p) == params.end()) {
-        params.push_back(p);
-        start.push_back(currentValues(s, {p})[0]);
-      }
-      from = comma + 1;
-    }
-    const std::vector<double> best = fit(s, params, start, iterations);
-    const Table t = evaluate(s, params, best);
-    std::printf("\nfitted:\n");
-    printTable(t, s.seeds);
-    std::printf("%s\n", accept(t, true) ? "PASS" : "FAIL");
-    std::printf("write into the files (vehicle: assets/vehicles/*.lua; fan: scenarios/experiments/lib/study.lua):\n");
-    for (std::size_t k = 0; k < params.size(); ++k)
-      std::printf("  %-24s %-8s %.4g\n", params[k]->name, params[k]->where, best[k]);
+    else if (a.mode == "--sensitivity")
+      sensitivity(s, all, fixed, fixed_values);
+    else
+      fitNamed(s, a, all, fixed, fixed_values);
     return 0;
   } catch (const adit::InputError& e) {
     std::fprintf(stderr, "calibrate_hover: %s\n", e.what());
