@@ -9,6 +9,7 @@ add_library(adit_sim STATIC
   src/mapped_fraction.cpp
   src/simulation.cpp
   src/report.cpp
+  src/durable.cpp
 )
 target_include_directories(adit_sim PUBLIC include)
 # nlohmann_json is public: sim/report.hpp's RunReport converts to and from its json.

@@ -177,17 +177,21 @@ int Mapper::occupancy(const Eigen::Vector3d& p) const {
 }
 
 void Mapper::write(const std::string& path) const {
+  std::ofstream f(path, std::ios::binary);
+  write(f);
+  if (!f.flush()) throw std::runtime_error("cannot write " + path);
+}
+
+void Mapper::write(std::ostream& f) const {
   // OctoMap's .bt format: its header, then the tree's binary data. Written here rather than
   // through writeBinary / writeBinaryConst: Debian's liboctomap prints debug output from
   // those, and writeBinary turns the live tree into its maximum-likelihood version first.
-  std::ofstream f(path, std::ios::binary);
   f << "# Octomap OcTree binary file\n# (feel free to add / change comments, but leave the first line as it is!)\n#\n"
     << "id " << tree_->getTreeType() << "\n"
     << "size " << tree_->size() << "\n"
     << "res " << tree_->getResolution() << "\n"
     << "data\n";
   tree_->writeBinaryData(f);
-  if (!f.flush()) throw std::runtime_error("cannot write " + path);
 }
 
 }  // namespace adit::autonomy

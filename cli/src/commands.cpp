@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include "sim/mission.hpp"
 #include "cli/plot.hpp"
 #include "cli/sweep.hpp"
+#include "sim/durable.hpp"
 #include "sim/report.hpp"
 #include "engine/errors.hpp"
 #include "engine/world.hpp"
@@ -109,9 +111,9 @@ int runCommand(const std::vector<std::string>& argv) {
   opt.video_path = a.video;
   opt.video_width = a.video_w;
   opt.video_height = a.video_h;
-  std::error_code ec;
-  std::filesystem::create_directories(out, ec);
-  if (ec) throw InputError("--out " + out + ": cannot create the directory: " + ec.message());
+  makeFolder(out, "--out");
+  const FolderLock lock(out, "adit run");
+  clearRunFiles(out);  // a killed run leaves no report, never an earlier run's
   opt.map_path = out + "/map.bt";
   const bool tty = isatty(STDERR_FILENO) != 0;
   if (!a.quiet) {
@@ -206,6 +208,9 @@ int checkCommand(const std::vector<std::string>& argv) {
 }
 
 int mainEntry(int argc, char** argv) {
+  // A file size limit (ulimit -f) makes a write fail with EFBIG, reported as an I/O error,
+  // instead of killing the process.
+  std::signal(SIGXFSZ, SIG_IGN);
   std::vector<std::string> args(argv + 1, argv + argc);
   try {
     if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
@@ -224,6 +229,9 @@ int mainEntry(int argc, char** argv) {
   } catch (const InputError& e) {
     std::fprintf(stderr, "adit: error: %s\n", e.what());
     return 2;
+  } catch (const IoError& e) {
+    std::fprintf(stderr, "adit: I/O error: %s\n", e.what());
+    return kExitIo;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "adit: internal error: %s\n", e.what());
     return 3;

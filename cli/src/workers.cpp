@@ -2,10 +2,11 @@
 
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <climits>
@@ -29,30 +30,69 @@ struct Running {
   bool killed_for_time = false;
 };
 
-pid_t spawn(const Job& j) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, j.log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  // The worker gets its own process group: Ctrl-C on the terminal reaches the pool, which
-  // decides, and a timed-out job's children go with it.
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
-  posix_spawnattr_setpgroup(&attr, 0);
+// Starts the job in a process of its own group (Ctrl-C on the terminal reaches the pool, which
+// decides, and a timed-out job's children go with it). The child dies with its parent
+// (PR_SET_PDEATHSIG, and a check that the parent is still the one that forked it) and
+// carries an alarm past its timeout. -1 with err set when it could not start.
+pid_t spawnOnce(const Job& j, const std::vector<char*>& argv, int& err) {
+  int pipefd[2];
+  if (::pipe2(pipefd, O_CLOEXEC) != 0) {
+    err = errno;
+    return -1;
+  }
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    err = errno;
+    ::close(pipefd[0]);
+    ::close(pipefd[1]);
+    return -1;
+  }
+  if (pid == 0) {  // the child: only async-signal-safe calls until exec
+    ::setpgid(0, 0);
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);  // the parent died before the line above
+    sigset_t none;
+    sigemptyset(&none);
+    ::sigprocmask(SIG_SETMASK, &none, nullptr);
+    const int log = ::open(j.log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    int e = 0;
+    if (log < 0 || ::dup2(log, STDOUT_FILENO) < 0 || ::dup2(log, STDERR_FILENO) < 0) e = errno;
+    if (e == 0) {
+      if (j.timeout_s > 0) ::alarm(static_cast<unsigned>(std::min(j.timeout_s, 1e8)) + 5);
+      ::execv(argv[0], argv.data());
+      e = errno;
+    }
+    (void)!::write(pipefd[1], &e, sizeof e);
+    ::_exit(127);
+  }
+  ::setpgid(pid, pid);  // also here: a kill of the group may come before the child's own call
+  ::close(pipefd[1]);
+  int child_err = 0;
+  ssize_t n;
+  do n = ::read(pipefd[0], &child_err, sizeof child_err);
+  while (n < 0 && errno == EINTR);
+  ::close(pipefd[0]);
+  if (n == static_cast<ssize_t>(sizeof child_err)) {  // exec failed: the child told why
+    ::waitpid(pid, nullptr, 0);
+    err = child_err;
+    return -1;
+  }
+  return pid;
+}
+
+pid_t spawn(const Job& j, std::string& error) {
   std::vector<char*> argv;
   for (const std::string& a : j.argv) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
-  pid_t pid = -1;
-  int rc = posix_spawn(&pid, argv[0], &fa, &attr, argv.data(), environ);
+  int err = 0;
+  pid_t pid = spawnOnce(j, argv, err);
   // The binary may be mid-rebuild (not yet executable, or busy): try again for a few seconds.
-  for (int attempt = 0; attempt < 20 && (rc == EACCES || rc == ETXTBSY || rc == ENOENT); ++attempt) {
+  for (int attempt = 0; attempt < 20 && pid < 0 && (err == EACCES || err == ETXTBSY || err == ENOENT); ++attempt) {
     ::usleep(250000);
-    rc = posix_spawn(&pid, argv[0], &fa, &attr, argv.data(), environ);
+    pid = spawnOnce(j, argv, err);
   }
-  posix_spawn_file_actions_destroy(&fa);
-  posix_spawnattr_destroy(&attr);
-  if (rc != 0) throw std::runtime_error(std::string("cannot start ") + argv[0] + ": " + std::strerror(rc));
+  if (pid < 0) error = std::string("cannot start ") + argv[0] + ": " + std::strerror(err);
   return pid;
 }
 
@@ -70,13 +110,39 @@ bool runJobs(const std::vector<Job>& jobs, int max_parallel,
              const std::function<void(std::size_t, const JobResult&)>& on_done,
              const std::function<bool()>& stop_launching) {
   g_stop = 0;
-  struct sigaction sa {
-  }, old_int{}, old_term{};
-  sa.sa_handler = onSignal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, &old_int);
-  sigaction(SIGTERM, &sa, &old_term);
   std::vector<Running> running;
+  // Restores the signal handlers on every way out; on an exception from on_done, kills and
+  // reaps the running jobs first, so none is left behind.
+  struct Guard {
+    std::vector<Running>& running;
+    const std::function<void(std::size_t, const JobResult&)>& on_done;
+    struct sigaction old_int {
+    }, old_term{}, old_hup{};
+    Guard(std::vector<Running>& r, const std::function<void(std::size_t, const JobResult&)>& d)
+        : running(r), on_done(d) {
+      struct sigaction sa {};
+      sa.sa_handler = onSignal;
+      sigemptyset(&sa.sa_mask);
+      sigaction(SIGINT, &sa, &old_int);
+      sigaction(SIGTERM, &sa, &old_term);
+      sigaction(SIGHUP, &sa, &old_hup);
+    }
+    void deliver(std::size_t index, const JobResult& res) {
+      try {
+        on_done(index, res);
+      } catch (...) {
+        for (const Running& r : running) ::kill(-r.pid, SIGKILL);
+        for (const Running& r : running) ::waitpid(r.pid, nullptr, 0);
+        running.clear();
+        throw;
+      }
+    }
+    ~Guard() {
+      sigaction(SIGINT, &old_int, nullptr);
+      sigaction(SIGTERM, &old_term, nullptr);
+      sigaction(SIGHUP, &old_hup, nullptr);
+    }
+  } guard(running, on_done);
   std::size_t next = 0;
   const int parallel = std::max(1, max_parallel);
   bool stopped = false;
@@ -86,7 +152,15 @@ bool runJobs(const std::vector<Job>& jobs, int max_parallel,
         stopped = true;
         break;
       }
-      running.push_back({spawn(jobs[next]), next, std::chrono::steady_clock::now()});
+      std::string error;
+      const pid_t pid = spawn(jobs[next], error);
+      if (pid < 0) {
+        JobResult res;
+        res.spawn_error = error;
+        guard.deliver(next++, res);
+        continue;
+      }
+      running.push_back({pid, next, std::chrono::steady_clock::now()});
       ++next;
     }
     // Reap whatever has finished; enforce time limits; pass on a Ctrl-C.
@@ -106,7 +180,7 @@ bool runJobs(const std::vector<Job>& jobs, int max_parallel,
         res.interrupted = g_stop && !r.killed_for_time && res.signal != 0;
         const std::size_t index = r.index;
         running.erase(running.begin() + static_cast<long>(i));
-        on_done(index, res);
+        guard.deliver(index, res);
         reaped = true;
         continue;
       }
@@ -123,10 +197,8 @@ bool runJobs(const std::vector<Job>& jobs, int max_parallel,
   for (std::size_t i = next; i < jobs.size(); ++i) {
     JobResult res;
     res.interrupted = g_stop != 0;
-    on_done(i, res);
+    guard.deliver(i, res);
   }
-  sigaction(SIGINT, &old_int, nullptr);
-  sigaction(SIGTERM, &old_term, nullptr);
   return g_stop == 0;
 }
 

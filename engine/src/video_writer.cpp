@@ -8,6 +8,9 @@ extern "C" {
 #include <libswscale/swscale.h>
 }
 
+#include <cerrno>
+#include <cstdio>
+
 #include "engine/errors.hpp"
 
 namespace adit {
@@ -27,7 +30,8 @@ struct VideoWriter::Impl {
   AVPacket* packet = nullptr;
   SwsContext* sws = nullptr;
   int width = 0, height = 0, count = 0;
-  bool open = false;
+  bool open = false, complete = false;
+  std::string path, part;  // the file, and the name it is written under until complete
 
   void drain() {
     while (true) {
@@ -37,8 +41,17 @@ struct VideoWriter::Impl {
       av_packet_rescale_ts(packet, enc->time_base, stream->time_base);
       packet->stream_index = stream->index;
       const int w = av_interleaved_write_frame(fmt, packet);
-      if (w < 0) throw std::runtime_error("writing the video failed: " + avError(w));
+      if (w < 0) failed(w);
     }
+  }
+
+  // A write refused by the OS (libav reports errno as AVERROR(errno)).
+  [[noreturn]] void failed(int av_err) const {
+    if (av_err < 0 && -av_err < 4096) throwIo("cannot write the video", path, -av_err);
+    throw IoError("cannot write the video " + path + ": " + avError(av_err));
+  }
+  void checkIo() const {
+    if (fmt != nullptr && fmt->pb != nullptr && fmt->pb->error < 0) failed(fmt->pb->error);
   }
 
   ~Impl() {
@@ -50,6 +63,7 @@ struct VideoWriter::Impl {
       if (fmt->pb != nullptr) avio_closep(&fmt->pb);
       avformat_free_context(fmt);
     }
+    if (!complete && !part.empty()) std::remove(part.c_str());  // never leave a cut file
   }
 };
 
@@ -81,7 +95,9 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, int fps
   if (r < 0) throw InputError("--video: cannot open the H.264 encoder: " + avError(r));
   avcodec_parameters_from_context(v.stream->codecpar, v.enc);
   v.stream->time_base = v.enc->time_base;
-  r = avio_open(&v.fmt->pb, path.c_str(), AVIO_FLAG_WRITE);
+  v.path = path;
+  v.part = path + ".part";
+  r = avio_open(&v.fmt->pb, v.part.c_str(), AVIO_FLAG_WRITE);
   if (r < 0) throw InputError("--video " + path + ": cannot write the file: " + avError(r));
   r = avformat_write_header(v.fmt, nullptr);
   if (r < 0) throw InputError("--video " + path + ": cannot write the MP4 header: " + avError(r));
@@ -113,6 +129,7 @@ void VideoWriter::addFrame(const std::uint8_t* rgb24) {
   const int r = avcodec_send_frame(v.enc, v.frame);
   if (r < 0) throw std::runtime_error("video encoding failed: " + avError(r));
   v.drain();
+  v.checkIo();
 }
 
 void VideoWriter::close() {
@@ -121,8 +138,13 @@ void VideoWriter::close() {
   v.open = false;
   avcodec_send_frame(v.enc, nullptr);
   v.drain();
-  av_write_trailer(v.fmt);
-  avio_closep(&v.fmt->pb);
+  int r = av_write_trailer(v.fmt);
+  if (r < 0) v.failed(r);
+  v.checkIo();
+  r = avio_closep(&v.fmt->pb);
+  if (r < 0) v.failed(r);
+  if (std::rename(v.part.c_str(), v.path.c_str()) != 0) throwIo("cannot write the video", v.path, errno);
+  v.complete = true;
 }
 
 int VideoWriter::frames() const { return impl_->count; }

@@ -175,6 +175,7 @@ Draw loadOnce(const std::string& path, const Overrides& overrides, std::uint64_t
   ld.def.name = fs::path(path).stem().string();
   ld.overrides = overrides;
   ld.dir = fs::path(path).parent_path();
+  ld.def.inputs.push_back(path);
   auto st = std::make_unique<ScriptState>();
   st->file = path;
   st->budget = budget;

@@ -48,6 +48,7 @@ int lModule(lua_State* L) {
     if (!fs::is_regular_file(file))
       throw InputError("require(\"" + name + "\"): no module " + here.string() + " (next to the scenario) or " +
                        shared.string() + " (assets)");
+    st.loader->def.inputs.push_back(file.string());
     lua_pushboolean(s, 1);  // a module that requires itself sees true, not a loop
     lua_setfield(s, -2, name.c_str());
     if (luaL_loadfilex(s, file.string().c_str(), "t") != LUA_OK) throw InputError(lua_tostring(s, -1));

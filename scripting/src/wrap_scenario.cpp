@@ -145,6 +145,7 @@ int lVehicle(lua_State* L, Loader& ld) {
     throw InputError("vehicle \"" + name + "\": no file " + file.string() + didYouMean(name, availableVehicles()) +
                      "; available: " + joinNames(availableVehicles()));
   }
+  ld.def.inputs.push_back(file.string());
   const int top = lua_gettop(L);
   if (luaL_loadfilex(L, file.string().c_str(), "t") != LUA_OK) return lua_error(L);
   lua_newtable(L);  // the vehicle file sees only math

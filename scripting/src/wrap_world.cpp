@@ -47,13 +47,14 @@ ProfileDef readProfile(lua_State* L, TableReader& t) {
 
 // A mesh file named by `key`, next to the scenario or in assets/; read once here, so a file
 // that does not load is an error at this line.
-std::string meshFileAt(const Loader& ld, TableReader& t, const char* key) {
+std::string meshFileAt(Loader& ld, TableReader& t, const char* key) {
   const std::string file = t.string(key, "");
   fs::path f = ld.dir / file;
   if (!fs::exists(f)) f = fs::path(assetsDir()) / file;
   if (file.empty() || !fs::exists(f))
     throw InputError(t.keyPath(key) + ": no such file \"" + file + "\" next to the scenario or in assets/");
   loadMeshFile(f.string());
+  ld.def.inputs.push_back(f.string());
   return f.string();
 }
 

@@ -1,5 +1,9 @@
 #include "sim/report.hpp"
 
+#include <sstream>
+
+#include "sim/durable.hpp"
+
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -343,16 +347,10 @@ std::string reportJson(const ScenarioDef& def, std::uint64_t seed, const RunResu
   return json(makeReport(def, seed, r)).dump(2) + "\n";
 }
 
-void writeRunFiles(const std::string& dir, const ScenarioDef& def, std::uint64_t seed, const RunResult& r) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw InputError("--out " + dir + ": cannot create the directory: " + ec.message());
-  {
-    std::ofstream f(dir + "/report.json");
-    f << reportJson(def, seed, r);
-    if (!f) throw InputError("cannot write " + dir + "/report.json");
-  }
-  std::ofstream f(dir + "/trajectory.csv");
+namespace {
+
+std::string trajectoryCsv(const RunResult& r) {
+  std::ostringstream f;
   f << "t_s,x_true,y_true,z_true,qw_true,qx_true,qy_true,qz_true,"
        "x_est,y_est,z_est,qw_est,qx_est,qy_est,qz_est,x_sp,y_sp,z_sp,yaw_sp,state\n";
   f.precision(9);
@@ -363,16 +361,36 @@ void writeRunFiles(const std::string& dir, const ScenarioDef& def, std::uint64_t
       << t.q_WB_est.y() << ',' << t.q_WB_est.z() << ',' << t.p_WB_sp.x() << ',' << t.p_WB_sp.y() << ',' << t.p_WB_sp.z()
       << ',' << t.yaw_sp_rad << ',' << t.state << '\n';
   }
-  if (!f) throw InputError("cannot write " + dir + "/trajectory.csv");
-  if (def.mocap.rate_hz > 0) {
-    std::ofstream m(dir + "/mocap.csv");
-    m << "t_s,x,y,z,qw,qx,qy,qz\n";
-    m.precision(9);
-    for (const MocapRow& s : r.mocap)
-      m << s.t_s << ',' << s.p_W.x() << ',' << s.p_W.y() << ',' << s.p_W.z() << ',' << s.q_WB.w() << ',' << s.q_WB.x()
-        << ',' << s.q_WB.y() << ',' << s.q_WB.z() << '\n';
-    if (!m) throw InputError("cannot write " + dir + "/mocap.csv");
-  }
+  return f.str();
+}
+
+std::string mocapCsv(const RunResult& r) {
+  std::ostringstream m;
+  m << "t_s,x,y,z,qw,qx,qy,qz\n";
+  m.precision(9);
+  for (const MocapRow& s : r.mocap)
+    m << s.t_s << ',' << s.p_W.x() << ',' << s.p_W.y() << ',' << s.p_W.z() << ',' << s.q_WB.w() << ',' << s.q_WB.x()
+      << ',' << s.q_WB.y() << ',' << s.q_WB.z() << '\n';
+  return m.str();
+}
+
+}  // namespace
+
+const std::vector<std::string>& runFileNames() {
+  static const std::vector<std::string> names = {"report.json", "trajectory.csv", "mocap.csv", "map.bt",
+                                                 "trajectory.png"};
+  return names;
+}
+
+void clearRunFiles(const std::string& dir) {
+  for (const std::string& f : runFileNames()) removeIfThere(dir + "/" + f);  // report.json first
+}
+
+void writeRunFiles(const std::string& dir, const ScenarioDef& def, std::uint64_t seed, const RunResult& r) {
+  makeFolder(dir, "--out");
+  writeFileAtomic(dir + "/trajectory.csv", trajectoryCsv(r));
+  if (def.mocap.rate_hz > 0) writeFileAtomic(dir + "/mocap.csv", mocapCsv(r));
+  writeFileAtomic(dir + "/report.json", reportJson(def, seed, r));  // last: a report means a whole run
 }
 
 }  // namespace adit

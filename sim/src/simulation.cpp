@@ -1,4 +1,8 @@
 #include "sim/simulation.hpp"
+
+#include <sstream>
+
+#include "sim/durable.hpp"
 #include "autonomy/geometry.hpp"
 
 #include <chrono>
@@ -475,7 +479,11 @@ RunResult Simulation::finish() {
   if (s.writer) s.writer->close();
   if (s.mapper) {
     s.r.map_frames = s.mapper->framesInserted();
-    if (!s.opt.map_path.empty()) s.mapper->write(s.opt.map_path);
+    if (!s.opt.map_path.empty()) {
+      std::ostringstream bt;
+      s.mapper->write(bt);
+      writeFileAtomic(s.opt.map_path, bt.str());
+    }
   }
   s.judge();
   s.summarise();

@@ -310,9 +310,11 @@ TEST(Cli, SweepRecordsACrashAndResumesWithoutLosingOrRepeatingRuns) {
     for (std::size_t i = 0; i < 4; ++i) out << lines[i].dump() << "\n";
     out << "{\"index\": 5, \"seed\"";  // a line cut short
   }
-  const Result again = runAdit("sweep " + kSweep + " --runs 6 --seed 5 --no-plots --out " + dir);
+  // Resumed by the same build (a sweep refuses another: see SweepRefusesAnotherBuild).
+  const Result again = shell(std::string(ADIT_FAULTS_BINARY) + " sweep " + kSweep + " --runs 6 --seed 5 --no-plots --out " + dir);
   ASSERT_EQ(again.code, 0) << again.out;
   EXPECT_NE(again.out.find("2 to do (4 recorded)"), std::string::npos) << again.out;
+  EXPECT_NE(again.out.find("runs.jsonl:5: cut short; that run is redone"), std::string::npos) << again.out;
   const auto s = nlohmann::json::parse(std::ifstream(dir + "/summary.json"));
   EXPECT_EQ(s["runs"], 6);
   std::multiset<int> seen;

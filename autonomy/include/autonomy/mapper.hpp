@@ -3,6 +3,7 @@
 // sensor pose. Pixels with no return carve free space up to a range, so people who walked
 // through leave no ghosts behind. Inner nodes are kept current for collision queries.
 #include <algorithm>
+#include <iosfwd>
 #include <memory>
 #include <string>
 #include <vector>
@@ -46,6 +47,7 @@ class Mapper {
   // Occupancy at a world point: 1 occupied, 0 free, -1 unknown.
   int occupancy(const Eigen::Vector3d& p_W) const;
   void write(const std::string& path) const;  // binary .bt, readable by OctoMap's tools
+  void write(std::ostream& out) const;  // the same bytes, to a stream
 
  private:
   MapperDef def_;

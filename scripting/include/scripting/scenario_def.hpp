@@ -92,6 +92,9 @@ struct ScenarioDef {
   std::string name;
   std::string file;
   std::string description;
+  // Every file the scenario read: itself, then the modules it required, vehicle files and
+  // meshes, in the order read (a sweep records their digests to notice an edit).
+  std::vector<std::string> inputs;
   double duration_s = 60.0;
   double near_miss_m = 1.0;  // a sweep counts a run as a near miss below this separation to people
   WorldDef world;

@@ -60,6 +60,12 @@ std::string tableMetricText(const RunReport& r, const std::string& path);
 void checkTableMetrics(const ScenarioDef& def);
 
 std::string reportJson(const ScenarioDef& def, std::uint64_t seed, const RunResult& r);
+// Writes trajectory.csv, mocap.csv (when logged) and, last, report.json into dir, each whole
+// or not at all (IoError, exit 4, when the OS refuses).
 void writeRunFiles(const std::string& dir, const ScenarioDef& def, std::uint64_t seed, const RunResult& r);
+// The files a run writes into its folder; clearRunFiles removes those of an earlier run, so a
+// folder never shows another run's report.
+const std::vector<std::string>& runFileNames();
+void clearRunFiles(const std::string& dir);
 
 }  // namespace adit
