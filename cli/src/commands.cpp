@@ -196,7 +196,7 @@ int checkCommand(const std::vector<std::string>& argv) {
     for (const auto& [k, v] : ex) std::printf(" %s=%s", k.c_str(), v.c_str());
     std::printf("\n");
   }
-  if (combos > 0) std::printf("  matrix: %zu combinations before exclusions\n", combos);
+  if (combos > 0) std::printf("  matrix: %zu combinations, %zu after exclusions\n", combos, expandMatrix(def).size());
   if (!def.matrix_table.empty()) {
     std::printf("  matrix table:");
     for (const std::string& m : def.matrix_table) std::printf(" %s", m.c_str());

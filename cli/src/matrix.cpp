@@ -13,6 +13,7 @@
 #include "cli/flags.hpp"
 #include "cli/plot.hpp"
 #include "cli/workers.hpp"
+#include "sim/durable.hpp"
 #include "engine/errors.hpp"
 #include "sim/report.hpp"
 #include "scripting/table_reader.hpp"
@@ -139,9 +140,7 @@ void writeJUnit(const std::string& path, const std::vector<Case>& cases) {
     x << "  </testsuite>\n";
   }
   x << "</testsuites>\n";
-  const std::string tmp = path + ".tmp";
-  std::ofstream(tmp) << x.str();
-  fs::rename(tmp, path);
+  writeFileAtomic(path, x.str());
 }
 
 struct ScenarioInfo {              // what the summary of one scenario's combinations needs
@@ -176,7 +175,7 @@ void writeTable(const std::string& dir, const std::string& name, const ScenarioI
     w[i] = head[i].size();
     for (const auto& r : rows) w[i] = std::max(w[i], r[i].size());
   }
-  std::ofstream csv(dir + "/table.csv"), md(dir + "/table.md");
+  std::ostringstream csv, md;
   std::printf("\n%s:\n", name.c_str());
   auto line = [&](const std::vector<std::string>& r) {
     std::string p = "  ", m = "|";
@@ -194,6 +193,8 @@ void writeTable(const std::string& dir, const std::string& name, const ScenarioI
   for (std::size_t i = 0; i < head.size(); ++i) md << " --- |";
   md << "\n";
   for (const auto& r : rows) line(r);
+  writeFileAtomic(dir + "/table.csv", csv.str());
+  writeFileAtomic(dir + "/table.md", md.str());
   std::printf("  (table: %s/table.csv, table.md)\n", dir.c_str());
 }
 
@@ -205,6 +206,11 @@ std::vector<Case> expandCases(const std::vector<std::string>& files, const Overr
   for (const std::string& file : files) {
     const ScenarioDef def = loadScenario(file, sets, std::stoull(seed));
     checkTableMetrics(def);
+    for (const auto& [k, v] : sets)
+      if (def.matrix.count(k))
+        throw InputError("--set " + k + "=" + v + ": '" + k + "' is an axis of " + file +
+                         "'s matrix, which sets it in every combination; leave the --set out, or run the scenario "
+                         "with adit run");
     infos[def.name] = ScenarioInfo{def.matrix_table, def.plot.view};
     for (const Combination& c : expandMatrix(def)) {
       Overrides o = sets;
@@ -288,17 +294,20 @@ int matrixCommand(const std::vector<std::string>& a) {
   const bool plot = flags.has("--plot");
   if (files.empty()) throw InputError("matrix: no scenario file given");
   if (junit.empty()) junit = out + "/junit.xml";
+  const fs::path junit_dir = fs::path(junit).parent_path();
+  if (!junit_dir.empty() && !fs::is_directory(junit_dir) && fs::path(junit).parent_path() != fs::path(out))
+    throw InputError("--junit " + junit + ": no folder " + junit_dir.string() + " (create it, or name one that is)");
 
   // Expand every scenario first: a bad scenario or combination stops before anything runs.
   std::map<std::string, ScenarioInfo> infos;
   std::vector<Case> cases = expandCases(files, sets, seed, out, infos);
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec) throw InputError("--out " + out + ": cannot create the directory: " + ec.message());
+  makeFolder(out, "--out");
+  const FolderLock lock(out, "adit matrix");
   const std::string self = selfExecutable();
   std::vector<Job> job_list;
   for (const Case& c : cases) {
-    fs::create_directories(c.out_dir, ec);
+    makeFolder(c.out_dir, "--out");
+    clearRunFiles(c.out_dir);  // a table never shows an earlier matrix's metrics
     Job j;
     j.argv = {self, "run", c.scenario_file, "--seed", seed, "--quiet", "--out", c.out_dir};
     for (const auto& [k, v] : sets) j.argv.insert(j.argv.end(), {"--set", k + "=" + v});

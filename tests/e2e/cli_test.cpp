@@ -9,27 +9,16 @@
 #include <string>
 #include <nlohmann/json.hpp>
 
+#include "../support/cli_shell.hpp"
 #include "../support/temp_file.hpp"
 #include "cli/sweep.hpp"
 
 namespace {
 
-struct Result {
-  int code;
-  std::string out;  // stdout and stderr
-};
-
-Result shell(const std::string& command) {
-  const std::string cmd = command + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), p) != nullptr) out += buf.data();
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-Result runAdit(const std::string& args) { return shell(std::string(ADIT_BINARY) + " " + args); }
+using adit::test::jsonLines;
+using adit::test::Result;
+using adit::test::runAdit;
+using adit::test::shell;
 
 nlohmann::json report(const std::string& dir) { return nlohmann::json::parse(std::ifstream(dir + "/report.json")); }
 
@@ -171,14 +160,6 @@ TEST(Cli, MatrixRunsEveryCombinationInWorkersAndWritesJUnit) {
 }
 
 namespace {
-std::vector<nlohmann::json> jsonLines(const std::string& path) {
-  std::vector<nlohmann::json> out;
-  std::ifstream in(path);
-  std::string l;
-  while (std::getline(in, l))
-    if (!l.empty()) out.push_back(nlohmann::json::parse(l));
-  return out;
-}
 // The summary without what legitimately differs between equal sweeps (where it ran).
 nlohmann::json comparable(nlohmann::json s) {
   for (auto& r : s["failed_runs"]) r.erase("replay");
@@ -311,7 +292,8 @@ TEST(Cli, SweepRecordsACrashAndResumesWithoutLosingOrRepeatingRuns) {
     out << "{\"index\": 5, \"seed\"";  // a line cut short
   }
   // Resumed by the same build (a sweep refuses another: see SweepRefusesAnotherBuild).
-  const Result again = shell(std::string(ADIT_FAULTS_BINARY) + " sweep " + kSweep + " --runs 6 --seed 5 --no-plots --out " + dir);
+  const Result again =
+      shell(std::string(ADIT_FAULTS_BINARY) + " sweep " + kSweep + " --runs 6 --seed 5 --no-plots --out " + dir);
   ASSERT_EQ(again.code, 0) << again.out;
   EXPECT_NE(again.out.find("2 to do (4 recorded)"), std::string::npos) << again.out;
   EXPECT_NE(again.out.find("runs.jsonl:5: cut short; that run is redone"), std::string::npos) << again.out;
