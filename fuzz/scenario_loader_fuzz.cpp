@@ -27,7 +27,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   adit::LuaBudget budget;  // small, so every input ends quickly
   budget.max_instructions = 2'000'000;
   budget.max_memory_bytes = 64u << 20;
-  budget.max_wall_s = 2.0;
+  budget.max_cpu_s = 2.0;
   try {
     const adit::ScenarioDef def = adit::loadScenario(path, {}, 1, budget);
     adit::ScenarioScript& s = *def.script;

@@ -1,7 +1,20 @@
 #include "scripting/lua_state.hpp"
 
+#include <pthread.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <condition_variable>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -19,16 +32,79 @@ struct Memory {
 constexpr int kHookEvery = 1000;
 const char kBudgetKey = 0;
 
+// CPU seconds of this thread: the time budget counts work done, not the machine's load.
+double threadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Lives in a Lua userdata, so plain data only.
 struct Budget {
   std::uint64_t max_instructions;
-  double max_wall_s;
+  double max_cpu_s;
   const Memory* memory;
   std::uint64_t used = 0;
   double spent_s = 0.0;  // inside Lua, before the current entry
-  std::chrono::steady_clock::time_point entered = std::chrono::steady_clock::now();
-  double inside() const {
-    return spent_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - entered).count();
+  double entered_s = threadCpuSeconds();
+  // Once a budget is exceeded the script is over: every later attempt to run it raises
+  // this message again, and no pcall, xpcall or coroutine can catch it for good.
+  bool exhausted = false;
+  char message[512] = {0};
+  char label[256] = {0};  // the scenario file, for the watchdog's message
+  double inside() const { return spent_s + (threadCpuSeconds() - entered_s); }
+};
+
+// A library call that runs long without coming back to Lua (a pathological string.find) is
+// never seen by the hook. This thread watches every entry into Lua on the entering thread's
+// CPU clock and ends the process (exit 2, bad input) once one has used its time budget and a
+// grace besides: no scenario can hang adit.
+class Watchdog {
+ public:
+  static Watchdog& get() {
+    static Watchdog* w = new Watchdog;  // never destroyed: the thread may outlive main
+    return *w;
   }
+  void enter(const void* key, double budget_left_s, const char* label) {
+    clockid_t clock;
+    if (pthread_getcpuclockid(pthread_self(), &clock) != 0) return;
+    timespec now{};
+    clock_gettime(clock, &now);
+    const double grace = std::max(2.0, 0.5 * budget_left_s);
+    std::lock_guard<std::mutex> lock(m_);
+    active_[key] = {clock, now.tv_sec + 1e-9 * now.tv_nsec + budget_left_s + grace, label};
+    if (!thread_.joinable()) thread_ = std::thread([this] { watch(); });
+  }
+  void leave(const void* key) {
+    std::lock_guard<std::mutex> lock(m_);
+    active_.erase(key);
+  }
+
+ private:
+  struct Entry {
+    clockid_t clock;
+    double deadline_s;
+    const char* label;
+  };
+  void watch() {
+    for (;;) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      std::lock_guard<std::mutex> lock(m_);
+      for (const auto& [key, e] : active_) {
+        timespec now{};
+        if (clock_gettime(e.clock, &now) != 0 || now.tv_sec + 1e-9 * now.tv_nsec <= e.deadline_s) continue;
+        std::fprintf(stderr,
+                     "adit: error: %s: time budget exceeded inside a library call that Lua cannot interrupt "
+                     "(a string pattern that backtracks without end?)\n",
+                     e.label[0] != '\0' ? e.label : "the scenario");
+        std::fflush(stderr);
+        ::_exit(2);
+      }
+    }
+  }
+  std::mutex m_;
+  std::map<const void*, Entry> active_;
+  std::thread thread_;
 };
 
 Budget& budgetOf(lua_State* L) {
@@ -55,31 +131,141 @@ void* budgetAlloc(void* ud, void* ptr, std::size_t old_size, std::size_t new_siz
   return p;
 }
 
+// "file:line: " of the innermost scenario line from stack level `from` out (the prelude's
+// own lines are skipped: the user's line is further out).
+void pushUserWhere(lua_State* L, int from) {
+  lua_Debug ar;
+  for (int level = from; lua_getstack(L, level, &ar) != 0; ++level) {
+    if (lua_getinfo(L, "Sl", &ar) == 0 || ar.currentline <= 0) continue;
+    if (std::string(ar.source) == "=adit") continue;
+    lua_pushfstring(L, "%s:%d: ", ar.short_src, ar.currentline);
+    return;
+  }
+  lua_pushliteral(L, "");
+}
+
+// Raises the budget's message, recording it the first time (where names the user's line).
+[[noreturn]] void raiseExhausted(lua_State* L, Budget* b, const char* what) {
+  if (!b->exhausted) {
+    pushUserWhere(L, 0);  // in a hook, level 0 is the running Lua function
+    const std::string m = std::string(lua_tostring(L, -1)) + what;
+    lua_pop(L, 1);
+    std::snprintf(b->message, sizeof b->message, "%s", m.c_str());
+    b->exhausted = true;
+  }
+  lua_pushstring(L, b->message);
+  lua_error(L);
+  std::abort();  // lua_error does not return
+}
+
+// The budget, if it has been exceeded (the allocator's hard stop included).
+Budget* exhaustedBudget(lua_State* L) {
+  Budget* b = &budgetOf(L);
+  if (!b->exhausted && b->memory->exceeded) {
+    const std::string m = "memory budget exceeded (" + std::to_string(b->memory->limit >> 20) + " MiB)";
+    std::snprintf(b->message, sizeof b->message, "%s", m.c_str());
+    b->exhausted = true;
+  }
+  return b->exhausted ? b : nullptr;
+}
+
 void countHook(lua_State* L, lua_Debug*) {
-  lua_rawgetp(L, LUA_REGISTRYINDEX, &kBudgetKey);
-  auto* b = static_cast<Budget*>(lua_touserdata(L, -1));
-  lua_pop(L, 1);
+  Budget* b = &budgetOf(L);
+  if (b->exhausted) raiseExhausted(L, b, "");
   b->used += kHookEvery;
+  char what[160];
   if (b->used > b->max_instructions) {
-    luaL_where(L, 0);  // in a hook, level 0 is the running Lua function
-    lua_pushfstring(L, "instruction budget exceeded (%I instructions; an endless loop?)",
-                    static_cast<lua_Integer>(b->max_instructions));
-    lua_concat(L, 2);
-    lua_error(L);
+    std::snprintf(what, sizeof what, "instruction budget exceeded (%llu instructions; an endless loop?)",
+                  static_cast<unsigned long long>(b->max_instructions));
+    raiseExhausted(L, b, what);
   }
   // The hook can name the line; the allocator's hard stop (10 % further) cannot.
   if (b->memory->used > b->memory->limit / 10 * 9) {
-    luaL_where(L, 0);
-    lua_pushfstring(L, "memory budget exceeded (%d MiB)", static_cast<int>(b->memory->limit >> 20));
-    lua_concat(L, 2);
-    lua_error(L);
+    std::snprintf(what, sizeof what, "memory budget exceeded (%d MiB)", static_cast<int>(b->memory->limit >> 20));
+    raiseExhausted(L, b, what);
   }
-  if (b->inside() > b->max_wall_s) {
-    luaL_where(L, 0);
-    lua_pushfstring(L, "wall-clock budget exceeded (%f s)", b->max_wall_s);
-    lua_concat(L, 2);
-    lua_error(L);
+  if (b->inside() > b->max_cpu_s) {
+    std::snprintf(what, sizeof what, "time budget exceeded (%g s of CPU inside Lua)", b->max_cpu_s);
+    raiseExhausted(L, b, what);
   }
+}
+
+// pcall and xpcall as Lua's own (yieldable, with a continuation), except that an exceeded
+// budget goes on up: the script cannot catch its own end.
+int finishPcall(lua_State* L, int status, lua_KContext extra) {
+  if (Budget* b = exhaustedBudget(L)) raiseExhausted(L, b, "");
+  if (status != LUA_OK && status != LUA_YIELD) {
+    lua_pushboolean(L, 0);
+    lua_pushvalue(L, -2);
+    return 2;
+  }
+  return lua_gettop(L) - static_cast<int>(extra);
+}
+
+int finalPcall(lua_State* L) {
+  luaL_checkany(L, 1);
+  lua_pushboolean(L, 1);
+  lua_insert(L, 1);
+  const int status = lua_pcallk(L, lua_gettop(L) - 2, LUA_MULTRET, 0, 0, finishPcall);
+  return finishPcall(L, status, 0);
+}
+
+// The message handler of xpcall (upvalue 1), not run once the budget is spent: the budget's
+// error is raised inside the count hook, where no hook runs, so a handler that looped then
+// could never be stopped.
+int guardedHandler(lua_State* L) {
+  if (Budget* b = exhaustedBudget(L)) {
+    lua_pushstring(L, b->message);
+    return 1;
+  }
+  lua_pushvalue(L, lua_upvalueindex(1));
+  lua_insert(L, 1);
+  lua_call(L, lua_gettop(L) - 1, 1);
+  return 1;
+}
+
+int finalXpcall(lua_State* L) {
+  const int n = lua_gettop(L);
+  luaL_checktype(L, 2, LUA_TFUNCTION);
+  lua_pushvalue(L, 2);
+  lua_pushcclosure(L, guardedHandler, 1);
+  lua_replace(L, 2);
+  lua_pushboolean(L, 1);
+  lua_pushvalue(L, 1);
+  lua_rotate(L, 3, 2);
+  const int status = lua_pcallk(L, n - 2, LUA_MULTRET, 2, 2, finishPcall);
+  return finishPcall(L, status, 2);
+}
+
+// coroutine.resume and coroutine.close (upvalue 1), which return an error as false, msg: an
+// exceeded budget goes on up instead.
+int finalCoroutineCall(lua_State* L) {
+  const int n = lua_gettop(L);
+  lua_pushvalue(L, lua_upvalueindex(1));
+  lua_insert(L, 1);
+  lua_call(L, n, LUA_MULTRET);
+  if (Budget* b = exhaustedBudget(L)) raiseExhausted(L, b, "");
+  return lua_gettop(L);
+}
+
+// setmetatable without finalisers: a __gc runs outside every budget (no hook runs inside a
+// finaliser), so one that never returns would hang adit.
+int noFinaliserSetmetatable(lua_State* L) {
+  if (lua_istable(L, 2) && lua_getfield(L, 2, "__gc") != LUA_TNIL)
+    return luaL_error(L, "finalisers (__gc) are not available in scenarios");
+  lua_settop(L, 2);
+  lua_pushvalue(L, lua_upvalueindex(1));
+  lua_insert(L, 1);
+  lua_call(L, 2, 1);
+  return 1;
+}
+
+// Replaces table[name] by fn with the old value as its upvalue.
+void wrapField(lua_State* L, int table, const char* name, lua_CFunction fn) {
+  table = lua_absindex(L, table);
+  lua_getfield(L, table, name);
+  lua_pushcclosure(L, fn, 1);
+  lua_setfield(L, table, name);
 }
 
 int unknownGlobal(lua_State* L) {
@@ -147,8 +333,17 @@ LuaPtr newSandboxedState(const LuaBudget& budget) {
   lua_pushnil(s);
   lua_setfield(s, -2, "dump");
   lua_pop(s, 1);
+  lua_register(s, "pcall", finalPcall);
+  lua_register(s, "xpcall", finalXpcall);
+  lua_pushglobaltable(s);
+  wrapField(s, -1, "setmetatable", noFinaliserSetmetatable);
+  lua_pop(s, 1);
+  lua_getglobal(s, "coroutine");
+  wrapField(s, -1, "resume", finalCoroutineCall);
+  wrapField(s, -1, "close", finalCoroutineCall);
+  lua_pop(s, 1);
   auto* b = static_cast<Budget*>(lua_newuserdatauv(s, sizeof(Budget), 0));
-  *b = Budget{budget.max_instructions, budget.max_wall_s, mem};
+  new (b) Budget{budget.max_instructions, budget.max_cpu_s, mem};
   lua_rawsetp(s, LUA_REGISTRYINDEX, &kBudgetKey);
   lua_sethook(s, countHook, LUA_MASKCOUNT, kHookEvery);
   return L;
@@ -175,32 +370,44 @@ void lockGlobalWrites(lua_State* L) {
 }
 
 void luaWhereUser(lua_State* L) {
-  lua_Debug ar;
-  for (int level = 1; lua_getstack(L, level, &ar) != 0; ++level) {
-    if (lua_getinfo(L, "Sl", &ar) == 0 || ar.currentline <= 0) continue;
-    if (std::string(ar.source) == "=adit") continue;  // the prelude: the user's line is further out
-    lua_pushfstring(L, "%s:%d: ", ar.short_src, ar.currentline);
-    return;
-  }
+  pushUserWhere(L, 1);
+  if (lua_rawlen(L, -1) > 0) return;
+  lua_pop(L, 1);
   luaL_where(L, 1);
 }
 
-void budgetEnter(lua_State* L) { budgetOf(L).entered = std::chrono::steady_clock::now(); }
+void budgetEnter(lua_State* L) {
+  Budget& b = budgetOf(L);
+  b.entered_s = threadCpuSeconds();
+  Watchdog::get().enter(&b, b.max_cpu_s - b.spent_s, b.label);
+}
 
 void budgetLeave(lua_State* L) {
   Budget& b = budgetOf(L);
+  Watchdog::get().leave(&b);
   b.spent_s = b.inside();
+}
+
+void setBudgetLabel(lua_State* L, const std::string& label) {
+  std::snprintf(budgetOf(L).label, sizeof budgetOf(L).label, "%s", label.c_str());
 }
 
 void resetBudget(lua_State* L, const LuaBudget& budget) {
   Budget& b = budgetOf(L);
   b.max_instructions = budget.max_instructions;
-  b.max_wall_s = budget.max_wall_s;
+  b.max_cpu_s = budget.max_cpu_s;
   b.used = 0;
   b.spent_s = 0.0;
 }
 
+bool budgetExhausted(lua_State* L, std::string* message) {
+  const Budget* b = exhaustedBudget(L);
+  if (b != nullptr && message != nullptr) *message = b->message;
+  return b != nullptr;
+}
+
 std::string luaFailure(lua_State* L, int index) {
+  if (std::string m; budgetExhausted(L, &m)) return m;
   if (memoryBudgetExceeded(L)) {
     void* ud = nullptr;
     lua_getallocf(L, &ud);

@@ -182,6 +182,7 @@ Draw loadOnce(const std::string& path, const Overrides& overrides, std::uint64_t
   st->loader = &ld;
   ld.st = st.get();
   st->L = newSandboxedState(budget);
+  setBudgetLabel(st->L.get(), path);
   prepareState(*st, ld, seed, draw);
   lua_State* L = st->L.get();
   if (luaL_loadfilex(L, path.c_str(), "t") != LUA_OK) throw InputError(lua_tostring(L, -1));
@@ -189,7 +190,9 @@ Draw loadOnce(const std::string& path, const Overrides& overrides, std::uint64_t
   const int rc = lua_pcall(L, 0, 0, 0);
   budgetLeave(L);
   *max_draws = ld.max_draws;
-  if (st->rejected) return Draw{std::move(st), {}};  // even if the scenario caught the error
+  if (st->rejected) return Draw{std::move(st), {}};   // even if the scenario caught the error
+  if (std::string spent; budgetExhausted(L, &spent))  // even if the scenario caught the error
+    throw InputError(spent.rfind(path, 0) == 0 ? spent : path + ": " + spent + " while loading the scenario");
   if (rc != LUA_OK) {
     const std::string msg = luaFailure(L, -1);
     throw InputError(memoryBudgetExceeded(L) ? path + ": " + msg + " while loading the scenario" : msg);

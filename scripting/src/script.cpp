@@ -39,9 +39,15 @@ void pushView(lua_State* L, const ScriptView& v) {
 
 // Calls the function below its nargs arguments; a Lua error becomes an InputError.
 void call(lua_State* L, int nargs, int nresults) {
+  std::string spent;
+  if (budgetExhausted(L, &spent)) throw InputError(spent);  // the script is over
   budgetEnter(L);
   const int rc = lua_pcall(L, nargs, nresults, 0);
   budgetLeave(L);
+  if (budgetExhausted(L, &spent)) {
+    lua_settop(L, 0);
+    throw InputError(spent);
+  }
   if (rc != LUA_OK) {
     const std::string msg = luaFailure(L, -1);
     lua_pop(L, 1);

@@ -259,3 +259,15 @@ TEST(Hardening, AKilledRunLeavesNoEarlierReport) {
   EXPECT_FALSE(fs::exists(dir + "/report.json"));
   EXPECT_FALSE(fs::exists(dir + "/trajectory.csv"));
 }
+
+// 10. A library call Lua cannot interrupt (a backtracking pattern) still ends within the
+// budget and a grace: exit 2 with the scenario named, never a hang.
+TEST(Hardening, ALibraryCallThatNeverReturnsEndsTheCheck) {
+  const std::string file = adit::test::tempFile(
+      "backtrack.lua",
+      "scenario { name = 'bt', duration = 10 }\ndrone { vehicle = vehicle 'prototype_v1', start = {0, 0, 0} }\n"
+      "mission { takeoff(1), land() }\nlocal s = string.rep('a', 30000)\nlocal x = string.find(s, '.-.-.-.-.-.-b')\n");
+  const Result r = shell("timeout 60 " + kBin + " check " + file);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(has(r, "backtrack.lua: time budget exceeded inside a library call")) << r.out;
+}

@@ -1,3 +1,4 @@
+#include "scripting/budget.hpp"
 #include "scripting/scenario_def.hpp"
 
 #include <gtest/gtest.h>
@@ -423,4 +424,42 @@ mission { takeoff(1.0), hold { duration = 2, settle = 1 }, go_to { at = {1, 0, 1
                                      "fan { at = {0, 0, 1}, toward = {1, 0, 0}, speed = 1, turbulence_lateral = -1 }\n")
                 .find("turbulence_lateral"),
             std::string::npos);
+}
+
+// A budget once spent is final: no pcall, xpcall, coroutine or caught-and-rethrown error
+// lets the script go on, and the message still names the scenario's line. The time budget is
+// set far out of reach, so only the instruction budget can end these (a loaded machine
+// cannot change which).
+TEST(ScenarioLoader, ABudgetSpentCannotBeCaught) {
+  LuaBudget b;
+  b.max_instructions = 5'000'000;
+  b.max_cpu_s = 1e6;
+  auto error = [&](const std::string& name, const std::string& body) {
+    try {
+      loadScenario(tempFile(name, std::string(kMinimal) + "local function spin() while true do end end\n" + body), {},
+                   1, b);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("loaded");
+  };
+  for (const auto& [name, body] : std::vector<std::pair<std::string, std::string>>{
+           {"pcall_loop.lua", "while true do pcall(spin) end\n"},
+           {"xpcall_loop.lua", "while true do xpcall(spin, function(e) return e end) end\n"},
+           {"resume_loop.lua", "while true do coroutine.resume(coroutine.create(spin)) end\n"},
+           {"close_loop.lua",
+            "while true do local c = coroutine.create(spin) coroutine.resume(c) coroutine.close(c) end\n"},
+           {"wrap_loop.lua", "while true do pcall(coroutine.wrap(spin)) end\n"},
+           {"rethrow.lua", "local ok, e = pcall(spin)\nerror('caught: ' .. tostring(e))\n"},
+           {"handler.lua", "xpcall(spin, function() while true do end end)\n"},
+           {"in_index.lua",
+            "local t = setmetatable({}, {__index = function() pcall(spin) return 1 end})\n"
+            "for i = 1, 1e12 do local _ = t[i] end\n"}}) {
+    const std::string e = error(name, body);
+    // named where spin() ran out, line 4 of the scenario
+    EXPECT_NE(e.find(name + ":4: instruction budget exceeded"), std::string::npos) << name << ": " << e;
+  }
+  // A finaliser would run where no budget can stop it.
+  const std::string gc = error("gc.lua", "setmetatable({}, {__gc = spin})\n");
+  EXPECT_NE(gc.find("gc.lua:5: finalisers (__gc) are not available"), std::string::npos) << gc;
 }

@@ -25,14 +25,14 @@ struct Fixture : ::testing::Test {
 };
 }  // namespace
 
-TEST(LuaBudget, WallClockBudgetStopsASlowScript) {
+TEST(LuaBudget, TimeBudgetStopsASlowScript) {
   LuaBudget b;
-  b.max_wall_s = 0.05;
+  b.max_cpu_s = 0.05;
   LuaPtr L = newSandboxedState(b);
   ASSERT_EQ(luaL_loadstring(L.get(), "local x = 0\nwhile true do x = x + 1 end"), LUA_OK);
   ASSERT_NE(lua_pcall(L.get(), 0, 0, 0), LUA_OK);
   const std::string msg = lua_tostring(L.get(), -1);
-  EXPECT_NE(msg.find("wall-clock budget exceeded"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("time budget exceeded"), std::string::npos) << msg;
   EXPECT_NE(msg.find(":2:"), std::string::npos) << msg;
 }
 

@@ -125,23 +125,23 @@ TEST(Script, BudgetsStopAnEndlessLoopAMemoryBombAndASlowLoop) {
   LuaBudget small;
   small.max_instructions = 2'000'000;
   small.max_memory_bytes = 32u << 20;
-  small.max_wall_s = 0.5;
+  small.max_cpu_s = 0.5;
   RunResult r = runText("loop.lua", "mission { takeoff(1), function() while true do end end }\n", small);
   EXPECT_TRUE(r.input_error);
   EXPECT_NE(r.end_reason.find("loop.lua:7: instruction budget exceeded"), std::string::npos) << r.end_reason;
-  small.max_wall_s = 30.0;  // allocating 32 MiB takes a while under the sanitizers
+  small.max_cpu_s = 30.0;  // allocating 32 MiB takes a while under the sanitizers
   r = runText(
       "bomb.lua",
       "mission { takeoff(1), function() local t = {} for i = 1, 1e9 do t[i] = string.rep('x', 65536) .. i end end }\n",
       small);
   EXPECT_TRUE(r.input_error);
   EXPECT_NE(r.end_reason.find("memory budget exceeded"), std::string::npos) << r.end_reason;
-  small.max_instructions = 200'000'000;  // few instructions, each slow: only the clock stops it
-  small.max_wall_s = 0.5;
+  small.max_instructions = 200'000'000;  // few instructions, each slow: only the time budget stops it
+  small.max_cpu_s = 0.5;
   r = runText("slow.lua",
               "mission { takeoff(1), function() for i = 1, 1e7 do local s = string.rep('x', 1e6) end end }\n", small);
   EXPECT_TRUE(r.input_error);
-  EXPECT_NE(r.end_reason.find("slow.lua:7: wall-clock budget exceeded"), std::string::npos) << r.end_reason;
+  EXPECT_NE(r.end_reason.find("slow.lua:7: time budget exceeded"), std::string::npos) << r.end_reason;
   // The same limits while loading: an error at load time (the CLI's exit 2).
   small.max_instructions = 2'000'000;
   try {
@@ -182,4 +182,18 @@ TEST(Script, AGoToThroughAWallIsAnErrorUnlessItSaysSo) {
   r = runText("wall2.lua", "mission { takeoff(1), go_to { 5, 4, 1, through_walls = true, speed = 2 }, land() }\n");
   EXPECT_FALSE(r.input_error) << r.end_reason;
   EXPECT_GT(r.metrics.collisions, 0);
+}
+
+// During a run too, a spent budget ends the script for good: the mission cannot catch it, and
+// the user checks at the end do not run again.
+TEST(Script, ABudgetSpentDuringTheRunIsFinal) {
+  LuaBudget small;
+  small.max_instructions = 2'000'000;
+  small.max_cpu_s = 1e6;
+  const RunResult r = runText("catch.lua",
+                              "mission { takeoff(1), function() while true do pcall(function() while true do end end) "
+                              "end end }\nexpect { check('never judged', function() return true end) }\n",
+                              small);
+  EXPECT_TRUE(r.input_error);
+  EXPECT_NE(r.end_reason.find("catch.lua:7: instruction budget exceeded"), std::string::npos) << r.end_reason;
 }

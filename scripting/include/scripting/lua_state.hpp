@@ -12,8 +12,9 @@
 namespace adit {
 
 // Only the safe standard library: base (without dofile, loadfile, load, require),
-// string (without dump), table, math, utf8. Instruction, memory and wall-clock budgets end
-// runaway scripts with an error naming the limit and the line.
+// string (without dump), table, math, utf8, coroutine; no finalisers (__gc). Instruction,
+// memory and time budgets end runaway scripts with an error naming the limit and the line;
+// pcall, xpcall, coroutine.resume and coroutine.close pass that error on, so it is final.
 struct LuaStateDeleter {
   void operator()(lua_State* L) const;
 };
@@ -27,11 +28,18 @@ void lockGlobalReads(lua_State* L);
 // True once an allocation was refused for the memory budget.
 bool memoryBudgetExceeded(lua_State* L);
 
-// The wall-clock budget counts only time inside Lua: call enter before handing control to
-// Lua and leave after. resetBudget starts a new phase (the run after the load).
+// The time budget counts only time inside Lua: call enter before handing control to
+// Lua and leave after. resetBudget starts a new phase (the run after the load); a budget
+// already exceeded stays so.
 void budgetEnter(lua_State* L);
 void budgetLeave(lua_State* L);
+// The scenario file, named when a library call runs past the budget where Lua cannot stop
+// it (the process then ends with exit 2).
+void setBudgetLabel(lua_State* L, const std::string& label);
 void resetBudget(lua_State* L, const LuaBudget& budget);
+// True once a budget is exceeded; message gets its text (with the scenario's file:line).
+// The script must not be run again.
+bool budgetExhausted(lua_State* L, std::string* message = nullptr);
 // From now on assigning a global that does not exist is an error naming it.
 void lockGlobalWrites(lua_State* L);
 // The message for a failed pcall/resume: the memory budget's own words when it was that.

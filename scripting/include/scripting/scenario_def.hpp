@@ -95,7 +95,10 @@ struct ScenarioDef {
   // Every file the scenario read: itself, then the modules it required, vehicle files and
   // meshes, in the order read (a sweep records their digests to notice an edit).
   std::vector<std::string> inputs;
-  double duration_s = 60.0;
+  double duration_s = 60.0;  // at most kMaxDuration_s
+  // Two hours of simulated flight: eight batteries' worth (about 15 min each). It bounds the
+  // trajectory, mocap and contact logs a run keeps in memory.
+  static constexpr double kMaxDuration_s = 7200.0;
   double near_miss_m = 1.0;  // a sweep counts a run as a near miss below this separation to people
   WorldDef world;
   SensorsDef sensors;
