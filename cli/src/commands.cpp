@@ -17,6 +17,7 @@
 #include "sim/durable.hpp"
 #include "sim/report.hpp"
 #include "engine/errors.hpp"
+#include "engine/mesh.hpp"
 #include "engine/world.hpp"
 #include "engine/state_hash.hpp"
 #include "scripting/scenario_def.hpp"
@@ -179,6 +180,13 @@ int checkCommand(const std::vector<std::string>& argv) {
               def.world.forklifts.size(), def.world.fans.size());
   std::printf("  mission: %zu steps made while loading; %zu expectations\n", def.mission.size(), def.expects.size());
   for (const MissionStepDef& m : def.mission) std::printf("    %-10s %s\n", stepName(m.kind), m.where.c_str());
+  // A file assimp reads only in part loads without complaint: the counts let the user see it.
+  if (def.world.tunnel && !def.world.tunnel->mesh_file.empty())
+    std::printf("  tunnel mesh %s: %zu triangles\n", def.world.tunnel->mesh_file.c_str(),
+                loadMeshFile(def.world.tunnel->mesh_file).triangles.size());
+  for (const PropDef& p : def.world.props)
+    if (p.shape == PropShape::Mesh)
+      std::printf("  mesh %s: %zu triangles\n", p.mesh_file.c_str(), loadMeshFile(p.mesh_file).triangles.size());
   for (const ExpectDef& e : def.expects) std::printf("  expect %s\n", e.name.c_str());
   for (const auto& [k, v] : def.parameters) std::printf("  param %s = %s\n", k.c_str(), v.c_str());
   if (!def.parameters.empty())

@@ -60,9 +60,22 @@ std::vector<Eigen::Vector2d> profilePolygon(const ProfileDef& p) {
   return pts;
 }
 
+// "tunnel.segments[3].length: 1e+09 m is beyond the limit of 20000 m (of tunnel)".
+[[noreturn]] void beyond(const std::string& key, double v, double limit, const char* unit_and_what) {
+  std::ostringstream s;
+  s << key << ": " << v << " is beyond the limit of " << limit << " " << unit_and_what;
+  throw InputError(s.str());
+}
+
+void validateMeshScale(const Eigen::Vector3d& scale, const std::string& key) {
+  if (!scale.allFinite() || !(scale.minCoeff() > 0.0)) throw InputError(key + ": must be positive");
+  if (scale.maxCoeff() > TunnelLimits::kMaxMeshScale)
+    beyond(key, scale.maxCoeff(), TunnelLimits::kMaxMeshScale, "(larger scales break double precision in contacts)");
+}
+
 void validateTunnel(const TunnelDef& t) {
   if (!t.mesh_file.empty()) {
-    if (!(t.mesh_scale.minCoeff() > 0.0)) throw InputError("tunnel.scale must be positive");
+    validateMeshScale(t.mesh_scale, "tunnel.scale");
     return;
   }
   auto positive = [](double x, const std::string& key) {
@@ -71,7 +84,16 @@ void validateTunnel(const TunnelDef& t) {
       s << key << " must be a positive number, got " << x;
       throw InputError(s.str());
     }
+    if (key.rfind("profile.", 0) == 0 && x > TunnelLimits::kMaxExtent_m)
+      beyond(key, x, TunnelLimits::kMaxExtent_m, "m (of a cross-section)");
   };
+  const ProfileDef& pr = t.profile;
+  if (pr.arc_segments > TunnelLimits::kMaxArcSegments)
+    beyond("profile.arc_segments", pr.arc_segments, TunnelLimits::kMaxArcSegments, "segments");
+  if (t.segments.size() > TunnelLimits::kMaxSegments)
+    beyond("tunnel.segments", static_cast<double>(t.segments.size()), TunnelLimits::kMaxSegments, "segments");
+  if (t.galleries.size() > TunnelLimits::kMaxGalleries)
+    beyond("tunnel.galleries", static_cast<double>(t.galleries.size()), TunnelLimits::kMaxGalleries, "galleries");
   const ProfileDef& p = t.profile;
   double half_width = 0.0;
   if (p.kind == ProfileKind::Circle) {
@@ -109,6 +131,23 @@ void validateTunnel(const TunnelDef& t) {
   }
   positive(t.station_spacing_m, "tunnel.station_spacing");
   positive(t.chunk_length_m, "tunnel.chunk_length");
+  double length = 0.0;
+  for (std::size_t i = 0; i < t.segments.size(); ++i) {
+    const SegmentDef& g = t.segments[i];
+    const double len = g.kind == SegmentKind::Bend ? radians(g.radius_m * std::abs(g.angle_deg)) : g.length_m;
+    length += len;
+    const std::string key = "tunnel.segments[" + std::to_string(i + 1) + "]";
+    if (length > TunnelLimits::kMaxLength_m)
+      beyond(key + (g.kind == SegmentKind::Bend ? ".radius" : ".length"), length, TunnelLimits::kMaxLength_m,
+             "m (of tunnel, all segments together)");
+  }
+  if (length / t.station_spacing_m > TunnelLimits::kMaxStations) {
+    std::ostringstream m;
+    m << "tunnel.station_spacing: " << t.station_spacing_m << " m gives " << length / t.station_spacing_m
+      << " stations along " << length << " m, beyond the limit of " << TunnelLimits::kMaxStations << "; use at least "
+      << length / TunnelLimits::kMaxStations << " m";
+    throw InputError(m.str());
+  }
 }
 
 namespace {
@@ -133,6 +172,10 @@ void validateGalleries(const TunnelDef& t) {
     key << "tunnel.galleries[" << i + 1 << "]";
     auto fail = [&](const std::string& what) { throw InputError(key.str() + ": " + what); };
     if (!(g.width_m > 0) || !(g.height_m > 0) || !(g.length_m > 0)) fail("width, height and length must be positive");
+    if (g.width_m > TunnelLimits::kMaxExtent_m || g.height_m > TunnelLimits::kMaxExtent_m)
+      fail("width and height must be at most " + std::to_string(static_cast<int>(TunnelLimits::kMaxExtent_m)) + " m");
+    if (g.length_m > TunnelLimits::kMaxLength_m)
+      fail("length must be at most " + std::to_string(static_cast<int>(TunnelLimits::kMaxLength_m)) + " m");
     if (g.side != 1 && g.side != -1) fail("side must be \"left\" or \"right\"");
     if (t.profile.kind == ProfileKind::Circle) fail("galleries leave rectangle or horseshoe tunnels (vertical walls)");
     const double wall = verticalWallHeight(t.profile);

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "engine/errors.hpp"
+#include "engine/tunnel.hpp"
 
 namespace adit {
 
@@ -20,9 +21,15 @@ void validateProp(const PropDef& p, const std::string& path) {
       break;
     case PropShape::Mesh:
       if (p.mesh_file.empty()) c.fail("file", "missing (a mesh file path is required)");
-      if (!p.scale.allFinite() || !(p.scale.minCoeff() > 0)) c.fail("scale", "must be positive");
+      validateMeshScale(p.scale, c.path() + ".scale");
       break;
   }
+}
+
+void validateCount(std::size_t n, std::size_t limit, const std::string& what) {
+  if (n > limit)
+    throw InputError(what + "[" + std::to_string(n) + "]: beyond the limit of " + std::to_string(limit) + " " + what +
+                     "s in a world");
 }
 
 void validateWorld(const WorldDef& def) {
@@ -32,6 +39,10 @@ void validateWorld(const WorldDef& def) {
   if (std::abs(dt_us * def.physics_rate_hz - 1e6) > 1e-6)
     throw InputError("physics_rate must divide one second into whole microseconds");
   validateVehicle(def.drone.vehicle);
+  validateCount(def.props.size(), WorldDef::kMaxProps, "prop");
+  validateCount(def.persons.size(), WorldDef::kMaxPersons, "person");
+  validateCount(def.forklifts.size(), WorldDef::kMaxForklifts, "forklift");
+  validateCount(def.fans.size(), WorldDef::kMaxFans, "fan");
   for (std::size_t i = 0; i < def.props.size(); ++i) validateProp(def.props[i], "prop[" + std::to_string(i + 1) + "]");
   for (std::size_t i = 0; i < def.persons.size(); ++i)
     validatePerson(def.persons[i], "person[" + std::to_string(i + 1) + "]");

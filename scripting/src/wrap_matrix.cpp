@@ -9,6 +9,9 @@
 #include "loader.hpp"
 
 namespace adit::load {
+
+// Each combination is a process: more than this is a sweep, not a matrix.
+constexpr int kMaxCombinations = 10000;
 namespace {
 
 std::string matrixValue(lua_State* L, int index, const std::string& key) {
@@ -48,6 +51,12 @@ int lMatrix(lua_State* L, Loader& ld) {
     lua_pop(L, 1);
   }
   if (ld.def.matrix.empty()) throw InputError("matrix { }: needs at least one axis, e.g. matrix { wind = {0, 2.3} }");
+  double combinations = 1;
+  for (const auto& [axis, values] : ld.def.matrix) combinations *= static_cast<double>(values.size());
+  if (combinations > kMaxCombinations)
+    throw InputError("matrix { }: " + std::to_string(static_cast<long long>(std::min(combinations, 1e18))) +
+                     " combinations, beyond the limit of " + std::to_string(kMaxCombinations) +
+                     " (one process each); split the axes over several scenarios, or sweep with adit sweep");
   if (lua_getfield(L, 1, "table") != LUA_TNIL) {
     if (!lua_istable(L, -1))
       throw InputError("matrix.table: expected a list of metric names, e.g. { \"max_drift_m.x\", \"max_drift_m.y\" }");

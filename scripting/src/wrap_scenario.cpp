@@ -85,6 +85,9 @@ int lScenario(lua_State* L, Loader& ld) {
   ld.def.name = t.string("name", ld.def.name);
   ld.def.description = t.string("description", "");
   ld.def.duration_s = t.positive("duration", ld.def.duration_s);
+  if (ld.def.duration_s > ScenarioDef::kMaxDuration_s)
+    throw InputError(t.keyPath("duration") + ": " + std::to_string(static_cast<long long>(ld.def.duration_s)) +
+                     " s is beyond the limit of 7200 s (two hours of flight; a battery lasts about 15 min)");
   ld.def.world.physics_rate_hz = t.positive("physics_rate", ld.def.world.physics_rate_hz);
   ld.max_draws = t.integer("max_draws", ld.max_draws);
   ld.def.near_miss_m = t.positive("near_miss", ld.def.near_miss_m);

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,17 +46,51 @@ ProfileDef readProfile(lua_State* L, TableReader& t) {
   return p;
 }
 
+// Whether path (made canonical: symbolic links and ".." resolved) lies below folder.
+bool inside(const fs::path& path, const fs::path& folder) {
+  std::error_code ec;
+  const fs::path f = fs::weakly_canonical(folder.empty() ? fs::path(".") : folder, ec);
+  if (ec) return false;
+  auto p = path.begin();
+  for (auto q = f.begin(); q != f.end(); ++q, ++p)
+    if (p == path.end() || *p != *q) return false;
+  return p != path.end();
+}
+
 // A mesh file named by `key`, next to the scenario or in assets/; read once here, so a file
-// that does not load is an error at this line.
+// that does not load is an error at this line. Nothing else may be read: a path that leads
+// out of both folders gets one message whether or not there is a file, so a scenario
+// cannot probe the file system.
 std::string meshFileAt(Loader& ld, TableReader& t, const char* key) {
   const std::string file = t.string(key, "");
-  fs::path f = ld.dir / file;
-  if (!fs::exists(f)) f = fs::path(assetsDir()) / file;
-  if (file.empty() || !fs::exists(f))
-    throw InputError(t.keyPath(key) + ": no such file \"" + file + "\" next to the scenario or in assets/");
-  loadMeshFile(f.string());
-  ld.def.inputs.push_back(f.string());
-  return f.string();
+  if (file.empty()) throw InputError(t.keyPath(key) + ": missing (a mesh file path is required)");
+  const fs::path assets = assetsDir();
+  std::error_code ec;
+  std::optional<fs::path> found;
+  bool outside = true;
+  for (const fs::path& folder : {ld.dir, assets}) {
+    const fs::path p = fs::weakly_canonical(folder.empty() ? fs::path(file) : folder / file, ec);
+    if (ec) continue;
+    if (!inside(p, folder)) {
+      // A link inside the folder that points out of it is refused as a path out would be.
+      if (fs::exists(fs::symlink_status(folder.empty() ? fs::path(file) : folder / file, ec))) break;
+      continue;
+    }
+    outside = false;
+    if (fs::exists(p, ec)) {
+      found = folder.empty() ? fs::path(file) : folder / file;  // as the user spelt it, for messages
+      break;
+    }
+  }
+  if (outside)
+    throw InputError(t.keyPath(key) + ": \"" + file +
+                     "\" leads outside the scenario's folder and assets/; a scenario reads files only there");
+  if (!found) throw InputError(t.keyPath(key) + ": no such file \"" + file + "\" next to the scenario or in assets/");
+  if (!fs::is_regular_file(*found, ec))
+    throw InputError(t.keyPath(key) + ": \"" + file + "\" is not a regular file (a folder, a device or a pipe)");
+  loadMeshFile(found->string());
+  ld.def.inputs.push_back(found->string());
+  return found->string();
 }
 
 // `scale = s` or `scale = {x, y, z}`.
@@ -181,6 +216,7 @@ int lTunnel(lua_State* L, Loader& ld) {
 }
 
 int lProp(lua_State* L, Loader& ld) {
+  validateCount(ld.def.world.props.size() + 1, WorldDef::kMaxProps, "prop");
   const std::string path = "prop[" + std::to_string(ld.def.world.props.size() + 1) + "]";
   ld.def.where_of[path] = whereNow(L);
   TableReader t(L, 1, path);
@@ -208,6 +244,7 @@ int lProp(lua_State* L, Loader& ld) {
 }
 
 int lMesh(lua_State* L, Loader& ld) {
+  validateCount(ld.def.world.props.size() + 1, WorldDef::kMaxProps, "mesh");
   const std::string path = "mesh[" + std::to_string(ld.def.world.props.size() + 1) + "]";
   ld.def.where_of[path] = whereNow(L);
   TableReader t(L, 1, path);
@@ -228,6 +265,7 @@ int lMesh(lua_State* L, Loader& ld) {
 }
 
 int lPerson(lua_State* L, Loader& ld) {
+  validateCount(ld.def.world.persons.size() + 1, WorldDef::kMaxPersons, "person");
   const std::string path = "person[" + std::to_string(ld.def.world.persons.size() + 1) + "]";
   ld.def.where_of[path] = whereNow(L);
   TableReader t(L, 1, path);
@@ -244,6 +282,7 @@ int lPerson(lua_State* L, Loader& ld) {
 }
 
 int lForklift(lua_State* L, Loader& ld) {
+  validateCount(ld.def.world.forklifts.size() + 1, WorldDef::kMaxForklifts, "forklift");
   const std::string path = "forklift[" + std::to_string(ld.def.world.forklifts.size() + 1) + "]";
   ld.def.where_of[path] = whereNow(L);
   TableReader t(L, 1, path);
@@ -260,6 +299,7 @@ int lForklift(lua_State* L, Loader& ld) {
 }
 
 int lFan(lua_State* L, Loader& ld) {
+  validateCount(ld.def.world.fans.size() + 1, WorldDef::kMaxFans, "fan");
   const std::string path = "fan[" + std::to_string(ld.def.world.fans.size() + 1) + "]";
   TableReader t(L, 1, path);
   FanDef f;

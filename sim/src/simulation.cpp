@@ -170,6 +170,8 @@ SensorsDef withVehicleVio(SensorsDef sd, const VehicleDef& v) {
   return sd;
 }
 std::unique_ptr<World> buildWorld(const ScenarioDef& def, std::uint64_t seed) {
+  if (!(def.duration_s > 0) || def.duration_s > ScenarioDef::kMaxDuration_s)
+    throw InputError(def.file + ": scenario.duration must be within 0..7200 s");
   try {
     return std::make_unique<World>(def.world, seed);
   } catch (const InputError& e) {  // the world the scenario describes cannot be built

@@ -151,10 +151,13 @@ TEST(Hardening, LinesAreCheckedNotCounted) {
   const std::string a = adit::test::tempDir("lines_s0"), b = adit::test::tempDir("lines_s1");
   ASSERT_EQ(runAdit(sweepOf(4, 3, a, "--shard 0/2")).code, 0);
   ASSERT_EQ(runAdit(sweepOf(4, 3, b, "--shard 1/2")).code, 0);
-  writeText(b + "/runs.jsonl", fileText(b + "/runs.jsonl") + jsonLines(a + "/runs.jsonl")[0].dump() + "\n");
+  const nlohmann::json foreign = jsonLines(a + "/runs.jsonl")[0];  // an even index: shard 0's
+  writeText(b + "/runs.jsonl", fileText(b + "/runs.jsonl") + foreign.dump() + "\n");
   r = runAdit("merge " + a + " " + b + " --no-plots --out " + adit::test::tempDir("lines_m"));
   EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_TRUE(has(r, "index 0 is not a run of this sweep (4 runs, shard 1/2)")) << r.out;
+  EXPECT_TRUE(has(r, "index " + std::to_string(foreign["index"].get<int>()) +
+                         " is not a run of this sweep (4 runs, shard 1/2)"))
+      << r.out;
 }
 
 // 5. An edited module is another experiment; another spelling of the same file is not.

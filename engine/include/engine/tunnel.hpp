@@ -56,6 +56,19 @@ struct TunnelDef {
   double chunk_length_m = 5.0;  // the mesh is split so the broadphase can cull it
 };
 
+// The sizes a tunnel may have: every size the build derives (stations, triangles, the face
+// coverage grid) is bounded by these, so no finite number in a scenario can exhaust memory.
+// Far beyond the study's sites (a 4 m tunnel, a 20 m hall, 100-odd metres of heading).
+struct TunnelLimits {
+  static constexpr double kMaxExtent_m = 100.0;    // width, height, radius of a cross-section
+  static constexpr double kMaxLength_m = 20000.0;  // centreline, all segments together
+  static constexpr int kMaxArcSegments = 256;      // of a horseshoe's or circle's arch
+  static constexpr int kMaxStations = 200000;      // centreline samples (length / spacing)
+  static constexpr std::size_t kMaxSegments = 10000;
+  static constexpr std::size_t kMaxGalleries = 100;
+  static constexpr double kMaxMeshScale = 1000.0;  // beyond: double precision breaks in contacts
+};
+
 struct Station {
   Eigen::Vector3d c_W;  // floor centre
   double heading_rad;
@@ -78,6 +91,8 @@ struct TunnelMesh {
 std::vector<Eigen::Vector2d> profilePolygon(const ProfileDef& p);
 // Throws InputError for impossible geometry (negative sizes, bends tighter than the tunnel).
 void validateTunnel(const TunnelDef& t);
+// A mesh's scale: positive, finite, at most TunnelLimits::kMaxMeshScale (key names it).
+void validateMeshScale(const Eigen::Vector3d& scale, const std::string& key);
 TunnelMesh buildTunnel(const TunnelDef& t);
 // Whether p is in the tunnel's open space (inside the cross-section at the nearest station,
 // between the entrance and the end), margin_m clear of the walls.

@@ -41,6 +41,9 @@ struct AppearanceDef {
 };
 
 struct WorldDef {
+  // How many of each a world may hold: far beyond a construction site, and each is a body
+  // (or a jet) the physics steps every tick, so no scenario loop can exhaust memory.
+  static constexpr std::size_t kMaxProps = 10000, kMaxPersons = 1000, kMaxForklifts = 1000, kMaxFans = 100;
   double physics_rate_hz = 1000.0;
   AppearanceDef appearance;
   std::optional<TunnelDef> tunnel;
@@ -57,5 +60,7 @@ struct WorldDef {
 // The world's own checks (physics rate, vehicle) and every prop's, person's, forklift's and
 // fan's validate(). World's constructor calls it.
 void validateWorld(const WorldDef& def);
+// Refuses the n-th of `what` ("person") past limit; the loader calls it as each is declared.
+void validateCount(std::size_t n, std::size_t limit, const std::string& what);
 
 }  // namespace adit
