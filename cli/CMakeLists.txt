@@ -14,7 +14,8 @@ add_library(adit_cli STATIC
 target_include_directories(adit_cli PUBLIC include)
 target_link_libraries(adit_cli PUBLIC adit_sim
                                PRIVATE nlohmann_json::nlohmann_json adit_warnings)
-target_compile_definitions(adit_cli PRIVATE ADIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(adit_cli PRIVATE ADIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ADIT_VERSION="${PROJECT_VERSION}"
+                                           ADIT_BUILD_TYPE="$<IF:$<CONFIG:>,default,$<CONFIG>>")
 
 add_executable(adit src/main.cpp)
 target_link_libraries(adit PRIVATE adit_cli adit_warnings)

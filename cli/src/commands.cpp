@@ -37,7 +37,11 @@ const char* const kUsage =
     "                          [--shard I/N] [--sprt p0,p1] [--set key=value]... [--no-plots]\n"
     "  adit merge SHARD_DIR... --out DIR [--no-plots]\n"
     "\n"
-    "exit codes: 0 every expectation held, 1 an expectation failed, 2 bad input, 3 internal error\n";
+    "  adit --version\n"
+    "\n"
+    "exit codes: 0 every expectation held, 1 an expectation failed, 2 bad input, 3 internal error,\n"
+    "            4 the OS refused a read or a write (disk full, permissions: the message says which),\n"
+    "            130 interrupted (run the same command again to resume)\n";
 
 struct Args {
   std::string scenario;
@@ -225,8 +229,17 @@ int mainEntry(int argc, char** argv) {
       std::fputs(kUsage, args.empty() ? stderr : stdout);
       return args.empty() ? 2 : 0;
     }
+    if (args[0] == "--version" || args[0] == "version") {
+      std::printf("adit %s (%s build)\n", ADIT_VERSION, ADIT_BUILD_TYPE);
+      return 0;
+    }
     const std::string cmd = args[0];
     args.erase(args.begin());
+    for (const std::string& a : args)
+      if (a == "--help" || a == "-h") {
+        std::fputs(kUsage, stdout);
+        return 0;
+      }
     if (cmd == "run") return runCommand(args);
     if (cmd == "check") return checkCommand(args);
     if (cmd == "matrix") return matrixCommand(args);

@@ -68,7 +68,8 @@ std::vector<Eigen::Vector2d> profilePolygon(const ProfileDef& p) {
 }
 
 void validateMeshScale(const Eigen::Vector3d& scale, const std::string& key) {
-  if (!scale.allFinite() || !(scale.minCoeff() > 0.0)) throw InputError(key + ": must be positive");
+  if (!scale.allFinite()) throw InputError(key + ": expected finite numbers (inf or NaN given)");
+  if (!(scale.minCoeff() > 0.0)) throw InputError(key + ": must be positive");
   if (scale.maxCoeff() > TunnelLimits::kMaxMeshScale)
     beyond(key, scale.maxCoeff(), TunnelLimits::kMaxMeshScale, "(larger scales break double precision in contacts)");
 }

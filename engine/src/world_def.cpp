@@ -2,6 +2,7 @@
 #include "engine/world_def.hpp"
 
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include "engine/errors.hpp"
@@ -32,12 +33,17 @@ void validateCount(std::size_t n, std::size_t limit, const std::string& what) {
                      "s in a world");
 }
 
+void validatePhysicsRate(double rate_hz, const std::string& key) {
+  std::ostringstream m;
+  m << key << ": " << rate_hz << " Hz ";
+  if (!(rate_hz >= 100.0 && rate_hz <= 20000.0)) throw InputError(m.str() + "is outside 100..20000 Hz");
+  const double dt_us = std::round(1e6 / rate_hz);
+  if (std::abs(dt_us * rate_hz - 1e6) > 1e-6)
+    throw InputError(m.str() + "does not divide one second into whole microseconds");
+}
+
 void validateWorld(const WorldDef& def) {
-  if (!(def.physics_rate_hz >= 100.0 && def.physics_rate_hz <= 20000.0))
-    throw InputError("physics_rate must be within 100..20000 Hz");
-  const double dt_us = std::round(1e6 / def.physics_rate_hz);
-  if (std::abs(dt_us * def.physics_rate_hz - 1e6) > 1e-6)
-    throw InputError("physics_rate must divide one second into whole microseconds");
+  validatePhysicsRate(def.physics_rate_hz, "scenario.physics_rate");
   validateVehicle(def.drone.vehicle);
   validateCount(def.props.size(), WorldDef::kMaxProps, "prop");
   validateCount(def.persons.size(), WorldDef::kMaxPersons, "person");

@@ -76,4 +76,10 @@ std::string readMaterial(TableReader& t, const char* key, const std::string& fal
   return m;
 }
 
+std::string withSyntaxHint(const std::string& lua_message) {
+  if (lua_message.find("near 'goto'") != std::string::npos)
+    return lua_message + " (goto is a Lua keyword: the mission step is go_to { ... })";
+  return lua_message;
+}
+
 }  // namespace adit::load

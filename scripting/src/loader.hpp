@@ -69,5 +69,8 @@ int lReject(lua_State* L);      // wrap_modules.cpp
 int lModule(lua_State* L);      // wrap_modules.cpp
 int lDidYouMean(lua_State* L);  // wrap_modules.cpp
 
+// A Lua syntax error's message, with a hint where a common slip causes it.
+std::string withSyntaxHint(const std::string& lua_message);
+
 }  // namespace load
 }  // namespace adit

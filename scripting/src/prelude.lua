@@ -357,6 +357,13 @@ end
 -- methods: max_drift("x"):below(0.05), separation_to_people():above(1.0).
 local Signal = {}
 Signal.__index = Signal
+local function no_operator(a, b)
+  local s = getmetatable(a) == Signal and a or b
+  error(s.label .. " compared with an operator: Lua turns the result of < and > into true or false, so write " ..
+        s.label .. ":above(x), :below(x), :at_least(x) or :at_most(x)", 2)
+end
+Signal.__lt = no_operator
+Signal.__le = no_operator
 local function signal(id, label, arg)
   return setmetatable({ __kind = "signal", id = id, label = label, arg = arg }, Signal)
 end

@@ -185,7 +185,7 @@ Draw loadOnce(const std::string& path, const Overrides& overrides, std::uint64_t
   setBudgetLabel(st->L.get(), path);
   prepareState(*st, ld, seed, draw);
   lua_State* L = st->L.get();
-  if (luaL_loadfilex(L, path.c_str(), "t") != LUA_OK) throw InputError(lua_tostring(L, -1));
+  if (luaL_loadfilex(L, path.c_str(), "t") != LUA_OK) throw InputError(withSyntaxHint(lua_tostring(L, -1)));
   budgetEnter(L);
   const int rc = lua_pcall(L, 0, 0, 0);
   budgetLeave(L);

@@ -75,7 +75,8 @@ void readPredicate(lua_State* L, int index, const std::string& key, ExpectDef& e
   if (e.name.empty()) e.name = p.string("name", "");
   p.finish({"name"});
   if (e.signal == Signal::State && std::find(stateNames().begin(), stateNames().end(), e.target) == stateNames().end())
-    throw InputError(key + ": state \"" + e.target + "\": no such state" + didYouMean(e.target, stateNames()));
+    throw InputError(key + ": state \"" + e.target + "\": no such state" + didYouMean(e.target, stateNames()) +
+                     "; the states are " + joinNames(stateNames()));
 }
 
 // One entry of expect { ... }, as the prelude's constructors made it, read through

@@ -60,7 +60,19 @@ MissionStepDef readStep(lua_State* L, int index, const std::string& kind, const 
 void checkMissionTree(lua_State* L, int index, const std::string& key, Loader& ld, int depth) {
   index = lua_absindex(L, index);
   if (depth > 64) throw InputError(key + ": steps nested deeper than 64 (a sequence inside itself?)");
-  if (lua_type(L, index) == LUA_TFUNCTION) return;
+  if (lua_type(L, index) == LUA_TFUNCTION) {
+    // A step's constructor itself, not a step: `land` for `land()`.
+    for (const char* name : {"takeoff", "go_to", "hold", "land", "yaw", "look_around", "autonomy", "wait", "delay",
+                             "sequence", "parallel", "run"}) {
+      lua_getglobal(L, name);
+      const bool same = lua_rawequal(L, -1, index) != 0;
+      lua_pop(L, 1);
+      if (same)
+        throw InputError(key + ": " + name + " without its parentheses is the step's constructor, not a step; write " +
+                         name + (std::string(name) == "land" ? "()" : "(...)"));
+    }
+    return;
+  }
   const std::string kind = kindOf(L, index);
   lua_getfield(L, index, "__step");
   const bool is_step = lua_isinteger(L, -1);

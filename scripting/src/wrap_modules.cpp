@@ -51,7 +51,7 @@ int lModule(lua_State* L) {
     st.loader->def.inputs.push_back(file.string());
     lua_pushboolean(s, 1);  // a module that requires itself sees true, not a loop
     lua_setfield(s, -2, name.c_str());
-    if (luaL_loadfilex(s, file.string().c_str(), "t") != LUA_OK) throw InputError(lua_tostring(s, -1));
+    if (luaL_loadfilex(s, file.string().c_str(), "t") != LUA_OK) throw InputError(withSyntaxHint(lua_tostring(s, -1)));
     lua_call(s, 0, 1);
     if (lua_isnil(s, -1)) {
       lua_pop(s, 1);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "engine/errors.hpp"
+#include "engine/world_def.hpp"
 #include "loader.hpp"
 #include <cctype>
 #include <filesystem>
@@ -89,6 +90,7 @@ int lScenario(lua_State* L, Loader& ld) {
     throw InputError(t.keyPath("duration") + ": " + std::to_string(static_cast<long long>(ld.def.duration_s)) +
                      " s is beyond the limit of 7200 s (two hours of flight; a battery lasts about 15 min)");
   ld.def.world.physics_rate_hz = t.positive("physics_rate", ld.def.world.physics_rate_hz);
+  validatePhysicsRate(ld.def.world.physics_rate_hz, t.keyPath("physics_rate"));
   ld.max_draws = t.integer("max_draws", ld.max_draws);
   ld.def.near_miss_m = t.positive("near_miss", ld.def.near_miss_m);
   if (ld.max_draws < 1 || ld.max_draws > 1000000) throw InputError(t.keyPath("max_draws") + ": expected 1..1000000");

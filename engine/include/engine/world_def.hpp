@@ -60,6 +60,8 @@ struct WorldDef {
 // The world's own checks (physics rate, vehicle) and every prop's, person's, forklift's and
 // fan's validate(). World's constructor calls it.
 void validateWorld(const WorldDef& def);
+// 100..20000 Hz, a whole number of microseconds per step (key names it in the message).
+void validatePhysicsRate(double rate_hz, const std::string& key);
 // Refuses the n-th of `what` ("person") past limit; the loader calls it as each is declared.
 void validateCount(std::size_t n, std::size_t limit, const std::string& what);
 
