@@ -144,7 +144,11 @@ void MissionExecutor::start(const MissionStepDef& s, double t_s, const autonomy:
   t0_ = t_s;
   still_since_ = -1.0;
   climbed_at_ = -1.0;
-  p0_ = s.kind == StepKind::Takeoff && !sp_.armed ? x.p_WB : sp_.p_WB;
+  p0_ = sp_.p_WB;
+  // A take-off climbs above where the vehicle stands: the start, or where it last landed (the
+  // setpoint holds both). Only the height is the vehicle's own: on the estimated state the
+  // estimate may not be initialised yet (it reads the origin until the first VIO fix).
+  if (s.kind == StepKind::Takeoff && !sp_.armed) p0_.z() = x.p_WB.z();
   if (s.kind == StepKind::Takeoff) landed_ = false;
   if (!std::isnan(s.yaw_deg) && s.kind != StepKind::Yaw) sp_.yaw_rad = radians(s.yaw_deg);
   yaw0_ = sp_.yaw_rad;

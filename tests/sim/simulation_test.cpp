@@ -227,3 +227,21 @@ expect { no_collision() }
   std::nth_element(errors.begin(), errors.begin() + 2, errors.end());
   EXPECT_LT(errors[2], 0.8);  // the median
 }
+
+// Take-off climbs above where the vehicle stands on either state. On the estimated state the
+// estimate reads the origin until its first VIO fix: the climb went there (from (5, 1, 0) the
+// drone flew 5 m back and landed 4.9 m from the start).
+TEST(Simulation, TakeoffOnTheEstimatedStateClimbsAboveTheStart) {
+  const std::string body = R"(scenario { name = "est_takeoff", duration = 20 }
+drone { vehicle = vehicle "prototype_v1", start = {5, 1, 0}, controller_state = "estimator" }
+sensors { depth = { enabled = false }, rgb = { enabled = false }, detector = { enabled = false } }
+mission { takeoff(1.0), hold(3), land() }
+expect { returned_to_start(0.3) }
+)";
+  const RunResult r = runScenario(loadScenario(adit::test::tempFile("est_takeoff.lua", body)), RunOptions{});
+  double max_off = 0.0;
+  for (const TrajectoryRow& t : r.trajectory)
+    max_off = std::max(max_off, (t.p_WB_true.head<2>() - Eigen::Vector2d(5, 1)).norm());
+  EXPECT_LT(max_off, 0.3);
+  EXPECT_EQ(r.verdict, Verdict::Pass) << r.end_reason;
+}
