@@ -96,6 +96,39 @@ pid_t spawn(const Job& j, std::string& error) {
   return pid;
 }
 
+// Restores the signal handlers on every way out; on an exception from on_done, kills and
+// reaps the running jobs first, so none is left behind.
+struct Guard {
+  std::vector<Running>& running;
+  const std::function<void(std::size_t, const JobResult&)>& on_done;
+  struct sigaction old_int {
+  }, old_term{}, old_hup{};
+  Guard(std::vector<Running>& r, const std::function<void(std::size_t, const JobResult&)>& d)
+      : running(r), on_done(d) {
+    struct sigaction sa {};
+    sa.sa_handler = onSignal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+    sigaction(SIGHUP, &sa, &old_hup);
+  }
+  void deliver(std::size_t index, const JobResult& res) {
+    try {
+      on_done(index, res);
+    } catch (...) {
+      for (const Running& r : running) ::kill(-r.pid, SIGKILL);
+      for (const Running& r : running) ::waitpid(r.pid, nullptr, 0);
+      running.clear();
+      throw;
+    }
+  }
+  ~Guard() {
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+    sigaction(SIGHUP, &old_hup, nullptr);
+  }
+};
+
 }  // namespace
 
 std::string selfExecutable() {
@@ -111,38 +144,7 @@ bool runJobs(const std::vector<Job>& jobs, int max_parallel,
              const std::function<bool()>& stop_launching) {
   g_stop = 0;
   std::vector<Running> running;
-  // Restores the signal handlers on every way out; on an exception from on_done, kills and
-  // reaps the running jobs first, so none is left behind.
-  struct Guard {
-    std::vector<Running>& running;
-    const std::function<void(std::size_t, const JobResult&)>& on_done;
-    struct sigaction old_int {
-    }, old_term{}, old_hup{};
-    Guard(std::vector<Running>& r, const std::function<void(std::size_t, const JobResult&)>& d)
-        : running(r), on_done(d) {
-      struct sigaction sa {};
-      sa.sa_handler = onSignal;
-      sigemptyset(&sa.sa_mask);
-      sigaction(SIGINT, &sa, &old_int);
-      sigaction(SIGTERM, &sa, &old_term);
-      sigaction(SIGHUP, &sa, &old_hup);
-    }
-    void deliver(std::size_t index, const JobResult& res) {
-      try {
-        on_done(index, res);
-      } catch (...) {
-        for (const Running& r : running) ::kill(-r.pid, SIGKILL);
-        for (const Running& r : running) ::waitpid(r.pid, nullptr, 0);
-        running.clear();
-        throw;
-      }
-    }
-    ~Guard() {
-      sigaction(SIGINT, &old_int, nullptr);
-      sigaction(SIGTERM, &old_term, nullptr);
-      sigaction(SIGHUP, &old_hup, nullptr);
-    }
-  } guard(running, on_done);
+  Guard guard(running, on_done);
   std::size_t next = 0;
   const int parallel = std::max(1, max_parallel);
   bool stopped = false;
