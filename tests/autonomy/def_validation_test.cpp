@@ -1,6 +1,8 @@
 // The onboard Defs are checked by the constructors that take them.
 #include <gtest/gtest.h>
 
+#include "../support/refusal.hpp"
+
 #include <memory>
 #include <string>
 
@@ -11,16 +13,7 @@
 namespace adit::autonomy {
 namespace {
 
-template <class F>
-std::string refusal(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no InputError";
-  return "";
-}
+using adit::test::refusal;
 
 TEST(OnboardDefValidation, MapperRefusesAResolutionOutOfRange) {
   MapperDef m;

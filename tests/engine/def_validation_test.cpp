@@ -2,6 +2,8 @@
 // loader uses (the loader only adds the file:line).
 #include <gtest/gtest.h>
 
+#include "../support/refusal.hpp"
+
 #include <string>
 
 #include "engine/errors.hpp"
@@ -12,17 +14,7 @@
 namespace adit {
 namespace {
 
-// The message of the InputError that f throws; fails the test if it throws none.
-template <class F>
-std::string refusal(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no InputError";
-  return "";
-}
+using adit::test::refusal;
 
 TEST(DefValidation, WorldRefusesABadPerson) {
   WorldDef w;
