@@ -103,7 +103,11 @@ TriangleMesh importIsolated(const std::string& path) {
   }
   if (pid == 0) {
     ::close(fds[0]);
-    std::signal(SIGPIPE, SIG_DFL);
+    // A fault is the importer's own end, told to the parent by the signal: no sanitizer's
+    // handler reporting it, no assertion text on adit's stderr.
+    for (const int sig : {SIGPIPE, SIGSEGV, SIGBUS, SIGABRT, SIGFPE, SIGILL}) std::signal(sig, SIG_DFL);
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (null >= 0) ::dup2(null, STDERR_FILENO);
     importAndSend(path, fds[1]);
     ::_exit(0);
   }

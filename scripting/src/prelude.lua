@@ -480,6 +480,7 @@ function states_in_order(t)
   return tag("states_in_order", { states = names, name = "states_in_order{" .. table.concat(names, ", ") .. "}" })
 end
 function no_collision() return tag("no_collision", { name = "no_collision()" }) end
+function no_crash() return tag("no_crash", { name = "no_crash()" }) end
 function returned_to_start(tol)
   tol = tol or 0.5
   if type(tol) ~= "number" then error("returned_to_start(tolerance): expected a number", 2) end

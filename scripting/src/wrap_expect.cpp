@@ -91,7 +91,8 @@ ExpectDef readExpectation(lua_State* L, int index, const std::string& key, const
     return e;
   }
   const bool temporal = kind == "always" || kind == "eventually" || kind == "never" || kind == "within";
-  if (kind != "no_collision" && kind != "returned_to_start" && kind != "states_in_order" && !temporal)
+  if (kind != "no_collision" && kind != "no_crash" && kind != "returned_to_start" && kind != "states_in_order" &&
+      !temporal)
     throw InputError(key +
                      ": expected an expectation such as no_collision(), max_drift(\"x\"):below(0.05), "
                      "always(separation_to_people():above(1.0)) or check(name, function), got " +
@@ -100,6 +101,8 @@ ExpectDef readExpectation(lua_State* L, int index, const std::string& key, const
   e.name = t.string("name", kind + "()");
   if (kind == "no_collision") {
     e.kind = ExpectDef::Kind::NoCollision;
+  } else if (kind == "no_crash") {
+    e.kind = ExpectDef::Kind::NoCrash;
   } else if (kind == "returned_to_start") {
     e.kind = ExpectDef::Kind::ReturnedToStart;
     e.tolerance_m = t.number("tolerance");

@@ -167,6 +167,22 @@ ExpectationResult judgeNoCollision(const World& w, int collisions) {
   return r;
 }
 
+// No contact above the vehicle's crash impulse (a touch of a wall is no crash).
+ExpectationResult judgeNoCrash(const World& w, double crash_impulse_Ns) {
+  ExpectationResult r;
+  int crashes = 0;
+  const ContactEvent* first = nullptr;
+  for (const ContactEvent& c : w.contacts())
+    if (c.crash && ++crashes == 1) first = &c;
+  r.expected = "no contact above " + fmt(crash_impulse_Ns) + " N s";
+  r.passed = crashes == 0;
+  r.actual = std::to_string(crashes) + " crash" + (crashes == 1 ? "" : "es");
+  if (first != nullptr)
+    r.actual += std::string(", first: ") + contactKindName(first->kind) + " '" + first->other +
+                "' at t=" + fmt(first->t_start_s) + " s, peak impulse " + fmt(first->peak_impulse_Ns) + " N s";
+  return r;
+}
+
 ExpectationResult judgeReturned(const ExpectDef& e, const std::optional<double>& distance_m) {
   ExpectationResult r;
   r.expected = "landed within " + fmt(e.tolerance_m) + " m of the start";
@@ -259,6 +275,7 @@ std::vector<ExpectationResult> Monitors::finish(const World& w, const MissionExe
     ExpectationResult r;
     switch (e.kind) {
       case ExpectDef::Kind::NoCollision: r = judgeNoCollision(w, m_.collisions); break;
+      case ExpectDef::Kind::NoCrash: r = judgeNoCrash(w, def_.world.drone.vehicle.crash_impulse_Ns); break;
       case ExpectDef::Kind::ReturnedToStart:
         r = judgeReturned(e, mission.landed() ? m_.distance_from_start_at_land_m : std::nullopt);
         break;

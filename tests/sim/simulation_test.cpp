@@ -245,3 +245,30 @@ expect { returned_to_start(0.3) }
   EXPECT_LT(max_off, 0.3);
   EXPECT_EQ(r.verdict, Verdict::Pass) << r.end_reason;
 }
+
+// A collision is any touch but the floor's: a soft push on the ceiling (take-off above it)
+// or a slow hit on a box fails no_collision(); no_crash() keeps the impulse threshold.
+TEST(Simulation, EveryTouchButTheFloorsIsACollisionAndOnlyHardOnesAreCrashes) {
+  const std::string ceiling = R"(scenario { name = "ceiling", duration = 15 }
+tunnel { profile = rectangle { width = 4, height = 3.5 }, segments = { straight(20) } }
+drone { vehicle = vehicle "prototype_v1", start = {3, 0, 0} }
+sensors { depth = { enabled = false }, rgb = { enabled = false }, detector = { enabled = false } }
+mission { takeoff(5), land() }
+expect { no_collision(), no_crash() }
+)";
+  RunResult r = runScenario(loadScenario(adit::test::tempFile("ceiling.lua", ceiling)), RunOptions{});
+  EXPECT_FALSE(find(r, "no_collision()").passed) << find(r, "no_collision()").actual;
+  EXPECT_NE(find(r, "no_collision()").actual.find("ceiling"), std::string::npos) << find(r, "no_collision()").actual;
+  EXPECT_TRUE(find(r, "no_crash()").passed) << find(r, "no_crash()").actual;
+  const std::string box = R"(scenario { name = "box", duration = 20 }
+drone { vehicle = vehicle "prototype_v1", start = {0, 0, 0} }
+sensors { depth = { enabled = false }, rgb = { enabled = false }, detector = { enabled = false } }
+prop { at = {3, 0, 0}, size = {1, 2, 2} }
+mission { takeoff(1), go_to { 6, 0, 1, speed = 0.3, through_walls = true }, land() }
+expect { no_collision(), no_crash() }
+)";
+  r = runScenario(loadScenario(adit::test::tempFile("soft_box.lua", box)), RunOptions{});
+  EXPECT_FALSE(find(r, "no_collision()").passed);
+  EXPECT_NE(find(r, "no_collision()").actual.find("prop"), std::string::npos) << find(r, "no_collision()").actual;
+  EXPECT_GT(r.metrics.collisions, 0);
+}

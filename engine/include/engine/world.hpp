@@ -25,7 +25,10 @@ struct ContactEvent {
   double peak_impulse_Ns = 0.0;                   // largest summed impulse in one step
   bool crash = false;                             // peak above the vehicle's crash threshold
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  // first contact point
-  bool isCollision() const { return crash || kind == ContactKind::Person; }
+  // A collision is any contact but the floor's (the vehicle stands on it at take-off and
+  // landing), however soft: a touch of a wall or the ceiling counts. crash says whether it
+  // was also hard (no_crash() judges that).
+  bool isCollision() const { return crash || kind != ContactKind::Floor; }
 };
 
 struct DroneState {

@@ -57,7 +57,7 @@ enum class CompareOp { Less, LessEq, Greater, GreaterEq };
 enum class Temporal { AtEnd, Always, Eventually, Never, Within };
 
 struct ExpectDef {
-  enum class Kind { NoCollision, Predicate, ReturnedToStart, MissionCompleted, StatesInOrder, UserCheck };
+  enum class Kind { NoCollision, NoCrash, Predicate, ReturnedToStart, MissionCompleted, StatesInOrder, UserCheck };
   Kind kind = Kind::Predicate;
   std::string name;   // as written, for the report
   std::string where;  // file:line of the expect block
