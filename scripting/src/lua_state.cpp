@@ -251,7 +251,8 @@ int finalCoroutineCall(lua_State* L) {
 // setmetatable without finalisers: a __gc runs outside every budget (no hook runs inside a
 // finaliser), so one that never returns would hang adit.
 int noFinaliserSetmetatable(lua_State* L) {
-  if (lua_istable(L, 2) && lua_getfield(L, 2, "__gc") != LUA_TNIL)
+  // Raw access, as the collector's own: a metatable's own __index cannot hide the field.
+  if (lua_istable(L, 2) && (lua_pushliteral(L, "__gc"), lua_rawget(L, 2)) != LUA_TNIL)
     return luaL_error(L, "finalisers (__gc) are not available in scenarios");
   lua_settop(L, 2);
   lua_pushvalue(L, lua_upvalueindex(1));
