@@ -4,6 +4,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <condition_variable>
 #include <cstdio>
 #include <map>
@@ -39,7 +40,7 @@ double threadCpuSeconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-// Lives in a Lua userdata, so plain data only.
+// Built in place in a Lua userdata (freed without a destructor: trivially destructible only).
 struct Budget {
   std::uint64_t max_instructions;
   double max_cpu_s;
@@ -52,6 +53,9 @@ struct Budget {
   bool exhausted = false;
   char message[512] = {0};
   char label[256] = {0};  // the scenario file, for the watchdog's message
+  // CPU time of the last count hook: while hooks keep coming, Lua is not stuck in a C call
+  // and the hook itself will stop it (under the sanitizers a hook interval can be seconds).
+  std::atomic<double> last_hook_s{0.0};
   double inside() const { return spent_s + (threadCpuSeconds() - entered_s); }
 };
 
@@ -65,14 +69,14 @@ class Watchdog {
     static Watchdog* w = new Watchdog;  // never destroyed: the thread may outlive main
     return *w;
   }
-  void enter(const void* key, double budget_left_s, const char* label) {
+  void enter(const void* key, double budget_left_s, const char* label, const std::atomic<double>* last_hook_s) {
     clockid_t clock;
     if (pthread_getcpuclockid(pthread_self(), &clock) != 0) return;
     timespec now{};
     clock_gettime(clock, &now);
-    const double grace = std::max(2.0, 0.5 * budget_left_s);
+    const double grace = std::max(5.0, 0.5 * budget_left_s);
     std::lock_guard<std::mutex> lock(m_);
-    active_[key] = {clock, now.tv_sec + 1e-9 * now.tv_nsec + budget_left_s + grace, label};
+    active_[key] = {clock, now.tv_sec + 1e-9 * now.tv_nsec + budget_left_s + grace, grace, label, last_hook_s};
     if (!thread_.joinable()) thread_ = std::thread([this] { watch(); });
   }
   void leave(const void* key) {
@@ -83,8 +87,9 @@ class Watchdog {
  private:
   struct Entry {
     clockid_t clock;
-    double deadline_s;
+    double deadline_s, grace_s;
     const char* label;
+    const std::atomic<double>* last_hook_s;
   };
   void watch() {
     for (;;) {
@@ -92,7 +97,9 @@ class Watchdog {
       std::lock_guard<std::mutex> lock(m_);
       for (const auto& [key, e] : active_) {
         timespec now{};
-        if (clock_gettime(e.clock, &now) != 0 || now.tv_sec + 1e-9 * now.tv_nsec <= e.deadline_s) continue;
+        if (clock_gettime(e.clock, &now) != 0) continue;
+        const double t = now.tv_sec + 1e-9 * now.tv_nsec;
+        if (t <= e.deadline_s || t - e.last_hook_s->load() <= e.grace_s) continue;  // the hook still runs
         std::fprintf(stderr,
                      "adit: error: %s: time budget exceeded inside a library call that Lua cannot interrupt "
                      "(a string pattern that backtracks without end?)\n",
@@ -171,6 +178,7 @@ Budget* exhaustedBudget(lua_State* L) {
 
 void countHook(lua_State* L, lua_Debug*) {
   Budget* b = &budgetOf(L);
+  b->last_hook_s.store(threadCpuSeconds());
   if (b->exhausted) raiseExhausted(L, b, "");
   b->used += kHookEvery;
   char what[160];
@@ -380,7 +388,8 @@ void luaWhereUser(lua_State* L) {
 void budgetEnter(lua_State* L) {
   Budget& b = budgetOf(L);
   b.entered_s = threadCpuSeconds();
-  Watchdog::get().enter(&b, b.max_cpu_s - b.spent_s, b.label);
+  b.last_hook_s.store(b.entered_s);
+  Watchdog::get().enter(&b, b.max_cpu_s - b.spent_s, b.label, &b.last_hook_s);
 }
 
 void budgetLeave(lua_State* L) {
