@@ -58,6 +58,7 @@ pid_t spawnOnce(const Job& j, const std::vector<char*>& argv, int& err) {
     const int log = ::open(j.log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     int e = 0;
     if (log < 0 || ::dup2(log, STDOUT_FILENO) < 0 || ::dup2(log, STDERR_FILENO) < 0) e = errno;
+    if (log > STDERR_FILENO) ::close(log);
     if (e == 0) {
       if (j.timeout_s > 0) ::alarm(static_cast<unsigned>(std::min(j.timeout_s, 1e8)) + 5);
       ::execv(argv[0], argv.data());
