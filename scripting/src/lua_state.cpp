@@ -56,7 +56,7 @@ struct Budget {
   // CPU time of the last count hook: while hooks keep coming, Lua is not stuck in a C call
   // and the hook itself will stop it (under the sanitizers a hook interval can be seconds).
   std::atomic<double> last_hook_s{0.0};
-  double inside() const { return spent_s + (threadCpuSeconds() - entered_s); }
+  double inside(double now_s = threadCpuSeconds()) const { return spent_s + (now_s - entered_s); }
 };
 
 // A library call that runs long without coming back to Lua (a pathological string.find) is
@@ -178,7 +178,8 @@ Budget* exhaustedBudget(lua_State* L) {
 
 void countHook(lua_State* L, lua_Debug*) {
   Budget* b = &budgetOf(L);
-  b->last_hook_s.store(threadCpuSeconds());
+  const double now_s = threadCpuSeconds();  // one clock read per hook: it is a system call
+  b->last_hook_s.store(now_s);
   if (b->exhausted) raiseExhausted(L, b, "");
   b->used += kHookEvery;
   char what[160];
@@ -192,7 +193,7 @@ void countHook(lua_State* L, lua_Debug*) {
     std::snprintf(what, sizeof what, "memory budget exceeded (%d MiB)", static_cast<int>(b->memory->limit >> 20));
     raiseExhausted(L, b, what);
   }
-  if (b->inside() > b->max_cpu_s) {
+  if (b->inside(now_s) > b->max_cpu_s) {
     std::snprintf(what, sizeof what, "time budget exceeded (%g s of CPU inside Lua)", b->max_cpu_s);
     raiseExhausted(L, b, what);
   }
