@@ -113,7 +113,10 @@ void FlightController::positionLoop(const StateEstimate& x, const Setpoint& sp, 
 
   const Eigen::Vector3d kp(def_.vel_p_xy, def_.vel_p_xy, def_.vel_p_z);
   const Eigen::Vector3d kd(def_.vel_d_xy, def_.vel_d_xy, def_.vel_d_z);
-  const Eigen::Vector3d acc_sp = kp.cwiseProduct(e_v) + vel_int_ - kd.cwiseProduct(acc_filt_);
+  // The D term acts on the velocity error's rate: a commanded acceleration is not damped.
+  Eigen::Vector3d a_ff = sp.a_ff_WB;
+  a_ff.head<2>() += a.drag_per_speed_1ps * sp.v_ff_WB.head<2>();
+  const Eigen::Vector3d acc_sp = kp.cwiseProduct(e_v) + vel_int_ - kd.cwiseProduct(acc_filt_ - sp.a_ff_WB) + a_ff;
 
   const double f_total_max = 4.0 * a.max_thrust_per_motor_N;
   const double f_min = def_.min_collective * f_total_max;

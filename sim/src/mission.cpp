@@ -1,5 +1,6 @@
 #include "sim/mission.hpp"
 #include "autonomy/geometry.hpp"
+#include "sim/motion_profile.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,31 +9,10 @@
 namespace adit {
 namespace {
 
-constexpr double kAccel_mps2 = 1.0;  // profile acceleration for takeoff, go_to and land
-constexpr double kSpoolUp_s = 0.5;   // motors spin up on the ground before the climb
-
-struct Along {
-  double s, v;
-};
-// Trapezoidal velocity profile over a distance len: accelerate, cruise, decelerate.
-Along trapezoid(double len, double v_max, double t) {
-  const double t_acc = v_max / kAccel_mps2;
-  double d_acc = 0.5 * kAccel_mps2 * t_acc * t_acc;
-  double v_peak = v_max, t_cruise = 0.0;
-  if (2.0 * d_acc > len) {
-    v_peak = std::sqrt(kAccel_mps2 * len);
-    d_acc = len / 2.0;
-  } else {
-    t_cruise = (len - 2.0 * d_acc) / v_max;
-  }
-  const double t_up = v_peak / kAccel_mps2;
-  if (t <= 0) return {0, 0};
-  if (t < t_up) return {0.5 * kAccel_mps2 * t * t, kAccel_mps2 * t};
-  if (t < t_up + t_cruise) return {d_acc + v_peak * (t - t_up), v_peak};
-  const double td = t - t_up - t_cruise;
-  if (td < t_up) return {len - 0.5 * kAccel_mps2 * (t_up - td) * (t_up - td), v_peak - kAccel_mps2 * td};
-  return {len, 0};
-}
+constexpr double kAccel_mps2 = 1.0;   // profile acceleration for takeoff, go_to and land
+constexpr double kJerk_mps3 = 2.0;    // profile jerk for takeoff and go_to (PX4 MPC_JERK_AUTO: 4)
+constexpr double kStopped_mps = 0.1;  // a go_to is done only once this slow at its target
+constexpr double kSpoolUp_s = 0.5;    // motors spin up on the ground before the climb
 
 // The look-around of DESIGN.md section 1: 90 deg clockwise, 180 anticlockwise, 90 clockwise.
 // Yaw offset from the start heading after t seconds at rate w, and the total duration.
@@ -194,13 +174,15 @@ bool MissionExecutor::flyTakeoff(const MissionStepDef& s, double t_s, double dt,
   landed_ = false;
   const double target_z = ground_start_W_.z() + s.height_m;
   const double climb = std::max(0.0, target_z - p0_.z());
-  const Along a = trapezoid(climb, s.speed_mps, dt - kSpoolUp_s);
-  sp_.p_WB = Eigen::Vector3d(p0_.x(), p0_.y(), p0_.z() + a.s);
-  sp_.v_ff_WB.z() = a.v;
-  const bool settled = a.s >= climb && std::abs(x.p_WB.z() - target_z) < s.tolerance_m && x.v_WB.norm() < 0.1;
+  const MotionProfile profile(climb, MotionLimits{s.speed_mps, kAccel_mps2, kJerk_mps3});
+  const MotionSample a = profile.at(dt - kSpoolUp_s);
+  sp_.p_WB = Eigen::Vector3d(p0_.x(), p0_.y(), p0_.z() + a.s_m);
+  sp_.v_ff_WB.z() = a.v_mps;
+  sp_.a_ff_WB.z() = a.a_mps2;
+  const bool settled = a.s_m >= climb && std::abs(x.p_WB.z() - target_z) < s.tolerance_m && x.v_WB.norm() < 0.1;
   if (settled && still_since_ < 0) still_since_ = t_s;
   if (!settled) still_since_ = -1.0;
-  if (a.s >= climb && climbed_at_ < 0) climbed_at_ = t_s;
+  if (a.s_m >= climb && climbed_at_ < 0) climbed_at_ = t_s;
   return (still_since_ >= 0 && t_s - still_since_ >= 1.0) ||
          (climbed_at_ >= 0 && t_s - climbed_at_ >= 5.0 && std::abs(x.p_WB.z() - target_z) < 0.25);
 }
@@ -241,16 +223,20 @@ bool MissionExecutor::fly(double t_s, const autonomy::StateEstimate& x) {
   const double dt = t_s - t0_;
   bool finished = false;
   sp_.v_ff_WB.setZero();
+  sp_.a_ff_WB.setZero();
   switch (s.kind) {
     case StepKind::Takeoff: finished = flyTakeoff(s, t_s, dt, x); break;
     case StepKind::GoTo: {
       const Eigen::Vector3d d = s.target_W - p0_;
       const double len = d.norm();
-      const Along a = trapezoid(len, s.speed_mps, dt);
+      const MotionProfile profile(len, MotionLimits{s.speed_mps, kAccel_mps2, kJerk_mps3});
+      const MotionSample a = profile.at(dt);
       const Eigen::Vector3d dir = len > 1e-9 ? Eigen::Vector3d(d / len) : Eigen::Vector3d::Zero();
-      sp_.p_WB = p0_ + dir * a.s;
-      sp_.v_ff_WB = dir * a.v;
-      finished = a.s >= len && (x.p_WB - s.target_W).norm() < s.tolerance_m;
+      sp_.p_WB = p0_ + dir * a.s_m;
+      sp_.v_ff_WB = dir * a.v_mps;
+      sp_.a_ff_WB = dir * a.a_mps2;
+      finished =
+          dt >= profile.duration_s() && (x.p_WB - s.target_W).norm() < s.tolerance_m && x.v_WB.norm() < kStopped_mps;
       break;
     }
     case StepKind::Autonomy: finished = flyAutonomy(t_s, x); break;
@@ -276,7 +262,10 @@ bool MissionExecutor::fly(double t_s, const autonomy::StateEstimate& x) {
     }
     case StepKind::Land: finished = flyLand(s, t_s, dt, x); break;
   }
-  if (finished && s.kind != StepKind::Land) sp_.v_ff_WB.setZero();
+  if (finished && s.kind != StepKind::Land) {
+    sp_.v_ff_WB.setZero();
+    sp_.a_ff_WB.setZero();
+  }
   return finished;
 }
 

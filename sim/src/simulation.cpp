@@ -34,6 +34,9 @@ autonomy::AirframeDef airframeFor(const VehicleDef& v) {
   a.max_thrust_per_motor_N = maxThrustPerMotor(v);
   a.km_over_kf_m = v.km_over_kf_m;
   a.thrust_reference_voltage_V = v.thrust_reference_voltage_V;
+  // Four rotors at hover speed, each dragging k_drag * omega per m/s of in-plane air speed.
+  const double omega_hover = std::sqrt(v.mass_kg * kStandardGravity / (4.0 * thrustCoefficient(v)));
+  a.drag_per_speed_1ps = 4.0 * v.rotor_drag_coefficient * omega_hover / v.mass_kg;
   const auto rotors = rotorLayout(v);
   for (int i = 0; i < 4; ++i) {
     a.rotor_xy_B[i] = rotors[i].p_B.head<2>();

@@ -78,6 +78,30 @@ TEST(FlightController, TargetToTheLeftRollsLeftByRaisingTheRightMotors) {
   EXPECT_LT(fc.rateSetpoint().x(), 0.0);
 }
 
+// At the setpoint with no velocity error, a commanded acceleration still tilts the thrust
+// (a = g tan(tilt)); the vehicle is not accelerating yet, so the D term, on the rate of the
+// velocity error, adds vel_d_xy times the shortfall. The rotor drag along the planned
+// velocity is cancelled as well.
+TEST(FlightController, AccelerationFeedForwardTiltsTheThrustWithoutAnError) {
+  const auto tiltAlongX = [](FlightControllerDef d, const Setpoint& sp) {
+    FlightController fc(d);
+    StateEstimate x;
+    x.v_WB = sp.v_ff_WB;
+    runFor(fc, x, sp, 11);  // the position loop has run twice: its D term is settled
+    const Eigen::Vector3d z_B = fc.attitudeSetpoint() * Eigen::Vector3d::UnitZ();
+    return std::atan2(z_B.x(), z_B.z());
+  };
+  Setpoint sp;
+  sp.armed = true;
+  sp.a_ff_WB = Eigen::Vector3d(1.0, 0, 0);
+  EXPECT_NEAR(tiltAlongX(quadDef(), sp), std::atan((1.0 + quadDef().vel_d_xy) / 9.80665), 1e-9);
+  FlightControllerDef dragging = quadDef();
+  dragging.airframe.drag_per_speed_1ps = 0.2;
+  sp.a_ff_WB.setZero();
+  sp.v_ff_WB = Eigen::Vector3d(1.5, 0, 0);
+  EXPECT_NEAR(tiltAlongX(dragging, sp), std::atan(0.3 / 9.80665), 1e-9);
+}
+
 TEST(FlightController, YawLeftSpeedsUpTheClockwiseMotors) {
   // A CCW propeller pushes the body clockwise; yawing CCW (+z) needs the CW motors (2, 3).
   FlightController fc(quadDef());

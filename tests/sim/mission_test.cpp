@@ -12,7 +12,7 @@ MissionStepDef step(StepKind k) {
 }
 }  // namespace
 
-TEST(Mission, TakeoffArmsSpoolsUpThenClimbsWithALimitedAcceleration) {
+TEST(Mission, TakeoffArmsSpoolsUpThenClimbsWithALimitedJerk) {
   MissionStepDef t = step(StepKind::Takeoff);
   t.height_m = 1.0;
   MissionExecutor m({t}, Eigen::Vector3d::Zero(), 0.0);
@@ -22,9 +22,10 @@ TEST(Mission, TakeoffArmsSpoolsUpThenClimbsWithALimitedAcceleration) {
   EXPECT_EQ(sp.p_WB.z(), 0.0);
   sp = m.update(0.4, x);  // still spooling up
   EXPECT_EQ(sp.p_WB.z(), 0.0);
-  sp = m.update(0.7, x);  // 0.2 s into the climb at 1 m/s^2
-  EXPECT_NEAR(sp.p_WB.z(), 0.5 * 1.0 * 0.2 * 0.2, 1e-12);
-  EXPECT_NEAR(sp.v_ff_WB.z(), 0.2, 1e-12);
+  sp = m.update(0.7, x);  // 0.2 s into the climb, the acceleration rising at 2 m/s^3
+  EXPECT_NEAR(sp.p_WB.z(), 2.0 * 0.2 * 0.2 * 0.2 / 6.0, 1e-12);
+  EXPECT_NEAR(sp.v_ff_WB.z(), 0.5 * 2.0 * 0.2 * 0.2, 1e-12);
+  EXPECT_NEAR(sp.a_ff_WB.z(), 2.0 * 0.2, 1e-12);
   sp = m.update(100.0, x);
   EXPECT_NEAR(sp.p_WB.z(), 1.0, 1e-12);
   EXPECT_EQ(sp.v_ff_WB.z(), 0.0);
@@ -63,10 +64,27 @@ TEST(Mission, GoToMovesTheSetpointAlongTheLineAndFinishesOnArrival) {
   EXPECT_GT(mid.p_WB.x(), 0.0);
   EXPECT_LT(mid.p_WB.x(), 4.0);
   EXPECT_NEAR(mid.v_ff_WB.x(), 0.5, 1e-12);
+  EXPECT_NEAR(mid.a_ff_WB.x(), 0.0, 1e-12);  // cruising
   x.p_WB = Eigen::Vector3d(4, 0, 0);
+  x.v_WB = Eigen::Vector3d(0.3, 0, 0);  // at the target but still moving: not done
   m.update(30.0, x);
+  EXPECT_FALSE(m.done());
+  x.v_WB.setZero();
+  m.update(30.01, x);
   EXPECT_TRUE(m.done());
   EXPECT_EQ(m.statesEntered(), std::vector<std::string>{"GoTo"});
+}
+
+TEST(Mission, GoToFeedsTheProfilesAccelerationForward) {
+  MissionStepDef g = step(StepKind::GoTo);
+  g.target_W = Eigen::Vector3d(0, 4, 0);
+  g.speed_mps = 0.5;
+  MissionExecutor m({g}, Eigen::Vector3d::Zero(), 0.0);
+  autonomy::StateEstimate x;
+  m.update(0.0, x);
+  const autonomy::Setpoint speeding_up = m.update(0.3, x);
+  EXPECT_GT(speeding_up.a_ff_WB.y(), 0.0);
+  EXPECT_NEAR(speeding_up.a_ff_WB.x(), 0.0, 1e-12);
 }
 
 TEST(Mission, HoldKeepsThePointForItsDuration) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <algorithm>
@@ -213,7 +214,8 @@ mission { takeoff(1.0), go_to { 0, 0, 1, yaw = 0 }, hold(6), go_to { 0, 0, 1, ya
 expect { no_collision() }
 )"));
   // Six to seven seconds on the IMU alone: the error it builds depends on the seed (seeds
-  // 1..10 give 0.3 to 1.3 m), so judge a few: every one keeps off the wall 2 m away.
+  // 1..10 give 0.23 to 1.57 m, median 0.66), so judge a few: every one keeps off the wall
+  // 2 m away.
   std::vector<double> errors;
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     RunOptions o;
@@ -221,7 +223,7 @@ expect { no_collision() }
     const RunResult r = runScenario(d, o);
     EXPECT_EQ(r.verdict, Verdict::Pass) << "seed " << seed << ": " << r.end_reason;
     EXPECT_GT(r.sensors.vio_lost, 200) << "seed " << seed;  // more than a second without tracking
-    EXPECT_LT(r.sensors.estimate_error_max_m, 1.5) << "seed " << seed;
+    EXPECT_LT(r.sensors.estimate_error_max_m, 1.8) << "seed " << seed;
     errors.push_back(r.sensors.estimate_error_max_m);
   }
   std::nth_element(errors.begin(), errors.begin() + 2, errors.end());
@@ -271,4 +273,52 @@ expect { no_collision(), no_crash() }
   EXPECT_FALSE(find(r, "no_collision()").passed);
   EXPECT_NE(find(r, "no_collision()").actual.find("prop"), std::string::npos) << find(r, "no_collision()").actual;
   EXPECT_GT(r.metrics.collisions, 0);
+}
+
+namespace {
+
+struct GoToTrack {
+  double overshoot_m = 0.0;         // furthest the true position went past the target
+  double speed_at_done_mps = 0.0;  // true speed when the step said done (the first Hold row)
+};
+
+// Flies go_to from (0, 0, 1) to (len, 0, 1) at the speed on the true state and measures it.
+GoToTrack flyGoTo(double len, double speed) {
+  const std::string body = "scenario { name = \"goto_track\", duration = 40 }\n"
+                           "drone { vehicle = vehicle \"prototype_v1\", start = {0, 0, 0} }\n"
+                           "sensors { depth = { enabled = false }, rgb = { enabled = false }, "
+                           "detector = { enabled = false } }\n"
+                           "mission { takeoff(1), go_to { " +
+                           std::to_string(len) + ", 0, 1, speed = " + std::to_string(speed) +
+                           " }, hold(4), land() }\n";
+  const RunResult r = runScenario(loadScenario(adit::test::tempFile("goto_track.lua", body)), RunOptions{});
+  EXPECT_EQ(r.verdict, Verdict::Pass) << r.end_reason;
+  GoToTrack g;
+  bool done_seen = false;
+  for (std::size_t i = 1; i < r.trajectory.size(); ++i) {
+    const TrajectoryRow& t = r.trajectory[i];
+    g.overshoot_m = std::max(g.overshoot_m, t.p_WB_true.x() - len);
+    if (!done_seen && std::string(t.state) == "Hold") {
+      const TrajectoryRow& p = r.trajectory[i - 1];
+      g.speed_at_done_mps = (t.p_WB_true - p.p_WB_true).norm() / (t.t_s - p.t_s);
+      done_seen = true;
+    }
+  }
+  EXPECT_TRUE(done_seen);
+  return g;
+}
+
+}  // namespace
+
+// go_to tracks its S-curve as PX4's cascade with velocity and acceleration feed-forward does:
+// it overshot 0.25 m at 0.5 m/s and 0.66 m at 1.5 m/s, and said done while still moving.
+TEST(Simulation, GoToStopsAtItsTargetWithinCentimetresAndIsDoneOnlyWhenStopped) {
+  const GoToTrack slow = flyGoTo(6.0, 0.5);
+  EXPECT_LT(slow.overshoot_m, 0.05);
+  EXPECT_LT(slow.speed_at_done_mps, 0.1);
+  const GoToTrack fast = flyGoTo(10.0, 1.5);
+  EXPECT_LT(fast.overshoot_m, 0.10);
+  EXPECT_LT(fast.speed_at_done_mps, 0.1);
+  std::printf("go_to overshoot: %.3f m at 0.5 m/s, %.3f m at 1.5 m/s; speed when done %.3f, %.3f m/s\n",
+              slow.overshoot_m, fast.overshoot_m, slow.speed_at_done_mps, fast.speed_at_done_mps);
 }

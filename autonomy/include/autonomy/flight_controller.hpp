@@ -14,6 +14,10 @@ struct AirframeDef {
   double thrust_reference_voltage_V = 14.8;     // max_thrust_per_motor_N holds at this voltage
   std::array<Eigen::Vector2d, 4> rotor_xy_B{};  // rotor positions, body frame (x fwd, y left)
   std::array<int, 4> spin{};                    // +1 counter-clockwise seen from above
+  // Rotor drag near hover as a deceleration per unit of horizontal speed (1/s). The
+  // position loop cancels it along the planned velocity, so the velocity integrator is not
+  // left holding it (and pushing on) when a move stops. 0: left to the integrator, as PX4.
+  double drag_per_speed_1ps = 0.0;
 };
 
 struct FlightControllerDef {
@@ -34,7 +38,7 @@ struct FlightControllerDef {
   double max_tilt_deg = 35.0;
   double min_collective = 0.08;  // fraction of full thrust kept while armed (MPC_THR_MIN)
   // attitude P (MC_ROLL_P, MC_PITCH_P, MC_YAW_P) and rate limits
-  double att_p_roll = 4.0, att_p_pitch = 4.0, att_p_yaw = 2.8;
+  double att_p_roll = 6.5, att_p_pitch = 6.5, att_p_yaw = 2.8;
   double max_rate_rp_degps = 220.0, max_rate_yaw_degps = 200.0;
   // rate PID, normalised torque units (MC_ROLLRATE_*, MC_YAWRATE_*)
   double rate_p_rp = 0.15, rate_i_rp = 0.2, rate_d_rp = 0.003;

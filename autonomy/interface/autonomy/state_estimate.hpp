@@ -18,11 +18,13 @@ struct StateEstimate {
   double battery_voltage_V = 0.0;                    // measured pack voltage; 0 = unknown (no compensation)
 };
 
-// A trajectory setpoint, as PX4's TrajectorySetpoint: position, velocity feed-forward, yaw.
+// A trajectory setpoint, as PX4's TrajectorySetpoint: position, velocity and acceleration
+// feed-forward, yaw.
 struct Setpoint {
   bool armed = false;  // false: motors off
   Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();
   Eigen::Vector3d v_ff_WB = Eigen::Vector3d::Zero();
+  Eigen::Vector3d a_ff_WB = Eigen::Vector3d::Zero();  // m/s^2, added to the velocity loop's output
   double yaw_rad = 0.0;
 };
 
