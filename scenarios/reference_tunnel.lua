@@ -7,7 +7,7 @@ tunnel   { profile = horseshoe { width = 4.0, height = 4.5 },
            segments = { straight(20), bend { radius = 30, angle = 15 }, straight(12) },
            dead_end = true, material = "shotcrete" }
 person   { path = { {6, 1.3}, {18, 1.3} }, speed = 1.1, loop = true }
-person   { path = { {24, -1.2}, {12, -1.3} }, speed = 0.9, loop = true, start_delay = 5 }
+person   { path = { {24, -1.2}, {16, -1.3} }, speed = 0.9, loop = true, start_delay = 5 }  -- short of the forklift
 forklift { at = {14, -1.0}, yaw = 0 }
 fan      { at = {10, 1.6, 2.8}, toward = {0, -1, 0}, speed = 2.3, ref_distance = 1.6 }
 

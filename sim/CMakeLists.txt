@@ -4,6 +4,7 @@
 # (bench/) link it, and it knows nothing of either.
 add_library(adit_sim STATIC
   src/mission.cpp
+  src/mission_check.cpp
   src/motion_profile.cpp
   src/monitors.cpp
   src/face_coverage.cpp

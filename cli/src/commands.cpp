@@ -12,6 +12,7 @@
 #include "cli/flags.hpp"
 #include "cli/matrix.hpp"
 #include "sim/mission.hpp"
+#include "sim/mission_check.hpp"
 #include "cli/plot.hpp"
 #include "cli/sweep.hpp"
 #include "sim/durable.hpp"
@@ -172,11 +173,13 @@ int checkCommand(const std::vector<std::string>& argv) {
   const Args a = parseArgs(argv, false);
   const ScenarioDef def = loadScenario(a.scenario, a.sets, a.seed);
   checkTableMetrics(def);
-  try {
-    World world(def.world, a.seed);  // the start, the paths of people and forklifts, the meshes
+  std::unique_ptr<World> world;
+  try {  // the start, the paths of people and forklifts, props, fans, the meshes
+    world = std::make_unique<World>(def.world, a.seed);
   } catch (const InputError& e) {
     throw InputError(withLocation(def, e.what()));
   }
+  checkMissionOpening(def, *world);  // the lines of the steps fixed at load time
   std::printf("%s: ok\n  scenario %s, %.1f s, vehicle %s (%.0f g)\n", a.scenario.c_str(), def.name.c_str(),
               def.duration_s, def.world.drone.vehicle.name.c_str(), def.world.drone.vehicle.mass_kg * 1000.0);
   std::printf("  world: %s, %zu props, %zu people, %zu forklifts, %zu fans\n",

@@ -21,6 +21,8 @@ MissionStepDef readStep(lua_State* L, int index, const std::string& kind, const 
     m.kind = StepKind::Takeoff;
     m.height_m = s.positive("height", m.height_m);
     m.speed_mps = s.positive("speed", 0.5);
+    m.tolerance_m = s.positive("tolerance", m.tolerance_m);
+    m.through_walls = s.boolean("through_walls", false);
   } else if (kind == "go_to") {
     m.kind = StepKind::GoTo;
     m.target_W = s.vec3("at");
@@ -110,6 +112,35 @@ void checkMissionTree(lua_State* L, int index, const std::string& key, Loader& l
                    luaTypeAndValue(L, index));
 }
 
+// Appends the vehicle steps `index` flies, in order from where it starts, while where the
+// vehicle goes is fixed when the scenario loads; false once it depends on the run: a
+// function, a parallel, the planner (autonomy) or a landing (the ground under it is not
+// known here).
+bool openingSteps(lua_State* L, int index, const std::vector<MissionStepDef>& steps, std::vector<int>& out, int depth) {
+  index = lua_absindex(L, index);
+  if (depth > 64 || !lua_istable(L, index)) return false;
+  lua_getfield(L, index, "__step");
+  if (lua_isinteger(L, -1)) {
+    const auto i = static_cast<int>(lua_tointeger(L, -1));
+    lua_pop(L, 1);
+    out.push_back(i);
+    const StepKind k = steps[static_cast<std::size_t>(i)].kind;
+    return k != StepKind::Autonomy && k != StepKind::Land;
+  }
+  lua_pop(L, 1);
+  const std::string kind = kindOf(L, index);
+  if (kind == "wait" || kind == "wait_until") return true;  // the vehicle holds where it is
+  if (kind != "sequence") return false;
+  const lua_Integer n = luaL_len(L, index);
+  for (lua_Integer i = 1; i <= n; ++i) {
+    lua_rawgeti(L, index, i);
+    const bool goes_on = openingSteps(L, -1, steps, out, depth + 1);
+    lua_pop(L, 1);
+    if (!goes_on) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 int lMission(lua_State* L, Loader& ld) {
@@ -119,6 +150,7 @@ int lMission(lua_State* L, Loader& ld) {
   checkMissionTree(L, 1, "mission", ld, 0);
   lua_pushstring(L, "sequence");
   lua_setfield(L, 1, "__kind");
+  openingSteps(L, 1, ld.st->steps, ld.def.mission_opening, 0);
   lua_pushvalue(L, 1);
   ld.st->mission_ref = luaL_ref(L, LUA_REGISTRYINDEX);
   ld.have_mission = true;

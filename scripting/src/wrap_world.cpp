@@ -301,6 +301,7 @@ int lForklift(lua_State* L, Loader& ld) {
 int lFan(lua_State* L, Loader& ld) {
   validateCount(ld.def.world.fans.size() + 1, WorldDef::kMaxFans, "fan");
   const std::string path = "fan[" + std::to_string(ld.def.world.fans.size() + 1) + "]";
+  ld.def.where_of[path] = whereNow(L);
   TableReader t(L, 1, path);
   FanDef f;
   f.name = t.string("name", "fan" + std::to_string(ld.def.world.fans.size() + 1));

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "sim/durable.hpp"
+#include "sim/mission_check.hpp"
 #include "autonomy/geometry.hpp"
 
 #include <chrono>
@@ -175,11 +176,14 @@ SensorsDef withVehicleVio(SensorsDef sd, const VehicleDef& v) {
 std::unique_ptr<World> buildWorld(const ScenarioDef& def, std::uint64_t seed) {
   if (!(def.duration_s > 0) || def.duration_s > ScenarioDef::kMaxDuration_s)
     throw InputError(def.file + ": scenario.duration must be within 0..7200 s");
+  std::unique_ptr<World> w;
   try {
-    return std::make_unique<World>(def.world, seed);
+    w = std::make_unique<World>(def.world, seed);
   } catch (const InputError& e) {  // the world the scenario describes cannot be built
     throw InputError(withLocation(def, e.what()));
   }
+  checkMissionOpening(def, *w);  // before minutes of flight, not when the step comes
+  return w;
 }
 autonomy::FlightControllerDef controllerFor(const VehicleDef& v) {
   autonomy::FlightControllerDef fc;
@@ -259,19 +263,11 @@ void Simulation::Impl::apply(const WorldEvent& e) {
   if (!found) throw std::logic_error("world event for unknown '" + e.name + "'");  // the prelude checks names
 }
 
-// A go_to whose straight line passes through the static world is an input error.
+// A step the static world blocks (a go_to through a wall, a take-off into the roof) is an
+// input error, found as the step starts.
 void Simulation::Impl::checkStep(const MissionStepDef& s, const Eigen::Vector3d& from) const {
-  if (s.kind != StepKind::GoTo || s.through_walls) return;
-  if (const auto hit = world->firstStaticHit(from, s.target_W)) {
-    char buf[256];
-    std::snprintf(
-        buf, sizeof buf,
-        "go_to{%g, %g, %g}: the straight line from (%.2f, %.2f, %.2f) passes through '%s' at (%.2f, %.2f, %.2f)",
-        s.target_W.x(), s.target_W.y(), s.target_W.z(), from.x(), from.y(), from.z(), hit->name.c_str(), hit->p_W.x(),
-        hit->p_W.y(), hit->p_W.z());
-    throw InputError((s.where.empty() ? std::string() : s.where + ": ") + buf +
-                     " (if flying into it is the point, write go_to{..., through_walls = true})");
-  }
+  if (const auto why = blockedStep(s, from, def.world.drone.start_W.z(), *world))
+    throw InputError((s.where.empty() ? std::string() : s.where + ": ") + *why);
 }
 
 // The onboard autonomy: the inspection planner over the map, driven by the mission's

@@ -322,6 +322,87 @@ TEST(World, StartInTheRockAndPathsThroughWallsAreRefused) {
   ASSERT_TRUE(w2.firstStaticHit(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, 0, -1)).has_value());  // the ground
 }
 
+namespace {
+
+WorldDef tunnelWorld() {
+  WorldDef d;
+  d.ground_plane = false;
+  TunnelDef t;
+  t.profile.kind = ProfileKind::Rectangle;
+  t.profile.width_m = 4.0;
+  t.profile.height_m = 3.0;
+  t.segments = {SegmentDef{SegmentKind::Straight, 20.0}};
+  d.tunnel = t;
+  d.drone.start_W = Eigen::Vector3d(2, 0, 0);
+  return d;
+}
+
+std::string refusal(const WorldDef& d) {
+  try {
+    World w(d, 1);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+// Issue 15 item 21: what building the world can tell before any flight.
+TEST(World, PropsInTheRockFansInTheRockAndPathsThroughParkedForkliftsAreRefused) {
+  WorldDef d = tunnelWorld();
+  PropDef crate;
+  crate.name = "crate";
+  crate.p_W = Eigen::Vector3d(10, 1.4, 0);  // 0.1 m from the wall: fine
+  crate.size_m = Eigen::Vector3d(1, 1, 1);
+  d.props.push_back(crate);
+  EXPECT_EQ(refusal(d), "");
+  d.props[0].p_W.y() = 1.8;  // 0.3 m into it
+  EXPECT_NE(refusal(d).find("prop[1] 'crate' reaches 0.30 m into the tunnel's lining"), std::string::npos)
+      << refusal(d);
+  d.props.clear();
+
+  FanDef fan;
+  fan.name = "blower";
+  fan.p_W = Eigen::Vector3d(-3, 0, 1);  // in front of the portal, blowing in: fine
+  d.fans.push_back(fan);
+  EXPECT_EQ(refusal(d), "");
+  d.fans[0].p_W = Eigen::Vector3d(10, 3, 1);  // in the rock
+  EXPECT_NE(refusal(d).find("fan[1] 'blower' at (10.00, 3.00, 1.00) is not inside the tunnel"), std::string::npos)
+      << refusal(d);
+  d.fans.clear();
+
+  ForkliftDef parked;
+  parked.name = "parked";
+  parked.p_W = Eigen::Vector3d(10, -1.2, 0);
+  d.forklifts.push_back(parked);
+  PersonDef p;
+  p.path.points = {Eigen::Vector3d(6, 1.2, 0), Eigen::Vector3d(14, 1.2, 0)};  // beside it
+  d.persons.push_back(p);
+  EXPECT_EQ(refusal(d), "");
+  d.persons[0].path.points = {Eigen::Vector3d(6, -1.0, 0), Eigen::Vector3d(14, -1.0, 0)};  // through it
+  EXPECT_NE(refusal(d).find("passes through the parked forklift 'parked'"), std::string::npos) << refusal(d);
+  // A forklift that drives is somewhere else by the time anyone gets there: not refused.
+  d.forklifts[0].path.points = {Eigen::Vector3d(10, -1.2, 0), Eigen::Vector3d(18, -1.2, 0)};
+  EXPECT_EQ(refusal(d), "");
+}
+
+// The people and forklifts are not the static world: a line through where one stands is
+// not a wall (Bullet flags them static, mass 0; the check goes by kind).
+TEST(World, AStaticHitIgnoresPeopleAndForklifts) {
+  WorldDef d = tunnelWorld();
+  PersonDef p;
+  p.path.points = {Eigen::Vector3d(8, 0, 0), Eigen::Vector3d(12, 0, 0)};
+  d.persons.push_back(p);
+  ForkliftDef f;
+  f.p_W = Eigen::Vector3d(15, 0, 0);
+  d.forklifts.push_back(f);
+  World w(d, 1);
+  w.step();
+  EXPECT_FALSE(w.firstStaticHit(Eigen::Vector3d(3, 0, 1), Eigen::Vector3d(18, 0, 1)).has_value());
+  EXPECT_TRUE(w.firstStaticHit(Eigen::Vector3d(3, 0, 1), Eigen::Vector3d(3, 5, 1)).has_value());  // the wall
+}
+
 TEST(World, ASideGalleryOpensTheWallAndLeavesNoGapIntoTheRock) {
   WorldDef d;
   d.ground_plane = false;

@@ -5,4 +5,4 @@ scenario { name = "golden", duration = 20 }
 tunnel { profile = rectangle { width = 4, height = 4 }, segments = { straight(20) } }
 drone { vehicle = vehicle "prototype_v1", start = {2, 0, 0} }
 sensors { depth = { enabled = false }, rgb = { enabled = false }, detector = { enabled = false } }
-mission { takeoff(1), go_to { 5, 4, 1 }, land() }
+mission { takeoff(1), function() run(go_to { 5, 4, 1 }) end, land() }

@@ -1,6 +1,6 @@
 -- golden: check
 -- exit: 2
--- message: person_through_wall.lua:9: person[1] 'person1': its path's leg from point 1 to 2 passes through 'pillar' at (9.75, 0, 1)
+-- message: person_through_wall.lua:9: person[1] 'person1': its path's leg from point 1 to 2 passes through 'pillar' at (9.75, 0.00, 1.00)
 scenario { name = "golden", duration = 20 }
 tunnel { profile = rectangle { width = 4, height = 4 }, segments = { straight(20) } }
 drone { vehicle = vehicle "prototype_v1", start = {2, 0, 0} }

@@ -173,12 +173,23 @@ expect { check("the function ran once in this run", function() return counter ==
 }
 
 TEST(Script, AGoToThroughAWallIsAnErrorUnlessItSaysSo) {
-  RunResult r = runText("wall.lua", "mission { takeoff(1), go_to { 5, 4, 1 }, land() }\n");
+  // Every point fixed at load time: refused before the run starts.
+  try {
+    runText("wall.lua", "mission { takeoff(1), go_to { 5, 4, 1 }, land() }\n");
+    FAIL() << "flew through the wall";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(
+                  "wall.lua:7: go_to{5, 4, 1}: the straight line from (1.00, 0.00, 1.00) passes through 'tunnel'"),
+              std::string::npos)
+        << e.what();
+  }
+  RunResult r;
+  // A line decided by a mission function is only known when its step starts: check passes
+  // it, the run refuses it there.
+  r = runText("wall3.lua", "mission { takeoff(1), function() run(go_to { 5, 4, 1 }) end, land() }\n");
   EXPECT_TRUE(r.input_error);
-  EXPECT_NE(r.end_reason.find(
-                "wall.lua:7: go_to{5, 4, 1}: the straight line from (1.00, 0.00, 1.00) passes through 'tunnel'"),
-            std::string::npos)
-      << r.end_reason;
+  EXPECT_GT(r.sim_time_s, 1.0) << "found when the step started, not before";
+  EXPECT_NE(r.end_reason.find("wall3.lua:7: go_to{5, 4, 1}"), std::string::npos) << r.end_reason;
   r = runText("wall2.lua", "mission { takeoff(1), go_to { 5, 4, 1, through_walls = true, speed = 2 }, land() }\n");
   EXPECT_FALSE(r.input_error) << r.end_reason;
   EXPECT_GT(r.metrics.collisions, 0);

@@ -255,7 +255,7 @@ TEST(Simulation, EveryTouchButTheFloorsIsACollisionAndOnlyHardOnesAreCrashes) {
 tunnel { profile = rectangle { width = 4, height = 3.5 }, segments = { straight(20) } }
 drone { vehicle = vehicle "prototype_v1", start = {3, 0, 0} }
 sensors { depth = { enabled = false }, rgb = { enabled = false }, detector = { enabled = false } }
-mission { takeoff(5), land() }
+mission { takeoff { height = 5, through_walls = true }, land() }
 expect { no_collision(), no_crash() }
 )";
   RunResult r = runScenario(loadScenario(adit::test::tempFile("ceiling.lua", ceiling)), RunOptions{});

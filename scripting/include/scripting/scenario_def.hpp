@@ -31,7 +31,7 @@ struct MissionStepDef {
   double tolerance_m = 0.05;                                  // goto/takeoff: arrival radius
   std::string behaviour;                                      // autonomy: "tunnel_inspection"
   double yaw_rate_degps = 30.0;                               // yaw, look_around
-  bool through_walls = false;  // go_to: fly it even if the line hits a wall (crash tests)
+  bool through_walls = false;  // go_to, takeoff: fly it even if the line hits a wall (crash tests)
   std::string where;           // file:line where the step was made
 };
 
@@ -106,6 +106,10 @@ struct ScenarioDef {
   autonomy::PlannerDef planner;
   autonomy::TrackerDef tracker;
   std::vector<MissionStepDef> mission;  // every step the scenario made while loading
+  // Indices into `mission` of the vehicle steps the mission flies first, in order, while
+  // where they go is fixed at load time (up to a function, a parallel, an autonomy step or a
+  // landing): `adit check` and the run's start test their lines against the world.
+  std::vector<int> mission_opening;
   std::vector<ExpectDef> expects;
   ControllerState controller_state = ControllerState::Truth;
   std::vector<std::pair<std::string, std::string>> parameters;     // every param() and --set of this run

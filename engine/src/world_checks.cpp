@@ -1,0 +1,172 @@
+// The world as written must be one that can be flown: each check throws InputError naming
+// the item ("person[2] 'walker'", "prop[3] 'crate'"), where, and what is in the way. The
+// loader adds the file:line; `adit check` runs them all by building the world.
+#include "world_impl.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+namespace adit {
+
+namespace {
+
+std::string xyz(const Eigen::Vector3d& p) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%.2f, %.2f, %.2f)", p.x(), p.y(), p.z());
+  return buf;
+}
+
+// The deepest overlap between one body and the others a contact test offers it.
+struct Overlap : btCollisionWorld::ContactResultCallback {
+  explicit Overlap(const btCollisionObject* body) : self(body) {}
+  btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper* a, int, int,
+                           const btCollisionObjectWrapper* b, int, int) override {
+    if (cp.getDistance() < -depth_m) {
+      depth_m = -cp.getDistance();
+      const bool self_is_a = a->getCollisionObject() == self;
+      other = self_is_a ? b->getCollisionObject() : a->getCollisionObject();
+      p_W = eig(self_is_a ? cp.getPositionWorldOnB() : cp.getPositionWorldOnA());
+    }
+    return 0;
+  }
+  const btCollisionObject* self;
+  const btCollisionObject* other = nullptr;
+  double depth_m = 0.0;
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+};
+
+// A prop may rest on the floor and touch a wall; deeper than this it is in the rock.
+constexpr double kLiningTolerance_m = 0.05;
+
+}  // namespace
+
+void World::Impl::checkStart() {
+  const Eigen::Vector3d& p0 = def.drone.start_W;
+  const bool swept = def.tunnel && def.tunnel->mesh_file.empty();  // a mesh tunnel has no centreline
+  if (swept && !insideTunnel(*def.tunnel, tunnel_mesh, p0 + Eigen::Vector3d(0, 0, 0.05))) {
+    const Eigen::Vector3d& e = def.tunnel->entrance_W;
+    throw InputError("drone.start " + xyz(p0) +
+                     " is not inside the tunnel (it would start in the rock or outside the portal); the tunnel's "
+                     "floor centre starts at " +
+                     xyz(e));
+  }
+  Overlap cb(drone_body);
+  world.contactTest(drone_body, cb);
+  if (cb.other != nullptr && cb.depth_m > 0.005) {
+    std::ostringstream s;
+    s << "drone.start " << xyz(p0) << " puts the vehicle inside '" << infos[cb.other->getUserIndex()].name
+      << "' (overlap " << cb.depth_m << " m)";
+    throw InputError(s.str());
+  }
+}
+
+// People and forklifts walk their paths through open space: not through walls or props,
+// and not through a forklift parked for the whole run.
+void World::Impl::checkPaths() {
+  const bool swept = def.tunnel && def.tunnel->mesh_file.empty();
+  std::vector<const btCollisionObject*> parked;
+  for (std::size_t i = 0; i < def.forklifts.size(); ++i)
+    if (def.forklifts[i].path.points.empty()) parked.push_back(forklift_bodies[i]);
+  auto checkPath = [&](const PathDef& path, const std::string& what, const btCollisionObject* self) {
+    constexpr double kHeight_m = 1.0;  // legs are tested at hip height, above kerbs and rails
+    for (std::size_t i = 0; i < path.points.size(); ++i) {
+      const Eigen::Vector3d a = path.points[i] + Eigen::Vector3d(0, 0, kHeight_m);
+      if (swept && !insideTunnel(*def.tunnel, tunnel_mesh, a)) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "(%.2f, %.2f)", path.points[i].x(), path.points[i].y());
+        throw InputError(what + ".path[" + std::to_string(i + 1) + "] " + buf + " is not inside the tunnel");
+      }
+      if (i + 1 == path.points.size()) break;
+      const Eigen::Vector3d b = path.points[i + 1] + Eigen::Vector3d(0, 0, kHeight_m);
+      const auto hit = firstHit(a, b, [&](const btCollisionObject& o) {
+        return isFixed(o) || (&o != self && std::find(parked.begin(), parked.end(), &o) != parked.end());
+      });
+      if (hit) {
+        const bool by_forklift = !hit->name.empty() && std::any_of(parked.begin(), parked.end(), [&](auto* o) {
+          return infos[o->getUserIndex()].name == hit->name;
+        });
+        throw InputError(what + ": its path's leg from point " + std::to_string(i + 1) + " to " +
+                         std::to_string(i + 2) + " passes through " + (by_forklift ? "the parked forklift '" : "'") +
+                         hit->name + "' at " + xyz(hit->p_W));
+      }
+    }
+  };
+  for (std::size_t i = 0; i < def.persons.size(); ++i)
+    checkPath(def.persons[i].path, "person[" + std::to_string(i + 1) + "] '" + def.persons[i].name + "'",
+              person_bodies[i]);
+  for (std::size_t i = 0; i < def.forklifts.size(); ++i)
+    checkPath(def.forklifts[i].path, "forklift[" + std::to_string(i + 1) + "] '" + def.forklifts[i].name + "'",
+              forklift_bodies[i]);
+}
+
+// A prop half in the rock is a typo in its position or size: its hidden half would still
+// stop the vehicle and the rays. Boxes and cylinders are tested against the lining (a mesh
+// prop against a mesh tunnel is two concave shapes, which Bullet does not pair).
+void World::Impl::checkProps() {
+  for (std::size_t i = 0; i < def.props.size(); ++i) {
+    if (def.props[i].shape == PropShape::Mesh) continue;
+    btRigidBody* prop = prop_bodies[i];
+    btVector3 lo, hi;
+    prop->getAabb(lo, hi);
+    Overlap cb(prop);
+    for (btRigidBody* piece : tunnel_bodies) {
+      btVector3 plo, phi;
+      piece->getAabb(plo, phi);
+      if (TestAabbAgainstAabb2(lo, hi, plo, phi)) world.contactPairTest(prop, piece, cb);
+    }
+    if (cb.depth_m > kLiningTolerance_m) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.2f m", cb.depth_m);
+      throw InputError("prop[" + std::to_string(i + 1) + "] '" + def.props[i].name + "' reaches " + buf +
+                       " into the tunnel's lining at " + xyz(cb.p_W) +
+                       ": move it into the open or make it smaller (props stand in the tunnel, not in the rock)");
+    }
+  }
+}
+
+// A fan blows from inside the tunnel or from the open ground in front of the portal; its
+// outlet in the rock would blow a jet nobody could place.
+void World::Impl::checkFans() {
+  if (!def.tunnel || !def.tunnel->mesh_file.empty()) return;
+  const Eigen::Vector3d& e = def.tunnel->entrance_W;
+  const double yaw = radians(def.tunnel->yaw_deg);
+  const Eigen::Vector3d into(std::cos(yaw), std::sin(yaw), 0.0);
+  for (std::size_t i = 0; i < def.fans.size(); ++i) {
+    const Eigen::Vector3d& p = def.fans[i].p_W;
+    const bool before_portal = (p - e).dot(into) < 0.0;
+    if (!before_portal && !insideTunnel(*def.tunnel, tunnel_mesh, p))
+      throw InputError("fan[" + std::to_string(i + 1) + "] '" + def.fans[i].name + "' at " + xyz(p) +
+                       " is not inside the tunnel (its outlet would be in the rock); fans stand in the tunnel or "
+                       "in front of its portal");
+  }
+}
+
+// The tunnel, the ground and the props. Bullet flags the actors static too (mass 0), so
+// the kind decides: a person standing on a line does not make it an input error.
+bool World::Impl::isFixed(const btCollisionObject& o) const {
+  const BodyKind k = infos[static_cast<std::size_t>(o.getUserIndex())].kind;
+  return k == BodyKind::Tunnel || k == BodyKind::Ground || k == BodyKind::Prop;
+}
+
+std::optional<World::Hit> World::Impl::firstHit(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                                const std::function<bool(const btCollisionObject&)>& accept) const {
+  if ((b - a).norm() < 1e-9) return std::nullopt;
+  struct Cb : btCollisionWorld::ClosestRayResultCallback {
+    Cb(const btVector3& from, const btVector3& to, const std::function<bool(const btCollisionObject&)>& f)
+        : ClosestRayResultCallback(from, to), accept(f) {}
+    bool needsCollision(btBroadphaseProxy* proxy) const override {
+      const auto* o = static_cast<const btCollisionObject*>(proxy->m_clientObject);
+      return accept(*o) && ClosestRayResultCallback::needsCollision(proxy);
+    }
+    const std::function<bool(const btCollisionObject&)>& accept;
+  } cb(bt(a), bt(b), accept);
+  world.rayTest(bt(a), bt(b), cb);
+  if (!cb.hasHit()) return std::nullopt;
+  return World::Hit{eig(cb.m_hitPointWorld), infos[cb.m_collisionObject->getUserIndex()].name};
+}
+
+std::optional<World::Hit> World::Impl::staticHit(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+  return firstHit(a, b, [this](const btCollisionObject& o) { return isFixed(o); });
+}
+
+}  // namespace adit
