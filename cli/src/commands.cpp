@@ -99,6 +99,21 @@ std::string parameterLabel(const ScenarioDef& def) {
   return s;
 }
 
+void printMeshFacts(const char* what, const std::string& file, const MeshFrame& frame) {
+  const MeshFileFacts f = meshFileFacts(file);
+  const TriangleMesh m = loadMeshFile(file, frame);
+  Eigen::Vector3d lo = m.vertices.front(), hi = lo;
+  for (const Eigen::Vector3d& v : m.vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  const Eigen::Vector3d size = hi - lo;
+  const bool told = frame.up != MeshUp::File;
+  std::printf("  %s %s: %zu triangles; up %s (%s); unit %g m; %.2f x %.2f x %.2f m (x, y, z) before yaw\n", what,
+              file.c_str(), f.triangles, meshUpName(told ? frame.up : f.up),
+              told ? "the scenario's up =" : f.up_from.c_str(), f.metres_per_unit, size.x(), size.y(), size.z());
+}
+
 void printExpectations(const RunResult& r) {
   for (const auto& e : r.expectations)
     std::printf("  %s %-44s expected %s; got %s\n", e.passed ? "ok  " : "FAIL", e.name.c_str(), e.expected.c_str(),
@@ -187,13 +202,12 @@ int checkCommand(const std::vector<std::string>& argv) {
               def.world.forklifts.size(), def.world.fans.size());
   std::printf("  mission: %zu steps made while loading; %zu expectations\n", def.mission.size(), def.expects.size());
   for (const MissionStepDef& m : def.mission) std::printf("    %-10s %s\n", stepName(m.kind), m.where.c_str());
-  // A file assimp reads only in part loads without complaint: the counts let the user see it.
+  // A file assimp reads only in part loads without complaint: the counts let the user see it;
+  // the up axis, the unit and the placed size show a model lying on its side or 100x off.
   if (def.world.tunnel && !def.world.tunnel->mesh_file.empty())
-    std::printf("  tunnel mesh %s: %zu triangles\n", def.world.tunnel->mesh_file.c_str(),
-                loadMeshFile(def.world.tunnel->mesh_file).triangles.size());
+    printMeshFacts("tunnel mesh", def.world.tunnel->mesh_file, def.world.tunnel->mesh_frame);
   for (const PropDef& p : def.world.props)
-    if (p.shape == PropShape::Mesh)
-      std::printf("  mesh %s: %zu triangles\n", p.mesh_file.c_str(), loadMeshFile(p.mesh_file).triangles.size());
+    if (p.shape == PropShape::Mesh) printMeshFacts("mesh", p.mesh_file, p.mesh_frame);
   for (const ExpectDef& e : def.expects) std::printf("  expect %s\n", e.name.c_str());
   for (const auto& [k, v] : def.parameters) std::printf("  param %s = %s\n", k.c_str(), v.c_str());
   if (!def.parameters.empty())

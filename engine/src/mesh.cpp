@@ -11,7 +11,10 @@
 #include <unistd.h>
 
 #include <assimp/Importer.hpp>
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cerrno>
 #include <csignal>
 #include <cstring>
@@ -21,6 +24,7 @@
 #include <mutex>
 
 #include "engine/errors.hpp"
+#include "engine/tunnel.hpp"
 
 namespace adit {
 namespace {
@@ -52,7 +56,40 @@ bool readAll(int fd, void* data, std::size_t n) {
   return true;
 }
 
-// In the child: import with assimp and send the flattened, unscaled triangles.
+// The importer's name and what the file says of its up axis and unit (see MeshUp).
+struct FileFrame {
+  std::int32_t up = static_cast<std::int32_t>(MeshUp::PosZ);
+  double metres_per_unit = 1.0;
+  std::string up_from = "no up axis in the format: adit's default, +z";
+  std::string format;
+};
+FileFrame fileFrame(const aiScene& scene) {
+  FileFrame f;
+  aiString format;
+  if (scene.mMetaData != nullptr && scene.mMetaData->Get("SourceAsset_Format", format)) f.format = format.C_Str();
+  const auto says = [&f](const char* name) { return f.format.find(name) != std::string::npos; };
+  if (says("Collada") || says("3DS")) {
+    f.up = static_cast<std::int32_t>(MeshUp::PosY);
+    f.up_from = "the file's up axis, which assimp turns to +y";
+  } else if (says("glTF") || says("X3D")) {
+    f.up = static_cast<std::int32_t>(MeshUp::PosY);
+    f.up_from = "+y, by the format's specification";
+  } else if (says("FBX")) {
+    std::int32_t axis = 1, sign = 1;
+    float cm_per_unit = 1.0f;  // FBX's default unit is the centimetre
+    scene.mMetaData->Get("UpAxis", axis);
+    scene.mMetaData->Get("UpAxisSign", sign);
+    scene.mMetaData->Get("UnitScaleFactor", cm_per_unit);
+    f.metres_per_unit = static_cast<double>(cm_per_unit) / 100.0;
+    static constexpr MeshUp kPos[3] = {MeshUp::PosX, MeshUp::PosY, MeshUp::PosZ};
+    static constexpr MeshUp kNeg[3] = {MeshUp::NegX, MeshUp::NegY, MeshUp::NegZ};
+    if (axis >= 0 && axis <= 2) f.up = static_cast<std::int32_t>(sign < 0 ? kNeg[axis] : kPos[axis]);
+    f.up_from = "the file's GlobalSettings (UpAxis, UnitScaleFactor)";
+  }
+  return f;
+}
+
+// In the child: import with assimp and send the file's frame and its flattened triangles.
 void importAndSend(const std::string& path, int fd) {
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
@@ -83,15 +120,34 @@ void importAndSend(const std::string& path, int fd) {
     }
   }
   const char tag = kMesh;
+  const FileFrame f = fileFrame(*scene);
+  const std::uint32_t n_format = static_cast<std::uint32_t>(std::min<std::size_t>(f.format.size(), 256));
+  const std::uint32_t n_from = static_cast<std::uint32_t>(f.up_from.size());
   const std::uint64_t nv = v.size(), nt = t.size();
-  if (writeAll(fd, &tag, 1) && writeAll(fd, &nv, sizeof nv) && writeAll(fd, &nt, sizeof nt) &&
+  if (writeAll(fd, &tag, 1) && writeAll(fd, &f.up, sizeof f.up) &&
+      writeAll(fd, &f.metres_per_unit, sizeof f.metres_per_unit) && writeAll(fd, &n_format, sizeof n_format) &&
+      writeAll(fd, f.format.data(), n_format) && writeAll(fd, &n_from, sizeof n_from) &&
+      writeAll(fd, f.up_from.data(), n_from) && writeAll(fd, &nv, sizeof nv) && writeAll(fd, &nt, sizeof nt) &&
       writeAll(fd, v.data(), nv * sizeof(double)))
     writeAll(fd, t.data(), nt * sizeof(std::int32_t));
 }
 
+// A parsed file as the child sent it: the triangles in the file's own axes and unit.
+struct Parsed {
+  TriangleMesh mesh;
+  MeshFileFacts facts;
+};
+
+bool readString(int fd, std::string* s, std::uint32_t max) {
+  std::uint32_t n = 0;
+  if (!readAll(fd, &n, sizeof n) || n > max) return false;
+  s->resize(n);
+  return readAll(fd, s->data(), n);
+}
+
 // Reads path with assimp in a child process; InputError for a file it cannot read or that
 // makes it crash.
-TriangleMesh importIsolated(const std::string& path) {
+Parsed importIsolated(const std::string& path) {
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) throwIo("cannot read the mesh", path, errno);
   const pid_t pid = ::fork();
@@ -113,12 +169,18 @@ TriangleMesh importIsolated(const std::string& path) {
   }
   ::close(fds[1]);
   char tag = 0;
-  TriangleMesh out;
+  Parsed parsed;
+  TriangleMesh& out = parsed.mesh;
   std::string failure;
   bool whole = readAll(fds[0], &tag, 1);
   if (whole && tag == kMesh) {
+    std::int32_t up = 0;
+    whole = readAll(fds[0], &up, sizeof up) && up > 0 && up <= static_cast<std::int32_t>(MeshUp::NegZ) &&
+            readAll(fds[0], &parsed.facts.metres_per_unit, sizeof(double)) &&
+            readString(fds[0], &parsed.facts.format, 256) && readString(fds[0], &parsed.facts.up_from, 256);
+    parsed.facts.up = static_cast<MeshUp>(up);
     std::uint64_t nv = 0, nt = 0;
-    whole = readAll(fds[0], &nv, sizeof nv) && readAll(fds[0], &nt, sizeof nt) && nv % 3 == 0 && nt % 3 == 0 &&
+    whole = whole && readAll(fds[0], &nv, sizeof nv) && readAll(fds[0], &nt, sizeof nt) && nv % 3 == 0 && nt % 3 == 0 &&
             nv < (1ull << 34) && nt < (1ull << 34);
     std::vector<double> v(whole ? nv : 0);
     std::vector<std::int32_t> t(whole ? nt : 0);
@@ -141,7 +203,23 @@ TriangleMesh importIsolated(const std::string& path) {
     throw InputError("mesh file " + path + " could not be read" + (failure.empty() ? "" : ": " + failure));
   if (!whole || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
     throw InputError("mesh file " + path + " could not be read (the importer stopped part way)");
-  return out;
+  parsed.facts.triangles = out.triangles.size();
+  return parsed;
+}
+
+// The rotation that turns the file's up axis to +z: about x for y, about y for x.
+Eigen::Matrix3d upToZ(MeshUp up) {
+  Eigen::Matrix3d r;
+  switch (up) {
+    case MeshUp::PosY: r << 1, 0, 0, 0, 0, -1, 0, 1, 0; break;  // (x, y, z) -> (x, -z, y)
+    case MeshUp::NegY: r << 1, 0, 0, 0, 0, 1, 0, -1, 0; break;  // (x, y, z) -> (x, z, -y)
+    case MeshUp::PosX: r << 0, 0, -1, 0, 1, 0, 1, 0, 0; break;  // (x, y, z) -> (-z, y, x)
+    case MeshUp::NegX: r << 0, 0, 1, 0, 1, 0, -1, 0, 0; break;  // (x, y, z) -> (z, y, -x)
+    case MeshUp::NegZ: r << 1, 0, 0, 0, -1, 0, 0, 0, -1; break;
+    case MeshUp::PosZ:
+    case MeshUp::File: r.setIdentity(); break;
+  }
+  return r;
 }
 
 std::atomic<int> g_imports{0};
@@ -149,14 +227,11 @@ std::atomic<int> g_imports{0};
 struct Cached {
   std::uintmax_t size;
   std::int64_t mtime_ns;
-  std::shared_ptr<const TriangleMesh> mesh;
+  std::shared_ptr<const Parsed> parsed;
 };
 
-}  // namespace
-
-int meshImports() { return g_imports; }
-
-TriangleMesh loadMeshFile(const std::string& path, const Eigen::Vector3d& scale) {
+// The file as parsed, from this process's cache or the importer.
+std::shared_ptr<const Parsed> parsedFile(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError("mesh file not found: " + path);
   struct stat st {};
@@ -165,27 +240,76 @@ TriangleMesh loadMeshFile(const std::string& path, const Eigen::Vector3d& scale)
   const std::int64_t mtime_ns = static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec;
   static std::mutex m;
   static std::map<std::string, Cached> cache;
-  std::shared_ptr<const TriangleMesh> mesh;
   {
     std::lock_guard<std::mutex> lock(m);
     const auto it = cache.find(key);
     if (it != cache.end() && it->second.size == static_cast<std::uintmax_t>(st.st_size) &&
         it->second.mtime_ns == mtime_ns)
-      mesh = it->second.mesh;
+      return it->second.parsed;
   }
-  if (!mesh) {
-    ++g_imports;
-    auto fresh = std::make_shared<TriangleMesh>(importIsolated(path));
-    if (fresh->triangles.empty()) throw InputError("mesh file " + path + " has no triangles");
-    for (const auto& v : fresh->vertices)
-      if (!v.allFinite()) throw InputError("mesh file " + path + " has non-finite vertices");
-    mesh = fresh;
-    std::lock_guard<std::mutex> lock(m);
-    cache[key] = {static_cast<std::uintmax_t>(st.st_size), mtime_ns, mesh};
-  }
-  TriangleMesh out = *mesh;
-  for (Eigen::Vector3d& v : out.vertices) v = v.cwiseProduct(scale);
+  ++g_imports;
+  auto fresh = std::make_shared<Parsed>(importIsolated(path));
+  if (fresh->mesh.triangles.empty()) throw InputError("mesh file " + path + " has no triangles");
+  for (const auto& v : fresh->mesh.vertices)
+    if (!v.allFinite()) throw InputError("mesh file " + path + " has non-finite vertices");
+  if (!(fresh->facts.metres_per_unit > 0) || !std::isfinite(fresh->facts.metres_per_unit))
+    throw InputError("mesh file " + path + " gives a unit that is not a positive length");
+  std::lock_guard<std::mutex> lock(m);
+  cache[key] = {static_cast<std::uintmax_t>(st.st_size), mtime_ns, fresh};
+  return fresh;
+}
+
+}  // namespace
+
+int meshImports() { return g_imports; }
+
+TriangleMesh loadMeshFile(const std::string& path, const MeshFrame& frame) {
+  const std::shared_ptr<const Parsed> parsed = parsedFile(path);
+  const MeshUp up = frame.up == MeshUp::File ? parsed->facts.up : frame.up;
+  const Eigen::Matrix3d tilt = (Eigen::AngleAxisd(frame.pitch_deg * M_PI / 180.0, Eigen::Vector3d::UnitY()) *
+                                Eigen::AngleAxisd(frame.roll_deg * M_PI / 180.0, Eigen::Vector3d::UnitX()))
+                                   .toRotationMatrix();
+  const Eigen::Matrix3d to_z = upToZ(up) * parsed->facts.metres_per_unit;
+  const bool plain =
+      up == MeshUp::PosZ && parsed->facts.metres_per_unit == 1.0 && frame.roll_deg == 0.0 && frame.pitch_deg == 0.0;
+  TriangleMesh out = parsed->mesh;
+  for (Eigen::Vector3d& v : out.vertices)  // plain: exactly as before the frame existed
+    v = plain ? Eigen::Vector3d(v.cwiseProduct(frame.scale))
+              : Eigen::Vector3d(tilt * (to_z * v).cwiseProduct(frame.scale));
   return out;
+}
+
+MeshFileFacts meshFileFacts(const std::string& path) { return parsedFile(path)->facts; }
+
+bool parseMeshUp(const std::string& s, MeshUp* up) {
+  static const std::pair<const char*, MeshUp> kNames[] = {
+      {"file", MeshUp::File}, {"x", MeshUp::PosX}, {"-x", MeshUp::NegX}, {"y", MeshUp::PosY},
+      {"-y", MeshUp::NegY},   {"z", MeshUp::PosZ}, {"-z", MeshUp::NegZ}};
+  for (const auto& [name, value] : kNames)
+    if (s == name) {
+      *up = value;
+      return true;
+    }
+  return false;
+}
+
+const char* meshUpName(MeshUp up) {
+  switch (up) {
+    case MeshUp::File: return "file";
+    case MeshUp::PosX: return "+x";
+    case MeshUp::NegX: return "-x";
+    case MeshUp::PosY: return "+y";
+    case MeshUp::NegY: return "-y";
+    case MeshUp::PosZ: return "+z";
+    case MeshUp::NegZ: return "-z";
+  }
+  return "?";
+}
+
+void validateMeshFrame(const MeshFrame& f, const std::string& key) {
+  validateMeshScale(f.scale, key + ".scale");
+  if (!std::isfinite(f.roll_deg)) throw InputError(key + ".roll: expected a finite angle in degrees");
+  if (!std::isfinite(f.pitch_deg)) throw InputError(key + ".pitch: expected a finite angle in degrees");
 }
 
 }  // namespace adit

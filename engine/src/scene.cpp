@@ -47,7 +47,7 @@ Scene::Scene(const WorldDef& def) {
     switch (p.shape) {
       case PropShape::Box: m = boxMesh(p.size_m, Eigen::Vector3d(0, 0, p.size_m.z() / 2)); break;
       case PropShape::Cylinder: m = cylinderMesh(p.radius_m, p.height_m, Eigen::Vector3d::Zero()); break;
-      case PropShape::Mesh: m = loadMeshFile(p.mesh_file, p.scale); break;
+      case PropShape::Mesh: m = loadMeshFile(p.mesh_file, p.mesh_frame); break;
     }
     const std::uint8_t mat = materialId(p.material);
     const int h = renderer_.addMesh(m, materials()[mat].rgb, {SemanticClass::Prop, mat, 0});

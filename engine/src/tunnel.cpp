@@ -76,7 +76,7 @@ void validateMeshScale(const Eigen::Vector3d& scale, const std::string& key) {
 
 void validateTunnel(const TunnelDef& t) {
   if (!t.mesh_file.empty()) {
-    validateMeshScale(t.mesh_scale, "tunnel.scale");
+    validateMeshFrame(t.mesh_frame, "tunnel");
     return;
   }
   auto positive = [](double x, const std::string& key) {
@@ -211,7 +211,7 @@ namespace {
 // A tunnel given as a mesh file: placed at the entrance, turned by yaw, every triangle a wall.
 TunnelMesh meshTunnel(const TunnelDef& t) {
   TunnelMesh out;
-  TriangleMesh m = loadMeshFile(t.mesh_file, t.mesh_scale);
+  TriangleMesh m = loadMeshFile(t.mesh_file, t.mesh_frame);
   const double c = std::cos(radians(t.yaw_deg)), s = std::sin(radians(t.yaw_deg));
   for (Eigen::Vector3d& v : m.vertices)
     v = t.entrance_W + Eigen::Vector3d(c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z());

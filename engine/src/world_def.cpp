@@ -22,7 +22,7 @@ void validateProp(const PropDef& p, const std::string& path) {
       break;
     case PropShape::Mesh:
       if (p.mesh_file.empty()) c.fail("file", "missing (a mesh file path is required)");
-      validateMeshScale(p.scale, c.path() + ".scale");
+      validateMeshFrame(p.mesh_frame, c.path());
       break;
   }
 }

@@ -175,7 +175,7 @@ struct World::Impl {
           shape = makeShape<btCylinderShapeZ>(btVector3(p.radius_m, p.radius_m, p.height_m / 2));
           pose.getOrigin() += btVector3(0, 0, p.height_m / 2);
           break;
-        case PropShape::Mesh: shape = meshShape(loadMeshFile(p.mesh_file, p.scale)); break;
+        case PropShape::Mesh: shape = meshShape(loadMeshFile(p.mesh_file, p.mesh_frame)); break;
       }
       prop_bodies.push_back(addBody(shape, pose, 0.0, {p.name, BodyKind::Prop}, kStatic, kStaticMask));
     }

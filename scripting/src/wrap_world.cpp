@@ -104,6 +104,22 @@ Eigen::Vector3d readScale(lua_State* L, TableReader& t, const Eigen::Vector3d& f
   return t.vec3("scale", fallback);
 }
 
+// A mesh's frame: up = "y" (which of the file's axes is up; "file": what it says), scale,
+// roll and pitch in degrees.
+MeshFrame readMeshFrame(lua_State* L, TableReader& t) {
+  MeshFrame f;
+  const std::string up = t.string("up", "file");
+  if (!parseMeshUp(up, &f.up))
+    throw InputError(t.keyPath("up") +
+                     ": expected \"x\", \"y\", \"z\", \"-x\", \"-y\", \"-z\" or \"file\" (what the file says), "
+                     "got \"" +
+                     up + "\"");
+  f.scale = readScale(L, t, f.scale);
+  f.roll_deg = t.number("roll", 0.0);
+  f.pitch_deg = t.number("pitch", 0.0);
+  return f;
+}
+
 // tunnel.segments, the list on top of the stack (nil for a mesh tunnel).
 std::vector<SegmentDef> readSegments(lua_State* L) {
   std::vector<SegmentDef> out;
@@ -187,9 +203,12 @@ int lTunnel(lua_State* L, Loader& ld) {
   TunnelDef d;
   if (t.has("mesh")) {  // a modelled or surveyed tunnel
     d.mesh_file = meshFileAt(ld, t, "mesh");
-    d.mesh_scale = readScale(L, t, d.mesh_scale);
+    d.mesh_frame = readMeshFrame(L, t);
     for (const char* k : {"profile", "segments", "dead_end", "chunk_length"})
       if (t.has(k)) throw InputError(t.keyPath(k) + ": a mesh tunnel takes its shape from the mesh; leave out " + k);
+  } else {
+    for (const char* k : {"up", "scale", "roll", "pitch"})
+      if (t.has(k)) throw InputError(t.keyPath(k) + ": only a mesh tunnel (tunnel { mesh = \"file\" }) takes " + k);
   }
   d.profile = readProfile(L, t);
   if (!d.mesh_file.empty()) {
@@ -257,7 +276,7 @@ int lMesh(lua_State* L, Loader& ld) {
   p.p_W = t.vec3("at", p.p_W);
   p.yaw_deg = t.number("yaw", 0.0);
   p.material = readMaterial(t, "material", p.material);
-  p.scale = readScale(L, t, p.scale);
+  p.mesh_frame = readMeshFrame(L, t);
   t.finish();
   validateProp(p, path);
   ld.def.world.props.push_back(p);

@@ -27,7 +27,8 @@ TEST(Mesh, LoadsObjAndTriangulates) {
 }
 
 TEST(Mesh, AppliesTheScale) {
-  const TriangleMesh m = loadMeshFile(tmpFile("quad2.obj", kObjQuad).string(), Eigen::Vector3d(2, 3, 1));
+  const TriangleMesh m =
+      loadMeshFile(tmpFile("quad2.obj", kObjQuad).string(), MeshFrame{MeshUp::File, Eigen::Vector3d(2, 3, 1)});
   double xmax = 0, ymax = 0;
   for (const auto& v : m.vertices) xmax = std::max(xmax, v.x()), ymax = std::max(ymax, v.y());
   EXPECT_DOUBLE_EQ(xmax, 2.0);
@@ -106,11 +107,78 @@ TEST(Mesh, AFileThatCrashesTheImporterIsAnInputError) {
 TEST(Mesh, EachFileIsParsedOncePerProcessUntilItChanges) {
   const std::string path = tmpFile("once.obj", kObjQuad).string();
   const int before = meshImports();
-  const TriangleMesh a = loadMeshFile(path), b = loadMeshFile(path, Eigen::Vector3d(2, 2, 2));
+  const TriangleMesh a = loadMeshFile(path), b = loadMeshFile(path, MeshFrame{MeshUp::File, Eigen::Vector3d(2, 2, 2)});
   EXPECT_EQ(meshImports(), before + 1);
   EXPECT_EQ(b.vertices[1].x(), 2 * a.vertices[1].x());  // the scale is applied per call
   std::ofstream(path, std::ios::app) << "v 0 0 1\nf 1 2 5\n";
   fs::last_write_time(path, fs::last_write_time(path) + std::chrono::seconds(2));
   EXPECT_EQ(loadMeshFile(path).triangles.size(), 3u);
   EXPECT_EQ(meshImports(), before + 2);
+}
+
+namespace {
+
+// The extents of a mesh along adit's x, y, z.
+Eigen::Vector3d extents(const TriangleMesh& m) {
+  Eigen::Vector3d lo = m.vertices[0], hi = m.vertices[0];
+  for (const Eigen::Vector3d& v : m.vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  return hi - lo;
+}
+
+std::string fixture(const std::string& name) { return std::string(ADIT_SOURCE_DIR) + "/tests/engine/meshes/" + name; }
+
+void expectExtents(const std::string& name, const Eigen::Vector3d& want, const MeshFrame& f = {}) {
+  const Eigen::Vector3d got = extents(loadMeshFile(fixture(name), f));
+  EXPECT_TRUE(got.isApprox(want, 1e-6)) << name << ": got " << got.transpose() << ", want " << want.transpose();
+}
+
+}  // namespace
+
+// Issue 15 item 14: one box, 1 m wide (x), 2 m deep (y), 3 m tall, written by each format's
+// convention, stands 3 m tall in adit. The files (tests/engine/meshes/) were written by
+// hand (Collada, glTF) and by assimp's exporters (3DS, FBX, the FBX settings then edited).
+TEST(Mesh, TheFilesUpAxisAndUnitAreHonoured) {
+  expectExtents("box_zup.dae", {1, 2, 3});              // <up_axis>Z_UP</up_axis>
+  expectExtents("box_zup_cm.dae", {0.01, 0.02, 0.03});  // and <unit meter="0.01">
+  expectExtents("box_yup.dae", {1, 3, 2});              // the same numbers read y-up: 2 m tall
+  expectExtents("box.gltf", {1, 3, 2});                 // glTF is y-up by its specification
+  expectExtents("box.3ds", {1, 2, 3});                  // 3DS is z-up; assimp turns it to y, adit back
+  expectExtents("box_zup_m.fbx", {1, 2, 3});            // GlobalSettings: UpAxis 2, UnitScaleFactor 100 (cm)
+  expectExtents("box_yup_cm.fbx", {0.01, 0.03, 0.02});  // UpAxis 1, UnitScaleFactor 1: centimetres
+  const MeshFileFacts f = meshFileFacts(fixture("box_zup_m.fbx"));
+  EXPECT_EQ(f.up, MeshUp::PosZ);
+  EXPECT_DOUBLE_EQ(f.metres_per_unit, 1.0);
+  EXPECT_EQ(f.triangles, 12u);
+  EXPECT_NE(f.format.find("FBX"), std::string::npos) << f.format;
+}
+
+// The scenario can say what the file does not (an OBJ from Blender is y-up) and tilt it.
+// `up` names an axis of the coordinates as the importer gives them (box.obj: raw, z tall).
+TEST(Mesh, UpRollAndPitchOverrideAndTurnTheFile) {
+  expectExtents("box.obj", {1, 2, 3});
+  expectExtents("box.obj", {1, 3, 2}, MeshFrame{MeshUp::PosY});  // told y: 2 m tall
+  expectExtents("box.obj", {3, 2, 1}, MeshFrame{MeshUp::PosX});
+  expectExtents("box.obj", {1, 2, 3}, MeshFrame{MeshUp::NegZ});  // upside down, same size
+  // Scale applies in adit's axes after the up axis: 2x taller.
+  expectExtents("box.obj", {1, 3, 4}, MeshFrame{MeshUp::PosY, Eigen::Vector3d(1, 1, 2)});
+  // Pitch 90 deg about y lays the 3 m height along x; roll 90 deg about x lays it along y.
+  expectExtents("box.obj", {3, 2, 1}, MeshFrame{MeshUp::File, Eigen::Vector3d::Ones(), 0.0, 90.0});
+  expectExtents("box.obj", {1, 3, 2}, MeshFrame{MeshUp::File, Eigen::Vector3d::Ones(), 90.0, 0.0});
+  // Right-handed: pitching +90 deg turns +x to -z (the box's x extent 0..1 goes to z 0..-1).
+  const TriangleMesh m = loadMeshFile(fixture("box.obj"), MeshFrame{MeshUp::File, Eigen::Vector3d::Ones(), 0, 90});
+  double min_z = 0.0;
+  for (const Eigen::Vector3d& v : m.vertices) min_z = std::min(min_z, v.z());
+  EXPECT_NEAR(min_z, -1.0, 1e-9);
+}
+
+TEST(Mesh, UpAxisNamesParseAndOthersAreRefused) {
+  MeshUp up = MeshUp::File;
+  EXPECT_TRUE(parseMeshUp("-y", &up));
+  EXPECT_EQ(up, MeshUp::NegY);
+  EXPECT_FALSE(parseMeshUp("Y_UP", &up));
+  EXPECT_THROW(validateMeshFrame(MeshFrame{MeshUp::File, Eigen::Vector3d::Ones(), std::nan(""), 0}, "mesh[1]"),
+               InputError);
 }

@@ -149,7 +149,7 @@ TEST(World, MeshPropIsACollisionBody) {
   deck.name = "deck";
   deck.shape = PropShape::Mesh;
   deck.mesh_file = path.string();
-  deck.scale = Eigen::Vector3d(2, 2, 1);
+  deck.mesh_frame.scale = Eigen::Vector3d(2, 2, 1);
   deck.p_W = Eigen::Vector3d(0, 0, 0.5);
   d.props.push_back(deck);
   d.drone.start_W = Eigen::Vector3d(0, 0, 0.55);

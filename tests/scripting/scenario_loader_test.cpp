@@ -160,7 +160,7 @@ TEST(ScenarioLoader, MeshFilesResolveNextToTheScenario) {
       tempFile("with_mesh.lua", std::string(kMinimal) + "mesh { file = 'crate.obj', at = {3, 0, 0}, scale = 2 }\n"));
   ASSERT_EQ(d.world.props.size(), 1u);
   EXPECT_EQ(d.world.props[0].name, "crate");
-  EXPECT_EQ(d.world.props[0].scale, Eigen::Vector3d(2, 2, 2));
+  EXPECT_EQ(d.world.props[0].mesh_frame.scale, Eigen::Vector3d(2, 2, 2));
 }
 
 TEST(ScenarioLoader, ControllerStateIsTruthOrEstimator) {

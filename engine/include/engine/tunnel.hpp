@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/mesh.hpp"
 #include "engine/triangle_mesh.hpp"
 
 namespace adit {
@@ -48,7 +49,7 @@ struct TunnelDef {
   // A surveyed or modelled tunnel instead of the swept profile: the mesh is the tunnel (its
   // faces are walls), placed at entrance_W with yaw_deg and scaled; no centreline.
   std::string mesh_file;
-  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();
+  MeshFrame mesh_frame;  // up axis, scale, roll and pitch of the mesh (yaw is yaw_deg)
   std::vector<GalleryDef> galleries;
   Eigen::Vector3d entrance_W = Eigen::Vector3d::Zero();  // floor centre of the entrance
   double yaw_deg = 0.0;                                  // heading of the first segment

@@ -22,7 +22,7 @@ struct PropDef {
   Eigen::Vector3d size_m = Eigen::Vector3d(1, 1, 1);  // box: full extents
   double radius_m = 0.5, height_m = 1.0;              // cylinder (vertical)
   std::string mesh_file;                              // mesh
-  Eigen::Vector3d scale = Eigen::Vector3d::Ones();
+  MeshFrame mesh_frame;  // mesh: up axis, scale, roll and pitch (yaw is yaw_deg)
   std::string material = "steel";
 };
 
