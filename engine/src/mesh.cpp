@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cerrno>
 #include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -276,6 +277,16 @@ TriangleMesh loadMeshFile(const std::string& path, const MeshFrame& frame) {
   for (Eigen::Vector3d& v : out.vertices)  // plain: exactly as before the frame existed
     v = plain ? Eigen::Vector3d(v.cwiseProduct(frame.scale))
               : Eigen::Vector3d(tilt * (to_z * v).cwiseProduct(frame.scale));
+  double reach = 0.0;
+  for (const Eigen::Vector3d& v : out.vertices) reach = std::max(reach, v.cwiseAbs().maxCoeff());
+  if (reach > TunnelLimits::kMaxMeshReach_m) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  ": placed (unit %g m, scale up to %g), a vertex lies %.3g m from the mesh's origin; meshes reach at "
+                  "most %g m (larger coordinates break double precision in contacts)",
+                  parsed->facts.metres_per_unit, frame.scale.maxCoeff(), reach, TunnelLimits::kMaxMeshReach_m);
+    throw InputError("mesh file " + path + buf);
+  }
   return out;
 }
 

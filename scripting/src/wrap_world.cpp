@@ -57,10 +57,10 @@ bool inside(const fs::path& path, const fs::path& folder) {
   return p != path.end();
 }
 
-// A mesh file named by `key`, next to the scenario or in assets/; read once here, so a file
-// that does not load is an error at this line. Nothing else may be read: a path that leads
-// out of both folders gets one message whether or not there is a file, so a scenario
-// cannot probe the file system.
+// A mesh file named by `key`, next to the scenario or in assets/ (the caller reads it with
+// its frame, so a file that does not load or place is an error at this line). Nothing else may be read: a path that
+// leads out of both folders gets one message whether or not there is a file, so a scenario cannot probe the file
+// system.
 std::string meshFileAt(Loader& ld, TableReader& t, const char* key) {
   const std::string file = t.string(key, "");
   if (file.empty()) throw InputError(t.keyPath(key) + ": missing (a mesh file path is required)");
@@ -88,7 +88,6 @@ std::string meshFileAt(Loader& ld, TableReader& t, const char* key) {
   if (!found) throw InputError(t.keyPath(key) + ": no such file \"" + file + "\" next to the scenario or in assets/");
   if (!fs::is_regular_file(*found, ec))
     throw InputError(t.keyPath(key) + ": \"" + file + "\" is not a regular file (a folder, a device or a pipe)");
-  loadMeshFile(found->string());
   ld.def.inputs.push_back(found->string());
   return found->string();
 }
@@ -204,6 +203,8 @@ int lTunnel(lua_State* L, Loader& ld) {
   if (t.has("mesh")) {  // a modelled or surveyed tunnel
     d.mesh_file = meshFileAt(ld, t, "mesh");
     d.mesh_frame = readMeshFrame(L, t);
+    validateMeshFrame(d.mesh_frame, "tunnel");
+    loadMeshFile(d.mesh_file, d.mesh_frame);
     for (const char* k : {"profile", "segments", "dead_end", "chunk_length"})
       if (t.has(k)) throw InputError(t.keyPath(k) + ": a mesh tunnel takes its shape from the mesh; leave out " + k);
   } else {
@@ -279,6 +280,7 @@ int lMesh(lua_State* L, Loader& ld) {
   p.mesh_frame = readMeshFrame(L, t);
   t.finish();
   validateProp(p, path);
+  loadMeshFile(p.mesh_file, p.mesh_frame);
   ld.def.world.props.push_back(p);
   return 0;
 }

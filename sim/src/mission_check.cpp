@@ -8,8 +8,25 @@ namespace adit {
 
 std::optional<std::string> blockedStep(const MissionStepDef& s, const Eigen::Vector3d& from_W, double ground_z,
                                        const World& world) {
-  if (s.through_walls) return std::nullopt;
   char buf[320];
+  // Past the world's radius a run ends as "left the world": a typo, whatever is in the way.
+  const double radius = world.def().world_radius_m;
+  const Eigen::Vector3d goal = s.kind == StepKind::GoTo ? s.target_W
+                               : s.kind == StepKind::Takeoff
+                                   ? Eigen::Vector3d(from_W.x(), from_W.y(), ground_z + s.height_m)
+                                   : from_W;
+  if (goal.norm() > radius) {
+    if (s.kind == StepKind::GoTo)
+      std::snprintf(buf, sizeof buf,
+                    "go_to{%g, %g, %g}: the target is %.4g m from the origin, past the world's edge at %g m", goal.x(),
+                    goal.y(), goal.z(), goal.norm(), radius);
+    else
+      std::snprintf(buf, sizeof buf,
+                    "takeoff(%g): the climb ends %.4g m from the origin, past the world's edge at %g m", s.height_m,
+                    goal.norm(), radius);
+    return std::string(buf);
+  }
+  if (s.through_walls) return std::nullopt;
   if (s.kind == StepKind::GoTo) {
     const auto hit = world.firstStaticHit(from_W, s.target_W);
     if (!hit) return std::nullopt;

@@ -174,6 +174,27 @@ TEST(Mesh, UpRollAndPitchOverrideAndTurnTheFile) {
   EXPECT_NEAR(min_z, -1.0, 1e-9);
 }
 
+// A file's own numbers are input too: a unit that is no length, or coordinates (raw, or by
+// the unit and scale) past what contacts can resolve, are refused naming the file.
+TEST(Mesh, AUnitOrCoordinatesBeyondPrecisionAreRefused) {
+  for (const char* name : {"box_huge_unit.fbx", "box_negative_unit.fbx"}) {
+    try {
+      loadMeshFile(fixture(name));
+      ADD_FAILURE() << name << " loaded";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  }
+  const std::string far = tmpFile("far.obj", "v 0 0 0\nv 1 0 0\nv 0 1e9 0\nf 1 2 3\n").string();
+  try {
+    loadMeshFile(far);
+    ADD_FAILURE() << "a vertex 1e9 m out loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("meshes reach at most 20000 m"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(loadMeshFile(tmpFile("near.obj", "v 0 0 0\nv 1 0 0\nv 0 19999 0\nf 1 2 3\n").string()));
+}
+
 TEST(Mesh, UpAxisNamesParseAndOthersAreRefused) {
   MeshUp up = MeshUp::File;
   EXPECT_TRUE(parseMeshUp("-y", &up));

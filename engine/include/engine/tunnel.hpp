@@ -68,6 +68,7 @@ struct TunnelLimits {
   static constexpr std::size_t kMaxSegments = 10000;
   static constexpr std::size_t kMaxGalleries = 100;
   static constexpr double kMaxMeshScale = 1000.0;  // beyond: double precision breaks in contacts
+  static constexpr double kMaxMeshReach_m = 20000.0;  // of a placed mesh's vertex from its origin, likewise
 };
 
 struct Station {

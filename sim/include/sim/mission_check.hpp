@@ -17,7 +17,8 @@ namespace adit {
 constexpr double kTakeoffHeadroom_m = 0.10;
 
 // Why step s cannot be flown from from_W (ground_z: the floor the take-off height counts
-// from), or nothing. through_walls = true skips the test.
+// from), or nothing: a go_to or take-off beyond the world's radius, or (unless it says
+// through_walls = true) through the static world.
 std::optional<std::string> blockedStep(const MissionStepDef& s, const Eigen::Vector3d& from_W, double ground_z,
                                        const World& world);
 
