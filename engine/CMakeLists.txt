@@ -9,6 +9,7 @@ add_library(adit_engine STATIC
   src/wind.cpp
   src/actors.cpp
   src/world.cpp
+  src/fd_io.cpp
   src/world_checks.cpp
   src/world_def.cpp
   src/state_hash.cpp

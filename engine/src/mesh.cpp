@@ -25,6 +25,7 @@
 #include <mutex>
 
 #include "engine/errors.hpp"
+#include "engine/fd_io.hpp"
 #include "engine/tunnel.hpp"
 
 namespace adit {
@@ -33,29 +34,9 @@ namespace {
 // What the child sends: a status byte, then either an error text or the mesh.
 enum : char { kMesh = 'M', kFailed = 'F' };
 
-bool writeAll(int fd, const void* data, std::size_t n) {
-  const char* p = static_cast<const char*>(data);
-  while (n > 0) {
-    const ssize_t w = ::write(fd, p, n);
-    if (w < 0 && errno == EINTR) continue;
-    if (w <= 0) return false;
-    p += w;
-    n -= static_cast<std::size_t>(w);
-  }
-  return true;
-}
-
-bool readAll(int fd, void* data, std::size_t n) {
-  char* p = static_cast<char*>(data);
-  while (n > 0) {
-    const ssize_t r = ::read(fd, p, n);
-    if (r < 0 && errno == EINTR) continue;
-    if (r <= 0) return false;
-    p += r;
-    n -= static_cast<std::size_t>(r);
-  }
-  return true;
-}
+// The child's writes: whole or not at all (fd_io's writeAll gives the errno; here only
+// success matters, the parent sees a cut stream).
+bool sendAll(int fd, const void* data, std::size_t n) { return writeAll(fd, data, n) == 0; }
 
 // The importer's name and what the file says of its up axis and unit (see MeshUp).
 struct FileFrame {
@@ -98,8 +79,8 @@ void importAndSend(const std::string& path, int fd) {
   if (scene == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 || scene->mNumMeshes == 0) {
     const std::string why = importer.GetErrorString();
     const char tag = kFailed;
-    writeAll(fd, &tag, 1);
-    writeAll(fd, why.data(), why.size());
+    sendAll(fd, &tag, 1);
+    sendAll(fd, why.data(), why.size());
     return;
   }
   std::vector<double> v;
@@ -125,12 +106,12 @@ void importAndSend(const std::string& path, int fd) {
   const std::uint32_t n_format = static_cast<std::uint32_t>(std::min<std::size_t>(f.format.size(), 256));
   const std::uint32_t n_from = static_cast<std::uint32_t>(f.up_from.size());
   const std::uint64_t nv = v.size(), nt = t.size();
-  if (writeAll(fd, &tag, 1) && writeAll(fd, &f.up, sizeof f.up) &&
-      writeAll(fd, &f.metres_per_unit, sizeof f.metres_per_unit) && writeAll(fd, &n_format, sizeof n_format) &&
-      writeAll(fd, f.format.data(), n_format) && writeAll(fd, &n_from, sizeof n_from) &&
-      writeAll(fd, f.up_from.data(), n_from) && writeAll(fd, &nv, sizeof nv) && writeAll(fd, &nt, sizeof nt) &&
-      writeAll(fd, v.data(), nv * sizeof(double)))
-    writeAll(fd, t.data(), nt * sizeof(std::int32_t));
+  if (sendAll(fd, &tag, 1) && sendAll(fd, &f.up, sizeof f.up) &&
+      sendAll(fd, &f.metres_per_unit, sizeof f.metres_per_unit) && sendAll(fd, &n_format, sizeof n_format) &&
+      sendAll(fd, f.format.data(), n_format) && sendAll(fd, &n_from, sizeof n_from) &&
+      sendAll(fd, f.up_from.data(), n_from) && sendAll(fd, &nv, sizeof nv) && sendAll(fd, &nt, sizeof nt) &&
+      sendAll(fd, v.data(), nv * sizeof(double)))
+    sendAll(fd, t.data(), nt * sizeof(std::int32_t));
 }
 
 // A parsed file as the child sent it: the triangles in the file's own axes and unit.

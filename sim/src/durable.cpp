@@ -11,6 +11,7 @@
 #include <filesystem>
 
 #include "engine/errors.hpp"
+#include "engine/fd_io.hpp"
 
 namespace adit {
 namespace {
@@ -21,19 +22,7 @@ std::string folderOf(const std::string& path) {
 }
 
 // Writes all of text to fd; the errno of the first failure, or 0.
-int writeAll(int fd, std::string_view text) {
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return errno;
-    }
-    if (n == 0) return EIO;
-    done += static_cast<std::size_t>(n);
-  }
-  return 0;
-}
+int writeText(int fd, std::string_view text) { return writeAll(fd, text.data(), text.size()); }
 
 void syncFolder(const std::string& dir) {
   const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
@@ -58,7 +47,7 @@ void writeFileAtomic(const std::string& path, std::string_view text) {
   const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throwIo("cannot write", path, errno);
-  int err = writeAll(fd, text);
+  int err = writeText(fd, text);
   if (err == 0 && ::fsync(fd) != 0) err = errno;
   if (::close(fd) != 0 && err == 0) err = errno;
   if (err == 0 && ::rename(tmp.c_str(), path.c_str()) != 0) err = errno;
@@ -78,7 +67,7 @@ void appendDurable(const std::string& path, std::string_view text) {
     ::close(fd);
     throwIo("cannot append to", path, err);
   }
-  int err = writeAll(fd, text);
+  int err = writeText(fd, text);
   if (err == 0 && ::fsync(fd) != 0) err = errno;
   if (err != 0 && ::ftruncate(fd, st.st_size) == 0) ::fsync(fd);  // no part of the text stays
   ::close(fd);
