@@ -394,7 +394,8 @@ void sensitivity(const Setup& s, const std::vector<Param>& all, const std::vecto
   }
 }
 
-// Fits the named parameters (with the --set ones held) and prints where to write them.
+// Fits the named parameters and the --set ones (their values are the start; every other
+// parameter is held at the files' value) and prints where to write them.
 void fitNamed(const Setup& s, const Args& a, const std::vector<Param>& all, std::vector<const Param*> params,
               std::vector<double> start) {
   std::size_t from = 0;

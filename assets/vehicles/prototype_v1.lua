@@ -43,12 +43,13 @@ return {
   gear_height_m = 0.080,                   -- assumption: CoM 8 cm above the skid bottoms
   gear_span_m = 0.14,                      -- assumption
   crash_impulse_Ns = 0.6,                  -- assumption: ~0.5 m/s impact of 1.2 kg (landing peaks ~0.2)
-  -- fitted: the tracking camera's slow error in x and y, rms 0.109 m with a 5 s correlation
-  -- time (assumed, not fitted), by calibrate_hover --fit vio.wander_m,fan.turbulence,fan.turbulence_lateral. It lumps all that makes the
+  -- fitted: the tracking camera's slow error in x and y, rms 0.120 m with a 5 s correlation
+  -- time (assumed, not fitted), by calibrate_hover --fit vio.wander_m,fan.turbulence (refitted
+  -- after the attitude gain became PX4's 6.5, docs/validation.md). It lumps all that makes the
   -- real vehicle wander in still-air hover (published: 0.19 m in x, 0.29 m in y) on its T265:
   -- far more than the T265's own noise. latency_s: assumption, a few ms; the hover table does
   -- not depend on it (calibrate_hover --sensitivity).
-  vio = { wander_m = 0.109, wander_time_s = 5.0, latency_s = 0.005 },
+  vio = { wander_m = 0.120, wander_time_s = 5.0, latency_s = 0.005 },
   battery = {
     cells = 4,                             -- published: 4S
     capacity_mAh = 6000,                   -- published: 6000 mAh

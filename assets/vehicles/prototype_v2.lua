@@ -33,7 +33,7 @@ return {
   gear_span_m = 0.16,                      -- assumption
   crash_impulse_Ns = 0.7,                  -- assumption: stronger gear and guards than v1
   -- v1's fitted tracking-camera wander (same T265, docs/validation.md); v2 was not wind-tested.
-  vio = { wander_m = 0.109, wander_time_s = 5.0, latency_s = 0.005 },
+  vio = { wander_m = 0.120, wander_time_s = 5.0, latency_s = 0.005 },
   battery = {
     cells = 4,                             -- published: same 4S 6000 mAh pack
     capacity_mAh = 6000,

@@ -11,7 +11,7 @@ local study = {}
 study.fan = {
   radius = 0.3,                -- assumption: a 0.6 m floor fan
   spread = 0.094,              -- round-jet half-velocity spread (literature), not fitted
-  turbulence = 0.342,          -- fitted: rms fluctuation / local mean speed
+  turbulence = 0.429,          -- fitted: rms fluctuation / local mean speed
   turbulence_time = 1.0,       -- assumption: the jet meanders at about 1 Hz (s)
   -- fitted, then held: rms across the jet / rms along it. The fit runs it towards 0 (the
   -- table's y does not grow with the wind); 0.2 costs little misfit (docs/validation.md).
