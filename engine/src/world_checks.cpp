@@ -6,15 +6,11 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "autonomy/geometry.hpp"
+
 namespace adit {
 
 namespace {
-
-std::string xyz(const Eigen::Vector3d& p) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "(%.2f, %.2f, %.2f)", p.x(), p.y(), p.z());
-  return buf;
-}
 
 // The deepest overlap between one body and the others a contact test offers it.
 struct Overlap : btCollisionWorld::ContactResultCallback {
@@ -45,16 +41,16 @@ void World::Impl::checkStart() {
   const bool swept = def.tunnel && def.tunnel->mesh_file.empty();  // a mesh tunnel has no centreline
   if (swept && !insideTunnel(*def.tunnel, tunnel_mesh, p0 + Eigen::Vector3d(0, 0, 0.05))) {
     const Eigen::Vector3d& e = def.tunnel->entrance_W;
-    throw InputError("drone.start " + xyz(p0) +
+    throw InputError("drone.start " + pointText(p0) +
                      " is not inside the tunnel (it would start in the rock or outside the portal); the tunnel's "
                      "floor centre starts at " +
-                     xyz(e));
+                     pointText(e));
   }
   Overlap cb(drone_body);
   world.contactTest(drone_body, cb);
   if (cb.other != nullptr && cb.depth_m > 0.005) {
     std::ostringstream s;
-    s << "drone.start " << xyz(p0) << " puts the vehicle inside '" << infos[cb.other->getUserIndex()].name
+    s << "drone.start " << pointText(p0) << " puts the vehicle inside '" << infos[cb.other->getUserIndex()].name
       << "' (overlap " << cb.depth_m << " m)";
     throw InputError(s.str());
   }
@@ -87,7 +83,7 @@ void World::Impl::checkPaths() {
         });
         throw InputError(what + ": its path's leg from point " + std::to_string(i + 1) + " to " +
                          std::to_string(i + 2) + " passes through " + (by_forklift ? "the parked forklift '" : "'") +
-                         hit->name + "' at " + xyz(hit->p_W));
+                         hit->name + "' at " + pointText(hit->p_W));
       }
     }
   };
@@ -118,7 +114,7 @@ void World::Impl::checkProps() {
       char buf[64];
       std::snprintf(buf, sizeof buf, "%.2f m", cb.depth_m);
       throw InputError("prop[" + std::to_string(i + 1) + "] '" + def.props[i].name + "' reaches " + buf +
-                       " into the tunnel's lining at " + xyz(cb.p_W) +
+                       " into the tunnel's lining at " + pointText(cb.p_W) +
                        ": move it into the open or make it smaller (props stand in the tunnel, not in the rock)");
     }
   }
@@ -135,7 +131,7 @@ void World::Impl::checkFans() {
     const Eigen::Vector3d& p = def.fans[i].p_W;
     const bool before_portal = (p - e).dot(into) < 0.0;
     if (!before_portal && !insideTunnel(*def.tunnel, tunnel_mesh, p))
-      throw InputError("fan[" + std::to_string(i + 1) + "] '" + def.fans[i].name + "' at " + xyz(p) +
+      throw InputError("fan[" + std::to_string(i + 1) + "] '" + def.fans[i].name + "' at " + pointText(p) +
                        " is not inside the tunnel (its outlet would be in the rock); fans stand in the tunnel or "
                        "in front of its portal");
   }

@@ -2,10 +2,11 @@
 
 #include <cstdio>
 
+#include "autonomy/geometry.hpp"
+
 #include "engine/errors.hpp"
 
 namespace adit {
-
 std::optional<std::string> blockedStep(const MissionStepDef& s, const Eigen::Vector3d& from_W, double ground_z,
                                        const World& world) {
   char buf[320];
@@ -30,24 +31,24 @@ std::optional<std::string> blockedStep(const MissionStepDef& s, const Eigen::Vec
   if (s.kind == StepKind::GoTo) {
     const auto hit = world.firstStaticHit(from_W, s.target_W);
     if (!hit) return std::nullopt;
-    std::snprintf(
-        buf, sizeof buf,
-        "go_to{%g, %g, %g}: the straight line from (%.2f, %.2f, %.2f) passes through '%s' at (%.2f, %.2f, %.2f)",
-        s.target_W.x(), s.target_W.y(), s.target_W.z(), from_W.x(), from_W.y(), from_W.z(), hit->name.c_str(),
-        hit->p_W.x(), hit->p_W.y(), hit->p_W.z());
-    return std::string(buf) + " (if flying into it is the point, write go_to{..., through_walls = true})";
+    std::snprintf(buf, sizeof buf, "go_to{%g, %g, %g}: the straight line from %s passes through '", s.target_W.x(),
+                  s.target_W.y(), s.target_W.z(), pointText(from_W).c_str());
+    return std::string(buf) + hit->name + "' at " + pointText(hit->p_W) +
+           " (if flying into it is the point, write go_to{..., through_walls = true})";
   }
   if (s.kind == StepKind::Takeoff) {
     const double top_z = ground_z + s.height_m + kTakeoffHeadroom_m;
     const Eigen::Vector3d base(from_W.x(), from_W.y(), std::min(from_W.z(), ground_z) + 0.05);
     const auto hit = world.firstStaticHit(base, Eigen::Vector3d(from_W.x(), from_W.y(), top_z));
     if (!hit) return std::nullopt;
+    std::snprintf(buf, sizeof buf, "takeoff(%g): the climb above (%.2f, %.2f) meets '", s.height_m, from_W.x(),
+                  from_W.y());
+    std::string why = std::string(buf) + hit->name;
     std::snprintf(buf, sizeof buf,
-                  "takeoff(%g): the climb above (%.2f, %.2f) meets '%s' at z = %.2f; the vehicle needs %.2f m above "
-                  "its centre, so take off to at most %.2f m (or write takeoff{ height = %g, through_walls = true })",
-                  s.height_m, from_W.x(), from_W.y(), hit->name.c_str(), hit->p_W.z(), kTakeoffHeadroom_m,
-                  hit->p_W.z() - ground_z - kTakeoffHeadroom_m, s.height_m);
-    return std::string(buf);
+                  "' at z = %.2f; the vehicle needs %.2f m above its centre, so take off to at most %.2f m (or write "
+                  "takeoff{ height = %g, through_walls = true })",
+                  hit->p_W.z(), kTakeoffHeadroom_m, hit->p_W.z() - ground_z - kTakeoffHeadroom_m, s.height_m);
+    return why + buf;
   }
   return std::nullopt;
 }

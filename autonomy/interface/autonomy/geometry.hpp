@@ -5,12 +5,21 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "autonomy/state_estimate.hpp"
 
 namespace adit {
 
 inline constexpr double kPi = 3.14159265358979323846;
+
+// "(x, y, z)" to the centimetre, for messages that name a point.
+inline std::string pointText(const Eigen::Vector3d& p) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%.2f, %.2f, %.2f)", p.x(), p.y(), p.z());
+  return buf;
+}
 
 // (deg * pi) / 180 and (rad * 180) / pi, in this order of operations everywhere.
 constexpr double radians(double deg) { return deg * kPi / 180.0; }
