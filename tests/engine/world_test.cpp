@@ -284,7 +284,9 @@ TEST(World, ScenarioEventsSwitchFansAndChangeTheirSpeed) {
   EXPECT_FALSE(w.setFan("nope", true, 1.0));
 }
 
-TEST(World, StartInTheRockAndPathsThroughWallsAreRefused) {
+namespace {
+
+WorldDef tunnelWorld() {
   WorldDef d;
   d.ground_plane = false;
   TunnelDef t;
@@ -293,6 +295,23 @@ TEST(World, StartInTheRockAndPathsThroughWallsAreRefused) {
   t.profile.height_m = 3.0;
   t.segments = {SegmentDef{SegmentKind::Straight, 20.0}};
   d.tunnel = t;
+  d.drone.start_W = Eigen::Vector3d(2, 0, 0);
+  return d;
+}
+
+std::string refusal(const WorldDef& d) {
+  try {
+    World w(d, 1);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(World, StartInTheRockAndPathsThroughWallsAreRefused) {
+  WorldDef d = tunnelWorld();
   d.drone.start_W = Eigen::Vector3d(5, 0, 0);
   EXPECT_NO_THROW(World(d, 1));
   d.drone.start_W = Eigen::Vector3d(5, 2.5, 0);  // beyond the side wall
@@ -321,32 +340,6 @@ TEST(World, StartInTheRockAndPathsThroughWallsAreRefused) {
   EXPECT_FALSE(w2.firstStaticHit(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(5, 0, 1)).has_value());
   ASSERT_TRUE(w2.firstStaticHit(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, 0, -1)).has_value());  // the ground
 }
-
-namespace {
-
-WorldDef tunnelWorld() {
-  WorldDef d;
-  d.ground_plane = false;
-  TunnelDef t;
-  t.profile.kind = ProfileKind::Rectangle;
-  t.profile.width_m = 4.0;
-  t.profile.height_m = 3.0;
-  t.segments = {SegmentDef{SegmentKind::Straight, 20.0}};
-  d.tunnel = t;
-  d.drone.start_W = Eigen::Vector3d(2, 0, 0);
-  return d;
-}
-
-std::string refusal(const WorldDef& d) {
-  try {
-    World w(d, 1);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-}  // namespace
 
 // Issue 15 item 21: what building the world can tell before any flight.
 TEST(World, PropsInTheRockFansInTheRockAndPathsThroughParkedForkliftsAreRefused) {

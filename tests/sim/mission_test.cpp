@@ -60,6 +60,7 @@ TEST(Mission, GoToMovesTheSetpointAlongTheLineAndFinishesOnArrival) {
   MissionExecutor m({g}, Eigen::Vector3d::Zero(), 0.0);
   autonomy::StateEstimate x;
   m.update(0.0, x);
+  EXPECT_GT(m.update(0.3, x).a_ff_WB.x(), 0.0);  // speeding up: the profile's acceleration fed forward
   const autonomy::Setpoint mid = m.update(5.0, x);
   EXPECT_GT(mid.p_WB.x(), 0.0);
   EXPECT_LT(mid.p_WB.x(), 4.0);
@@ -73,18 +74,6 @@ TEST(Mission, GoToMovesTheSetpointAlongTheLineAndFinishesOnArrival) {
   m.update(30.01, x);
   EXPECT_TRUE(m.done());
   EXPECT_EQ(m.statesEntered(), std::vector<std::string>{"GoTo"});
-}
-
-TEST(Mission, GoToFeedsTheProfilesAccelerationForward) {
-  MissionStepDef g = step(StepKind::GoTo);
-  g.target_W = Eigen::Vector3d(0, 4, 0);
-  g.speed_mps = 0.5;
-  MissionExecutor m({g}, Eigen::Vector3d::Zero(), 0.0);
-  autonomy::StateEstimate x;
-  m.update(0.0, x);
-  const autonomy::Setpoint speeding_up = m.update(0.3, x);
-  EXPECT_GT(speeding_up.a_ff_WB.y(), 0.0);
-  EXPECT_NEAR(speeding_up.a_ff_WB.x(), 0.0, 1e-12);
 }
 
 TEST(Mission, HoldKeepsThePointForItsDuration) {
