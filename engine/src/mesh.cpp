@@ -24,6 +24,7 @@
 #include <memory>
 #include <mutex>
 
+#include "autonomy/geometry.hpp"
 #include "engine/errors.hpp"
 #include "engine/fd_io.hpp"
 #include "engine/tunnel.hpp"
@@ -248,8 +249,8 @@ int meshImports() { return g_imports; }
 TriangleMesh loadMeshFile(const std::string& path, const MeshFrame& frame) {
   const std::shared_ptr<const Parsed> parsed = parsedFile(path);
   const MeshUp up = frame.up == MeshUp::File ? parsed->facts.up : frame.up;
-  const Eigen::Matrix3d tilt = (Eigen::AngleAxisd(frame.pitch_deg * M_PI / 180.0, Eigen::Vector3d::UnitY()) *
-                                Eigen::AngleAxisd(frame.roll_deg * M_PI / 180.0, Eigen::Vector3d::UnitX()))
+  const Eigen::Matrix3d tilt = (Eigen::AngleAxisd(radians(frame.pitch_deg), Eigen::Vector3d::UnitY()) *
+                                Eigen::AngleAxisd(radians(frame.roll_deg), Eigen::Vector3d::UnitX()))
                                    .toRotationMatrix();
   const Eigen::Matrix3d to_z = upToZ(up) * parsed->facts.metres_per_unit;
   const bool plain =
@@ -275,8 +276,8 @@ MeshFileFacts meshFileFacts(const std::string& path) { return parsedFile(path)->
 
 bool parseMeshUp(const std::string& s, MeshUp* up) {
   static const std::pair<const char*, MeshUp> kNames[] = {
-      {"file", MeshUp::File}, {"x", MeshUp::PosX}, {"-x", MeshUp::NegX}, {"y", MeshUp::PosY},
-      {"-y", MeshUp::NegY},   {"z", MeshUp::PosZ}, {"-z", MeshUp::NegZ}};
+      {"file", MeshUp::File}, {"x", MeshUp::PosX},  {"+x", MeshUp::PosX}, {"-x", MeshUp::NegX}, {"y", MeshUp::PosY},
+      {"+y", MeshUp::PosY},   {"-y", MeshUp::NegY}, {"z", MeshUp::PosZ},  {"+z", MeshUp::PosZ}, {"-z", MeshUp::NegZ}};
   for (const auto& [name, value] : kNames)
     if (s == name) {
       *up = value;

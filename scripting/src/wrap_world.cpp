@@ -58,9 +58,9 @@ bool inside(const fs::path& path, const fs::path& folder) {
 }
 
 // A mesh file named by `key`, next to the scenario or in assets/ (the caller reads it with
-// its frame, so a file that does not load or place is an error at this line). Nothing else may be read: a path that
-// leads out of both folders gets one message whether or not there is a file, so a scenario cannot probe the file
-// system.
+// its frame, so a file that does not load or place is an error at this line). Nothing else
+// may be read: a path that leads out of both folders gets one message whether or not there
+// is a file, so a scenario cannot probe the file system.
 std::string meshFileAt(Loader& ld, TableReader& t, const char* key) {
   const std::string file = t.string(key, "");
   if (file.empty()) throw InputError(t.keyPath(key) + ": missing (a mesh file path is required)");

@@ -199,6 +199,9 @@ TEST(Mesh, UpAxisNamesParseAndOthersAreRefused) {
   MeshUp up = MeshUp::File;
   EXPECT_TRUE(parseMeshUp("-y", &up));
   EXPECT_EQ(up, MeshUp::NegY);
+  EXPECT_TRUE(parseMeshUp("+z", &up));
+  EXPECT_EQ(up, MeshUp::PosZ);
+  EXPECT_STREQ(meshUpName(MeshUp::NegY), "-y");
   EXPECT_FALSE(parseMeshUp("Y_UP", &up));
   EXPECT_THROW(validateMeshFrame(MeshFrame{MeshUp::File, Eigen::Vector3d::Ones(), std::nan(""), 0}, "mesh[1]"),
                InputError);

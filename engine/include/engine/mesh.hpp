@@ -41,7 +41,8 @@ MeshFileFacts meshFileFacts(const std::string& path);
 // How many files this process has parsed (for tests of the cache).
 int meshImports();
 
-// "x", "-x", "y", "-y", "z", "-z" (and "file": MeshUp::File); false for anything else.
+// "x" (or "+x"), "-x", "y", "-y", "z", "-z", and "file" (MeshUp::File); false for anything
+// else. meshUpName gives "+x", "-x", ...
 bool parseMeshUp(const std::string& s, MeshUp* up);
 const char* meshUpName(MeshUp up);
 // Throws InputError naming key ("prop[2]", "tunnel") for a frame that cannot be placed:
