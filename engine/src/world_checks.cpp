@@ -57,34 +57,35 @@ void World::Impl::checkStart() {
 }
 
 // People and forklifts walk their paths through open space: not through walls or props,
-// and not through a forklift parked for the whole run.
+// and not through a forklift parked for the whole run; no point of a path inside one.
 void World::Impl::checkPaths() {
   const bool swept = def.tunnel && def.tunnel->mesh_file.empty();
   std::vector<const btCollisionObject*> parked;
   for (std::size_t i = 0; i < def.forklifts.size(); ++i)
     if (def.forklifts[i].path.points.empty()) parked.push_back(forklift_bodies[i]);
+  const auto isParked = [&](const btCollisionObject& o) {
+    return std::find(parked.begin(), parked.end(), &o) != parked.end();
+  };
+  const auto name = [&](const btCollisionObject& o) {
+    const std::string& n = infos[static_cast<std::size_t>(o.getUserIndex())].name;
+    return (isParked(o) ? "the parked forklift '" : "'") + n + "'";
+  };
   auto checkPath = [&](const PathDef& path, const std::string& what, const btCollisionObject* self) {
     constexpr double kHeight_m = 1.0;  // legs are tested at hip height, above kerbs and rails
+    const auto inTheWay = [&](const btCollisionObject& o) { return isFixed(o) || (&o != self && isParked(o)); };
     for (std::size_t i = 0; i < path.points.size(); ++i) {
       const Eigen::Vector3d a = path.points[i] + Eigen::Vector3d(0, 0, kHeight_m);
-      if (swept && !insideTunnel(*def.tunnel, tunnel_mesh, a)) {
-        char buf[64];
-        std::snprintf(buf, sizeof buf, "(%.2f, %.2f)", path.points[i].x(), path.points[i].y());
-        throw InputError(what + ".path[" + std::to_string(i + 1) + "] " + buf + " is not inside the tunnel");
-      }
+      char at[64];
+      std::snprintf(at, sizeof at, "(%.2f, %.2f)", path.points[i].x(), path.points[i].y());
+      const std::string point = what + ".path[" + std::to_string(i + 1) + "] " + at;
+      if (swept && !insideTunnel(*def.tunnel, tunnel_mesh, a)) throw InputError(point + " is not inside the tunnel");
+      if (const btCollisionObject* o = containing(a, inTheWay)) throw InputError(point + " is inside " + name(*o));
       if (i + 1 == path.points.size()) break;
       const Eigen::Vector3d b = path.points[i + 1] + Eigen::Vector3d(0, 0, kHeight_m);
-      const auto hit = firstHit(a, b, [&](const btCollisionObject& o) {
-        return isFixed(o) || (&o != self && std::find(parked.begin(), parked.end(), &o) != parked.end());
-      });
-      if (hit) {
-        const bool by_forklift = !hit->name.empty() && std::any_of(parked.begin(), parked.end(), [&](auto* o) {
-          return infos[o->getUserIndex()].name == hit->name;
-        });
+      if (const auto hit = firstHit(a, b, inTheWay))
         throw InputError(what + ": its path's leg from point " + std::to_string(i + 1) + " to " +
-                         std::to_string(i + 2) + " passes through " + (by_forklift ? "the parked forklift '" : "'") +
-                         hit->name + "' at " + pointText(hit->p_W));
-      }
+                         std::to_string(i + 2) + " passes through " + name(*hit->body) + " at " +
+                         pointText(hit->hit.p_W));
     }
   };
   for (std::size_t i = 0; i < def.persons.size(); ++i)
@@ -144,25 +145,56 @@ bool World::Impl::isFixed(const btCollisionObject& o) const {
   return k == BodyKind::Tunnel || k == BodyKind::Ground || k == BodyKind::Prop;
 }
 
-std::optional<World::Hit> World::Impl::firstHit(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                                const std::function<bool(const btCollisionObject&)>& accept) const {
+std::optional<World::Impl::BodyHit> World::Impl::firstHit(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                                          const Accept& accept) const {
   if ((b - a).norm() < 1e-9) return std::nullopt;
   struct Cb : btCollisionWorld::ClosestRayResultCallback {
-    Cb(const btVector3& from, const btVector3& to, const std::function<bool(const btCollisionObject&)>& f)
-        : ClosestRayResultCallback(from, to), accept(f) {}
+    Cb(const btVector3& from, const btVector3& to, const Accept& f) : ClosestRayResultCallback(from, to), accept(f) {}
     bool needsCollision(btBroadphaseProxy* proxy) const override {
       const auto* o = static_cast<const btCollisionObject*>(proxy->m_clientObject);
       return accept(*o) && ClosestRayResultCallback::needsCollision(proxy);
     }
-    const std::function<bool(const btCollisionObject&)>& accept;
+    const Accept& accept;
   } cb(bt(a), bt(b), accept);
   world.rayTest(bt(a), bt(b), cb);
   if (!cb.hasHit()) return std::nullopt;
-  return World::Hit{eig(cb.m_hitPointWorld), infos[cb.m_collisionObject->getUserIndex()].name};
+  const std::string& name = infos[static_cast<std::size_t>(cb.m_collisionObject->getUserIndex())].name;
+  return BodyHit{World::Hit{eig(cb.m_hitPointWorld), name}, cb.m_collisionObject};
+}
+
+// A ray from inside a convex body never hits it: a point is tested with a small sphere.
+const btCollisionObject* World::Impl::containing(const Eigen::Vector3d& p, const Accept& accept) {
+  btSphereShape sphere(0.02);
+  btCollisionObject probe;
+  probe.setCollisionShape(&sphere);
+  btTransform at;
+  at.setIdentity();
+  at.setOrigin(bt(p));
+  probe.setWorldTransform(at);
+  struct Cb : btCollisionWorld::ContactResultCallback {
+    Cb(const btCollisionObject* self, const Accept& f) : probe(self), accept(f) {}
+    bool needsCollision(btBroadphaseProxy* proxy) const override {
+      return accept(*static_cast<const btCollisionObject*>(proxy->m_clientObject));
+    }
+    btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper* a, int, int,
+                             const btCollisionObjectWrapper* b, int, int) override {
+      const btCollisionObject* other =
+          a->getCollisionObject() == probe ? b->getCollisionObject() : a->getCollisionObject();
+      if (cp.getDistance() < 0 && found == nullptr) found = other;
+      return 0;
+    }
+    const btCollisionObject* probe;
+    const Accept& accept;
+    const btCollisionObject* found = nullptr;
+  } cb(&probe, accept);
+  world.contactTest(&probe, cb);
+  return cb.found;
 }
 
 std::optional<World::Hit> World::Impl::staticHit(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
-  return firstHit(a, b, [this](const btCollisionObject& o) { return isFixed(o); });
+  const auto hit = firstHit(a, b, [this](const btCollisionObject& o) { return isFixed(o); });
+  if (!hit) return std::nullopt;
+  return hit->hit;
 }
 
 }  // namespace adit

@@ -275,9 +275,15 @@ struct World::Impl {
   void checkPaths();  // people and forklifts walk through open space and around parked forklifts
   void checkProps();  // no prop reaches into the tunnel's lining
   void checkFans();   // every fan stands inside the tunnel
-  // The first body on the segment a -> b that `accept` takes: static ones for staticHit.
-  std::optional<World::Hit> firstHit(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                     const std::function<bool(const btCollisionObject&)>& accept) const;
+  // The first body on the segment a -> b that `accept` takes (staticHit: the fixed ones),
+  // and the body a point lies inside.
+  using Accept = std::function<bool(const btCollisionObject&)>;
+  struct BodyHit {
+    World::Hit hit;
+    const btCollisionObject* body;
+  };
+  std::optional<BodyHit> firstHit(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Accept& accept) const;
+  const btCollisionObject* containing(const Eigen::Vector3d& p, const Accept& accept);
   std::optional<World::Hit> staticHit(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
   bool isFixed(const btCollisionObject& o) const;
 

@@ -375,6 +375,10 @@ TEST(World, PropsInTheRockFansInTheRockAndPathsThroughParkedForkliftsAreRefused)
   EXPECT_EQ(refusal(d), "");
   d.persons[0].path.points = {Eigen::Vector3d(6, -1.0, 0), Eigen::Vector3d(14, -1.0, 0)};  // through it
   EXPECT_NE(refusal(d).find("passes through the parked forklift 'parked'"), std::string::npos) << refusal(d);
+  // A ray from inside a box never hits it: a path that starts inside is found by the point.
+  d.persons[0].path.points = {Eigen::Vector3d(10, -1.2, 0), Eigen::Vector3d(14, -1.2, 0)};
+  EXPECT_NE(refusal(d).find("path[1] (10.00, -1.20) is inside the parked forklift 'parked'"), std::string::npos)
+      << refusal(d);
   // A forklift that drives is somewhere else by the time anyone gets there: not refused.
   d.forklifts[0].path.points = {Eigen::Vector3d(10, -1.2, 0), Eigen::Vector3d(18, -1.2, 0)};
   EXPECT_EQ(refusal(d), "");
