@@ -75,7 +75,7 @@ struct World::Impl {
   std::vector<BodyInfo> infos;
   std::vector<btRigidBody*> tunnel_bodies, prop_bodies, person_bodies, forklift_bodies;
   std::vector<ActorClock> person_clocks, forklift_clocks;
-  TunnelMesh tunnel_mesh;  // centreline kept for the start check
+  TunnelMesh tunnel_mesh;  // centreline kept for the start, path and fan checks
 
   btRigidBody* drone_body = nullptr;
   std::array<RotorDef, 4> rotors{};

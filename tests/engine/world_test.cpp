@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 
+#include "../support/refusal.hpp"
 #include "engine/errors.hpp"
 #include "engine/rng.hpp"
 #include "engine/rotor.hpp"
@@ -299,13 +300,9 @@ WorldDef tunnelWorld() {
   return d;
 }
 
+// Why building d is refused (the test fails when it is not).
 std::string refusal(const WorldDef& d) {
-  try {
-    World w(d, 1);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return adit::test::refusal([&] { World w(d, 1); });
 }
 
 }  // namespace
@@ -349,7 +346,7 @@ TEST(World, PropsInTheRockFansInTheRockAndPathsThroughParkedForkliftsAreRefused)
   crate.p_W = Eigen::Vector3d(10, 1.4, 0);  // 0.1 m from the wall: fine
   crate.size_m = Eigen::Vector3d(1, 1, 1);
   d.props.push_back(crate);
-  EXPECT_EQ(refusal(d), "");
+  EXPECT_NO_THROW(World(d, 1));
   d.props[0].p_W.y() = 1.8;  // 0.3 m into it
   EXPECT_NE(refusal(d).find("prop[1] 'crate' reaches 0.30 m into the tunnel's lining"), std::string::npos)
       << refusal(d);
@@ -359,7 +356,7 @@ TEST(World, PropsInTheRockFansInTheRockAndPathsThroughParkedForkliftsAreRefused)
   fan.name = "blower";
   fan.p_W = Eigen::Vector3d(-3, 0, 1);  // in front of the portal, blowing in: fine
   d.fans.push_back(fan);
-  EXPECT_EQ(refusal(d), "");
+  EXPECT_NO_THROW(World(d, 1));
   d.fans[0].p_W = Eigen::Vector3d(10, 3, 1);  // in the rock
   EXPECT_NE(refusal(d).find("fan[1] 'blower' at (10.00, 3.00, 1.00) is not inside the tunnel"), std::string::npos)
       << refusal(d);
@@ -372,7 +369,7 @@ TEST(World, PropsInTheRockFansInTheRockAndPathsThroughParkedForkliftsAreRefused)
   PersonDef p;
   p.path.points = {Eigen::Vector3d(6, 1.2, 0), Eigen::Vector3d(14, 1.2, 0)};  // beside it
   d.persons.push_back(p);
-  EXPECT_EQ(refusal(d), "");
+  EXPECT_NO_THROW(World(d, 1));
   d.persons[0].path.points = {Eigen::Vector3d(6, -1.0, 0), Eigen::Vector3d(14, -1.0, 0)};  // through it
   EXPECT_NE(refusal(d).find("passes through the parked forklift 'parked'"), std::string::npos) << refusal(d);
   // A ray from inside a box never hits it: a path that starts inside is found by the point.
@@ -381,7 +378,7 @@ TEST(World, PropsInTheRockFansInTheRockAndPathsThroughParkedForkliftsAreRefused)
       << refusal(d);
   // A forklift that drives is somewhere else by the time anyone gets there: not refused.
   d.forklifts[0].path.points = {Eigen::Vector3d(10, -1.2, 0), Eigen::Vector3d(18, -1.2, 0)};
-  EXPECT_EQ(refusal(d), "");
+  EXPECT_NO_THROW(World(d, 1));
 }
 
 // The people and forklifts are not the static world: a line through where one stands is
