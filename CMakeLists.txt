@@ -72,14 +72,19 @@ find_package(fcl 0.7 REQUIRED)  # imported target `fcl`, built with OctoMap supp
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil libswscale)
 
+# The companion protocol's schema: Debian's protobuf-compiler and libprotobuf-dev.
+find_package(Protobuf REQUIRED)
+
 # ---- our targets: the layering is the link graph -----------------------------------------
 add_subdirectory(autonomy)   # Eigen, OctoMap, OMPL, FCL; nothing of ours
+add_subdirectory(protocol)   # protobuf + the autonomy's interface: the companion boundary
 add_subdirectory(engine)     # Bullet, assimp, Eigen; nothing of Lua or the autonomy
 add_subdirectory(scripting)  # Lua -> plain *Def structs of the engine
 if(ADIT_FUZZ)
   add_subdirectory(fuzz)     # the loader alone, built with clang and libFuzzer
   return()
 endif()
+add_subdirectory(onboard)    # adit-onboard: the onboard stack as a companion process
 add_subdirectory(sim)        # the run harness: wires them together
 add_subdirectory(cli)        # the commands
 add_subdirectory(bench)

@@ -18,6 +18,7 @@ add_library(adit_autonomy STATIC
   src/inspection_planner.cpp
   src/inspection_people.cpp
   src/inspection_face.cpp
+  src/onboard_stack.cpp
 )
 target_include_directories(adit_autonomy PUBLIC include)
 target_link_libraries(adit_autonomy PUBLIC adit_autonomy_interface PRIVATE octomap fcl ompl_lib adit_warnings)

@@ -3,6 +3,8 @@
 # onboard stack and the scenario's script together; the commands (cli/) and the benchmarks
 # (bench/) link it, and it knows nothing of either.
 add_library(adit_sim STATIC
+  src/companion.cpp
+  src/process_companion.cpp
   src/mission.cpp
   src/mission_check.cpp
   src/motion_profile.cpp
@@ -15,5 +17,5 @@ add_library(adit_sim STATIC
 )
 target_include_directories(adit_sim PUBLIC include)
 # nlohmann_json is public: sim/report.hpp's RunReport converts to and from its json.
-target_link_libraries(adit_sim PUBLIC adit_scripting adit_render adit_engine adit_autonomy nlohmann_json::nlohmann_json
+target_link_libraries(adit_sim PUBLIC adit_scripting adit_render adit_engine adit_autonomy adit_protocol nlohmann_json::nlohmann_json
                                PRIVATE adit_warnings)

@@ -17,6 +17,8 @@ PACKAGES=(
   libosmesa6-dev libassimp-dev libavcodec-dev libavformat-dev libswscale-dev libavutil-dev
   # scenarios
   liblua5.4-dev
+  # the companion protocol (C++ and the Python client) and the Python client's arrays
+  libprotobuf-dev protobuf-compiler python3-protobuf python3-numpy
   # report files; sweep plots (gnuplot draws the PNGs); the Slurm job-array test
   nlohmann-json3-dev gnuplot-nox slurm-wlm munge
 )

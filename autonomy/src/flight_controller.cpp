@@ -98,9 +98,24 @@ MotorCommand FlightController::update(const StateEstimate& x, const Setpoint& sp
 
 void FlightController::positionLoop(const StateEstimate& x, const Setpoint& sp, double dt) {
   const AirframeDef& a = def_.airframe;
-  const Eigen::Vector3d e_p = sp.p_WB - x.p_WB;
-  Eigen::Vector3d v_sp(def_.pos_p_xy * e_p.x(), def_.pos_p_xy * e_p.y(), def_.pos_p_z * e_p.z());
-  v_sp += sp.v_ff_WB;
+  const double f_total_max = 4.0 * a.max_thrust_per_motor_N;
+  const bool entered = sp.form != form_;
+  form_ = sp.form;
+  if (sp.form == SetpointForm::Attitude) {  // the attitude and the collective as given
+    q_sp_ = sp.q_WB.normalized();
+    collective_N_ = std::clamp(sp.thrust, 0.0, 1.0) * f_total_max;
+    vel_int_.setZero();
+    vel_prev_ = x.v_WB;
+    return;
+  }
+  Eigen::Vector3d v_sp = sp.v_ff_WB;
+  if (sp.form == SetpointForm::Velocity) {  // the yaw setpoint turns at the given rate
+    yaw_sp_ = wrapPi((entered ? yawOf(x.q_WB) : yaw_sp_) + sp.yaw_rate_radps * dt);
+  } else {
+    const Eigen::Vector3d e_p = sp.p_WB - x.p_WB;
+    v_sp = Eigen::Vector3d(def_.pos_p_xy * e_p.x(), def_.pos_p_xy * e_p.y(), def_.pos_p_z * e_p.z()) + sp.v_ff_WB;
+    yaw_sp_ = sp.yaw_rad;
+  }
   const double vxy = v_sp.head<2>().norm();
   if (vxy > def_.max_vel_xy_mps) v_sp.head<2>() *= def_.max_vel_xy_mps / vxy;
   v_sp.z() = std::clamp(v_sp.z(), -def_.max_vel_down_mps, def_.max_vel_up_mps);
@@ -118,7 +133,6 @@ void FlightController::positionLoop(const StateEstimate& x, const Setpoint& sp, 
   a_ff.head<2>() += a.drag_per_speed_1ps * sp.v_ff_WB.head<2>();
   const Eigen::Vector3d acc_sp = kp.cwiseProduct(e_v) + vel_int_ - kd.cwiseProduct(acc_filt_ - sp.a_ff_WB) + a_ff;
 
-  const double f_total_max = 4.0 * a.max_thrust_per_motor_N;
   const double f_min = def_.min_collective * f_total_max;
   Eigen::Vector3d f_W = a.mass_kg * (acc_sp + Eigen::Vector3d(0, 0, kGravity));
   bool sat_z = false, sat_xy = false;
@@ -137,7 +151,7 @@ void FlightController::positionLoop(const StateEstimate& x, const Setpoint& sp, 
     sat_z = sat_xy = true;
   }
   collective_N_ = f_W.norm();
-  q_sp_ = attitudeFromThrust(f_W, sp.yaw_rad);
+  q_sp_ = attitudeFromThrust(f_W, yaw_sp_);
 
   // Anti-windup: integrate only along axes that are not saturated, and clamp.
   const Eigen::Vector3d ki(def_.vel_i_xy, def_.vel_i_xy, def_.vel_i_z);

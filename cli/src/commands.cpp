@@ -15,6 +15,7 @@
 #include "sim/mission_check.hpp"
 #include "cli/plot.hpp"
 #include "cli/sweep.hpp"
+#include "cli/workers.hpp"
 #include "sim/durable.hpp"
 #include "sim/report.hpp"
 #include "engine/errors.hpp"
@@ -53,6 +54,7 @@ struct Args {
   bool plot = false;
   std::string video;
   int video_w = 1280, video_h = 720;
+  bool onboard_process = false, connect = false;
 };
 
 void parseSize(const std::string& s, int& w, int& h) {
@@ -73,7 +75,8 @@ void parseSize(const std::string& s, int& w, int& h) {
 // One scenario file and the flags of `run` (or `check`: only --seed and --set).
 Args parseArgs(const std::vector<std::string>& a, bool allow_run_flags) {
   const Flags f = allow_run_flags
-                      ? Flags(a, {"--seed", "--set", "--out", "--video", "--video-size"}, {"--quiet", "--plot"})
+                      ? Flags(a, {"--seed", "--set", "--out", "--video", "--video-size"},
+                              {"--quiet", "--plot", "--onboard-process", "--connect"})
                       : Flags(a, {"--seed", "--set"}, {});
   if (f.positional().empty()) throw InputError("no scenario file given");
   if (f.positional().size() > 1)
@@ -89,6 +92,8 @@ Args parseArgs(const std::vector<std::string>& a, bool allow_run_flags) {
   if (f.has("--video") && (out.video.size() < 5 || out.video.substr(out.video.size() - 4) != ".mp4"))
     throw InputError("--video " + out.video + ": the file name must end in .mp4");
   if (f.has("--video-size")) parseSize(f.text("--video-size"), out.video_w, out.video_h);
+  out.onboard_process = f.has("--onboard-process");
+  out.connect = f.has("--connect");
   return out;
 }
 
@@ -136,6 +141,17 @@ int runCommand(const std::vector<std::string>& argv) {
   const FolderLock lock(out, "adit run");
   clearRunFiles(out);  // a killed run leaves no report, never an earlier run's
   opt.map_path = out + "/map.bt";
+  opt.run_dir = out;
+  if (a.onboard_process) {  // adit-onboard is built next to adit
+    opt.onboard_process = (std::filesystem::path(selfExecutable()).parent_path() / "adit-onboard").string();
+    if (::access(opt.onboard_process.c_str(), X_OK) != 0)
+      throw InputError("--onboard-process: " + opt.onboard_process + " is missing (it is built with adit)");
+  }
+  if (a.connect)
+    opt.connect = [](const std::string& address) {
+      std::fprintf(stderr, "[adit] waiting for a client: start it with ADIT_COMPANION=%s\n", address.c_str());
+      std::fflush(stderr);
+    };
   const bool tty = isatty(STDERR_FILENO) != 0;
   if (!a.quiet) {
     opt.progress_every_s = tty ? 0.5 : 10.0;

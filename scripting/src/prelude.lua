@@ -92,8 +92,12 @@ function yaw(t)
 end
 function look_around(t) return step("look_around", need_table(t or {}, "look_around"), "look_around") end
 function autonomy(behaviour)
+  if type(behaviour) == "table" then  -- autonomy { command = { ... }, ... }: a client process
+    return step("autonomy", behaviour, "autonomy")
+  end
   if type(behaviour) ~= "string" then
-    error('autonomy(behaviour): expected a name such as "tunnel_inspection", got ' .. type(behaviour), 2)
+    error('autonomy(behaviour): expected a name such as "tunnel_inspection" or a table with a command, got '
+          .. type(behaviour), 2)
   end
   return step("autonomy", { behaviour = behaviour }, "autonomy")
 end

@@ -11,6 +11,55 @@
 namespace adit::load {
 namespace {
 
+// autonomy { command = { "python3", "planner.py" }, timeout = 10, transport = "unix",
+// parameters = { name = number, ... }, ground_truth = false }
+void readCompanion(lua_State* L, TableReader& s, CompanionDef& c) {
+  const std::string key = s.keyPath("command");
+  if (s.push("command") != LUA_TTABLE)
+    throw InputError(key + ": expected a list of strings, the program and its arguments, such as "
+                           "{ \"python3\", \"my_planner.py\" }");
+  const auto n = static_cast<lua_Integer>(lua_rawlen(L, -1));
+  if (n < 1 || n > 256) throw InputError(key + ": expected 1..256 strings, got " + std::to_string(n));
+  for (lua_Integer i = 1; i <= n; ++i) {
+    if (lua_rawgeti(L, -1, i) != LUA_TSTRING)
+      throw InputError(key + "[" + std::to_string(i) + "]: expected a string, got " + luaL_typename(L, -1));
+    std::size_t len = 0;
+    const char* text = lua_tolstring(L, -1, &len);
+    const std::string arg(text, len);
+    if (arg.find('\0') != std::string::npos || (i == 1 && arg.empty()))
+      throw InputError(key + "[" + std::to_string(i) + "]: " + (arg.empty() ? "empty" : "contains a NUL byte"));
+    c.command.push_back(arg);
+    lua_pop(L, 1);
+  }
+  lua_pop(L, 1);
+  c.timeout_s = s.number("timeout", c.timeout_s);
+  if (!(c.timeout_s >= 0 && c.timeout_s <= 86400))
+    throw InputError(s.keyPath("timeout") + ": expected 0..86400 s of wall time (0: no limit)");
+  c.transport = s.string("transport", c.transport);
+  if (c.transport != "unix" && c.transport != "tcp")
+    throw InputError(s.keyPath("transport") + ": expected \"unix\" or \"tcp\", got \"" + c.transport + "\"" +
+                     didYouMean(c.transport, {"unix", "tcp"}));
+  c.ground_truth = s.boolean("ground_truth", c.ground_truth);
+  if (s.push("parameters") != LUA_TNIL) {
+    const std::string pkey = s.keyPath("parameters");
+    if (!lua_istable(L, -1)) throw InputError(pkey + ": expected a table of name = number");
+    lua_pushnil(L);
+    while (lua_next(L, -2) != 0) {
+      if (lua_type(L, -2) != LUA_TSTRING) throw InputError(pkey + ": keys must be names");
+      const std::string name = lua_tostring(L, -2);
+      if (name.empty() || name.size() > 64) throw InputError(pkey + "." + name + ": names are 1..64 characters");
+      if (lua_type(L, -1) != LUA_TNUMBER && lua_type(L, -1) != LUA_TBOOLEAN)
+        throw InputError(pkey + "." + name + ": expected a number or a boolean, got " + luaL_typename(L, -1));
+      const double v = lua_isboolean(L, -1) ? (lua_toboolean(L, -1) ? 1.0 : 0.0) : lua_tonumber(L, -1);
+      if (!std::isfinite(v)) throw InputError(pkey + "." + name + ": expected a finite number");
+      c.parameters.emplace_back(name, v);
+      lua_pop(L, 1);
+    }
+    std::sort(c.parameters.begin(), c.parameters.end());  // lua_next's order is not the file's
+  }
+  lua_pop(L, 1);
+}
+
 // A step as its constructor made it (takeoff(1), go_to{...}): checked here, at the line that
 // made it, and kept by index.
 MissionStepDef readStep(lua_State* L, int index, const std::string& kind, const std::string& key) {
@@ -47,6 +96,12 @@ MissionStepDef readStep(lua_State* L, int index, const std::string& kind, const 
     m.yaw_rate_degps = s.positive("rate", m.yaw_rate_degps);
   } else if (kind == "autonomy") {
     m.kind = StepKind::Autonomy;
+    if (s.has("command")) {
+      readCompanion(L, s, m.companion);
+      m.behaviour = "client";
+      s.finish({"__name", "__step", "__where"});
+      return m;
+    }
     m.behaviour = s.string("behaviour", "");
     if (m.behaviour != "tunnel_inspection")
       throw InputError("autonomy \"" + m.behaviour + "\": unknown behaviour" +

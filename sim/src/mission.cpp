@@ -1,5 +1,8 @@
 #include "sim/mission.hpp"
 #include "autonomy/geometry.hpp"
+
+#include <mutex>
+#include <set>
 #include "sim/motion_profile.hpp"
 
 #include <algorithm>
@@ -101,7 +104,7 @@ const char* MissionExecutor::currentStateName() const {
   if (landed_ && cur_ == nullptr) return "Landed";
   if (done_) return "Done";
   if (cur_ == nullptr) return "Wait";
-  if (cur_->kind == StepKind::Autonomy && planner_states_ > 0) return link_.state_name(planner_states_ - 1);
+  if (cur_->kind == StepKind::Autonomy && companion_state_ != nullptr) return companion_state_;
   return stepName(cur_->kind);
 }
 
@@ -134,9 +137,12 @@ void MissionExecutor::start(const MissionStepDef& s, double t_s, const autonomy:
   yaw0_ = sp_.yaw_rad;
   states_.push_back(stepName(s.kind));
   if (s.kind == StepKind::Autonomy) {
-    if (!link_.begin) throw std::logic_error("mission: autonomy step without an attached planner");
-    link_.begin(t_s, x, ground_start_W_);
-    planner_states_ = 0;
+    offboard_sp_.reset();
+    command_ = autonomy::VehicleCommand::None;
+    companion_landing_ = companion_finished_ = false;
+    companion_state_ = nullptr;
+    autonomy_t0_ = t_s;
+    autonomy_t1_ = -1.0;
   }
 }
 
@@ -187,16 +193,63 @@ bool MissionExecutor::flyTakeoff(const MissionStepDef& s, double t_s, double dt,
          (climbed_at_ >= 0 && t_s - climbed_at_ >= 5.0 && std::abs(x.p_WB.z() - target_z) < 0.25);
 }
 
-// Hands the setpoint to the onboard stack and logs the planner states it enters.
+// State names live as long as the process: trajectory rows keep them past the run. The
+// table is bounded, so a client inventing names cannot grow it without end.
+const char* internStateName(const std::string& name) {
+  static std::mutex m;
+  static std::set<std::string> names;
+  const std::lock_guard<std::mutex> lock(m);
+  if (names.size() >= 4096 && names.count(name) == 0) return "(state)";
+  return names.insert(name).first->c_str();
+}
+
+void MissionExecutor::offboard(const autonomy::CompanionOutput& out) {
+  for (const std::string& name : out.states_entered) {
+    companion_state_ = internStateName(name);
+    states_.push_back(name);
+  }
+  if (!autonomyActive()) return;
+  if (out.has_setpoint) offboard_sp_ = out.setpoint;
+  if (out.command != autonomy::VehicleCommand::None) command_ = out.command;
+  companion_finished_ = out.finished;
+}
+
+// Flies the companion's latest setpoint (the one before the step holds until the first) and
+// carries out its commands: arm, disarm on the ground, land (PX4's land mode, then disarm).
 bool MissionExecutor::flyAutonomy(double t_s, const autonomy::StateEstimate& x) {
-  const autonomy::Setpoint p = link_.update(t_s, x);
-  sp_.armed = true;
-  sp_.p_WB = p.p_WB;
-  sp_.v_ff_WB = p.v_ff_WB;
-  sp_.yaw_rad = p.yaw_rad;
-  for (const std::size_t n = link_.state_count(); planner_states_ < n; ++planner_states_)
-    states_.push_back(link_.state_name(planner_states_));
-  return link_.finished();
+  using autonomy::VehicleCommand;
+  if (command_ == VehicleCommand::Arm) {
+    sp_.armed = true;
+    landed_ = false;
+  } else if (command_ == VehicleCommand::Disarm && (landed_ || !sp_.armed)) {
+    sp_.armed = false;
+  } else if (command_ == VehicleCommand::Land && sp_.armed && !companion_landing_) {
+    companion_landing_ = true;
+    land_t0_ = t_s;
+    sp_.form = autonomy::SetpointForm::Position;
+    p0_ = sp_.p_WB = x.p_WB;
+    still_since_ = -1.0;
+  }
+  command_ = VehicleCommand::None;
+  if (companion_landing_) {
+    static const MissionStepDef kLand = [] {
+      MissionStepDef d;
+      d.kind = StepKind::Land;
+      return d;
+    }();
+    if (!landed_) flyLand(kLand, t_s, t_s - land_t0_, x);
+  } else if (offboard_sp_) {
+    const bool armed = sp_.armed;
+    sp_ = *offboard_sp_;
+    sp_.armed = armed;
+  }
+  if (companion_finished_ && autonomy_t1_ < 0) autonomy_t1_ = t_s;
+  if (companion_finished_ && sp_.form != autonomy::SetpointForm::Position) {  // the next step starts from a hold here
+    sp_.form = autonomy::SetpointForm::Position;
+    sp_.p_WB = x.p_WB;
+    sp_.yaw_rad = yawOf(x.q_WB);
+  }
+  return companion_finished_;
 }
 
 // Descends at the step's speed; the land detector: commanded well below the vehicle, which

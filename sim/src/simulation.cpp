@@ -1,5 +1,6 @@
 #include "sim/simulation.hpp"
 
+#include <filesystem>
 #include <sstream>
 
 #include "sim/durable.hpp"
@@ -18,7 +19,7 @@
 #include "autonomy/estimator.hpp"
 #include "autonomy/inspection_planner.hpp"
 #include "autonomy/mapper.hpp"
-#include "autonomy/people_tracker.hpp"
+#include "sim/companion.hpp"
 #include "sim/face_coverage.hpp"
 #include "sim/mapped_fraction.hpp"
 #include "sim/mission.hpp"
@@ -79,6 +80,15 @@ void tally(SensorStats& st, const autonomy::SensorFrame& frame, const World& wor
   if (frame.imu) ++st.imu_samples;
 }
 
+// A depth image into `to`, reusing its pixel buffer.
+void copyInto(autonomy::DepthImage& to, const autonomy::DepthImage& from) {
+  std::vector<float> pixels = std::move(to.depth_m);
+  pixels.assign(from.depth_m.begin(), from.depth_m.end());
+  to = autonomy::DepthImage{from.t_us,        from.seq,         from.width, from.height, from.fx, from.fy, from.cx,
+                            from.cy,          from.min_range_m, from.max_range_m, from.T_BC, {}};
+  to.depth_m = std::move(pixels);
+}
+
 bool hasAutonomy(const ScenarioDef& def) {
   for (const MissionStepDef& m : def.mission)
     if (m.kind == StepKind::Autonomy) return true;
@@ -103,6 +113,7 @@ struct Simulation::Impl {
 
   // The stages of one tick, in order (docs/architecture.md, "The loop").
   void estimate();
+  void exchange();  // with the companion computer, when due
   bool command();  // false: the run ends before the world steps
   void stepWorld();
   const autonomy::SensorFrame& sense() { return sensors.sample(*world); }
@@ -122,12 +133,22 @@ struct Simulation::Impl {
       r.input_error = true;
       r.end_reason = std::string("scenario error: ") + e.what();
       ended = true;
+    } catch (const CompanionError& e) {  // the client failed: the run ends, its files are written
+      r.companion_error = true;
+      r.end_reason = e.what();
+      ended = true;
     }
   }
   ScriptView scriptView() const;
   void apply(const WorldEvent& e);
   void checkStep(const MissionStepDef& s, const Eigen::Vector3d& from) const;
-  void attachPlanner();
+  void startCompanion(bool plan);
+  void collect(const autonomy::SensorFrame& frame, bool have_fix);
+  bool companionWantsDepth(std::uint64_t seq) const;
+  const autonomy::Mapper* localMapper() const {
+    const autonomy::OnboardStack* s = companion ? companion->localStack() : nullptr;
+    return s ? s->mapper() : nullptr;
+  }
   void videoFrame();
   void judge();
   void summarise();
@@ -155,15 +176,18 @@ struct Simulation::Impl {
   autonomy::Setpoint sp;
   const bool on_ekf;
   autonomy::Estimator ekf;
-  std::unique_ptr<autonomy::Mapper> mapper;
-  autonomy::PeopleTracker tracker;
-  std::unique_ptr<autonomy::InspectionPlanner> planner;
-  std::vector<Eigen::Vector3d> people_W;
-  double autonomy_t0 = -1.0, autonomy_t1 = -1.0;
+  // The companion computer: what it was told and answered, the samples collected for its
+  // next exchange and its latest answer.
+  std::unique_ptr<Companion> companion;
+  autonomy::CompanionConfig companion_config;
+  autonomy::ClientHello client;
+  std::unique_ptr<RateSchedule> exchange_sched;
+  autonomy::CompanionInput pending;
+  autonomy::CompanionOutput answer;
+  std::vector<autonomy::StampedDepth> depth_pool;
   FaceCoverage coverage;
   RateSchedule mocap_sched;
   Rng mocap_rng;
-  Eigen::Vector3d body_half;
 };
 
 namespace {
@@ -206,12 +230,10 @@ Simulation::Impl::Impl(const ScenarioDef& d, const RunOptions& o)
       video(!o.video_path.empty()),
       next_progress(wall0 + std::chrono::duration<double>(o.progress_every_s)),
       on_ekf(d.controller_state == ControllerState::Estimator),
-      tracker(d.tracker),
       coverage(d.world),
       mocap_sched(d.mocap.rate_hz),
       // Motion capture: its own noise stream, so asking for it changes nothing else in the run.
-      mocap_rng(Rng::stream(o.seed, Stream::Mocap)),
-      body_half(0.5 * d.planner.collision_box_m) {
+      mocap_rng(Rng::stream(o.seed, Stream::Mocap)) {
   const double start_yaw = radians(def.world.drone.start_yaw_deg);
   mission = def.script ? std::make_unique<MissionExecutor>(
                              *def.script, [this] { return scriptView(); }, [this](const WorldEvent& e) { apply(e); },
@@ -226,14 +248,20 @@ Simulation::Impl::Impl(const ScenarioDef& d, const RunOptions& o)
   r.trajectory.reserve(static_cast<std::size_t>(def.duration_s * opt.trajectory_rate_hz) + 16);
   max_ticks = static_cast<std::uint64_t>(std::llround(def.duration_s * def.world.physics_rate_hz));
   const bool autonomous = hasAutonomy(def);
-  if ((def.mapping.enabled || autonomous) && sd.depth.enabled) mapper = std::make_unique<autonomy::Mapper>(def.mapping);
-  if (autonomous && mapper) attachPlanner();
-  // The depth frames anyone reads: the mapper's, the planner's when it relocalises, all of
-  // them for the video's depth panel, and for the coverage monitor when there is no mapper
-  // (with one, coverage counts what the mapper saw).
+  if ((def.mapping.enabled || autonomous) && sd.depth.enabled) {
+    try {
+      startCompanion(autonomous);
+    } catch (const CompanionError& e) {  // the client failed in its hello: the run ends at once
+      r.companion_error = true;
+      r.end_reason = e.what();
+      ended = true;
+    }
+  }
+  // The depth frames anyone reads: the companion's, all of them for the video's depth panel,
+  // and the coverage monitor's when there is no companion (with one, coverage counts what
+  // the companion saw).
   sensors.setDepthDemand([this](std::uint64_t seq) {
-    return opt.render_all_depth || video || (mapper ? mapper->takesFrame(seq) : coverage.active()) ||
-           (planner && planner->wantsDepth());
+    return opt.render_all_depth || video || (companion ? companionWantsDepth(seq) : coverage.active());
   });
   if (def.mocap.rate_hz > 0) r.mocap.reserve(static_cast<std::size_t>(def.duration_s * def.mocap.rate_hz) + 16);
 }
@@ -270,28 +298,101 @@ void Simulation::Impl::checkStep(const MissionStepDef& s, const Eigen::Vector3d&
     throw InputError((s.where.empty() ? std::string() : s.where + ": ") + *why);
 }
 
-// The onboard autonomy: the inspection planner over the map, driven by the mission's
-// autonomy step.
-void Simulation::Impl::attachPlanner() {
-  planner = std::make_unique<autonomy::InspectionPlanner>(def.planner, mapper->sharedTree(),
-                                                          streamSeed(opt.seed, Stream::Planner));
-  AutonomyLink link;
-  link.begin = [this](double t_s, const autonomy::StateEstimate& xs, const Eigen::Vector3d& start) {
-    autonomy_t0 = t_s;
-    planner->begin(static_cast<std::uint64_t>(std::llround(t_s * 1e6)), xs, start);
-  };
-  link.update = [this](double t_s, const autonomy::StateEstimate& xs) {
-    const auto t_us = static_cast<std::uint64_t>(std::llround(t_s * 1e6));
-    const auto p0 = Clock::now();
-    const autonomy::Setpoint out = planner->update(t_us, xs, tracker, mapper->framesInserted());
-    r.planner_s += secondsSince(p0);
-    if (planner->finished() && autonomy_t1 < 0) autonomy_t1 = t_s;
-    return out;
-  };
-  link.finished = [this] { return planner->finished(); };
-  link.state_count = [this] { return planner->statesEntered().size(); };
-  link.state_name = [this](std::size_t i) { return autonomy::plannerStateName(planner->statesEntered()[i]); };
-  mission->attach(std::move(link));
+// The companion computer, told the run's configuration: adit's own stack in-process or in
+// adit-onboard, or the scenario's client.
+void Simulation::Impl::startCompanion(bool plan) {
+  const MissionStepDef* step = clientStep(def);
+  companion_config = companionConfig(def, opt.seed, plan && step == nullptr);
+  CompanionReport& cr = r.companion;
+  cr.present = true;
+  if (step != nullptr || !opt.onboard_process.empty() || opt.connect) {
+    ClientProcessSpec spec;
+    spec.cwd = std::filesystem::path(def.file).parent_path().string();
+    spec.run_dir = opt.run_dir;
+    if (step != nullptr) {
+      const CompanionDef& c = step->companion;
+      spec.command = c.command;
+      spec.transport = c.transport;
+      spec.timeout_s = c.timeout_s;
+      companion_config.parameters = c.parameters;
+      companion_config.ground_truth = c.ground_truth;
+    } else if (!opt.onboard_process.empty()) {
+      spec.command = {opt.onboard_process};
+    }
+    if (opt.connect) {
+      spec.command.clear();
+      spec.timeout_s = 0.0;
+      spec.on_listen = opt.connect;
+    }
+    cr.external = true;
+    cr.command = spec.command;
+    companion = std::make_unique<ProcessCompanion>(std::move(spec));
+  } else {
+    companion = std::make_unique<InProcessCompanion>();
+  }
+  cr.ground_truth = companion_config.ground_truth;
+  client = companion->hello(companion_config);
+  cr.name = client.name;
+  cr.rate_hz = client.rate_hz;
+  exchange_sched = std::make_unique<RateSchedule>(client.rate_hz);
+}
+
+bool Simulation::Impl::companionWantsDepth(std::uint64_t seq) const {
+  return answer.want_all_depth ||
+         (client.depth_every_nth > 0 && seq % static_cast<std::uint64_t>(client.depth_every_nth) == 0);
+}
+
+// What the sensors delivered this tick goes to the companion's next exchange; a depth frame
+// or detections with the estimate they arrived at.
+void Simulation::Impl::collect(const autonomy::SensorFrame& frame, bool have_fix) {
+  if (frame.imu) pending.imu.push_back(*frame.imu);
+  if (frame.vio) pending.vio.push_back(*frame.vio);
+  if (frame.compass) pending.compass.push_back(*frame.compass);
+  if (frame.battery) pending.battery.push_back(*frame.battery);
+  if (frame.detections) pending.detections.push_back({*frame.detections, x, have_fix});
+  if (frame.depth != nullptr && companionWantsDepth(frame.depth->seq)) {
+    // Images from the pool of earlier exchanges: their buffers are reused, not reallocated.
+    pending.depth.emplace_back();
+    autonomy::StampedDepth& d = pending.depth.back();
+    if (!depth_pool.empty()) {
+      d = std::move(depth_pool.back());
+      depth_pool.pop_back();
+    }
+    copyInto(d.image, *frame.depth);
+    d.x = x;
+    d.pose_valid = have_fix;
+  }
+}
+
+// In lockstep: the run goes on once the companion has answered.
+void Simulation::Impl::exchange() {
+  const std::uint64_t t_us = world->tick() * world->dtMicros();
+  if (!companion || !exchange_sched->due(t_us)) return;
+  pending.t_us = t_us;
+  pending.x = x;
+  autonomy::FcStatus& st = pending.status;
+  st.armed = sp.armed;
+  st.landed = mission->landed() || !sp.armed;
+  st.offboard = mission->autonomyActive();
+  st.estimate_valid = !on_ekf || ekf.initialised();
+  st.battery_voltage_V = world->drone().battery.voltage_V;
+  st.battery_remaining = world->drone().battery.soc;
+  pending.has_truth = companion_config.ground_truth;
+  if (pending.has_truth) {
+    const DroneState& d = world->drone();
+    pending.truth = {d.p_WB, d.v_WB, d.q_WB};
+  }
+  answer = companion->exchange(pending);
+  ++r.companion.exchanges;
+  for (const auto& [name, value] : answer.values) {
+    auto& vs = r.companion.values;
+    const auto it = std::find_if(vs.begin(), vs.end(), [&](const auto& v) { return v.first == name; });
+    if (it != vs.end()) it->second = value;
+    else if (vs.size() < 1024) vs.emplace_back(name, value);
+  }
+  for (autonomy::StampedDepth& d : pending.depth) depth_pool.push_back(std::move(d));
+  pending.clearSamples();
+  mission->offboard(answer);
 }
 
 // The controller flies on the truth or on the EKF fed with the frames up to the last tick.
@@ -320,8 +421,8 @@ void Simulation::Impl::stepWorld() {
   world->step();
 }
 
-// The onboard side consumes what the sensors delivered: the EKF, the people tracker, the
-// mapper and the planner, with the estimate (never the truth).
+// The flight controller's EKF consumes what the sensors delivered; the companion gets it at
+// its next exchange.
 void Simulation::Impl::onboard(const autonomy::SensorFrame& frame) {
   if (on_ekf) {
     ekf.update(frame);
@@ -329,26 +430,7 @@ void Simulation::Impl::onboard(const autonomy::SensorFrame& frame) {
       r.sensors.estimate_error_max_m =
           std::max(r.sensors.estimate_error_max_m, (ekf.estimate(0).p_WB - world->drone().p_WB).norm());
   }
-  const bool have_fix = !on_ekf || ekf.initialised();
-  if (planner && have_fix) tracker.recordPose(x);
-  if (frame.detections && have_fix) {
-    const auto p0 = Clock::now();
-    tracker.update(*frame.detections, x);
-    r.planner_s += secondsSince(p0);
-  }
-  // The map is built at the pose the onboard system believes (the controller's input),
-  // without the people the tracker follows.
-  if (frame.depth != nullptr && mapper && have_fix) {
-    const auto m0 = Clock::now();
-    people_W.clear();
-    if (planner && mapper->takesFrame(frame.depth->seq))  // the tracks only matter to frames it inserts
-      for (const autonomy::PersonTrack& p : tracker.people(frame.depth->t_us)) people_W.push_back(p.p_W);
-    if (mapper->insert(*frame.depth, x, people_W, def.planner.person_radius_m) && planner && sp.armed &&
-        x.p_WB.z() - def.world.drone.start_W.z() > 0.3)
-      mapper->markFree(x.p_WB, body_half);  // where the vehicle is, nothing else can be
-    r.map_s += secondsSince(m0);
-  }
-  if (frame.depth != nullptr && planner && have_fix) planner->observeDepth(*frame.depth, x);
+  if (companion) collect(frame, !on_ekf || ekf.initialised());
 }
 
 // The ground-truth side: face coverage, sensor tallies, the video and the monitors.
@@ -410,19 +492,27 @@ void Simulation::Impl::progress() {
 // the expectations.
 void Simulation::Impl::judge() {
   if (coverage.active()) monitors.setFaceCoverage(coverage.fraction());
+  const autonomy::Mapper* mapper = localMapper();
   for (const ExpectDef& e : def.expects)
     if (e.signal == Signal::MappedFraction && mapper)
       for (const PropDef& p : def.world.props)
         if (p.name == e.target) monitors.setMappedFraction(p.name, mappedFraction(p, *mapper));
-  if (planner) {
+  const autonomy::OnboardStack* stack = companion ? companion->localStack() : nullptr;
+  if (stack && stack->planner()) {
+    const autonomy::InspectionPlanner& planner = *stack->planner();
     PlannerReport& pr = r.planner;
-    pr.ran = !planner->statesEntered().empty();
-    pr.stats = planner->stats();
-    pr.people_tracks = tracker.tracksStarted();
+    pr.ran = !planner.statesEntered().empty();
+    pr.stats = planner.stats();
+    pr.people_tracks = stack->tracker().tracksStarted();
     pr.person_points_masked = mapper->personPointsMasked();
-    pr.path_length_m = planner->distanceFlown();
-    if (autonomy_t0 >= 0) pr.mission_time_s = (autonomy_t1 >= 0 ? autonomy_t1 : world->time_s()) - autonomy_t0;
-    if (pr.ran) pr.final_state = autonomy::plannerStateName(planner->state());
+    pr.path_length_m = planner.distanceFlown();
+    const double t0 = mission->autonomyStarted_s(), t1 = mission->autonomyFinished_s();
+    if (t0 >= 0) pr.mission_time_s = (t1 >= 0 ? t1 : world->time_s()) - t0;
+    if (pr.ran) pr.final_state = autonomy::plannerStateName(planner.state());
+  }
+  if (stack) {
+    r.map_s = stack->times().map_s;
+    r.planner_s = stack->times().planner_s;
   }
   guarded([&] { r.expectations = monitors.finish(*world, *mission, completed); });
 }
@@ -440,7 +530,7 @@ void Simulation::Impl::summarise() {
   r.state_hash = world->stateHash();
   bool all = true;
   for (const auto& e : r.expectations) all = all && e.passed;
-  r.verdict = !world->failure().empty() || r.input_error ? Verdict::Error : all ? Verdict::Pass : Verdict::Fail;
+  r.verdict = !world->failure().empty() || r.input_error || r.companion_error ? Verdict::Error : all ? Verdict::Pass : Verdict::Fail;
   r.wall_time_s = secondsSince(wall0);
 }
 
@@ -459,6 +549,7 @@ bool Simulation::tick() {
   if (s.ended) return false;
   s.guarded([&] {
     s.estimate();
+    s.exchange();
     if (!s.command()) {
       s.ended = true;
       return;
@@ -477,12 +568,16 @@ bool Simulation::tick() {
 RunResult Simulation::finish() {
   Impl& s = *impl_;
   s.ended = true;
+  if (s.companion) {
+    s.companion->finish(s.r.end_reason.empty() ? "run ended" : s.r.end_reason);
+    if (const auto* p = dynamic_cast<const ProcessCompanion*>(s.companion.get())) s.r.companion.exit = p->exitText();
+  }
   if (s.writer) s.writer->close();
-  if (s.mapper) {
-    s.r.map_frames = s.mapper->framesInserted();
+  if (const autonomy::Mapper* mapper = s.localMapper()) {
+    s.r.map_frames = mapper->framesInserted();
     if (!s.opt.map_path.empty()) {
       std::ostringstream bt;
-      s.mapper->write(bt);
+      mapper->write(bt);
       writeFileAtomic(s.opt.map_path, bt.str());
     }
   }

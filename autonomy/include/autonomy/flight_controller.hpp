@@ -51,7 +51,8 @@ class FlightController {
  public:
   explicit FlightController(const FlightControllerDef& def);
 
-  // Called every tick of the host loop; each internal loop runs when its period is due.
+  // Called every tick of the host loop; each internal loop runs when its period is due. The
+  // setpoint's form says which loops it feeds (PX4's offboard control modes).
   MotorCommand update(const StateEstimate& x, const Setpoint& sp);
 
   void reset();
@@ -79,6 +80,8 @@ class FlightController {
   Eigen::Vector3d vel_prev_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d acc_filt_ = Eigen::Vector3d::Zero();
   Eigen::Quaterniond q_sp_ = Eigen::Quaterniond::Identity();
+  SetpointForm form_ = SetpointForm::Position;
+  double yaw_sp_ = 0.0;
   Eigen::Vector3d rate_sp_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d rate_int_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d rate_prev_ = Eigen::Vector3d::Zero();

@@ -18,14 +18,24 @@ struct StateEstimate {
   double battery_voltage_V = 0.0;                    // measured pack voltage; 0 = unknown (no compensation)
 };
 
-// A trajectory setpoint, as PX4's TrajectorySetpoint: position, velocity and acceleration
-// feed-forward, yaw.
+// The offboard setpoint forms of PX4 (OffboardControlMode): which loops the setpoint feeds.
+enum class SetpointForm {
+  Position,  // p_WB + v_ff_WB + a_ff_WB + yaw_rad: the whole cascade (TrajectorySetpoint)
+  Velocity,  // v_ff_WB + yaw_rate_radps: the position P is skipped
+  Attitude,  // q_WB + thrust: the attitude and rate loops only (VehicleAttitudeSetpoint)
+};
+
+// A setpoint, as PX4's TrajectorySetpoint (or its attitude setpoint for that form).
 struct Setpoint {
   bool armed = false;  // false: motors off
+  SetpointForm form = SetpointForm::Position;
   Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();
-  Eigen::Vector3d v_ff_WB = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_ff_WB = Eigen::Vector3d::Zero();  // Velocity form: the velocity itself
   Eigen::Vector3d a_ff_WB = Eigen::Vector3d::Zero();  // m/s^2, added to the velocity loop's output
   double yaw_rad = 0.0;
+  double yaw_rate_radps = 0.0;                               // Velocity form
+  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();  // Attitude form
+  double thrust = 0.0;  // Attitude form: collective, 0..1 of the airframe's full thrust
 };
 
 // Normalised motor throttle in [0, 1], one per motor, PX4 numbering.

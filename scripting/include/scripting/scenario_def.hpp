@@ -19,6 +19,19 @@ namespace adit {
 
 enum class StepKind { Takeoff, GoTo, Hold, Land, Autonomy, Yaw, LookAround };
 
+// An external companion computer (docs/external-autonomy.md): `autonomy { command = {...} }`.
+struct CompanionDef {
+  std::vector<std::string> command;  // the program and its arguments, run in the scenario's folder
+  double timeout_s = 10.0;           // wall time the client may take to answer; 0: no limit
+  std::string transport = "unix";    // "unix" (a Unix domain socket) or "tcp" (localhost)
+  std::vector<std::pair<std::string, double>> parameters;  // handed to the client in the hello
+  bool ground_truth = false;  // steps carry the true state (evaluation clients; the report says so)
+  bool operator==(const CompanionDef& o) const {
+    return command == o.command && timeout_s == o.timeout_s && transport == o.transport &&
+           parameters == o.parameters && ground_truth == o.ground_truth;
+  }
+};
+
 struct MissionStepDef {
   StepKind kind = StepKind::Hold;
   double height_m = 1.0;                                      // takeoff
@@ -29,7 +42,8 @@ struct MissionStepDef {
   bool measure_drift = false;                                 // go_to: drift from the straight line counts in max_drift
   double yaw_deg = std::numeric_limits<double>::quiet_NaN();  // NaN: keep the current heading
   double tolerance_m = 0.05;                                  // goto/takeoff: arrival radius
-  std::string behaviour;                                      // autonomy: "tunnel_inspection"
+  std::string behaviour;                                      // autonomy: "tunnel_inspection", or "client"
+  CompanionDef companion;                                     // autonomy { command = ... }: the client
   double yaw_rate_degps = 30.0;                               // yaw, look_around
   bool through_walls = false;  // go_to, takeoff: fly it even if the line hits a wall (crash tests)
   std::string where;           // file:line where the step was made

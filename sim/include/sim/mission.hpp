@@ -10,21 +10,12 @@
 #include <string>
 #include <vector>
 
+#include "autonomy/companion.hpp"
 #include "autonomy/state_estimate.hpp"
 #include "scripting/scenario_def.hpp"
 #include "scripting/script.hpp"
 
 namespace adit {
-
-// What an `autonomy "..."` step drives: the onboard planner, wired by the simulation.
-struct AutonomyLink {
-  std::function<void(double t_s, const autonomy::StateEstimate& x, const Eigen::Vector3d& start_W)> begin;
-  std::function<autonomy::Setpoint(double t_s, const autonomy::StateEstimate& x)> update;
-  std::function<bool()> finished;
-  // The planner's states, in the order entered.
-  std::function<std::size_t()> state_count;
-  std::function<const char*(std::size_t)> state_name;
-};
 
 // Where the steps come from.
 class StepSource {
@@ -45,8 +36,15 @@ class MissionExecutor {
   MissionExecutor(ScenarioScript& script, std::function<ScriptView()> view,
                   std::function<void(const WorldEvent&)> apply, const Eigen::Vector3d& ground_start_W,
                   double start_yaw_rad);
-  // Required before the mission runs an autonomy step.
-  void attach(AutonomyLink link) { link_ = std::move(link); }
+  // What the companion computer answered at the latest exchange. Its setpoint and commands
+  // are flown only while an autonomy step runs (PX4: in OFFBOARD); its states are logged.
+  void offboard(const autonomy::CompanionOutput& out);
+  // An autonomy step runs: the companion is in control.
+  bool autonomyActive() const { return cur_ != nullptr && cur_->kind == StepKind::Autonomy; }
+  // When the current autonomy step started (-1: none yet), and when the companion said it
+  // was finished (-1: not yet).
+  double autonomyStarted_s() const { return autonomy_t0_; }
+  double autonomyFinished_s() const { return autonomy_t1_; }
   // Called as each step starts, with where the setpoint is; may throw InputError (a go_to
   // through a wall, say).
   void setStepCheck(std::function<void(const MissionStepDef&, const Eigen::Vector3d& from_W)> f) {
@@ -80,11 +78,19 @@ class MissionExecutor {
   Eigen::Vector3d p0_ = Eigen::Vector3d::Zero();
   autonomy::Setpoint sp_;
   std::vector<std::string> states_;
-  AutonomyLink link_;
   std::function<void(const MissionStepDef&, const Eigen::Vector3d&)> check_;
-  std::size_t planner_states_ = 0;  // how many of the planner's states are in states_
+  // The companion during an autonomy step: its latest setpoint, a command not yet carried
+  // out, whether it is done, its current state (interned: currentStateName() is kept per
+  // trajectory row).
+  std::optional<autonomy::Setpoint> offboard_sp_;
+  autonomy::VehicleCommand command_ = autonomy::VehicleCommand::None;
+  bool companion_landing_ = false, companion_finished_ = false;
+  const char* companion_state_ = nullptr;
+  double autonomy_t0_ = -1.0, autonomy_t1_ = -1.0, land_t0_ = 0.0;
 };
 
 const char* stepName(StepKind k);
+// A state name with static storage (a bounded process-wide table).
+const char* internStateName(const std::string& name);
 
 }  // namespace adit

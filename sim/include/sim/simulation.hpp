@@ -8,6 +8,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "autonomy/flight_controller.hpp"
@@ -59,10 +60,25 @@ struct PlannerReport {
   double rrtMax_s() const;
 };
 
+// The companion computer of the run (docs/external-autonomy.md).
+struct CompanionReport {
+  bool present = false;  // a companion ran (adit's own stack or a client)
+  bool external = false;  // in another process
+  std::string name;       // what it called itself in its hello
+  std::vector<std::string> command;
+  int rate_hz = 0;
+  long exchanges = 0;
+  bool ground_truth = false;  // it was given the true state: an evaluation client
+  std::string exit;           // how the process ended
+  std::vector<std::pair<std::string, double>> values;  // each named value's latest number, by name
+};
+
 struct RunResult {
   Verdict verdict = Verdict::Error;
   std::string end_reason;
   bool input_error = false;  // the scenario's own code failed mid-run (exit 2): end_reason says where
+  bool companion_error = false;  // the companion client failed (verdict error): end_reason says how
+  CompanionReport companion;
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
   std::uint64_t state_hash = 0;
@@ -95,6 +111,14 @@ struct RunOptions {
   // or the video use. The run is the same either way (each frame's noise has its own
   // stream); this only costs time. For benchmarks and the test that shows the sameness.
   bool render_all_depth = false;
+  // The run's folder: a client's logs and its $ADIT_RUN_DIR (empty: the working folder).
+  std::string run_dir;
+  // Run adit's own onboard stack through the companion protocol in this process (the path
+  // of adit-onboard), not in-process. The run is the same bit for bit.
+  std::string onboard_process;
+  // Wait for a client started by hand instead of starting the scenario's command; told the
+  // address to give it. No answer timeout: the client may sit in a debugger.
+  std::function<void(const std::string& address)> connect;
 };
 
 // The airframe configuration the flight controller is set up with, from the vehicle file.

@@ -1,0 +1,64 @@
+// adit-onboard: adit's onboard stack (the people tracker, the mapper and the
+// tunnel-inspection planner) as a companion-computer process. It speaks the companion
+// protocol to the address in $ADIT_COMPANION and links only the autonomy library and the
+// protocol: nothing of the world. The same OnboardStack flies in-process, so a run through
+// it has the same state_hash (tests/sim/companion_process_test.cpp).
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <fstream>
+#include <string>
+
+#include "autonomy/onboard_stack.hpp"
+#include "protocol/codec.hpp"
+
+using namespace adit;
+
+int main(int argc, char** argv) {
+  if (argc > 1) {
+    std::fprintf(stderr,
+                 "usage: ADIT_COMPANION=unix:PATH|tcp:HOST:PORT adit-onboard\n"
+                 "adit starts it for `adit run --onboard-process`; see docs/external-autonomy.md\n");
+    return 2;
+  }
+  const char* address = std::getenv("ADIT_COMPANION");
+  if (address == nullptr || *address == '\0') {
+    std::fprintf(stderr, "adit-onboard: ADIT_COMPANION is not set (adit sets it when it starts a client)\n");
+    return 2;
+  }
+  try {
+    protocol::Channel ch(protocol::connectTo(address));
+    companion::ToClient in;
+    companion::ToAdit out;
+    ch.receive(in, -1, protocol::kMaxAditMessageBytes);
+    if (!in.has_hello()) throw protocol::ProtocolError("the first message is not a hello");
+    const autonomy::CompanionConfig config = protocol::decodeHello(in.hello());
+    if (config.protocol_version != autonomy::kCompanionProtocolVersion)
+      throw protocol::ProtocolError("adit speaks protocol version " + std::to_string(config.protocol_version) +
+                                    ", adit-onboard speaks version " +
+                                    std::to_string(autonomy::kCompanionProtocolVersion));
+    autonomy::OnboardStack stack(config);
+    protocol::encodeClientHello(stack.hello(), out);
+    ch.send(out);
+    autonomy::CompanionInput step;
+    for (;;) {
+      ch.receive(in, -1, protocol::kMaxAditMessageBytes);
+      if (in.has_goodbye()) break;
+      if (!in.has_step()) throw protocol::ProtocolError("expected a step or a goodbye");
+      protocol::decodeStep(in.step(), step);
+      protocol::encodeAction(stack.exchange(step), out);
+      ch.send(out);
+    }
+    // The map, where adit writes its own in-process one.
+    if (const char* dir = std::getenv("ADIT_RUN_DIR"); dir != nullptr && *dir != '\0' && stack.mapper()) {
+      const std::string path = std::string(dir) + "/map.bt";
+      std::ofstream f(path, std::ios::binary);
+      stack.mapper()->write(f);
+      if (!f) std::fprintf(stderr, "adit-onboard: could not write %s\n", path.c_str());
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "adit-onboard: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,48 @@
+#pragma once
+// One end of a companion-protocol connection: length-delimited protobuf messages (a varint
+// byte count, then the bytes) over a stream socket, each read bounded in size and in wall
+// time. Nothing the peer sends can make it hang or crash: every failure is a ProtocolError
+// that says what happened.
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace google::protobuf {
+class MessageLite;
+}
+
+namespace adit::protocol {
+
+struct ProtocolError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class Channel {
+ public:
+  explicit Channel(int fd) : fd_(fd) {}  // takes ownership
+  ~Channel();
+  Channel(const Channel&) = delete;
+  Channel& operator=(const Channel&) = delete;
+  // Throws ProtocolError when the peer is gone.
+  void send(const google::protobuf::MessageLite& m);
+  // Reads one message into m. timeout_ms < 0: no limit. Throws ProtocolError("no answer
+  // within ..."), when the peer closed the connection, when the message is longer than
+  // max_bytes, or when its bytes do not parse as m's type.
+  void receive(google::protobuf::MessageLite& m, int timeout_ms, std::size_t max_bytes);
+  int fd() const { return fd_; }
+
+ private:
+  void fill(std::size_t n, std::int64_t deadline_ms);  // until buf_ holds n unread bytes
+  int fd_;
+  std::string out_;
+  std::vector<char> buf_;
+  std::size_t start_ = 0, end_ = 0;
+};
+
+// Connects to a companion address ("unix:/path/to/socket" or "tcp:127.0.0.1:PORT"); throws
+// ProtocolError naming the address.
+int connectTo(const std::string& address);
+
+}  // namespace adit::protocol

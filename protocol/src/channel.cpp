@@ -1,0 +1,149 @@
+#include "protocol/channel.hpp"
+
+#include <arpa/inet.h>
+#include <google/protobuf/message_lite.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+
+namespace adit::protocol {
+namespace {
+
+std::int64_t nowMs() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+std::string timeoutText(int timeout_ms) {
+  char b[64];
+  std::snprintf(b, sizeof b, "no answer within %.3g s", timeout_ms / 1000.0);
+  return b;
+}
+
+}  // namespace
+
+Channel::~Channel() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void Channel::send(const google::protobuf::MessageLite& m) {
+  const std::size_t n = m.ByteSizeLong();
+  out_.clear();
+  std::size_t v = n;
+  do {
+    out_.push_back(static_cast<char>((v & 0x7f) | (v > 0x7f ? 0x80 : 0)));
+    v >>= 7;
+  } while (v != 0);
+  const std::size_t head = out_.size();
+  out_.resize(head + n);
+  if (!m.SerializeToArray(out_.data() + head, static_cast<int>(n))) throw ProtocolError("could not encode a message");
+  std::size_t done = 0;
+  while (done < out_.size()) {
+    const ssize_t w = ::send(fd_, out_.data() + done, out_.size() - done, MSG_NOSIGNAL);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) throw ProtocolError(std::string("the connection is closed (") + std::strerror(errno) + ")");
+    done += static_cast<std::size_t>(w);
+  }
+}
+
+void Channel::fill(std::size_t n, std::int64_t deadline_ms) {
+  if (end_ - start_ >= n) return;
+  if (start_ > 0) {  // move the unread bytes to the front
+    std::memmove(buf_.data(), buf_.data() + start_, end_ - start_);
+    end_ -= start_;
+    start_ = 0;
+  }
+  if (buf_.size() < n) buf_.resize(std::max(n, std::size_t{65536}));
+  while (end_ < n) {
+    int wait = -1;
+    if (deadline_ms >= 0) {
+      const std::int64_t left = deadline_ms - nowMs();
+      if (left <= 0) throw ProtocolError("timeout");
+      wait = static_cast<int>(std::min<std::int64_t>(left, 1 << 30));
+    }
+    pollfd p{fd_, POLLIN, 0};
+    const int r = ::poll(&p, 1, wait);
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0) throw ProtocolError(std::string("poll: ") + std::strerror(errno));
+    if (r == 0) throw ProtocolError("timeout");
+    const ssize_t got = ::recv(fd_, buf_.data() + end_, buf_.size() - end_, 0);
+    if (got < 0 && (errno == EINTR || errno == EAGAIN)) continue;
+    if (got < 0) throw ProtocolError(std::string("the connection failed (") + std::strerror(errno) + ")");
+    if (got == 0) throw ProtocolError(end_ == 0 ? "closed" : "closed in the middle of a message");
+    end_ += static_cast<std::size_t>(got);
+  }
+}
+
+void Channel::receive(google::protobuf::MessageLite& m, int timeout_ms, std::size_t max_bytes) {
+  const std::int64_t deadline = timeout_ms < 0 ? -1 : nowMs() + timeout_ms;
+  try {
+    std::uint64_t len = 0;
+    for (int i = 0;; ++i) {
+      if (i == 10) throw ProtocolError("malformed message: its length prefix is not a varint");
+      fill(1, deadline);
+      const auto b = static_cast<unsigned char>(buf_[start_++]);
+      len |= static_cast<std::uint64_t>(b & 0x7f) << (7 * i);
+      if ((b & 0x80) == 0) break;
+    }
+    if (len > max_bytes)
+      throw ProtocolError("a message of " + std::to_string(len) + " bytes, more than the limit of " +
+                          std::to_string(max_bytes));
+    fill(static_cast<std::size_t>(len), deadline);
+    const bool ok = m.ParseFromArray(buf_.data() + start_, static_cast<int>(len));
+    start_ += static_cast<std::size_t>(len);
+    if (!ok) throw ProtocolError("malformed message: its bytes are not a " + m.GetTypeName());
+  } catch (const ProtocolError& e) {
+    if (std::strcmp(e.what(), "timeout") == 0) throw ProtocolError(timeoutText(timeout_ms));
+    if (std::strcmp(e.what(), "closed") == 0) throw ProtocolError("the peer closed the connection");
+    throw;
+  }
+}
+
+int connectTo(const std::string& address) {
+  int fd = -1;
+  if (address.rfind("unix:", 0) == 0) {
+    const std::string path = address.substr(5);
+    sockaddr_un a{};
+    a.sun_family = AF_UNIX;
+    if (path.empty() || path.size() >= sizeof a.sun_path) throw ProtocolError("bad socket path in '" + address + "'");
+    std::memcpy(a.sun_path, path.c_str(), path.size() + 1);
+    fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    if (fd < 0 || ::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+      const int e = errno;
+      if (fd >= 0) ::close(fd);
+      throw ProtocolError("cannot connect to '" + address + "': " + std::strerror(e));
+    }
+    return fd;
+  }
+  if (address.rfind("tcp:", 0) == 0) {
+    const std::string rest = address.substr(4);
+    const auto colon = rest.rfind(':');
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    char* end = nullptr;
+    const long port = colon == std::string::npos ? -1 : std::strtol(rest.c_str() + colon + 1, &end, 10);
+    if (port <= 0 || port > 65535 || *end != '\0' ||
+        inet_pton(AF_INET, rest.substr(0, colon).c_str(), &a.sin_addr) != 1)
+      throw ProtocolError("bad address '" + address + "': expected tcp:IPV4:PORT");
+    a.sin_port = htons(static_cast<std::uint16_t>(port));
+    fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    if (fd < 0 || ::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+      const int e = errno;
+      if (fd >= 0) ::close(fd);
+      throw ProtocolError("cannot connect to '" + address + "': " + std::strerror(e));
+    }
+    const int one = 1;
+    ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+    return fd;
+  }
+  throw ProtocolError("bad address '" + address + "': expected unix:PATH or tcp:IPV4:PORT");
+}
+
+}  // namespace adit::protocol
