@@ -85,6 +85,7 @@ if(ADIT_FUZZ)
   return()
 endif()
 add_subdirectory(onboard)    # adit-onboard: the onboard stack as a companion process
+add_subdirectory(python)     # the Python client's generated module
 add_subdirectory(sim)        # the run harness: wires them together
 add_subdirectory(cli)        # the commands
 add_subdirectory(bench)

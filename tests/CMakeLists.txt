@@ -101,14 +101,49 @@ foreach(row IN LISTS pinned_rows)
   list(GET fields 0 file)
   list(GET fields 1 exit_code)
   list(GET fields 2 hash)
+  if(file STREQUAL "scenarios/experiments/tunnel_inspection.lua")
+    set(reference_hash ${hash})
+  endif()
   string(REGEX REPLACE "^scenarios/|\\.lua$" "" stem "${file}")
   string(REPLACE "/" "." stem "${stem}")
   add_test(NAME pinned.${stem}
            COMMAND ${CMAKE_COMMAND} -DADIT=$<TARGET_FILE:adit> -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DFILE=${file}
                    -DEXIT=${exit_code} -DHASH=${hash} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/pinned/${stem}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/pinned/check.cmake)
+  # Debian's python3 first (python3-protobuf is its): a machine may put another python3 ahead.
   set_tests_properties(pinned.${stem} PROPERTIES TIMEOUT 1500
-                       ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+                       ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp;PATH=/usr/bin:$ENV{PATH}")
+endforeach()
+
+# The companion boundary is the real one: the reference mission with the onboard stack in
+# its own process (adit-onboard, over the protocol's socket) is the pinned run, bit for bit,
+# and its map.bt is the in-process run's.
+add_test(NAME companion.onboard_process_is_the_pinned_run
+         COMMAND ${CMAKE_COMMAND} -DADIT=$<TARGET_FILE:adit> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DFILE=scenarios/experiments/tunnel_inspection.lua -DEXIT=0 -DHASH=${reference_hash}
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/companion/onboard_process -DFLAGS=--onboard-process
+                 -DSAME_MAP=${CMAKE_CURRENT_BINARY_DIR}/pinned/experiments.tunnel_inspection/map.bt
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/pinned/check.cmake)
+set_tests_properties(companion.onboard_process_is_the_pinned_run PROPERTIES TIMEOUT 1500
+                     DEPENDS pinned.experiments.tunnel_inspection
+                     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+# A client that misbehaves ends its run with verdict error (exit 3) and a reason naming the
+# field or the event, within its timeout (2 s); the run never hangs.
+foreach(case "hang|no answer within 2 s" "crash|exit status 1; its last line on stderr: RuntimeError"
+             "close|closed the connection" "garbage|malformed message" "huge|more than the limit"
+             "nan|action.setpoint.p_WB.z: not a finite number" "hello_again|expected an action"
+             "bad_form|action.setpoint.form: unknown form 7" "long_state|longer than 64 characters"
+             "version|protocol version 99, adit speaks version 1" "rate|hello.rate_hz: expected 1..1000"
+             "no_connect|ended before connecting; the client ended with exit status 5")
+  string(REPLACE "|" ";" parts "${case}")
+  list(GET parts 0 mode)
+  list(GET parts 1 reason)
+  add_test(NAME companion.bad_client_${mode}
+           COMMAND ${CMAKE_COMMAND} -DADIT=$<TARGET_FILE:adit> -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/companion/bad_client.lua
+                   -DMODE=${mode} "-DREASON=${reason}" -DOUT=${CMAKE_CURRENT_BINARY_DIR}/companion/bad_${mode}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/companion/bad_client.cmake)
+  set_tests_properties(companion.bad_client_${mode} PROPERTIES TIMEOUT 120
+                       ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp;PATH=/usr/bin:$ENV{PATH}")
 endforeach()
 add_test(NAME pinned.table_lists_every_scenario
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DTABLE=${CMAKE_CURRENT_SOURCE_DIR}/pinned/state_hashes.txt

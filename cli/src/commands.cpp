@@ -74,10 +74,9 @@ void parseSize(const std::string& s, int& w, int& h) {
 
 // One scenario file and the flags of `run` (or `check`: only --seed and --set).
 Args parseArgs(const std::vector<std::string>& a, bool allow_run_flags) {
-  const Flags f = allow_run_flags
-                      ? Flags(a, {"--seed", "--set", "--out", "--video", "--video-size"},
-                              {"--quiet", "--plot", "--onboard-process", "--connect"})
-                      : Flags(a, {"--seed", "--set"}, {});
+  const Flags f = allow_run_flags ? Flags(a, {"--seed", "--set", "--out", "--video", "--video-size"},
+                                          {"--quiet", "--plot", "--onboard-process", "--connect"})
+                                  : Flags(a, {"--seed", "--set"}, {});
   if (f.positional().empty()) throw InputError("no scenario file given");
   if (f.positional().size() > 1)
     throw InputError("unexpected argument '" + f.positional()[1] + "' (one scenario per run)");

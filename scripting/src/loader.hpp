@@ -26,6 +26,9 @@ struct Loader {
   KeyOverrides keys;
   int max_draws = 1000;
   bool have_scenario = false, have_drone = false, have_mission = false, have_tunnel = false;
+  // The first state an expectation names that adit does not have: an error unless the
+  // mission has a client, whose states are its own.
+  std::string unknown_state;
 };
 
 namespace load {

@@ -122,8 +122,12 @@ void completeDef(Loader& ld, const ScriptState& st, const std::string& path) {
   ld.def.world.appearance = {meshes + "person.obj", meshes + "forklift.obj", meshes + "drone.obj", meshes + "fan.obj"};
   if (!ld.have_mission) throw InputError(path + ": no mission { ... } in the scenario");
   ld.def.mission = st.steps;
+  bool has_client = false;
+  for (const MissionStepDef& m : ld.def.mission) has_client = has_client || !m.companion.command.empty();
+  // State names are adit's own unless a client names its states.
+  if (!has_client && !ld.unknown_state.empty()) throw InputError(ld.unknown_state);
   for (const MissionStepDef& m : ld.def.mission)
-    if (m.kind == StepKind::Autonomy && !ld.def.sensors.depth.enabled)
+    if (m.kind == StepKind::Autonomy && m.companion.command.empty() && !ld.def.sensors.depth.enabled)
       throw InputError(m.where + ": autonomy \"" + m.behaviour +
                        "\" maps with the depth camera, which sensors { depth = { enabled = false } } turns off");
   for (const ExpectDef& e : ld.def.expects) {

@@ -55,7 +55,7 @@ const std::vector<std::string>& stateNames() {
   return kStates;
 }
 
-void readPredicate(lua_State* L, int index, const std::string& key, ExpectDef& e) {
+void readPredicate(lua_State* L, int index, const std::string& key, ExpectDef& e, Loader& ld) {
   TableReader p(L, index, key);
   if (p.has("check")) {  // a user function
     e.kind = ExpectDef::Kind::UserCheck;
@@ -74,20 +74,21 @@ void readPredicate(lua_State* L, int index, const std::string& key, ExpectDef& e
   e.target = p.string("arg", "");
   if (e.name.empty()) e.name = p.string("name", "");
   p.finish({"name"});
-  if (e.signal == Signal::State && std::find(stateNames().begin(), stateNames().end(), e.target) == stateNames().end())
-    throw InputError(key + ": state \"" + e.target + "\": no such state" + didYouMean(e.target, stateNames()) +
-                     "; the states are " + joinNames(stateNames()));
+  if (e.signal == Signal::State &&
+      std::find(stateNames().begin(), stateNames().end(), e.target) == stateNames().end() && ld.unknown_state.empty())
+    ld.unknown_state = (key + ": state \"" + e.target + "\": no such state" + didYouMean(e.target, stateNames()) +
+                        "; the states are " + joinNames(stateNames()));
 }
 
 // One entry of expect { ... }, as the prelude's constructors made it, read through
 // TableReader so a hand-made table is a clear error, never a crash.
-ExpectDef readExpectation(lua_State* L, int index, const std::string& key, const std::string& where) {
+ExpectDef readExpectation(lua_State* L, int index, const std::string& key, const std::string& where, Loader& ld) {
   const std::string kind = kindOf(L, index);
   ExpectDef e;
   e.where = where;
   if (kind == "predicate") {
     e.temporal = Temporal::AtEnd;
-    readPredicate(L, index, key, e);
+    readPredicate(L, index, key, e, ld);
     return e;
   }
   const bool temporal = kind == "always" || kind == "eventually" || kind == "never" || kind == "within";
@@ -117,8 +118,8 @@ ExpectDef readExpectation(lua_State* L, int index, const std::string& key, const
         throw InputError(sk + ": expected a state name, got " + luaTypeAndValue(L, -1));
       const std::string st = lua_tostring(L, -1);
       lua_pop(L, 1);
-      if (std::find(kStates.begin(), kStates.end(), st) == kStates.end())
-        throw InputError(sk + ": unknown state '" + st + "'" + didYouMean(st, kStates));
+      if (std::find(kStates.begin(), kStates.end(), st) == kStates.end() && ld.unknown_state.empty())
+        ld.unknown_state = sk + ": unknown state '" + st + "'" + didYouMean(st, kStates);
       e.states.push_back(st);
     }
     lua_pop(L, 1);
@@ -130,7 +131,7 @@ ExpectDef readExpectation(lua_State* L, int index, const std::string& key, const
     e.within_s = kind == "within" ? t.number("seconds") : t.number("seconds", 0.0);
     if (t.push("pred") != LUA_TTABLE || kindOf(L, -1) != "predicate")
       throw InputError(t.keyPath("pred") + ": expected a comparison such as separation_to_people():above(1.0)");
-    readPredicate(L, lua_gettop(L), key + ".pred", e);
+    readPredicate(L, lua_gettop(L), key + ".pred", e, ld);
     lua_pop(L, 1);
     if (e.signal == Signal::MappedFraction)
       throw InputError(where + ": " + key + ": " + e.name + ": the map is judged at the end of the run; write " +
@@ -148,7 +149,7 @@ int lExpect(lua_State* L, Loader& ld) {
   const lua_Integer n = luaL_len(L, 1);
   for (lua_Integer i = 1; i <= n; ++i) {
     lua_rawgeti(L, 1, i);
-    ld.def.expects.push_back(readExpectation(L, lua_gettop(L), "expect[" + std::to_string(i) + "]", where));
+    ld.def.expects.push_back(readExpectation(L, lua_gettop(L), "expect[" + std::to_string(i) + "]", where, ld));
     lua_pop(L, 1);
   }
   return 0;

@@ -16,8 +16,9 @@ namespace {
 void readCompanion(lua_State* L, TableReader& s, CompanionDef& c) {
   const std::string key = s.keyPath("command");
   if (s.push("command") != LUA_TTABLE)
-    throw InputError(key + ": expected a list of strings, the program and its arguments, such as "
-                           "{ \"python3\", \"my_planner.py\" }");
+    throw InputError(key +
+                     ": expected a list of strings, the program and its arguments, such as "
+                     "{ \"python3\", \"my_planner.py\" }");
   const auto n = static_cast<lua_Integer>(lua_rawlen(L, -1));
   if (n < 1 || n > 256) throw InputError(key + ": expected 1..256 strings, got " + std::to_string(n));
   for (lua_Integer i = 1; i <= n; ++i) {

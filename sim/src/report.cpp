@@ -1,5 +1,7 @@
 #include "sim/report.hpp"
 
+#include <cstring>
+
 #include <sstream>
 
 #include "sim/durable.hpp"
@@ -121,6 +123,14 @@ json diagnosticsOf(const ScenarioDef& def, const RunResult& r) {
                     {"wall_s", r.planner_s}};
   }
   if (r.video_frames > 0) j["video"] = {{"frames", r.video_frames}, {"wall_s", r.video_s}};
+  if (r.companion.present) {
+    const CompanionReport& c = r.companion;
+    json values = json::object();
+    for (const auto& [name, v] : c.values) values[name] = v;
+    j["companion"] = {{"external", c.external}, {"name", c.name},           {"command", c.command},
+                      {"rate_hz", c.rate_hz},   {"exchanges", c.exchanges}, {"ground_truth", c.ground_truth},
+                      {"exit", c.exit},         {"values", values}};
+  }
   return j;
 }
 
@@ -282,7 +292,7 @@ void from_json(const json& j, RunReport& r) {
     r.contacts.push_back(e);
   }
   r.diagnostics = json::object();
-  for (const char* k : {"sensors", "estimator", "map", "planner", "video"})
+  for (const char* k : {"sensors", "estimator", "map", "planner", "video", "companion"})
     if (j.contains(k)) r.diagnostics[k] = j.at(k);
 }
 
@@ -318,7 +328,20 @@ const std::vector<std::string>& tableMetrics() {
   return k;
 }
 
+// A client's named value: companion.values.NAME.
+constexpr const char* kClientValue = "companion.values.";
+
 std::string tableMetricText(const RunReport& r, const std::string& path) {
+  if (path.rfind(kClientValue, 0) == 0) {
+    const std::string name = path.substr(std::strlen(kClientValue));
+    const auto c = r.diagnostics.find("companion");
+    if (c == r.diagnostics.end() || !c->contains("values") || !c->at("values").contains(name)) return "-";
+    const json& v = c->at("values").at(name);
+    if (!v.is_number()) return "-";
+    char b[32];
+    std::snprintf(b, sizeof b, "%.6g", v.get<double>());
+    return b;
+  }
   for (const TableMetric& t : tableMetricList()) {
     if (path != t.path) continue;
     const std::optional<double> v = t.value(r.metrics);
@@ -338,6 +361,7 @@ void checkTableMetrics(const ScenarioDef& def) {
   for (std::size_t i = 0; i < def.matrix_table.size(); ++i) {
     const std::string& m = def.matrix_table[i];
     if (std::find(known.begin(), known.end(), m) != known.end()) continue;
+    if (m.rfind(kClientValue, 0) == 0 && m.size() > std::strlen(kClientValue)) continue;  // the client's to name
     throw InputError(withLocation(def, "matrix.table[" + std::to_string(i + 1) + "]: no metric '" + m + "'" +
                                            didYouMean(m, known) + "; there are " + joinNames(known)));
   }

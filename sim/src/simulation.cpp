@@ -84,8 +84,8 @@ void tally(SensorStats& st, const autonomy::SensorFrame& frame, const World& wor
 void copyInto(autonomy::DepthImage& to, const autonomy::DepthImage& from) {
   std::vector<float> pixels = std::move(to.depth_m);
   pixels.assign(from.depth_m.begin(), from.depth_m.end());
-  to = autonomy::DepthImage{from.t_us,        from.seq,         from.width, from.height, from.fx, from.fy, from.cx,
-                            from.cy,          from.min_range_m, from.max_range_m, from.T_BC, {}};
+  to = autonomy::DepthImage{from.t_us, from.seq, from.width,       from.height,      from.fx,   from.fy,
+                            from.cx,   from.cy,  from.min_range_m, from.max_range_m, from.T_BC, {}};
   to.depth_m = std::move(pixels);
 }
 
@@ -114,7 +114,7 @@ struct Simulation::Impl {
   // The stages of one tick, in order (docs/architecture.md, "The loop").
   void estimate();
   void exchange();  // with the companion computer, when due
-  bool command();  // false: the run ends before the world steps
+  bool command();   // false: the run ends before the world steps
   void stepWorld();
   const autonomy::SensorFrame& sense() { return sensors.sample(*world); }
   void onboard(const autonomy::SensorFrame& frame);
@@ -248,7 +248,8 @@ Simulation::Impl::Impl(const ScenarioDef& d, const RunOptions& o)
   r.trajectory.reserve(static_cast<std::size_t>(def.duration_s * opt.trajectory_rate_hz) + 16);
   max_ticks = static_cast<std::uint64_t>(std::llround(def.duration_s * def.world.physics_rate_hz));
   const bool autonomous = hasAutonomy(def);
-  if ((def.mapping.enabled || autonomous) && sd.depth.enabled) {
+  // A client runs whenever the mission has one; adit's own stack needs the depth camera.
+  if (clientStep(def) != nullptr || ((def.mapping.enabled || autonomous) && sd.depth.enabled)) {
     try {
       startCompanion(autonomous);
     } catch (const CompanionError& e) {  // the client failed in its hello: the run ends at once
@@ -387,8 +388,10 @@ void Simulation::Impl::exchange() {
   for (const auto& [name, value] : answer.values) {
     auto& vs = r.companion.values;
     const auto it = std::find_if(vs.begin(), vs.end(), [&](const auto& v) { return v.first == name; });
-    if (it != vs.end()) it->second = value;
-    else if (vs.size() < 1024) vs.emplace_back(name, value);
+    if (it != vs.end())
+      it->second = value;
+    else if (vs.size() < 1024)
+      vs.emplace_back(name, value);
   }
   for (autonomy::StampedDepth& d : pending.depth) depth_pool.push_back(std::move(d));
   pending.clearSamples();
@@ -530,7 +533,9 @@ void Simulation::Impl::summarise() {
   r.state_hash = world->stateHash();
   bool all = true;
   for (const auto& e : r.expectations) all = all && e.passed;
-  r.verdict = !world->failure().empty() || r.input_error || r.companion_error ? Verdict::Error : all ? Verdict::Pass : Verdict::Fail;
+  r.verdict = !world->failure().empty() || r.input_error || r.companion_error ? Verdict::Error
+              : all                                                           ? Verdict::Pass
+                                                                              : Verdict::Fail;
   r.wall_time_s = secondsSince(wall0);
 }
 
