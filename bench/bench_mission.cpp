@@ -5,11 +5,16 @@
 // wall time (rendering, mapping, planning incl. people tracking, the rest: physics, control,
 // estimator, sensors' other work, monitors), and the mission figures the closing notes quote.
 // Depth frames nobody reads are not rendered; --render-all-depth renders them too (the
-// state_hash printed per run must not change).
+// state_hash printed per run must not change). --onboard-process also flies each run with
+// the onboard stack in adit-onboard, through the companion protocol's socket, interleaved
+// with the in-process runs, and prints both real-time factors and their ratio (the
+// breakdown is the in-process runs').
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <unistd.h>
 #include <string>
 #include <vector>
 
@@ -25,21 +30,31 @@ double median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   int runs = 3;
-  bool render_all = false;
+  bool render_all = false, process = false;
   std::string file = std::string(ADIT_SOURCE_DIR) + "/scenarios/experiments/tunnel_inspection.lua";
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--runs") == 0 && i + 1 < argc)
       runs = std::max(1, std::atoi(argv[++i]));
     else if (std::strcmp(argv[i], "--scenario") == 0 && i + 1 < argc)
       file = argv[++i];
+    else if (std::strcmp(argv[i], "--onboard-process") == 0)
+      process = true;
     else if (std::strcmp(argv[i], "--render-all-depth") == 0)
       render_all = true;
     else {
-      std::fprintf(stderr, "usage: bench_mission [--runs N] [--scenario FILE.lua] [--render-all-depth]\n");
+      std::fprintf(stderr, "usage: bench_mission [--runs N] [--scenario FILE.lua] [--render-all-depth] [--onboard-process]\n");
       return 2;
     }
   }
   const adit::ScenarioDef def = adit::loadScenario(file, {}, 1);
+  std::vector<double> rtf_process;
+  std::string onboard;
+  if (process) {  // built next to adit, one folder above bench/
+    char self[4096];
+    const ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
+    self[n > 0 ? n : 0] = '\0';
+    onboard = (std::filesystem::path(self).parent_path().parent_path() / "adit-onboard").string();
+  }
   std::vector<double> rtf, wall, render, map, plan, rest, tick_med, tick_max, rrt_med, map_frame_ms;
   adit::RunResult last;
   for (int i = 0; i < runs; ++i) {
@@ -60,10 +75,22 @@ int main(int argc, char** argv) {
     std::printf("run %d: %s, %.1f s simulated in %.1f s wall, RTF %.2f, state_hash %016llx\n", i + 1,
                 adit::verdictName(last.verdict), last.sim_time_s, last.wall_time_s, rtf.back(),
                 static_cast<unsigned long long>(last.state_hash));
+    if (process) {
+      opt.onboard_process = onboard;
+      const adit::RunResult p = adit::runScenario(def, opt);
+      rtf_process.push_back(p.sim_time_s / p.wall_time_s);
+      std::printf("run %d through adit-onboard: %s, RTF %.2f, state_hash %016llx%s\n", i + 1,
+                  adit::verdictName(p.verdict), rtf_process.back(), static_cast<unsigned long long>(p.state_hash),
+                  p.state_hash == last.state_hash ? " (the same)" : " (DIFFERENT)");
+      if (p.state_hash != last.state_hash) return 1;
+    }
   }
   const double w = median(wall);
   std::printf("\n%s, seed 1, %d run(s)\n", def.name.c_str(), runs);
   std::printf("real-time factor (median)   %.2f   (target >= 20)\n", median(rtf));
+  if (process)
+    std::printf("  through adit-onboard        %.2f   (%.0f %% of in-process; target >= 80 %%)\n", median(rtf_process),
+                100.0 * median(rtf_process) / median(rtf));
   std::printf("depth frames rendered        %d of %d%s\n", last.sensors.depth_frames_rendered,
               last.sensors.depth_frames, render_all ? " (--render-all-depth)" : " (the ones the autonomy reads)");
   std::printf("breakdown of %.1f s wall:\n", w);

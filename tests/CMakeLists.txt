@@ -19,6 +19,9 @@ adit_test(autonomy_tests
           autonomy/geometry_test.cpp autonomy/seed_tree_test.cpp autonomy/def_validation_test.cpp
   LIBS adit_autonomy octomap)
 
+# The companion protocol links the autonomy's interface and protobuf, not the world.
+adit_test(protocol_tests SOURCES protocol/protocol_test.cpp LIBS adit_protocol adit_autonomy)
+
 # The world's tests link the physics alone (no OSMesa, no libav); rendering has its own.
 adit_test(engine_tests
   SOURCES engine/battery_test.cpp engine/rotor_test.cpp engine/vehicle_def_test.cpp engine/wind_test.cpp
@@ -51,10 +54,14 @@ file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/autonomy_links.txt
      CONTENT "$<TARGET_PROPERTY:adit_autonomy,LINK_LIBRARIES>;$<TARGET_PROPERTY:adit_autonomy,INTERFACE_LINK_LIBRARIES>;$<TARGET_PROPERTY:adit_autonomy,INCLUDE_DIRECTORIES>\n")
 file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/engine_links.txt
      CONTENT "$<TARGET_PROPERTY:adit_engine,LINK_LIBRARIES>;$<TARGET_PROPERTY:adit_engine,INTERFACE_LINK_LIBRARIES>\n")
+# The companion side (the protocol and adit-onboard) links the autonomy and protobuf only.
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/companion_links.txt
+     CONTENT "$<TARGET_PROPERTY:adit_protocol,LINK_LIBRARIES>;$<TARGET_PROPERTY:adit-onboard,LINK_LIBRARIES>\n")
 add_test(NAME layering.autonomy_is_isolated
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DLINKS_FILE=${CMAKE_CURRENT_BINARY_DIR}/autonomy_links.txt
                  -DENGINE_LINKS_FILE=${CMAKE_CURRENT_BINARY_DIR}/engine_links.txt
+                 -DCOMPANION_LINKS_FILE=${CMAKE_CURRENT_BINARY_DIR}/companion_links.txt
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/layering_check.cmake)
 
 # Golden bad inputs: each file in golden/ names the command, the exit code and the message.

@@ -34,4 +34,9 @@ forbid_links(${ENGINE_LINKS_FILE} adit_engine "adit_autonomy([^_]|$)" adit_scrip
 # The scenario language turns Lua into Defs: it sees no renderer, scene, sensor suite or video.
 forbid_includes(scripting "engine/(renderer|scene|sensors|video_frame|video_writer|font)\\.hpp" "the scripting library")
 forbid_includes(engine "(lua|lauxlib|scripting/|cli/|autonomy/(flight_controller|estimator|mapper)\\.hpp)" "the engine")
+# The companion side: the protocol and adit-onboard see the autonomy, never the world.
+forbid_links(${COMPANION_LINKS_FILE} adit_engine adit_render adit_scripting adit_sim adit_cli bullet Bullet lua
+             OSMesa osmesa assimp)
+forbid_includes(protocol "(bt[A-Z][A-Za-z]*\\.h|Bullet|lua|GL/|osmesa|assimp|engine/|scripting/|sim/|cli/)" "the protocol")
+forbid_includes(onboard "(bt[A-Z][A-Za-z]*\\.h|Bullet|lua|GL/|osmesa|assimp|engine/|scripting/|sim/|cli/)" "adit-onboard")
 message(STATUS "layering ok")

@@ -2,6 +2,7 @@
 
 #include <arpa/inet.h>
 #include <google/protobuf/message_lite.h>
+#include <google/protobuf/stubs/logging.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <poll.h>
@@ -12,6 +13,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <mutex>
 
 namespace adit::protocol {
 namespace {
@@ -28,6 +30,13 @@ std::string timeoutText(int timeout_ms) {
 }
 
 }  // namespace
+
+Channel::Channel(int fd) : fd_(fd) {
+  // libprotobuf logs a bad UTF-8 string to stderr as it refuses the message: a client must
+  // not be able to fill adit's terminal. The refusal itself comes back as our ProtocolError.
+  static std::once_flag quiet;
+  std::call_once(quiet, [] { google::protobuf::SetLogHandler(nullptr); });
+}
 
 Channel::~Channel() {
   if (fd_ >= 0) ::close(fd_);

@@ -157,3 +157,36 @@ TEST(FlightController, LoopsRunAtTheirOwnRates) {
   fc.update(x, sp);
   EXPECT_NEAR(fc.velocitySetpoint().x(), 0.95, 1e-12);
 }
+
+// PX4's offboard forms: a velocity setpoint skips the position P (the position is not
+// read) and turns the yaw setpoint at its rate; an attitude setpoint is flown as given with
+// its collective.
+TEST(FlightController, VelocityFormFliesTheVelocityAndTurnsTheYawAtItsRate) {
+  FlightController fc(quadDef());
+  Setpoint sp;
+  sp.armed = true;
+  sp.form = SetpointForm::Velocity;
+  sp.p_WB = Eigen::Vector3d(100, 100, 100);  // not read in this form
+  sp.v_ff_WB = Eigen::Vector3d(1.0, 0.0, 0.0);
+  sp.yaw_rate_radps = 0.5;
+  runFor(fc, StateEstimate{}, sp, 1001);  // 1 s: 100 position-loop steps of 10 ms
+  EXPECT_NEAR(fc.velocitySetpoint().x(), 1.0, 1e-12);
+  EXPECT_NEAR(fc.velocitySetpoint().y(), 0.0, 1e-12);
+  const Eigen::Vector3d x_B = fc.attitudeSetpoint() * Eigen::Vector3d::UnitX();
+  // 101 position-loop steps (t = 0 .. 1 s) of 0.005 rad; the tilted x axis reads a little more
+  EXPECT_NEAR(std::atan2(x_B.y(), x_B.x()), 0.505, 0.03);
+  EXPECT_GT((fc.attitudeSetpoint() * Eigen::Vector3d::UnitZ()).x(), 0.05);  // tilted forward
+}
+
+TEST(FlightController, AttitudeFormFliesTheAttitudeAndTheCollectiveAsGiven) {
+  FlightController fc(quadDef());
+  Setpoint sp;
+  sp.armed = true;
+  sp.form = SetpointForm::Attitude;
+  sp.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()));
+  sp.thrust = 0.4;
+  runFor(fc, StateEstimate{}, sp, 20);
+  EXPECT_TRUE(fc.attitudeSetpoint().isApprox(sp.q_WB, 1e-12));
+  EXPECT_NEAR(fc.collective(), 0.4 * 4 * 6.13, 1e-9);
+  EXPECT_GT(fc.rateSetpoint().x(), 0.5);  // rolling towards it
+}

@@ -21,7 +21,7 @@ struct ProtocolError : std::runtime_error {
 
 class Channel {
  public:
-  explicit Channel(int fd) : fd_(fd) {}  // takes ownership
+  explicit Channel(int fd);  // takes ownership
   ~Channel();
   Channel(const Channel&) = delete;
   Channel& operator=(const Channel&) = delete;

@@ -1,0 +1,223 @@
+// The companion protocol: exact round trips, the checks on what a client sends, and a
+// decoder that survives any bytes.
+#include <gtest/gtest.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
+
+#include "autonomy/onboard_stack.hpp"
+#include "protocol/codec.hpp"
+
+using namespace adit;
+namespace pb = adit::companion;
+
+namespace {
+
+template <class M>
+M reparsed(const M& m) {
+  M out;
+  EXPECT_TRUE(out.ParseFromString(m.SerializeAsString()));
+  return out;
+}
+
+bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+autonomy::CompanionInput sampleInput() {
+  autonomy::CompanionInput in;
+  in.t_us = 123456789;
+  in.x.t_us = 123456000;
+  in.x.p_WB = {1.0 / 3.0, -2.5e-300, 7.0};
+  in.x.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()));
+  in.status.armed = in.status.offboard = in.status.estimate_valid = true;
+  in.status.battery_voltage_V = 15.9;
+  in.imu.push_back({1000, {0.1, 0.2, 9.81}, {1e-3, -2e-3, 3e-3}});
+  in.vio.push_back({2000, false, {1, 2, 3}, {0.1, 0, 0}, in.x.q_WB});
+  in.compass.push_back({3000, 0.7});
+  in.battery.push_back({4000, 15.2, 33.0});
+  autonomy::StampedDepth d;
+  d.image.t_us = 5000;
+  d.image.seq = 42;
+  d.image.width = 4;
+  d.image.height = 2;
+  d.image.fx = 228.5;
+  d.image.depth_m = {1.0f, std::numeric_limits<float>::quiet_NaN(), 2.5f, 0.25f, 9.0f, 1e-7f, 3.0f, 4.0f};
+  d.image.T_BC.translation() = Eigen::Vector3d(0.1, 0, 0);
+  d.x = in.x;
+  d.pose_valid = true;
+  in.depth.push_back(d);
+  autonomy::StampedDetections s;
+  s.sample.t_us = 6000;
+  s.sample.detections.push_back({0.1, -0.05, 4.2, 1.7, 0.9});
+  s.x = in.x;
+  in.detections.push_back(s);
+  return in;
+}
+
+}  // namespace
+
+TEST(Protocol, AStepSurvivesTheWireBitForBit) {
+  const autonomy::CompanionInput in = sampleInput();
+  pb::ToClient m;
+  protocol::encodeStep(in, m);
+  autonomy::CompanionInput out;
+  protocol::decodeStep(reparsed(m).step(), out);
+  EXPECT_EQ(out.t_us, in.t_us);
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(sameBits(out.x.p_WB[i], in.x.p_WB[i]));
+  EXPECT_TRUE(sameBits(out.x.q_WB.w(), in.x.q_WB.w()));
+  ASSERT_EQ(out.imu.size(), 1u);
+  EXPECT_EQ(out.imu[0].accel_B, in.imu[0].accel_B);
+  ASSERT_EQ(out.vio.size(), 1u);
+  EXPECT_FALSE(out.vio[0].tracking);
+  ASSERT_EQ(out.depth.size(), 1u);
+  const auto& a = out.depth[0].image.depth_m;
+  const auto& b = in.depth[0].image.depth_m;
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(float)), 0);  // NaN pixels too
+  EXPECT_EQ(out.depth[0].image.seq, 42u);
+  EXPECT_TRUE(out.depth[0].image.T_BC.isApprox(in.depth[0].image.T_BC, 0.0));
+  ASSERT_EQ(out.detections.size(), 1u);
+  EXPECT_EQ(out.detections[0].sample.detections[0].range_m, 4.2);
+  EXPECT_TRUE(out.status.offboard);
+}
+
+TEST(Protocol, TheOnboardSettingsRoundTripThroughTheHello) {
+  autonomy::OnboardDef d;
+  d.planner.cruise_speed_mps = 0.4123456789;
+  d.planner.collision_box_m = {0.8, 0.7, 0.35};
+  d.mapping.every_nth_frame = 3;
+  d.tracker.beta = 0.25;
+  autonomy::CompanionConfig c;
+  c.parameters = autonomy::onboardParameters(d);
+  pb::ToClient m;
+  protocol::encodeHello(c, m);
+  const autonomy::OnboardDef back = autonomy::onboardDefFrom(protocol::decodeHello(reparsed(m).hello()).parameters);
+  EXPECT_EQ(autonomy::onboardParameters(back), autonomy::onboardParameters(d));
+  EXPECT_THROW(autonomy::onboardDefFrom({{"planner.cruise_sped_mps", 1.0}}), InputError);
+  EXPECT_THROW(autonomy::onboardDefFrom({{"mapping.every_nth_frame", 2.5}}), InputError);
+  EXPECT_THROW(autonomy::onboardDefFrom({{"planner.cruise_speed_mps", -1.0}}), InputError);
+}
+
+TEST(Protocol, AClientOfAnotherVersionIsRefusedWithBothVersions) {
+  pb::ToAdit m;
+  m.mutable_hello()->set_protocol_version(7);
+  m.mutable_hello()->set_rate_hz(30);
+  try {
+    protocol::decodeClientHello(m, 1000);
+    FAIL();
+  } catch (const protocol::ProtocolError& e) {
+    EXPECT_NE(std::string(e.what()).find("version 7, adit speaks version 1"), std::string::npos) << e.what();
+  }
+  m.mutable_hello()->set_protocol_version(1);
+  m.mutable_hello()->set_rate_hz(0);
+  EXPECT_THROW(protocol::decodeClientHello(m, 1000), protocol::ProtocolError);
+}
+
+TEST(Protocol, AnActionIsCheckedFieldByField) {
+  auto error = [](const pb::ToAdit& m) -> std::string {
+    try {
+      protocol::decodeAction(m);
+    } catch (const protocol::ProtocolError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  pb::ToAdit m;
+  m.mutable_action()->mutable_setpoint()->mutable_p_wb()->set_y(std::nan(""));
+  EXPECT_EQ(error(m).rfind("action.setpoint.p_WB.y:", 0), 0u) << error(m);
+  m.Clear();
+  m.mutable_action()->mutable_setpoint()->set_form(pb::Setpoint::ATTITUDE);
+  m.mutable_action()->mutable_setpoint()->mutable_q_wb()->set_w(2.0);
+  EXPECT_NE(error(m).find("not a unit quaternion"), std::string::npos);
+  m.mutable_action()->mutable_setpoint()->mutable_q_wb()->set_w(1.0);
+  m.mutable_action()->mutable_setpoint()->set_thrust(1.5);
+  EXPECT_NE(error(m).find("action.setpoint.thrust"), std::string::npos);
+  m.mutable_action()->mutable_setpoint()->set_thrust(0.5);
+  EXPECT_EQ(error(m), "");
+  m.mutable_action()->set_command(static_cast<pb::Action::Command>(9));
+  EXPECT_NE(error(m).find("action.command: unknown command 9"), std::string::npos);
+  m.Clear();
+  for (int i = 0; i < 17; ++i) m.mutable_action()->add_states_entered("S");
+  EXPECT_NE(error(m).find("more than 16 states"), std::string::npos);
+  m.Clear();
+  m.mutable_action()->add_states_entered("bad\nname");
+  EXPECT_NE(error(m).find("control character"), std::string::npos);
+  m.Clear();
+  pb::Value* v = m.mutable_action()->add_values();
+  v->set_name("x");
+  v->set_number(std::numeric_limits<double>::infinity());
+  EXPECT_EQ(error(m).rfind("action.values[0].number", 0), 0u);
+  m.Clear();
+  m.mutable_hello();
+  EXPECT_NE(error(m).find("expected an action"), std::string::npos);
+}
+
+// As the scenario loader is fuzzed: any bytes a client sends end in a ProtocolError or a
+// checked action, never a crash or a hang. Random bytes and mutations of a valid action.
+TEST(Protocol, AnyBytesFromAClientEndInAnErrorOrACheckedAction) {
+  pb::ToAdit valid;
+  protocol::encodeAction({}, valid);
+  valid.mutable_action()->add_states_entered("Forward");
+  const std::string good = valid.SerializeAsString();
+  std::mt19937_64 rng(12345);
+  int errors = 0, accepted = 0;
+  for (int i = 0; i < 20000; ++i) {
+    std::string bytes;
+    if (i % 2 == 0) {
+      bytes.resize(rng() % 64);
+      for (char& c : bytes) c = static_cast<char>(rng());
+    } else {
+      bytes = good;
+      for (int k = 0; k < 1 + static_cast<int>(rng() % 4); ++k)
+        bytes[rng() % bytes.size()] = static_cast<char>(rng());
+    }
+    int sv[2];
+    ASSERT_EQ(::socketpair(AF_UNIX, SOCK_STREAM, 0, sv), 0);
+    std::string framed;
+    std::size_t n = bytes.size();
+    do {
+      framed.push_back(static_cast<char>((n & 0x7f) | (n > 0x7f ? 0x80 : 0)));
+      n >>= 7;
+    } while (n);
+    framed += bytes;
+    if (i % 7 == 0) framed.resize(rng() % (framed.size() + 1));  // cut short, then closed
+    ASSERT_EQ(::write(sv[1], framed.data(), framed.size()), static_cast<ssize_t>(framed.size()));
+    ::close(sv[1]);
+    protocol::Channel ch(sv[0]);
+    pb::ToAdit m;
+    try {
+      ch.receive(m, 1000, protocol::kMaxClientMessageBytes);
+      protocol::decodeAction(m);
+      ++accepted;
+    } catch (const protocol::ProtocolError&) {
+      ++errors;
+    }
+  }
+  EXPECT_GT(errors, 1000);
+  EXPECT_GT(accepted, 10);
+}
+
+TEST(Protocol, ASilentPeerTimesOutAndAnOversizedMessageIsNotRead) {
+  int sv[2];
+  ASSERT_EQ(::socketpair(AF_UNIX, SOCK_STREAM, 0, sv), 0);
+  protocol::Channel ch(sv[0]);
+  pb::ToAdit m;
+  try {
+    ch.receive(m, 50, protocol::kMaxClientMessageBytes);
+    FAIL();
+  } catch (const protocol::ProtocolError& e) {
+    EXPECT_STREQ(e.what(), "no answer within 0.05 s");
+  }
+  const unsigned char huge[] = {0x80, 0x80, 0x80, 0x80, 0x10};  // 2^32 bytes
+  ASSERT_EQ(::write(sv[1], huge, sizeof huge), static_cast<ssize_t>(sizeof huge));
+  try {
+    ch.receive(m, 1000, protocol::kMaxClientMessageBytes);
+    FAIL();
+  } catch (const protocol::ProtocolError& e) {
+    EXPECT_NE(std::string(e.what()).find("4294967296 bytes"), std::string::npos) << e.what();
+  }
+  ::close(sv[1]);
+}
