@@ -42,7 +42,8 @@ int main(int argc, char** argv) {
     else if (std::strcmp(argv[i], "--render-all-depth") == 0)
       render_all = true;
     else {
-      std::fprintf(stderr, "usage: bench_mission [--runs N] [--scenario FILE.lua] [--render-all-depth] [--onboard-process]\n");
+      std::fprintf(stderr,
+                   "usage: bench_mission [--runs N] [--scenario FILE.lua] [--render-all-depth] [--onboard-process]\n");
       return 2;
     }
   }

@@ -76,8 +76,8 @@ void readPredicate(lua_State* L, int index, const std::string& key, ExpectDef& e
   p.finish({"name"});
   if (e.signal == Signal::State &&
       std::find(stateNames().begin(), stateNames().end(), e.target) == stateNames().end() && ld.unknown_state.empty())
-    ld.unknown_state = (key + ": state \"" + e.target + "\": no such state" + didYouMean(e.target, stateNames()) +
-                        "; the states are " + joinNames(stateNames()));
+    ld.unknown_state = (whereNow(L) + ": " + key + ": state \"" + e.target + "\": no such state" +
+                        didYouMean(e.target, stateNames()) + "; the states are " + joinNames(stateNames()));
 }
 
 // One entry of expect { ... }, as the prelude's constructors made it, read through
@@ -119,7 +119,7 @@ ExpectDef readExpectation(lua_State* L, int index, const std::string& key, const
       const std::string st = lua_tostring(L, -1);
       lua_pop(L, 1);
       if (std::find(kStates.begin(), kStates.end(), st) == kStates.end() && ld.unknown_state.empty())
-        ld.unknown_state = sk + ": unknown state '" + st + "'" + didYouMean(st, kStates);
+        ld.unknown_state = whereNow(L) + ": " + sk + ": unknown state '" + st + "'" + didYouMean(st, kStates);
       e.states.push_back(st);
     }
     lua_pop(L, 1);

@@ -171,8 +171,7 @@ TEST(Protocol, AnyBytesFromAClientEndInAnErrorOrACheckedAction) {
       for (char& c : bytes) c = static_cast<char>(rng());
     } else {
       bytes = good;
-      for (int k = 0; k < 1 + static_cast<int>(rng() % 4); ++k)
-        bytes[rng() % bytes.size()] = static_cast<char>(rng());
+      for (int k = 0; k < 1 + static_cast<int>(rng() % 4); ++k) bytes[rng() % bytes.size()] = static_cast<char>(rng());
     }
     int sv[2];
     ASSERT_EQ(::socketpair(AF_UNIX, SOCK_STREAM, 0, sv), 0);
