@@ -87,7 +87,7 @@ if(ADIT_SANITIZE)
     SOURCE_DIR ${PROJECT_SOURCE_DIR}
     BINARY_DIR ${CMAKE_BINARY_DIR}/fuzz-build
     CMAKE_ARGS -DCMAKE_CXX_COMPILER=${ADIT_CLANGXX} -DADIT_FUZZ=ON -DCMAKE_BUILD_TYPE=Debug
-    BUILD_COMMAND ${CMAKE_COMMAND} --build . --target fuzz_scenario_loader
+    BUILD_COMMAND ${CMAKE_COMMAND} --build . --target fuzz_scenario_loader fuzz_companion_decoder
     INSTALL_COMMAND ""
     BUILD_ALWAYS ON
     USES_TERMINAL_BUILD OFF)
@@ -96,6 +96,13 @@ if(ADIT_SANITIZE)
                    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fuzz_work -DSECONDS=90
                    -P ${PROJECT_SOURCE_DIR}/fuzz/run_fuzz.cmake)
   set_tests_properties(fuzz.scenario_loader PROPERTIES TIMEOUT 600
+                       ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+  # What a companion client sends, from an empty corpus (the fuzzer finds the wire format).
+  add_test(NAME fuzz.companion_decoder
+           COMMAND ${CMAKE_COMMAND} -DFUZZER=${CMAKE_BINARY_DIR}/fuzz-build/fuzz/fuzz_companion_decoder
+                   -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fuzz_companion -DSECONDS=45
+                   -DNO_SEEDS=ON -P ${PROJECT_SOURCE_DIR}/fuzz/run_fuzz.cmake)
+  set_tests_properties(fuzz.companion_decoder PROPERTIES TIMEOUT 600
                        ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endif()
 
@@ -134,6 +141,37 @@ add_test(NAME companion.onboard_process_is_the_pinned_run
 set_tests_properties(companion.onboard_process_is_the_pinned_run PROPERTIES TIMEOUT 1500
                      DEPENDS pinned.experiments.tunnel_inspection
                      ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+# A matrix of the autonomy experiments with every onboard stack in adit-onboard: the pinned runs.
+add_test(NAME companion.matrix_onboard_process_is_the_pinned_runs
+         COMMAND ${CMAKE_COMMAND} -DADIT=$<TARGET_FILE:adit> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DTABLE=${CMAKE_CURRENT_SOURCE_DIR}/pinned/state_hashes.txt
+                 "-DFILES=scenarios/experiments/forklift_tunnel.lua;scenarios/experiments/mockup_tunnel.lua"
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/companion/matrix -P ${CMAKE_CURRENT_SOURCE_DIR}/companion/matrix_onboard.cmake)
+set_tests_properties(companion.matrix_onboard_process_is_the_pinned_runs PROPERTIES TIMEOUT 3000
+                     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+# The example over localhost TCP, and with a client started by hand (--connect): the same
+# run as the pinned one over the Unix socket.
+foreach(row IN LISTS pinned_rows)
+  if(row MATCHES "^scenarios/examples/08_python_client.lua [0-9]+ ([0-9a-f]+)")
+    set(python_hash ${CMAKE_MATCH_1})
+  endif()
+endforeach()
+add_test(NAME companion.tcp_is_the_unix_socket_run
+         COMMAND ${CMAKE_COMMAND} -DADIT=$<TARGET_FILE:adit> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DFILE=tests/companion/tcp_client.lua -DEXIT=0 -DHASH=${python_hash}
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/companion/tcp -P ${CMAKE_CURRENT_SOURCE_DIR}/pinned/check.cmake)
+add_test(NAME companion.connect_waits_for_a_client_started_by_hand
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/companion/connect.sh $<TARGET_FILE:adit> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/companion/connect ${python_hash})
+set_tests_properties(companion.tcp_is_the_unix_socket_run companion.connect_waits_for_a_client_started_by_hand
+                     PROPERTIES TIMEOUT 300
+                     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp;PATH=/usr/bin:$ENV{PATH}")
+# A sweep whose client crashes in some runs records them as errors and goes on.
+add_test(NAME companion.sweep_goes_on_past_crashing_clients
+         COMMAND ${CMAKE_COMMAND} -DADIT=$<TARGET_FILE:adit> -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/companion/sweep_clients.lua
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/companion/sweep -P ${CMAKE_CURRENT_SOURCE_DIR}/companion/sweep_clients.cmake)
+set_tests_properties(companion.sweep_goes_on_past_crashing_clients PROPERTIES TIMEOUT 600
+                     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp;PATH=/usr/bin:$ENV{PATH}")
 # A client that misbehaves ends its run with verdict error (exit 3) and a reason naming the
 # field or the event, within its timeout (2 s); the run never hangs.
 foreach(case "hang|no answer within 2 s" "crash|exit status 1; its last line on stderr: RuntimeError"

@@ -283,7 +283,7 @@ std::string combinationLabel(const Combination& c) {
 }
 
 int matrixCommand(const std::vector<std::string>& a) {
-  const Flags flags(a, {"--jobs", "--out", "--junit", "--seed", "--timeout", "--set"}, {"--plot"});
+  const Flags flags(a, {"--jobs", "--out", "--junit", "--seed", "--timeout", "--set"}, {"--plot", "--onboard-process"});
   const std::vector<std::string>& files = flags.positional();
   const std::string out = flags.text("--out", "runs/matrix");
   std::string junit = flags.text("--junit");
@@ -292,6 +292,7 @@ int matrixCommand(const std::vector<std::string>& a) {
   const double timeout_s = flags.seconds("--timeout", 3600.0);
   const Overrides& sets = flags.sets();
   const bool plot = flags.has("--plot");
+  const bool onboard_process = flags.has("--onboard-process");  // every run's onboard stack in adit-onboard
   if (files.empty()) throw InputError("matrix: no scenario file given");
   if (junit.empty()) junit = out + "/junit.xml";
   const fs::path junit_dir = fs::path(junit).parent_path();
@@ -310,6 +311,7 @@ int matrixCommand(const std::vector<std::string>& a) {
     clearRunFiles(c.out_dir);  // a table never shows an earlier matrix's metrics
     Job j;
     j.argv = {self, "run", c.scenario_file, "--seed", seed, "--quiet", "--out", c.out_dir};
+    if (onboard_process) j.argv.push_back("--onboard-process");
     for (const auto& [k, v] : sets) j.argv.insert(j.argv.end(), {"--set", k + "=" + v});
     for (const auto& [k, v] : c.combo) j.argv.insert(j.argv.end(), {"--set", k + "=" + v});
     j.log_path = c.out_dir + "/adit.log";

@@ -115,6 +115,12 @@ void Channel::receive(google::protobuf::MessageLite& m, int timeout_ms, std::siz
   }
 }
 
+void enlargeBuffers(int fd) {
+  const int bytes = 4 << 20;
+  ::setsockopt(fd, SOL_SOCKET, SO_SNDBUF, &bytes, sizeof bytes);
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &bytes, sizeof bytes);
+}
+
 int connectTo(const std::string& address) {
   int fd = -1;
   if (address.rfind("unix:", 0) == 0) {
@@ -129,6 +135,7 @@ int connectTo(const std::string& address) {
       if (fd >= 0) ::close(fd);
       throw ProtocolError("cannot connect to '" + address + "': " + std::strerror(e));
     }
+    enlargeBuffers(fd);
     return fd;
   }
   if (address.rfind("tcp:", 0) == 0) {
@@ -150,6 +157,7 @@ int connectTo(const std::string& address) {
     }
     const int one = 1;
     ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+    enlargeBuffers(fd);
     return fd;
   }
   throw ProtocolError("bad address '" + address + "': expected unix:PATH or tcp:IPV4:PORT");

@@ -85,6 +85,9 @@ struct ProcessCompanion::Impl {
   bool finished = false;
 
   int timeoutMs() const { return spec.timeout_s > 0 ? static_cast<int>(spec.timeout_s * 1000.0 + 0.5) : -1; }
+  // Starting up (an interpreter, its imports, a model to load) may take longer than an
+  // answer: the connection and the hello get at least a minute.
+  int startupMs() const { return spec.timeout_s > 0 ? std::max(timeoutMs(), 60000) : -1; }
   // Reaps the child if it has ended (within wait_ms); true if it has.
   bool ended(int wait_ms) {
     if (pid < 0 || reaped) return reaped;
@@ -190,7 +193,7 @@ struct ProcessCompanion::Impl {
   }
   // Waits for the client's connection; with a child, ends early when it exits.
   int accept() {
-    const int limit = spec.command.empty() ? -1 : timeoutMs();
+    const int limit = spec.command.empty() ? -1 : startupMs();
     const auto t0 = std::chrono::steady_clock::now();
     for (;;) {
       pollfd p{listen_fd, POLLIN, 0};
@@ -199,6 +202,7 @@ struct ProcessCompanion::Impl {
       if (r > 0) {
         const int fd = ::accept4(listen_fd, nullptr, nullptr, SOCK_CLOEXEC);
         if (fd >= 0) {
+          protocol::enlargeBuffers(fd);
           if (spec.transport == "tcp") {
             const int one = 1;
             ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
@@ -209,7 +213,7 @@ struct ProcessCompanion::Impl {
       if (pid >= 0 && ended(0)) fail("it ended before connecting");
       const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (limit >= 0 && waited * 1000.0 > limit)
-        fail("it did not connect to " + sock_path + " within " + std::to_string(spec.timeout_s) + " s");
+        fail("it did not connect within " + std::to_string(limit / 1000) + " s");
     }
   }
   void stop() {
@@ -255,7 +259,7 @@ autonomy::ClientHello ProcessCompanion::hello(const autonomy::CompanionConfig& c
   try {
     protocol::encodeHello(config, s.to);
     s.ch->send(s.to);
-    s.ch->receive(s.from, s.spec.command.empty() ? -1 : s.timeoutMs(), protocol::kMaxClientMessageBytes);
+    s.ch->receive(s.from, s.spec.command.empty() ? -1 : s.startupMs(), protocol::kMaxClientMessageBytes);
     autonomy::ClientHello h = protocol::decodeClientHello(s.from, config.physics_rate_hz);
     if (!h.name.empty()) s.name = "'" + h.name + "'";
     return h;

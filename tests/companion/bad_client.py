@@ -1,13 +1,13 @@
 #!/usr/bin/env python3
 """A client that misbehaves in the way argv[1] names, after answering `after` steps well."""
 import os, socket, struct, sys, time
+if sys.argv[1] == "no_connect":  # before the imports: ends at once
+    sys.exit(5)
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
 from adit_client import Client, pb, position, _varint
 
 mode = sys.argv[1]
 after = 20
-if mode == "no_connect":
-    sys.exit(5)
 c = Client(name="bad client: " + mode, rate_hz=50)
 if mode == "version":
     c._connect()
@@ -48,4 +48,4 @@ while obs is not None:
             time.sleep(600)
         elif mode == "long_state":
             c.enter("x" * 1000)
-    obs = c.step(position([0, 0, 1.0]), command="arm" if n == 1 else None)
+    obs = c.step(position([0, 0, 1.0]), command="arm" if n == 1 else None, finished=mode == "ok" and n > 100)

@@ -41,6 +41,10 @@ class Channel {
   std::size_t start_ = 0, end_ = 0;
 };
 
+// Gives the socket buffers room for a whole depth frame (a 320 x 240 float image is 300 KiB;
+// the default buffers hold less, so each frame would take several wake-ups of both sides).
+void enlargeBuffers(int fd);
+
 // Connects to a companion address ("unix:/path/to/socket" or "tcp:127.0.0.1:PORT"); throws
 // ProtocolError naming the address.
 int connectTo(const std::string& address);
