@@ -166,6 +166,11 @@ add_test(NAME companion.connect_waits_for_a_client_started_by_hand
 set_tests_properties(companion.tcp_is_the_unix_socket_run companion.connect_waits_for_a_client_started_by_hand
                      PROPERTIES TIMEOUT 300
                      ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp;PATH=/usr/bin:$ENV{PATH}")
+add_test(NAME companion.rgb_and_segmentation_reach_the_client
+         COMMAND ${CMAKE_COMMAND} -DADIT=$<TARGET_FILE:adit> -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/companion/rgb_client.lua
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/companion/rgb -P ${CMAKE_CURRENT_SOURCE_DIR}/companion/rgb_client.cmake)
+set_tests_properties(companion.rgb_and_segmentation_reach_the_client PROPERTIES TIMEOUT 600
+                     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp;PATH=/usr/bin:$ENV{PATH}")
 # A sweep whose client crashes in some runs records them as errors and goes on.
 add_test(NAME companion.sweep_goes_on_past_crashing_clients
          COMMAND ${CMAKE_COMMAND} -DADIT=$<TARGET_FILE:adit> -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/companion/sweep_clients.lua

@@ -123,6 +123,7 @@ const autonomy::SensorFrame& SensorSuite::sample(const World& w) {
   frame_.compass.reset();
   frame_.battery.reset();
   frame_.depth = nullptr;
+  frame_.rgb = nullptr;
   frame_.detections.reset();
   bool depth_due = depth_sched_.due(t_us);
   if (depth_due) {
@@ -137,10 +138,7 @@ const autonomy::SensorFrame& SensorSuite::sample(const World& w) {
     scene_->update(w);
     scene_->setDroneVisible(false);  // onboard cameras do not see their own frame
     if (depth_due) sampleDepth(w, t_us);
-    if (rgb_due) {
-      const Eigen::Isometry3d T_WC = w.drone().T_WB() * forwardCamera(def_.rgb.p_BC, 0.0);
-      scene_->renderer().render(T_WC, def_.rgb.camera, Renderer::Pass::Lit, rgb_render_, false);
-    }
+    if (rgb_due) sampleRgb(w, t_us);
     if (det_due) sampleDetections(w, t_us);
     scene_->setDroneVisible(true);
     render_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -223,6 +221,37 @@ void SensorSuite::sampleDepth(const World& w, std::uint64_t t_us) {
   }
   depth_.t_us = t_us;
   frame_.depth = &depth_;
+}
+
+// The RGB camera's frame for the loop, with its labels when segmentation is on. No random
+// numbers: enabling it changes nothing else in the run.
+void SensorSuite::sampleRgb(const World& w, std::uint64_t t_us) {
+  const CameraModel& cam = def_.rgb.camera;
+  const Eigen::Isometry3d T_BC = forwardCamera(def_.rgb.p_BC, 0.0);
+  const Eigen::Isometry3d T_WC = w.drone().T_WB() * T_BC;
+  scene_->renderer().render(T_WC, cam, Renderer::Pass::Lit, rgb_render_, false);
+  autonomy::ColorImage& c = color_;
+  c.t_us = t_us;
+  c.seq = rgb_seq_++;
+  c.width = cam.width;
+  c.height = cam.height;
+  c.fx = cam.fx();
+  c.fy = cam.fy();
+  c.cx = cam.cx();
+  c.cy = cam.cy();
+  c.T_BC = T_BC;
+  const std::size_t n = static_cast<std::size_t>(cam.width) * static_cast<std::size_t>(cam.height);
+  c.rgb.resize(3 * n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) c.rgb[3 * i + k] = rgb_render_.rgba[4 * i + k];
+  c.labels.clear();
+  if (def_.rgb.segmentation) {
+    scene_->renderer().render(T_WC, cam, Renderer::Pass::Labels, rgb_labels_, false);
+    c.labels.resize(3 * n);
+    for (std::size_t i = 0; i < n; ++i)
+      for (int k = 0; k < 3; ++k) c.labels[3 * i + k] = rgb_labels_.rgba[4 * i + k];
+  }
+  frame_.rgb = &color_;
 }
 
 void SensorSuite::sampleDetections(const World& w, std::uint64_t t_us) {

@@ -83,6 +83,7 @@ void validateSensors(const SensorsDef& s, const std::string& path) {
   checkRate(rgb, s.rgb.rate_hz);
   checkCamera(rgb, s.rgb.camera);
   rgb.finite("mount", s.rgb.p_BC);
+  if (s.rgb.segmentation && !s.rgb.enabled) rgb.fail("segmentation", "needs the RGB camera: rgb = { enabled = true }");
   checkDetector(s.detector, path + ".detector");
   checkVio(s.vio, path + ".vio");
   checkImu(s.imu, path + ".imu");

@@ -125,6 +125,7 @@ void encodeHello(const autonomy::CompanionConfig& c, pb::ToClient& out) {
   put(h->mutable_home_w(), c.home_W);
   h->set_home_yaw_rad(c.home_yaw_rad);
   h->set_ground_truth(c.ground_truth);
+  h->set_segmentation(c.segmentation);
   for (const auto& [n, v] : c.parameters) {
     pb::Parameter* p = h->add_parameters();
     p->set_name(n);
@@ -188,6 +189,23 @@ void encodeStep(const CompanionInput& in, pb::ToClient& out) {
     put(m->mutable_x(), d.x);
     m->set_pose_valid(d.pose_valid);
   }
+  for (const autonomy::StampedColor& d : in.rgb) {
+    pb::Color* m = s->add_rgb();
+    const autonomy::ColorImage& im = d.image;
+    m->set_t_us(im.t_us);
+    m->set_seq(im.seq);
+    m->set_width(static_cast<std::uint32_t>(im.width));
+    m->set_height(static_cast<std::uint32_t>(im.height));
+    m->set_fx(im.fx);
+    m->set_fy(im.fy);
+    m->set_cx(im.cx);
+    m->set_cy(im.cy);
+    put(m->mutable_t_bc(), im.T_BC);
+    m->set_rgb(im.rgb.data(), im.rgb.size());
+    m->set_labels(im.labels.data(), im.labels.size());
+    put(m->mutable_x(), d.x);
+    m->set_pose_valid(d.pose_valid);
+  }
   for (const autonomy::StampedDetections& d : in.detections) {
     pb::Detections* m = s->add_detections();
     m->set_t_us(d.sample.t_us);
@@ -227,6 +245,8 @@ autonomy::ClientHello decodeClientHello(const pb::ToAdit& m, std::uint32_t physi
   c.rate_hz = static_cast<int>(h.rate_hz());
   if (h.depth_every_nth() > 1000000) bad("hello.depth_every_nth", "expected 0..1000000");
   c.depth_every_nth = static_cast<int>(h.depth_every_nth());
+  if (h.rgb_every_nth() > 1000000) bad("hello.rgb_every_nth", "expected 0..1000000");
+  c.rgb_every_nth = static_cast<int>(h.rgb_every_nth());
   return c;
 }
 
@@ -309,6 +329,7 @@ autonomy::CompanionConfig decodeHello(const pb::Hello& h) {
   c.home_W = get(h.home_w());
   c.home_yaw_rad = h.home_yaw_rad();
   c.ground_truth = h.ground_truth();
+  c.segmentation = h.segmentation();
   for (const pb::Parameter& p : h.parameters()) c.parameters.emplace_back(p.name(), p.value());
   return c;
 }
@@ -352,6 +373,28 @@ void decodeStep(const pb::Step& s, CompanionInput& in) {
     d.pose_valid = m.pose_valid();
     in.depth.push_back(std::move(d));
   }
+  for (const pb::Color& m : s.rgb()) {
+    autonomy::StampedColor d;
+    autonomy::ColorImage& im = d.image;
+    im.t_us = m.t_us();
+    im.seq = m.seq();
+    im.width = static_cast<int>(m.width());
+    im.height = static_cast<int>(m.height());
+    const std::size_t n = 3 * static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height);
+    if (m.rgb().size() != n || (!m.labels().empty() && m.labels().size() != n))
+      throw ProtocolError("step.rgb: " + std::to_string(m.rgb().size()) + " bytes for a " + std::to_string(im.width) +
+                          " x " + std::to_string(im.height) + " image");
+    im.fx = m.fx();
+    im.fy = m.fy();
+    im.cx = m.cx();
+    im.cy = m.cy();
+    im.T_BC = get(m.t_bc());
+    im.rgb.assign(m.rgb().begin(), m.rgb().end());
+    im.labels.assign(m.labels().begin(), m.labels().end());
+    d.x = get(m.x());
+    d.pose_valid = m.pose_valid();
+    in.rgb.push_back(std::move(d));
+  }
   for (const pb::Detections& m : s.detections()) {
     autonomy::StampedDetections d;
     d.sample.t_us = m.t_us();
@@ -377,6 +420,7 @@ void encodeClientHello(const autonomy::ClientHello& c, pb::ToAdit& out) {
   h->set_name(c.name);
   h->set_rate_hz(static_cast<std::uint32_t>(c.rate_hz));
   h->set_depth_every_nth(static_cast<std::uint32_t>(c.depth_every_nth));
+  h->set_rgb_every_nth(static_cast<std::uint32_t>(c.rgb_every_nth));
 }
 
 void encodeAction(const autonomy::CompanionOutput& o, pb::ToAdit& out) {

@@ -20,7 +20,8 @@ import numpy as np
 from . import companion_pb2 as pb
 
 PROTOCOL_VERSION = 1
-__all__ = ["Client", "position", "velocity", "attitude", "pb", "PROTOCOL_VERSION", "depth_image"]
+__all__ = ["Client", "position", "velocity", "attitude", "pb", "PROTOCOL_VERSION", "depth_image", "rgb_image",
+           "label_image"]
 
 
 def _varint(n):
@@ -61,11 +62,24 @@ def depth_image(d):
     return np.frombuffer(d.depth_m, dtype="<f4").reshape(d.height, d.width)
 
 
+def rgb_image(c):
+    """A Color message's pixels as a height x width x 3 uint8 array (red, green, blue)."""
+    return np.frombuffer(c.rgb, dtype=np.uint8).reshape(c.height, c.width, 3)
+
+
+def label_image(c):
+    """A Color message's labels (semantic class, material, instance) as height x width x 3, or None."""
+    if not c.labels:
+        return None
+    return np.frombuffer(c.labels, dtype=np.uint8).reshape(c.height, c.width, 3)
+
+
 class Client:
     """One connection to adit, in lockstep: nothing moves between a step and its answer."""
 
-    def __init__(self, name="python client", rate_hz=30, depth_every_nth=0, address=None):
+    def __init__(self, name="python client", rate_hz=30, depth_every_nth=0, rgb_every_nth=0, address=None):
         self.name, self.rate_hz, self.depth_every_nth = name, int(rate_hz), int(depth_every_nth)
+        self.rgb_every_nth = int(rgb_every_nth)
         self.address = address or os.environ.get("ADIT_COMPANION", "")
         if not self.address:
             raise RuntimeError("ADIT_COMPANION is not set: adit sets it when it starts a client")
@@ -144,7 +158,8 @@ class Client:
         if self.config.protocol_version != PROTOCOL_VERSION:
             raise RuntimeError("adit speaks protocol %d, this client %d" % (self.config.protocol_version, PROTOCOL_VERSION))
         self._send(pb.ToAdit(hello=pb.ClientHello(protocol_version=PROTOCOL_VERSION, name=self.name,
-                                                  rate_hz=self.rate_hz, depth_every_nth=self.depth_every_nth)))
+                                                  rate_hz=self.rate_hz, depth_every_nth=self.depth_every_nth,
+                                                  rgb_every_nth=self.rgb_every_nth)))
         return self._next()
 
     def enter(self, state):

@@ -54,6 +54,7 @@ int lSensors(lua_State* L, Loader& ld) {
   });
   sub(L, t, "rgb", [&](TableReader& r) {
     s.rgb.enabled = r.boolean("enabled", s.rgb.enabled);
+    s.rgb.segmentation = r.boolean("segmentation", s.rgb.segmentation);
     s.rgb.rate_hz = rateOf(r, s.rgb.rate_hz);
     readCamera(r, s.rgb.camera);
     s.rgb.p_BC = r.vec3("mount", s.rgb.p_BC);

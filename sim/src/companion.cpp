@@ -50,6 +50,7 @@ autonomy::CompanionConfig companionConfig(const ScenarioDef& def, std::uint64_t 
   c.depth.min_range_m = s.depth.min_range_m;
   c.depth.max_range_m = s.depth.max_range_m;
   c.rgb = cameraInfo("rgb", s.rgb.enabled, s.rgb.rate_hz, s.rgb.camera, forwardCamera(s.rgb.p_BC, 0.0));
+  c.segmentation = s.rgb.segmentation;
   c.home_W = def.world.drone.start_W;
   c.home_yaw_rad = radians(def.world.drone.start_yaw_deg);
   autonomy::OnboardDef od;

@@ -351,6 +351,9 @@ void Simulation::Impl::collect(const autonomy::SensorFrame& frame, bool have_fix
   if (frame.compass) pending.compass.push_back(*frame.compass);
   if (frame.battery) pending.battery.push_back(*frame.battery);
   if (frame.detections) pending.detections.push_back({*frame.detections, x, have_fix});
+  if (frame.rgb != nullptr && client.rgb_every_nth > 0 &&
+      frame.rgb->seq % static_cast<std::uint64_t>(client.rgb_every_nth) == 0)
+    pending.rgb.push_back({*frame.rgb, x, have_fix});
   if (frame.depth != nullptr && companionWantsDepth(frame.depth->seq)) {
     // Images from the pool of earlier exchanges: their buffers are reused, not reallocated.
     pending.depth.emplace_back();

@@ -39,6 +39,7 @@ struct CompanionConfig {
   double max_speed_xy_mps = 0, max_speed_up_mps = 0, max_speed_down_mps = 0, max_tilt_deg = 0;
   int imu_rate_hz = 0, vio_rate_hz = 0, compass_rate_hz = 0, battery_rate_hz = 0, detector_rate_hz = 0;
   CameraInfo depth, rgb;
+  bool segmentation = false;  // RGB frames carry labels
   Eigen::Vector3d home_W = Eigen::Vector3d::Zero();  // where the vehicle stands at the start (PX4's home)
   double home_yaw_rad = 0.0;
   bool ground_truth = false;  // the scenario asked for the evaluation channel
@@ -52,6 +53,7 @@ struct ClientHello {
   std::string name;         // the stack's name, for the report
   int rate_hz = 0;          // exchanges per second of simulated time
   int depth_every_nth = 0;  // depth frames it wants: every nth (0: none, 1: all)
+  int rgb_every_nth = 0;    // RGB frames (with their labels when segmentation is on) likewise
 };
 
 // The flight controller's status, as PX4 reports it to the companion.
@@ -64,6 +66,12 @@ struct FcStatus {
 
 struct StampedDepth {  // a depth image with the estimate at its capture
   DepthImage image;
+  StateEstimate x;
+  bool pose_valid = false;
+};
+
+struct StampedColor {  // an RGB frame with the estimate at its arrival
+  ColorImage image;
   StateEstimate x;
   bool pose_valid = false;
 };
@@ -89,6 +97,7 @@ struct CompanionInput {
   std::vector<CompassSample> compass;
   std::vector<BatterySample> battery;
   std::vector<StampedDepth> depth;
+  std::vector<StampedColor> rgb;
   std::vector<StampedDetections> detections;
   bool has_truth = false;
   GroundTruth truth;
@@ -98,6 +107,7 @@ struct CompanionInput {
     compass.clear();
     battery.clear();
     depth.clear();
+    rgb.clear();
     detections.clear();
   }
 };

@@ -43,6 +43,18 @@ struct DepthImage {  // depth camera (L515): z-depth per pixel, NaN where there 
   std::vector<float> depth_m;
 };
 
+struct ColorImage {  // the RGB camera (the L515's colour sensor): 8-bit, top row first
+  std::uint64_t t_us = 0;
+  std::uint64_t seq = 0;  // the frame's number at the camera's rate
+  int width = 0, height = 0;
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+  Eigen::Isometry3d T_BC = Eigen::Isometry3d::Identity();  // optical frame (z fwd, x right, y down)
+  std::vector<std::uint8_t> rgb;  // width * height * 3: red, green, blue
+  // With segmentation on, width * height * 3: semantic class, material id, instance per pixel
+  // (0: nothing); empty otherwise.
+  std::vector<std::uint8_t> labels;
+};
+
 struct Detection {             // one person seen by the onboard detector
   double azimuth_rad = 0.0;    // left of the optical axis is positive
   double elevation_rad = 0.0;  // above the optical axis is positive
@@ -64,6 +76,7 @@ struct SensorFrame {
   std::optional<CompassSample> compass;
   std::optional<BatterySample> battery;
   const DepthImage* depth = nullptr;  // valid until the next frame; null when none arrived
+  const ColorImage* rgb = nullptr;    // likewise (sensors { rgb = { enabled = true } })
   std::optional<DetectionSample> detections;
 };
 

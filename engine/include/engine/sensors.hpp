@@ -58,10 +58,13 @@ class SensorSuite {
   std::function<bool(std::uint64_t)> depth_demand_;
   std::uint64_t depth_seq_ = 0, depth_rendered_ = 0, depth_seed_ = 0;
   Rng depth_rng_, det_rng_, vio_rng_, imu_rng_, compass_rng_, battery_rng_, wander_rng_;
+  void sampleRgb(const World& w, std::uint64_t t_us);
   RateSchedule depth_sched_, rgb_sched_, det_sched_, vio_sched_, imu_sched_, compass_sched_, battery_sched_;
   autonomy::SensorFrame frame_;
   autonomy::DepthImage depth_;
-  RenderOutput depth_render_, rgb_render_, seg_render_;
+  autonomy::ColorImage color_;
+  std::uint64_t rgb_seq_ = 0;
+  RenderOutput depth_render_, rgb_render_, seg_render_, rgb_labels_;
   std::deque<autonomy::DetectionSample> pending_;
   // VIO drift state
   Eigen::Vector3d drift_ = Eigen::Vector3d::Zero(), drift_dir_ = Eigen::Vector3d::Zero();

@@ -26,6 +26,7 @@ struct DepthCameraDef {  // Intel RealSense L515
 
 struct RgbCameraDef {    // the L515's RGB sensor, also the detector's image
   bool enabled = false;  // raw RGB frames for the loop; the video renders its own
+  bool segmentation = false;  // with each RGB frame, its labels (class, material, instance)
   int rate_hz = 10;
   CameraModel camera{424, 240, 70.0, 43.0, 0.05, 60.0};
   Eigen::Vector3d p_BC = Eigen::Vector3d(0.10, 0.0, 0.02);
