@@ -12,6 +12,7 @@
 #include "cli/flags.hpp"
 #include "cli/matrix.hpp"
 #include "sim/mission.hpp"
+#include "sim/companion.hpp"
 #include "sim/mission_check.hpp"
 #include "cli/plot.hpp"
 #include "cli/sweep.hpp"
@@ -210,6 +211,7 @@ int checkCommand(const std::vector<std::string>& argv) {
     throw InputError(withLocation(def, e.what()));
   }
   checkMissionOpening(def, *world);  // the lines of the steps fixed at load time
+  checkClient(def);                  // the companion client's program is there
   std::printf("%s: ok\n  scenario %s, %.1f s, vehicle %s (%.0f g)\n", a.scenario.c_str(), def.name.c_str(),
               def.duration_s, def.world.drone.vehicle.name.c_str(), def.world.drone.vehicle.mass_kg * 1000.0);
   std::printf("  world: %s, %zu props, %zu people, %zu forklifts, %zu fans\n",

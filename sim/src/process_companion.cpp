@@ -53,6 +53,20 @@ std::string resolveProgram(const std::string& prog, const std::string& cwd) {
   return "";
 }
 
+}  // namespace
+
+std::string clientProgram(const std::string& name, const std::string& cwd) {
+  const std::string prog = resolveProgram(name, cwd);
+  if (prog.empty())
+    throw InputError("autonomy.command[1]: '" + name + "' is not a program on PATH (" +
+                     (std::getenv("PATH") ? std::getenv("PATH") : "") + ")");
+  if (::access(prog.c_str(), X_OK) != 0)
+    throw InputError("autonomy.command[1]: '" + prog + "' is not an executable file: " + errnoText());
+  return prog;
+}
+
+namespace {
+
 // The last line the client wrote to its stderr log, for the reason of a failed run.
 std::string lastLine(const std::string& file) {
   std::ifstream f(file);
@@ -137,12 +151,7 @@ struct ProcessCompanion::Impl {
     return "unix:" + sock_path;
   }
   void spawn(const std::string& address) {
-    const std::string prog = resolveProgram(spec.command[0], spec.cwd);
-    if (prog.empty())
-      throw InputError("autonomy.command[1]: '" + spec.command[0] + "' is not a program on PATH (" +
-                       (std::getenv("PATH") ? std::getenv("PATH") : "") + ")");
-    if (::access(prog.c_str(), X_OK) != 0)
-      throw InputError("autonomy.command[1]: '" + prog + "' is not an executable file: " + errnoText());
+    const std::string prog = clientProgram(spec.command[0], spec.cwd);
     // Everything the child needs is made before fork: only async-signal-safe calls after it.
     std::vector<std::string> env_s;
     for (char** e = environ; *e != nullptr; ++e)
@@ -297,6 +306,18 @@ void ProcessCompanion::finish(const std::string& reason) {
   s.stop();
   exit_text_ = s.pid < 0 ? "connected by hand" : s.reaped ? statusText(s.status) : "still running";
   s.ch.reset();
+}
+
+const MissionStepDef* checkClient(const ScenarioDef& def) {
+  const MissionStepDef* step = clientStep(def);
+  if (step != nullptr) {
+    try {
+      clientProgram(step->companion.command[0], std::filesystem::path(def.file).parent_path().string());
+    } catch (const InputError& e) {
+      throw InputError((step->where.empty() ? std::string() : step->where + ": ") + e.what());
+    }
+  }
+  return step;
 }
 
 const MissionStepDef* clientStep(const ScenarioDef& def) {

@@ -207,6 +207,7 @@ std::unique_ptr<World> buildWorld(const ScenarioDef& def, std::uint64_t seed) {
     throw InputError(withLocation(def, e.what()));
   }
   checkMissionOpening(def, *w);  // before minutes of flight, not when the step comes
+  checkClient(def);
   return w;
 }
 autonomy::FlightControllerDef controllerFor(const VehicleDef& v) {

@@ -87,5 +87,9 @@ class ProcessCompanion : public Companion {
 // The autonomy step with a client in the mission, if any (all must be the same client; a
 // mission may not mix one with the built-in stack): throws InputError naming the step.
 const MissionStepDef* clientStep(const ScenarioDef& def);
+// clientStep(), and its program must be found and executable: InputError naming the step.
+const MissionStepDef* checkClient(const ScenarioDef& def);
+// The client's program: a path (relative to cwd) or a name on PATH; InputError if neither.
+std::string clientProgram(const std::string& name, const std::string& cwd);
 
 }  // namespace adit
