@@ -1,9 +1,9 @@
 #include "sim/mission.hpp"
 #include "autonomy/geometry.hpp"
+#include "sim/motion_profile.hpp"
 
 #include <mutex>
 #include <set>
-#include "sim/motion_profile.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -221,6 +221,7 @@ bool MissionExecutor::flyAutonomy(double t_s, const autonomy::StateEstimate& x) 
   if (command_ == VehicleCommand::Arm) {
     sp_.armed = true;
     landed_ = false;
+    companion_landing_ = false;  // a new flight: its setpoints are flown again
   } else if (command_ == VehicleCommand::Disarm && (landed_ || !sp_.armed)) {
     sp_.armed = false;
   } else if (command_ == VehicleCommand::Land && sp_.armed && !companion_landing_) {

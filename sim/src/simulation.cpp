@@ -250,7 +250,15 @@ Simulation::Impl::Impl(const ScenarioDef& d, const RunOptions& o)
   max_ticks = static_cast<std::uint64_t>(std::llround(def.duration_s * def.world.physics_rate_hz));
   const bool autonomous = hasAutonomy(def);
   // A client runs whenever the mission has one; adit's own stack needs the depth camera.
-  if (clientStep(def) != nullptr || ((def.mapping.enabled || autonomous) && sd.depth.enabled)) {
+  const bool has_client = clientStep(def) != nullptr;
+  const bool has_companion = has_client || ((def.mapping.enabled || autonomous) && sd.depth.enabled);
+  if (!opt.onboard_process.empty() && (has_client || !has_companion))
+    throw InputError("--onboard-process: " + def.file +
+                     (has_client ? " runs its own client (autonomy { command = ... })"
+                                 : " runs no onboard stack (no autonomy step, no mapping with a depth camera)"));
+  if (opt.connect && !has_companion)
+    throw InputError("--connect: " + def.file + " has no companion computer to connect (no autonomy step)");
+  if (has_companion) {
     try {
       startCompanion(autonomous);
     } catch (const CompanionError& e) {  // the client failed in its hello: the run ends at once
