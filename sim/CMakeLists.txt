@@ -18,4 +18,4 @@ add_library(adit_sim STATIC
 target_include_directories(adit_sim PUBLIC include)
 # nlohmann_json is public: sim/report.hpp's RunReport converts to and from its json.
 target_link_libraries(adit_sim PUBLIC adit_scripting adit_render adit_engine adit_autonomy adit_protocol nlohmann_json::nlohmann_json
-                               PRIVATE adit_warnings)
+                               PRIVATE octomap adit_warnings)

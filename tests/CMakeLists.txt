@@ -171,6 +171,11 @@ add_test(NAME companion.rgb_and_segmentation_reach_the_client
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/companion/rgb -P ${CMAKE_CURRENT_SOURCE_DIR}/companion/rgb_client.cmake)
 set_tests_properties(companion.rgb_and_segmentation_reach_the_client PROPERTIES TIMEOUT 600
                      ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp;PATH=/usr/bin:$ENV{PATH}")
+add_test(NAME companion.mapped_fraction_reads_the_map_of_adit_onboard
+         COMMAND ${CMAKE_COMMAND} -DADIT=$<TARGET_FILE:adit> -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/companion/mapped_by_process.lua
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/companion/mapped -P ${CMAKE_CURRENT_SOURCE_DIR}/companion/mapped_by_process.cmake)
+set_tests_properties(companion.mapped_fraction_reads_the_map_of_adit_onboard PROPERTIES TIMEOUT 900
+                     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 # A sweep whose client crashes in some runs records them as errors and goes on.
 add_test(NAME companion.sweep_goes_on_past_crashing_clients
          COMMAND ${CMAKE_COMMAND} -DADIT=$<TARGET_FILE:adit> -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/companion/sweep_clients.lua

@@ -508,10 +508,13 @@ void Simulation::Impl::progress() {
 void Simulation::Impl::judge() {
   if (coverage.active()) monitors.setFaceCoverage(coverage.fraction());
   const autonomy::Mapper* mapper = localMapper();
+  // The map is this process's, or the one a companion process wrote into the run folder.
+  const std::string client_map = (opt.run_dir.empty() ? std::string(".") : opt.run_dir) + "/map.bt";
   for (const ExpectDef& e : def.expects)
-    if (e.signal == Signal::MappedFraction && mapper)
+    if (e.signal == Signal::MappedFraction && (mapper || r.companion.external))
       for (const PropDef& p : def.world.props)
-        if (p.name == e.target) monitors.setMappedFraction(p.name, mappedFraction(p, *mapper));
+        if (p.name == e.target)
+          monitors.setMappedFraction(p.name, mapper ? mappedFraction(p, *mapper) : mappedFraction(p, client_map));
   const autonomy::OnboardStack* stack = companion ? companion->localStack() : nullptr;
   if (stack && stack->planner()) {
     const autonomy::InspectionPlanner& planner = *stack->planner();
