@@ -236,6 +236,7 @@ bool MissionExecutor::flyAutonomy(double t_s, const autonomy::StateEstimate& x) 
     static const MissionStepDef kLand = [] {
       MissionStepDef d;
       d.kind = StepKind::Land;
+      d.speed_mps = 0.4;  // land()'s default
       return d;
     }();
     if (!landed_) flyLand(kLand, t_s, t_s - land_t0_, x);
