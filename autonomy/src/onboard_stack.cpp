@@ -197,7 +197,6 @@ CompanionOutput OnboardStack::exchange(const CompanionInput& in) {
   if (in.status.offboard && !planner_->finished()) {
     if (!begun_) {
       begun_ = true;
-      began_us_ = in.t_us;
       planner_->begin(in.t_us, in.x, home_W_);
       out.command = VehicleCommand::Arm;
     }

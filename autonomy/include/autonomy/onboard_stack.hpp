@@ -49,9 +49,7 @@ class OnboardStack {
   const InspectionPlanner* planner() const { return planner_.get(); }
   const PeopleTracker& tracker() const { return tracker_; }
   const OnboardTimes& times() const { return times_; }
-  bool begun() const { return begun_; }
-  // Wall time of the planner's part of the run: from its first to its last exchange in control.
-  std::uint64_t beganAt_us() const { return began_us_; }
+  bool begun() const { return begun_; }  // the planner has been in control
 
  private:
   void depth(const StampedDepth& d, bool armed);
@@ -63,7 +61,6 @@ class OnboardStack {
   std::unique_ptr<InspectionPlanner> planner_;
   std::vector<Eigen::Vector3d> people_W_;
   bool begun_ = false;
-  std::uint64_t began_us_ = 0;
   std::size_t states_sent_ = 0;
   OnboardTimes times_;
 };
