@@ -83,6 +83,30 @@ autonomy::CameraInfo get(const pb::Camera& c, const char* name) {
   return i;
 }
 
+// What a depth and an RGB image share: the time, the frame number, the size, the intrinsics.
+template <class Message, class Image>
+void putImageHeader(Message* m, const Image& im) {
+  m->set_t_us(im.t_us);
+  m->set_seq(im.seq);
+  m->set_width(static_cast<std::uint32_t>(im.width));
+  m->set_height(static_cast<std::uint32_t>(im.height));
+  m->set_fx(im.fx);
+  m->set_fy(im.fy);
+  m->set_cx(im.cx);
+  m->set_cy(im.cy);
+}
+template <class Message, class Image>
+void getImageHeader(const Message& m, Image& im) {
+  im.t_us = m.t_us();
+  im.seq = m.seq();
+  im.width = static_cast<int>(m.width());
+  im.height = static_cast<int>(m.height());
+  im.fx = m.fx();
+  im.fy = m.fy();
+  im.cx = m.cx();
+  im.cy = m.cy();
+}
+
 // The checks of what a client sends: each failure names the field.
 [[noreturn]] void bad(const std::string& field, const std::string& what) { throw ProtocolError(field + ": " + what); }
 double finite(const std::string& field, double v) {
@@ -98,6 +122,47 @@ std::string name(const std::string& field, const std::string& s) {
   for (unsigned char c : s)
     if (c < 0x20 || c == 0x7f) bad(field, "contains a control character");
   return s;
+}
+
+// The step's images and detections, each with the estimate it arrived at.
+void putImages(const CompanionInput& in, pb::Step* s) {
+  for (const autonomy::StampedDepth& d : in.depth) {
+    pb::Depth* m = s->add_depth();
+    const autonomy::DepthImage& im = d.image;
+    putImageHeader(m, im);
+    m->set_min_range_m(im.min_range_m);
+    m->set_max_range_m(im.max_range_m);
+    put(m->mutable_t_bc(), im.T_BC);
+    static_assert(sizeof(float) == 4, "float32 pixels");
+    m->set_depth_m(reinterpret_cast<const char*>(im.depth_m.data()), im.depth_m.size() * sizeof(float));
+    put(m->mutable_x(), d.x);
+    m->set_pose_valid(d.pose_valid);
+  }
+  for (const autonomy::StampedColor& d : in.rgb) {
+    pb::Color* m = s->add_rgb();
+    const autonomy::ColorImage& im = d.image;
+    putImageHeader(m, im);
+    put(m->mutable_t_bc(), im.T_BC);
+    m->set_rgb(im.rgb.data(), im.rgb.size());
+    m->set_labels(im.labels.data(), im.labels.size());
+    put(m->mutable_x(), d.x);
+    m->set_pose_valid(d.pose_valid);
+  }
+  for (const autonomy::StampedDetections& d : in.detections) {
+    pb::Detections* m = s->add_detections();
+    m->set_t_us(d.sample.t_us);
+    put(m->mutable_t_bc(), d.sample.T_BC);
+    for (const autonomy::Detection& k : d.sample.detections) {
+      pb::Detection* p = m->add_detections();
+      p->set_azimuth_rad(k.azimuth_rad);
+      p->set_elevation_rad(k.elevation_rad);
+      p->set_range_m(k.range_m);
+      p->set_height_m(k.height_m);
+      p->set_confidence(k.confidence);
+    }
+    put(m->mutable_x(), d.x);
+    m->set_pose_valid(d.pose_valid);
+  }
 }
 
 }  // namespace
@@ -170,57 +235,7 @@ void encodeStep(const CompanionInput& in, pb::ToClient& out) {
     m->set_voltage_v(b.voltage_V);
     m->set_current_a(b.current_A);
   }
-  for (const autonomy::StampedDepth& d : in.depth) {
-    pb::Depth* m = s->add_depth();
-    const autonomy::DepthImage& im = d.image;
-    m->set_t_us(im.t_us);
-    m->set_seq(im.seq);
-    m->set_width(static_cast<std::uint32_t>(im.width));
-    m->set_height(static_cast<std::uint32_t>(im.height));
-    m->set_fx(im.fx);
-    m->set_fy(im.fy);
-    m->set_cx(im.cx);
-    m->set_cy(im.cy);
-    m->set_min_range_m(im.min_range_m);
-    m->set_max_range_m(im.max_range_m);
-    put(m->mutable_t_bc(), im.T_BC);
-    static_assert(sizeof(float) == 4, "float32 pixels");
-    m->set_depth_m(reinterpret_cast<const char*>(im.depth_m.data()), im.depth_m.size() * sizeof(float));
-    put(m->mutable_x(), d.x);
-    m->set_pose_valid(d.pose_valid);
-  }
-  for (const autonomy::StampedColor& d : in.rgb) {
-    pb::Color* m = s->add_rgb();
-    const autonomy::ColorImage& im = d.image;
-    m->set_t_us(im.t_us);
-    m->set_seq(im.seq);
-    m->set_width(static_cast<std::uint32_t>(im.width));
-    m->set_height(static_cast<std::uint32_t>(im.height));
-    m->set_fx(im.fx);
-    m->set_fy(im.fy);
-    m->set_cx(im.cx);
-    m->set_cy(im.cy);
-    put(m->mutable_t_bc(), im.T_BC);
-    m->set_rgb(im.rgb.data(), im.rgb.size());
-    m->set_labels(im.labels.data(), im.labels.size());
-    put(m->mutable_x(), d.x);
-    m->set_pose_valid(d.pose_valid);
-  }
-  for (const autonomy::StampedDetections& d : in.detections) {
-    pb::Detections* m = s->add_detections();
-    m->set_t_us(d.sample.t_us);
-    put(m->mutable_t_bc(), d.sample.T_BC);
-    for (const autonomy::Detection& k : d.sample.detections) {
-      pb::Detection* p = m->add_detections();
-      p->set_azimuth_rad(k.azimuth_rad);
-      p->set_elevation_rad(k.elevation_rad);
-      p->set_range_m(k.range_m);
-      p->set_height_m(k.height_m);
-      p->set_confidence(k.confidence);
-    }
-    put(m->mutable_x(), d.x);
-    m->set_pose_valid(d.pose_valid);
-  }
+  putImages(in, s);
   if (in.has_truth) {
     pb::GroundTruth* g = s->mutable_truth();
     put(g->mutable_p_wb(), in.truth.p_WB);
@@ -353,17 +368,10 @@ void decodeStep(const pb::Step& s, CompanionInput& in) {
   for (const pb::Depth& m : s.depth()) {
     autonomy::StampedDepth d;
     autonomy::DepthImage& im = d.image;
-    im.t_us = m.t_us();
-    im.seq = m.seq();
-    im.width = static_cast<int>(m.width());
-    im.height = static_cast<int>(m.height());
+    getImageHeader(m, im);
     if (m.depth_m().size() != static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height) * sizeof(float))
       throw ProtocolError("step.depth.depth_m: " + std::to_string(m.depth_m().size()) + " bytes for a " +
                           std::to_string(im.width) + " x " + std::to_string(im.height) + " image");
-    im.fx = m.fx();
-    im.fy = m.fy();
-    im.cx = m.cx();
-    im.cy = m.cy();
     im.min_range_m = m.min_range_m();
     im.max_range_m = m.max_range_m();
     im.T_BC = get(m.t_bc());
@@ -376,18 +384,11 @@ void decodeStep(const pb::Step& s, CompanionInput& in) {
   for (const pb::Color& m : s.rgb()) {
     autonomy::StampedColor d;
     autonomy::ColorImage& im = d.image;
-    im.t_us = m.t_us();
-    im.seq = m.seq();
-    im.width = static_cast<int>(m.width());
-    im.height = static_cast<int>(m.height());
+    getImageHeader(m, im);
     const std::size_t n = 3 * static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height);
     if (m.rgb().size() != n || (!m.labels().empty() && m.labels().size() != n))
       throw ProtocolError("step.rgb: " + std::to_string(m.rgb().size()) + " bytes for a " + std::to_string(im.width) +
                           " x " + std::to_string(im.height) + " image");
-    im.fx = m.fx();
-    im.fy = m.fy();
-    im.cx = m.cx();
-    im.cy = m.cy();
     im.T_BC = get(m.t_bc());
     im.rgb.assign(m.rgb().begin(), m.rgb().end());
     im.labels.assign(m.labels().begin(), m.labels().end());
