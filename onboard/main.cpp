@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   }
   try {
     protocol::Channel ch(protocol::connectTo(address));
+    ch.setSpin(protocol::kLockstepSpinUs);
     companion::ToClient in;
     companion::ToAdit out;
     ch.receive(in, -1, protocol::kMaxAditMessageBytes);

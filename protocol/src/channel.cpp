@@ -6,6 +6,7 @@
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <poll.h>
+#include <sched.h>
 #include <sys/socket.h>
 #include <sys/un.h>
 #include <unistd.h>
@@ -62,6 +63,28 @@ void Channel::send(const google::protobuf::MessageLite& m) {
   }
 }
 
+std::size_t Channel::take(long got) {
+  if (got == 0) throw ProtocolError(end_ == 0 ? "closed" : "closed in the middle of a message");
+  if (got < 0) throw ProtocolError(std::string("the connection failed (") + std::strerror(errno) + ")");
+  end_ += static_cast<std::size_t>(got);
+  return static_cast<std::size_t>(got);
+}
+
+bool Channel::spin() {
+  if (spin_us_ <= 0) return false;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(spin_us_);
+  do {
+    const ssize_t got = ::recv(fd_, buf_.data() + end_, buf_.size() - end_, MSG_DONTWAIT);
+    if (got < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) {
+      ::sched_yield();
+      continue;
+    }
+    take(got);
+    return true;
+  } while (std::chrono::steady_clock::now() < until);
+  return false;
+}
+
 void Channel::fill(std::size_t n, std::int64_t deadline_ms) {
   if (end_ - start_ >= n) return;
   if (start_ > 0) {  // move the unread bytes to the front
@@ -71,6 +94,7 @@ void Channel::fill(std::size_t n, std::int64_t deadline_ms) {
   }
   if (buf_.size() < n) buf_.resize(std::max(n, std::size_t{65536}));
   while (end_ < n) {
+    if (spin()) continue;
     int wait = -1;
     if (deadline_ms >= 0) {
       const std::int64_t left = deadline_ms - nowMs();
@@ -84,9 +108,7 @@ void Channel::fill(std::size_t n, std::int64_t deadline_ms) {
     if (r == 0) throw ProtocolError("timeout");
     const ssize_t got = ::recv(fd_, buf_.data() + end_, buf_.size() - end_, 0);
     if (got < 0 && (errno == EINTR || errno == EAGAIN)) continue;
-    if (got < 0) throw ProtocolError(std::string("the connection failed (") + std::strerror(errno) + ")");
-    if (got == 0) throw ProtocolError(end_ == 0 ? "closed" : "closed in the middle of a message");
-    end_ += static_cast<std::size_t>(got);
+    take(got);
   }
 }
 

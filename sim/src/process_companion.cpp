@@ -265,6 +265,7 @@ autonomy::ClientHello ProcessCompanion::hello(const autonomy::CompanionConfig& c
   }
   exit_text_ = "running";
   s.ch = std::make_unique<protocol::Channel>(s.accept());
+  s.ch->setSpin(protocol::kLockstepSpinUs);
   try {
     protocol::encodeHello(config, s.to);
     s.ch->send(s.to);

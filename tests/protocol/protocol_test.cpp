@@ -8,6 +8,8 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <thread>
+#include <chrono>
 
 #include "autonomy/onboard_stack.hpp"
 #include "protocol/codec.hpp"
@@ -219,4 +221,45 @@ TEST(Protocol, ASilentPeerTimesOutAndAnOversizedMessageIsNotRead) {
     EXPECT_NE(std::string(e.what()).find("4294967296 bytes"), std::string::npos) << e.what();
   }
   ::close(sv[1]);
+}
+
+// The lockstep poll (setSpin) changes when a read sleeps, nothing of what it reads or how it
+// fails: a message that comes in pieces, one within the poll and one after it, arrives whole;
+// a silent peer still times out; a peer that goes away is still named.
+TEST(Protocol, APollingChannelReadsAndFailsAsASleepingOne) {
+  int sv[2];
+  ASSERT_EQ(::socketpair(AF_UNIX, SOCK_STREAM, 0, sv), 0);
+  protocol::Channel ch(sv[0]);
+  ch.setSpin(protocol::kLockstepSpinUs);
+  pb::ToAdit sent;
+  sent.mutable_action()->add_states_entered("Forward");
+  sent.mutable_action()->set_finished(true);
+  std::string bytes;
+  for (std::size_t v = sent.ByteSizeLong();; v >>= 7) {
+    bytes.push_back(static_cast<char>((v & 0x7f) | (v > 0x7f ? 0x80 : 0)));
+    if (v <= 0x7f) break;
+  }
+  bytes += sent.SerializeAsString();
+  std::thread peer([&] {
+    ASSERT_EQ(::write(sv[1], bytes.data(), 3), 3);               // within the poll
+    std::this_thread::sleep_for(std::chrono::milliseconds(30));  // after it: the read sleeps
+    ASSERT_EQ(::write(sv[1], bytes.data() + 3, bytes.size() - 3), static_cast<ssize_t>(bytes.size() - 3));
+  });
+  pb::ToAdit got;
+  ch.receive(got, 5000, protocol::kMaxClientMessageBytes);
+  peer.join();
+  EXPECT_EQ(got.SerializeAsString(), sent.SerializeAsString());
+  try {
+    ch.receive(got, 50, protocol::kMaxClientMessageBytes);
+    FAIL();
+  } catch (const protocol::ProtocolError& e) {
+    EXPECT_STREQ(e.what(), "no answer within 0.05 s");
+  }
+  ::close(sv[1]);
+  try {
+    ch.receive(got, 5000, protocol::kMaxClientMessageBytes);
+    FAIL();
+  } catch (const protocol::ProtocolError& e) {
+    EXPECT_STREQ(e.what(), "the peer closed the connection");
+  }
 }

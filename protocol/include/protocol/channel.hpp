@@ -31,11 +31,20 @@ class Channel {
   // within ..."), when the peer closed the connection, when the message is longer than
   // max_bytes, or when its bytes do not parse as m's type.
   void receive(google::protobuf::MessageLite& m, int timeout_ms, std::size_t max_bytes);
+  // Before a read sleeps, poll the socket for up to spin_us microseconds, giving the CPU to
+  // any other runnable process between polls (sched_yield). In lockstep the peer answers
+  // within tens to hundreds of microseconds, and a sleeping read pays a wake-up per message
+  // (60 to 180 us measured on a two-core VM, bench/bench_mission --onboard-process); a
+  // waiting side that polls pays none. 0 (the default): always sleep.
+  void setSpin(int spin_us) { spin_us_ = spin_us; }
   int fd() const { return fd_; }
 
  private:
   void fill(std::size_t n, std::int64_t deadline_ms);  // until buf_ holds n unread bytes
+  bool spin();                                         // true: bytes arrived while polling
+  std::size_t take(long got);                          // a recv's result into buf_
   int fd_;
+  int spin_us_ = 0;
   std::string out_;
   std::vector<char> buf_;
   std::size_t start_ = 0, end_ = 0;
@@ -48,5 +57,10 @@ void enlargeBuffers(int fd);
 // Connects to a companion address ("unix:/path/to/socket" or "tcp:127.0.0.1:PORT"); throws
 // ProtocolError naming the address.
 int connectTo(const std::string& address);
+
+// How long adit and adit-onboard poll before a read sleeps (Channel::setSpin): 2 ms covers
+// nearly every lockstep answer and every step of the reference mission except those that
+// render or map a depth frame.
+inline constexpr int kLockstepSpinUs = 2000;
 
 }  // namespace adit::protocol
