@@ -39,14 +39,21 @@ int main(int argc, char** argv) {
                                     ", adit-onboard speaks version " +
                                     std::to_string(autonomy::kCompanionProtocolVersion));
     autonomy::OnboardStack stack(config);
-    protocol::encodeClientHello(stack.hello(), out);
+    autonomy::ClientHello hello = stack.hello();
+    hello.shared_images = std::string(address).rfind("unix:", 0) == 0;  // depth frames without copies
+    protocol::encodeClientHello(hello, out);
     ch.send(out);
     autonomy::CompanionInput step;
+    protocol::SharedImages images;
     for (;;) {
       ch.receive(in, -1, protocol::kMaxAditMessageBytes);
       if (in.has_goodbye()) break;
+      if (in.has_images()) {
+        images = protocol::SharedImages::map(ch.takeFd(), in.images().bytes());
+        continue;
+      }
       if (!in.has_step()) throw protocol::ProtocolError("expected a step or a goodbye");
-      protocol::decodeStep(in.step(), step);
+      protocol::decodeStep(in.step(), step, &images);
       protocol::encodeAction(stack.exchange(step), out);
       ch.send(out);
     }

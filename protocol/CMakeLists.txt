@@ -3,6 +3,6 @@
 # channel. Both sides link it: adit's run harness and any C++ client (adit-onboard). It
 # knows nothing of the world.
 protobuf_generate_cpp(COMPANION_PB_SRCS COMPANION_PB_HDRS companion.proto)
-add_library(adit_protocol STATIC src/codec.cpp src/channel.cpp ${COMPANION_PB_SRCS})
+add_library(adit_protocol STATIC src/codec.cpp src/channel.cpp src/shared_images.cpp ${COMPANION_PB_SRCS})
 target_include_directories(adit_protocol PUBLIC include ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(adit_protocol PUBLIC adit_autonomy_interface protobuf::libprotobuf PRIVATE adit_warnings)

@@ -8,6 +8,7 @@
 #include <poll.h>
 #include <sched.h>
 #include <sys/socket.h>
+#include <sys/uio.h>
 #include <sys/un.h>
 #include <unistd.h>
 
@@ -41,9 +42,10 @@ Channel::Channel(int fd) : fd_(fd) {
 
 Channel::~Channel() {
   if (fd_ >= 0) ::close(fd_);
+  if (received_fd_ >= 0) ::close(received_fd_);
 }
 
-void Channel::send(const google::protobuf::MessageLite& m) {
+void Channel::send(const google::protobuf::MessageLite& m, int attach_fd) {
   const std::size_t n = m.ByteSizeLong();
   out_.clear();
   std::size_t v = n;
@@ -56,7 +58,21 @@ void Channel::send(const google::protobuf::MessageLite& m) {
   if (!m.SerializeToArray(out_.data() + head, static_cast<int>(n))) throw ProtocolError("could not encode a message");
   std::size_t done = 0;
   while (done < out_.size()) {
-    const ssize_t w = ::send(fd_, out_.data() + done, out_.size() - done, MSG_NOSIGNAL);
+    iovec io{out_.data() + done, out_.size() - done};
+    msghdr h{};
+    h.msg_iov = &io;
+    h.msg_iovlen = 1;
+    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(int))];
+    if (attach_fd >= 0 && done == 0) {  // the descriptor rides with the message's first byte
+      h.msg_control = control;
+      h.msg_controllen = sizeof control;
+      cmsghdr* c = CMSG_FIRSTHDR(&h);
+      c->cmsg_level = SOL_SOCKET;
+      c->cmsg_type = SCM_RIGHTS;
+      c->cmsg_len = CMSG_LEN(sizeof(int));
+      std::memcpy(CMSG_DATA(c), &attach_fd, sizeof attach_fd);
+    }
+    const ssize_t w = ::sendmsg(fd_, &h, MSG_NOSIGNAL);
     if (w < 0 && errno == EINTR) continue;
     if (w <= 0) throw ProtocolError(std::string("the connection is closed (") + std::strerror(errno) + ")");
     done += static_cast<std::size_t>(w);
@@ -70,11 +86,42 @@ std::size_t Channel::take(long got) {
   return static_cast<std::size_t>(got);
 }
 
+// A recv that also takes the file descriptors a peer attaches (SCM_RIGHTS): the last one is
+// kept for takeFd(), any other is closed, so a peer cannot leak descriptors into this process.
+long Channel::readSome(int flags) {
+  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(int) * 4)];
+  iovec io{buf_.data() + end_, buf_.size() - end_};
+  msghdr h{};
+  h.msg_iov = &io;
+  h.msg_iovlen = 1;
+  h.msg_control = control;
+  h.msg_controllen = sizeof control;
+  const ssize_t got = ::recvmsg(fd_, &h, flags | MSG_CMSG_CLOEXEC);
+  if (got < 0) return got;
+  for (cmsghdr* c = CMSG_FIRSTHDR(&h); c != nullptr; c = CMSG_NXTHDR(&h, c)) {
+    if (c->cmsg_level != SOL_SOCKET || c->cmsg_type != SCM_RIGHTS) continue;
+    const std::size_t n = (c->cmsg_len - CMSG_LEN(0)) / sizeof(int);
+    for (std::size_t i = 0; i < n; ++i) {
+      int fd;
+      std::memcpy(&fd, CMSG_DATA(c) + i * sizeof(int), sizeof fd);
+      if (received_fd_ >= 0) ::close(received_fd_);
+      received_fd_ = fd;
+    }
+  }
+  return got;
+}
+
+int Channel::takeFd() {
+  const int fd = received_fd_;
+  received_fd_ = -1;
+  return fd;
+}
+
 bool Channel::spin() {
   if (spin_us_ <= 0) return false;
   const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(spin_us_);
   do {
-    const ssize_t got = ::recv(fd_, buf_.data() + end_, buf_.size() - end_, MSG_DONTWAIT);
+    const long got = readSome(MSG_DONTWAIT);
     if (got < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) {
       ::sched_yield();
       continue;
@@ -106,7 +153,7 @@ void Channel::fill(std::size_t n, std::int64_t deadline_ms) {
     if (r < 0 && errno == EINTR) continue;
     if (r < 0) throw ProtocolError(std::string("poll: ") + std::strerror(errno));
     if (r == 0) throw ProtocolError("timeout");
-    const ssize_t got = ::recv(fd_, buf_.data() + end_, buf_.size() - end_, 0);
+    const long got = readSome(0);
     if (got < 0 && (errno == EINTR || errno == EAGAIN)) continue;
     take(got);
   }

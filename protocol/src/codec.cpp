@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <string>
+#include <utility>
 
 namespace adit::protocol {
 namespace {
@@ -124,8 +126,24 @@ std::string name(const std::string& field, const std::string& s) {
   return s;
 }
 
+// An image's bytes: into the shared-images file when there is one and it has room, else inline.
+// `ref` gives the message's range field, called only when the bytes are placed (a range that
+// is present means shared).
+template <class Ref>
+void putBytes(const void* bytes, std::size_t n, SharedImages* shared, std::string* inline_bytes, Ref ref) {
+  const long long at = shared != nullptr && n > 0 ? shared->place(bytes, n) : -1;
+  if (at < 0) {
+    inline_bytes->assign(static_cast<const char*>(bytes), n);
+    return;
+  }
+  pb::Shared* r = ref();
+  r->set_offset(static_cast<std::uint64_t>(at));
+  r->set_bytes(n);
+}
+
 // The step's images and detections, each with the estimate it arrived at.
-void putImages(const CompanionInput& in, pb::Step* s) {
+void putImages(const CompanionInput& in, pb::Step* s, SharedImages* shared) {
+  if (shared != nullptr) shared->reset();  // the client answered the last step: it has read it
   for (const autonomy::StampedDepth& d : in.depth) {
     pb::Depth* m = s->add_depth();
     const autonomy::DepthImage& im = d.image;
@@ -134,7 +152,8 @@ void putImages(const CompanionInput& in, pb::Step* s) {
     m->set_max_range_m(im.max_range_m);
     put(m->mutable_t_bc(), im.T_BC);
     static_assert(sizeof(float) == 4, "float32 pixels");
-    m->set_depth_m(reinterpret_cast<const char*>(im.depth_m.data()), im.depth_m.size() * sizeof(float));
+    putBytes(im.depth_m.data(), im.depth_m.size() * sizeof(float), shared, m->mutable_depth_m(),
+             [m] { return m->mutable_depth_m_shared(); });
     put(m->mutable_x(), d.x);
     m->set_pose_valid(d.pose_valid);
   }
@@ -143,8 +162,9 @@ void putImages(const CompanionInput& in, pb::Step* s) {
     const autonomy::ColorImage& im = d.image;
     putImageHeader(m, im);
     put(m->mutable_t_bc(), im.T_BC);
-    m->set_rgb(im.rgb.data(), im.rgb.size());
-    m->set_labels(im.labels.data(), im.labels.size());
+    putBytes(im.rgb.data(), im.rgb.size(), shared, m->mutable_rgb(), [m] { return m->mutable_rgb_shared(); });
+    putBytes(im.labels.data(), im.labels.size(), shared, m->mutable_labels(),
+             [m] { return m->mutable_labels_shared(); });
     put(m->mutable_x(), d.x);
     m->set_pose_valid(d.pose_valid);
   }
@@ -198,7 +218,7 @@ void encodeHello(const autonomy::CompanionConfig& c, pb::ToClient& out) {
   }
 }
 
-void encodeStep(const CompanionInput& in, pb::ToClient& out) {
+void encodeStep(const CompanionInput& in, pb::ToClient& out, SharedImages* shared) {
   pb::Step* s = out.mutable_step();  // Clear() keeps the repeated fields' storage for reuse
   s->Clear();
   s->set_t_us(in.t_us);
@@ -235,7 +255,7 @@ void encodeStep(const CompanionInput& in, pb::ToClient& out) {
     m->set_voltage_v(b.voltage_V);
     m->set_current_a(b.current_A);
   }
-  putImages(in, s);
+  putImages(in, s, shared);
   if (in.has_truth) {
     pb::GroundTruth* g = s->mutable_truth();
     put(g->mutable_p_wb(), in.truth.p_WB);
@@ -262,6 +282,7 @@ autonomy::ClientHello decodeClientHello(const pb::ToAdit& m, std::uint32_t physi
   c.depth_every_nth = static_cast<int>(h.depth_every_nth());
   if (h.rgb_every_nth() > 1000000) bad("hello.rgb_every_nth", "expected 0..1000000");
   c.rgb_every_nth = static_cast<int>(h.rgb_every_nth());
+  c.shared_images = h.shared_images();
   return c;
 }
 
@@ -349,7 +370,24 @@ autonomy::CompanionConfig decodeHello(const pb::Hello& h) {
   return c;
 }
 
-void decodeStep(const pb::Step& s, CompanionInput& in) {
+namespace {
+
+// An image's bytes: inline, or a range of the shared-images file (checked against its size).
+std::pair<const char*, std::size_t> bytesOf(const std::string& inline_bytes, const pb::Shared& ref, bool has_ref,
+                                            const SharedImages* shared, const char* field) {
+  if (!has_ref) return {inline_bytes.data(), inline_bytes.size()};
+  if (shared == nullptr || shared->data() == nullptr)
+    throw ProtocolError(std::string(field) + ": a shared range, but no shared-images file was given");
+  if (ref.offset() > shared->bytes() || ref.bytes() > shared->bytes() - ref.offset())
+    throw ProtocolError(std::string(field) + ": bytes " + std::to_string(ref.offset()) + " + " +
+                        std::to_string(ref.bytes()) + " lie outside the shared-images file of " +
+                        std::to_string(shared->bytes()));
+  return {reinterpret_cast<const char*>(shared->data()) + ref.offset(), static_cast<std::size_t>(ref.bytes())};
+}
+
+}  // namespace
+
+void decodeStep(const pb::Step& s, CompanionInput& in, const SharedImages* shared) {
   in.clearSamples();
   in.t_us = s.t_us();
   in.x = get(s.x());
@@ -369,14 +407,15 @@ void decodeStep(const pb::Step& s, CompanionInput& in) {
     autonomy::StampedDepth d;
     autonomy::DepthImage& im = d.image;
     getImageHeader(m, im);
-    if (m.depth_m().size() != static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height) * sizeof(float))
-      throw ProtocolError("step.depth.depth_m: " + std::to_string(m.depth_m().size()) + " bytes for a " +
-                          std::to_string(im.width) + " x " + std::to_string(im.height) + " image");
+    const auto [px, n] = bytesOf(m.depth_m(), m.depth_m_shared(), m.has_depth_m_shared(), shared, "step.depth.depth_m");
+    if (n != static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height) * sizeof(float))
+      throw ProtocolError("step.depth.depth_m: " + std::to_string(n) + " bytes for a " + std::to_string(im.width) +
+                          " x " + std::to_string(im.height) + " image");
     im.min_range_m = m.min_range_m();
     im.max_range_m = m.max_range_m();
     im.T_BC = get(m.t_bc());
-    im.depth_m.resize(m.depth_m().size() / sizeof(float));
-    std::memcpy(im.depth_m.data(), m.depth_m().data(), m.depth_m().size());
+    im.depth_m.resize(n / sizeof(float));
+    if (n > 0) std::memcpy(im.depth_m.data(), px, n);
     d.x = get(m.x());
     d.pose_valid = m.pose_valid();
     in.depth.push_back(std::move(d));
@@ -385,13 +424,15 @@ void decodeStep(const pb::Step& s, CompanionInput& in) {
     autonomy::StampedColor d;
     autonomy::ColorImage& im = d.image;
     getImageHeader(m, im);
-    const std::size_t n = 3 * static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height);
-    if (m.rgb().size() != n || (!m.labels().empty() && m.labels().size() != n))
-      throw ProtocolError("step.rgb: " + std::to_string(m.rgb().size()) + " bytes for a " + std::to_string(im.width) +
-                          " x " + std::to_string(im.height) + " image");
+    const std::size_t want = 3 * static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height);
+    const auto [rgb, n] = bytesOf(m.rgb(), m.rgb_shared(), m.has_rgb_shared(), shared, "step.rgb.rgb");
+    const auto [labels, k] = bytesOf(m.labels(), m.labels_shared(), m.has_labels_shared(), shared, "step.rgb.labels");
+    if (n != want || (k != 0 && k != want))
+      throw ProtocolError("step.rgb: " + std::to_string(n) + " bytes for a " + std::to_string(im.width) + " x " +
+                          std::to_string(im.height) + " image");
     im.T_BC = get(m.t_bc());
-    im.rgb.assign(m.rgb().begin(), m.rgb().end());
-    im.labels.assign(m.labels().begin(), m.labels().end());
+    im.rgb.assign(rgb, rgb + n);
+    im.labels.assign(labels, labels + k);
     d.x = get(m.x());
     d.pose_valid = m.pose_valid();
     in.rgb.push_back(std::move(d));
@@ -422,6 +463,7 @@ void encodeClientHello(const autonomy::ClientHello& c, pb::ToAdit& out) {
   h->set_rate_hz(static_cast<std::uint32_t>(c.rate_hz));
   h->set_depth_every_nth(static_cast<std::uint32_t>(c.depth_every_nth));
   h->set_rgb_every_nth(static_cast<std::uint32_t>(c.rgb_every_nth));
+  h->set_shared_images(c.shared_images);
 }
 
 void encodeAction(const autonomy::CompanionOutput& o, pb::ToAdit& out) {

@@ -94,6 +94,7 @@ struct ProcessCompanion::Impl {
   bool reaped = false;
   int status = 0;
   std::unique_ptr<protocol::Channel> ch;
+  protocol::SharedImages images;  // the step's images, when the client maps them
   companion::ToClient to;
   companion::ToAdit from;
   bool finished = false;
@@ -121,6 +122,21 @@ struct ProcessCompanion::Impl {
       if (!last.empty()) why += "; its last line on stderr: " + last;
     }
     throw CompanionError(why);
+  }
+  // A file with room for the images of a step (those of the cameras that run faster than the
+  // client arrive several to a step), sent with the images message; each step writes it anew.
+  void shareImages(const autonomy::CompanionConfig& c, const autonomy::ClientHello& h) {
+    auto room = [&](const autonomy::CameraInfo& cam, std::size_t bytes_per_pixel, int every_nth) -> std::size_t {
+      if (!cam.enabled || every_nth == 0 || h.rate_hz <= 0) return 0;
+      const std::size_t per_step = static_cast<std::size_t>((cam.rate_hz + h.rate_hz - 1) / h.rate_hz + 1);
+      return per_step * (static_cast<std::size_t>(cam.width) * cam.height * bytes_per_pixel + 64);
+    };
+    const std::size_t want = room(c.depth, sizeof(float), 1) + room(c.rgb, c.segmentation ? 6 : 3, h.rgb_every_nth);
+    const std::size_t page = 4096, bytes = (std::max<std::size_t>(want, 1 << 20) + page - 1) / page * page;
+    images = protocol::SharedImages::create(bytes);
+    to.Clear();
+    to.mutable_images()->set_bytes(bytes);
+    ch->send(to, images.fd());
   }
   std::string listen() {
     if (spec.transport == "tcp") {
@@ -272,6 +288,7 @@ autonomy::ClientHello ProcessCompanion::hello(const autonomy::CompanionConfig& c
     s.ch->receive(s.from, s.spec.command.empty() ? -1 : s.startupMs(), protocol::kMaxClientMessageBytes);
     autonomy::ClientHello h = protocol::decodeClientHello(s.from, config.physics_rate_hz);
     if (!h.name.empty()) s.name = "'" + h.name + "'";
+    if (h.shared_images && s.spec.transport == "unix") s.shareImages(config, h);
     return h;
   } catch (const protocol::ProtocolError& e) {
     s.fail(std::string("in the hello: ") + e.what());
@@ -281,7 +298,7 @@ autonomy::ClientHello ProcessCompanion::hello(const autonomy::CompanionConfig& c
 autonomy::CompanionOutput ProcessCompanion::exchange(const autonomy::CompanionInput& in) {
   Impl& s = *impl_;
   try {
-    protocol::encodeStep(in, s.to);
+    protocol::encodeStep(in, s.to, s.images.fd() >= 0 ? &s.images : nullptr);
     s.ch->send(s.to);
     s.ch->receive(s.from, s.timeoutMs(), protocol::kMaxClientMessageBytes);
     return protocol::decodeAction(s.from);
@@ -291,6 +308,8 @@ autonomy::CompanionOutput ProcessCompanion::exchange(const autonomy::CompanionIn
     s.fail(e.what() + std::string(at));
   }
 }
+
+bool ProcessCompanion::sharesImages() const { return impl_->images.fd() >= 0; }
 
 void ProcessCompanion::finish(const std::string& reason) {
   Impl& s = *impl_;

@@ -130,6 +130,7 @@ json diagnosticsOf(const ScenarioDef& def, const RunResult& r) {
     j["companion"] = {{"external", c.external}, {"name", c.name},           {"command", c.command},
                       {"rate_hz", c.rate_hz},   {"exchanges", c.exchanges}, {"ground_truth", c.ground_truth},
                       {"exit", c.exit},         {"values", values}};
+    if (c.external) j["companion"]["images"] = c.images;
   }
   return j;
 }

@@ -344,6 +344,8 @@ void Simulation::Impl::startCompanion(bool plan) {
   client = companion->hello(companion_config);
   cr.name = client.name;
   cr.rate_hz = client.rate_hz;
+  if (const auto* p = dynamic_cast<const ProcessCompanion*>(companion.get()))
+    cr.images = p->sharesImages() ? "shared memory" : "socket";
   exchange_sched = std::make_unique<RateSchedule>(client.rate_hz);
 }
 

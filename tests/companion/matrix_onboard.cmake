@@ -1,5 +1,6 @@
 # adit matrix --onboard-process over the autonomy experiments: every run, its onboard stack
-# in adit-onboard, ends with the pinned exit code's verdict and the pinned state_hash.
+# in adit-onboard, ends with the pinned exit code's verdict and the pinned state_hash, its depth
+# frames passed through shared memory.
 #   -DADIT=adit -DSOURCE_DIR=repo -DTABLE=tests/pinned/state_hashes.txt -DFILES=a.lua;b.lua -DOUT=dir
 file(REMOVE_RECURSE "${OUT}")
 set(paths "")
@@ -28,6 +29,10 @@ foreach(r ${reports})
   string(JSON external GET "${report}" companion external)
   if(NOT external)
     message(FATAL_ERROR "${r}: the onboard stack did not run in its own process")
+  endif()
+  string(JSON images GET "${report}" companion images)
+  if(NOT images STREQUAL "shared memory")
+    message(FATAL_ERROR "${r}: adit-onboard got its depth frames by '${images}', not shared memory")
   endif()
   list(APPEND got ${hash})
 endforeach()

@@ -1,6 +1,7 @@
 // The companion protocol: exact round trips, the checks on what a client sends, and a
 // decoder that survives any bytes.
 #include <gtest/gtest.h>
+#include <sys/mman.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -262,4 +263,145 @@ TEST(Protocol, APollingChannelReadsAndFailsAsASleepingOne) {
   } catch (const protocol::ProtocolError& e) {
     EXPECT_STREQ(e.what(), "the peer closed the connection");
   }
+}
+
+namespace {
+
+// A step with a depth frame and an RGB frame with labels, the images' bytes all distinct.
+autonomy::CompanionInput imageInput() {
+  autonomy::CompanionInput in = sampleInput();
+  autonomy::StampedColor c;
+  c.image.width = 3;
+  c.image.height = 2;
+  for (int i = 0; i < 18; ++i) {
+    c.image.rgb.push_back(static_cast<char>(i * 7));
+    c.image.labels.push_back(static_cast<char>(200 - i));
+  }
+  in.rgb.push_back(c);
+  return in;
+}
+
+void expectSameImages(const autonomy::CompanionInput& a, const autonomy::CompanionInput& b) {
+  ASSERT_EQ(a.depth.size(), b.depth.size());
+  ASSERT_EQ(a.rgb.size(), b.rgb.size());
+  for (std::size_t i = 0; i < a.depth.size(); ++i) {
+    const auto& x = a.depth[i].image.depth_m;
+    const auto& y = b.depth[i].image.depth_m;
+    ASSERT_EQ(x.size(), y.size());
+    EXPECT_EQ(std::memcmp(x.data(), y.data(), x.size() * sizeof(float)), 0);
+  }
+  for (std::size_t i = 0; i < a.rgb.size(); ++i) {
+    EXPECT_EQ(a.rgb[i].image.rgb, b.rgb[i].image.rgb);
+    EXPECT_EQ(a.rgb[i].image.labels, b.rgb[i].image.labels);
+  }
+}
+
+}  // namespace
+
+// Shared memory carries the same bytes as the socket: a step's images, placed in the file and
+// read from a second, read-only mapping of it (as the client maps it), decode to the very
+// bytes the inline step decodes to; with no room they go inline.
+TEST(Protocol, SharedImagesCarryTheBytesTheSocketWould) {
+  const autonomy::CompanionInput in = imageInput();
+  pb::ToClient plain;
+  protocol::encodeStep(in, plain);
+  autonomy::CompanionInput want;
+  protocol::decodeStep(reparsed(plain).step(), want);
+
+  protocol::SharedImages file = protocol::SharedImages::create(1 << 16);
+  pb::ToClient m;
+  protocol::encodeStep(in, m, &file);
+  EXPECT_TRUE(m.step().depth(0).depth_m().empty());
+  EXPECT_TRUE(m.step().depth(0).has_depth_m_shared());
+  EXPECT_TRUE(m.step().rgb(0).has_labels_shared());
+  const protocol::SharedImages view = protocol::SharedImages::map(::dup(file.fd()), file.bytes());
+  EXPECT_EQ(view.writable(), false);
+  autonomy::CompanionInput got;
+  protocol::decodeStep(reparsed(m).step(), got, &view);
+  expectSameImages(got, want);
+
+  protocol::SharedImages tiny = protocol::SharedImages::create(4096);  // room for the depth frame only
+  std::vector<float> big(2000, 1.5f);
+  autonomy::CompanionInput large = in;
+  large.depth[0].image.width = 50;
+  large.depth[0].image.height = 40;
+  large.depth[0].image.depth_m = big;
+  pb::ToClient mixed;
+  protocol::encodeStep(large, mixed, &tiny);
+  EXPECT_FALSE(mixed.step().depth(0).has_depth_m_shared());  // 8000 bytes: inline
+  EXPECT_TRUE(mixed.step().rgb(0).has_rgb_shared());
+  pb::ToClient inline_only;
+  protocol::encodeStep(large, inline_only);
+  autonomy::CompanionInput a, b;
+  const protocol::SharedImages tiny_view = protocol::SharedImages::map(::dup(tiny.fd()), tiny.bytes());
+  protocol::decodeStep(reparsed(mixed).step(), a, &tiny_view);
+  protocol::decodeStep(reparsed(inline_only).step(), b);
+  expectSameImages(a, b);
+}
+
+// A range outside the file, a range with no file, a file of another size or one that could be
+// resized under adit: each refused by name.
+TEST(Protocol, SharedImageRangesAreChecked) {
+  protocol::SharedImages file = protocol::SharedImages::create(1 << 16);
+  pb::ToClient m;
+  protocol::encodeStep(imageInput(), m, &file);
+  const protocol::SharedImages view = protocol::SharedImages::map(::dup(file.fd()), file.bytes());
+  autonomy::CompanionInput out;
+  try {
+    protocol::decodeStep(m.step(), out);
+    FAIL();
+  } catch (const protocol::ProtocolError& e) {
+    EXPECT_STREQ(e.what(), "step.depth.depth_m: a shared range, but no shared-images file was given");
+  }
+  pb::Step bad = m.step();
+  bad.mutable_rgb(0)->mutable_labels_shared()->set_offset(~std::uint64_t{0} - 3);
+  try {
+    protocol::decodeStep(bad, out, &view);
+    FAIL();
+  } catch (const protocol::ProtocolError& e) {
+    EXPECT_NE(std::string(e.what()).find("step.rgb.labels: bytes 18446744073709551612 + 18 lie outside"),
+              std::string::npos)
+        << e.what();
+  }
+  try {
+    protocol::SharedImages::map(::dup(file.fd()), 4096);
+    FAIL();
+  } catch (const protocol::ProtocolError& e) {
+    EXPECT_STREQ(e.what(), "shared images: a file of 65536 bytes, announced as 4096");
+  }
+  const int unsealed = ::memfd_create("unsealed", MFD_CLOEXEC);
+  ASSERT_GE(unsealed, 0);
+  ASSERT_EQ(::ftruncate(unsealed, 4096), 0);
+  try {
+    protocol::SharedImages::map(unsealed, 4096);
+    FAIL();
+  } catch (const protocol::ProtocolError& e) {
+    EXPECT_STREQ(e.what(), "shared images: the file is not sealed against resizing");
+  }
+  EXPECT_NE(::ftruncate(file.fd(), 100), 0);  // and adit's own file cannot shrink under its writes
+}
+
+// The file's descriptor travels with a message over the Unix socket, and a descriptor nobody
+// takes is closed, not leaked.
+TEST(Protocol, ADescriptorTravelsWithAMessage) {
+  int sv[2];
+  ASSERT_EQ(::socketpair(AF_UNIX, SOCK_STREAM, 0, sv), 0);
+  protocol::Channel adit(sv[0]), client(sv[1]);
+  client.setSpin(protocol::kLockstepSpinUs);
+  protocol::SharedImages file = protocol::SharedImages::create(8192);
+  pb::ToClient m;
+  m.mutable_images()->set_bytes(file.bytes());
+  adit.send(m, file.fd());
+  pb::ToClient got;
+  client.receive(got, 5000, protocol::kMaxAditMessageBytes);
+  ASSERT_TRUE(got.has_images());
+  const int fd = client.takeFd();
+  ASSERT_GE(fd, 0);
+  EXPECT_NE(fd, file.fd());
+  const protocol::SharedImages view = protocol::SharedImages::map(fd, got.images().bytes());
+  file.reset();
+  const char hello[] = "depth";
+  ASSERT_EQ(file.place(hello, sizeof hello), 0);
+  EXPECT_STREQ(reinterpret_cast<const char*>(view.data()), "depth");  // the same pages
+  EXPECT_EQ(client.takeFd(), -1);
 }

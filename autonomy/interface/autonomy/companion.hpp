@@ -39,7 +39,7 @@ struct CompanionConfig {
   double max_speed_xy_mps = 0, max_speed_up_mps = 0, max_speed_down_mps = 0, max_tilt_deg = 0;
   int imu_rate_hz = 0, vio_rate_hz = 0, compass_rate_hz = 0, battery_rate_hz = 0, detector_rate_hz = 0;
   CameraInfo depth, rgb;
-  bool segmentation = false;  // RGB frames carry labels
+  bool segmentation = false;                         // RGB frames carry labels
   Eigen::Vector3d home_W = Eigen::Vector3d::Zero();  // where the vehicle stands at the start (PX4's home)
   double home_yaw_rad = 0.0;
   bool ground_truth = false;  // the scenario asked for the evaluation channel
@@ -50,10 +50,11 @@ struct CompanionConfig {
 // What the client answers the hello with.
 struct ClientHello {
   std::uint32_t protocol_version = kCompanionProtocolVersion;
-  std::string name;         // the stack's name, for the report
-  int rate_hz = 0;          // exchanges per second of simulated time
-  int depth_every_nth = 0;  // depth frames it wants: every nth (0: none, 1: all)
-  int rgb_every_nth = 0;    // RGB frames (with their labels when segmentation is on) likewise
+  std::string name;            // the stack's name, for the report
+  int rate_hz = 0;             // exchanges per second of simulated time
+  int depth_every_nth = 0;     // depth frames it wants: every nth (0: none, 1: all)
+  int rgb_every_nth = 0;       // RGB frames (with their labels when segmentation is on) likewise
+  bool shared_images = false;  // the transport's concern: it maps images from shared memory
 };
 
 // The flight controller's status, as PX4 reports it to the companion.

@@ -25,8 +25,9 @@ class Channel {
   ~Channel();
   Channel(const Channel&) = delete;
   Channel& operator=(const Channel&) = delete;
-  // Throws ProtocolError when the peer is gone.
-  void send(const google::protobuf::MessageLite& m);
+  // Throws ProtocolError when the peer is gone. attach_fd >= 0: the descriptor travels with
+  // the message (SCM_RIGHTS; a Unix socket only).
+  void send(const google::protobuf::MessageLite& m, int attach_fd = -1);
   // Reads one message into m. timeout_ms < 0: no limit. Throws ProtocolError("no answer
   // within ..."), when the peer closed the connection, when the message is longer than
   // max_bytes, or when its bytes do not parse as m's type.
@@ -38,12 +39,17 @@ class Channel {
   // waiting side that polls pays none. 0 (the default): always sleep.
   void setSpin(int spin_us) { spin_us_ = spin_us; }
   int fd() const { return fd_; }
+  // The descriptor that came with the messages read so far (the latest; -1: none), now the
+  // caller's to close.
+  int takeFd();
 
  private:
   void fill(std::size_t n, std::int64_t deadline_ms);  // until buf_ holds n unread bytes
   bool spin();                                         // true: bytes arrived while polling
   std::size_t take(long got);                          // a recv's result into buf_
+  long readSome(int flags);                            // recvmsg into buf_, keeping a descriptor
   int fd_;
+  int received_fd_ = -1;
   int spin_us_ = 0;
   std::string out_;
   std::vector<char> buf_;

@@ -8,6 +8,7 @@
 #include "autonomy/companion.hpp"
 #include "companion.pb.h"
 #include "protocol/channel.hpp"
+#include "protocol/shared_images.hpp"
 
 namespace adit::protocol {
 
@@ -20,7 +21,8 @@ inline constexpr std::size_t kMaxAditMessageBytes = std::size_t{1} << 30;
 
 // adit's side.
 void encodeHello(const autonomy::CompanionConfig& c, companion::ToClient& out);
-void encodeStep(const autonomy::CompanionInput& in, companion::ToClient& out);
+// shared: the step's images go into it where they fit (the client mapped it), else inline.
+void encodeStep(const autonomy::CompanionInput& in, companion::ToClient& out, SharedImages* shared = nullptr);
 // Throws ProtocolError for a message that is not a ClientHello, speaks another protocol
 // version (both are named), or asks for a rate outside 1..physics_rate_hz.
 autonomy::ClientHello decodeClientHello(const companion::ToAdit& m, std::uint32_t physics_rate_hz);
@@ -29,7 +31,8 @@ autonomy::CompanionOutput decodeAction(const companion::ToAdit& m);
 
 // The client's side.
 autonomy::CompanionConfig decodeHello(const companion::Hello& m);
-void decodeStep(const companion::Step& m, autonomy::CompanionInput& in);
+// shared: the file that ToClient.images gave (its ranges are checked against its size).
+void decodeStep(const companion::Step& m, autonomy::CompanionInput& in, const SharedImages* shared = nullptr);
 void encodeClientHello(const autonomy::ClientHello& h, companion::ToAdit& out);
 void encodeAction(const autonomy::CompanionOutput& o, companion::ToAdit& out);
 

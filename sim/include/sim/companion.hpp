@@ -77,6 +77,8 @@ class ProcessCompanion : public Companion {
   // How the client ended ("exit status 0", "killed by signal 9", "still running"), for the report.
   std::string exitText() const { return exit_text_; }
   const std::string& address() const { return address_; }
+  // The client maps the step's images from shared memory (it asked, over a Unix socket).
+  bool sharesImages() const;
 
  private:
   struct Impl;

@@ -62,21 +62,22 @@ struct PlannerReport {
 
 // The companion computer of the run (docs/external-autonomy.md).
 struct CompanionReport {
-  bool present = false;  // a companion ran (adit's own stack or a client)
+  bool present = false;   // a companion ran (adit's own stack or a client)
   bool external = false;  // in another process
   std::string name;       // what it called itself in its hello
   std::vector<std::string> command;
   int rate_hz = 0;
   long exchanges = 0;
-  bool ground_truth = false;  // it was given the true state: an evaluation client
-  std::string exit;           // how the process ended
+  bool ground_truth = false;                           // it was given the true state: an evaluation client
+  std::string exit;                                    // how the process ended
+  std::string images;                                  // how a process got its images: "socket" or "shared memory"
   std::vector<std::pair<std::string, double>> values;  // each named value's latest number, by name
 };
 
 struct RunResult {
   Verdict verdict = Verdict::Error;
   std::string end_reason;
-  bool input_error = false;  // the scenario's own code failed mid-run (exit 2): end_reason says where
+  bool input_error = false;      // the scenario's own code failed mid-run (exit 2): end_reason says where
   bool companion_error = false;  // the companion client failed (verdict error): end_reason says how
   CompanionReport companion;
   double sim_time_s = 0.0;
