@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -59,10 +60,19 @@ int main(int argc, char** argv) {
     }
     // The map, where adit writes its own in-process one.
     if (const char* dir = std::getenv("ADIT_RUN_DIR"); dir != nullptr && *dir != '\0' && stack.mapper()) {
-      const std::string path = std::string(dir) + "/map.bt";
-      std::ofstream f(path, std::ios::binary);
+      // Written whole under another name, then renamed: a full disk or a kill leaves the
+      // part file, never a truncated map.bt that adit would judge.
+      const std::string path = std::string(dir) + "/map.bt", part = path + ".part";
+      std::ofstream f(part, std::ios::binary | std::ios::trunc);
       stack.mapper()->write(f);
-      if (!f) std::fprintf(stderr, "adit-onboard: could not write %s\n", path.c_str());
+      f.close();
+      std::error_code ec;
+      if (f) std::filesystem::rename(part, path, ec);
+      if (!f || ec) {
+        std::filesystem::remove(part, ec);
+        std::fprintf(stderr, "adit-onboard: could not write %s\n", path.c_str());
+        return 1;
+      }
     }
     return 0;
   } catch (const std::exception& e) {
