@@ -137,9 +137,11 @@ void InspectionPlanner::resumeWhenClear(const StateEstimate& x) {
   // Going along the tunnel, a new leg starts from where the vehicle stepped aside: resuming
   // the old line would lead back past the person (who may stand there) and into the next hold.
   if (state_ == PlannerState::Forward) {
+    ++stats_.replans_after_hold;
     follower_.hover(x.p_WB, follower_.yaw(), 0.0);
     if (!planForward(x, def_.forward_search_deg)) enter(PlannerState::AfterInfoGatherForward, x);
   } else if (state_ == PlannerState::Backward) {
+    ++stats_.replans_after_hold;
     follower_.hover(x.p_WB, follower_.yaw(), 0.0);
     headHome(x);
   } else {

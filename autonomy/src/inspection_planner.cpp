@@ -52,8 +52,10 @@ void InspectionPlanner::begin(std::uint64_t t_us, const StateEstimate& x, const 
 }
 
 void InspectionPlanner::enter(PlannerState s, const StateEstimate& x) {
+  // A new plan within the state it is in (a replan on the way home) is no new visit:
+  // stats().replans counts those.
+  if (entered_.empty() || s != state_) entered_.push_back(s);
   state_ = s;
-  entered_.push_back(s);
   phase_ = 0;
   switch (s) {
     case PlannerState::Init:

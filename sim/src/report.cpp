@@ -107,6 +107,7 @@ json diagnosticsOf(const ScenarioDef& def, const RunResult& r) {
                     {"rrt_raw_length_m", p.rrt_raw_length_m},
                     {"rrt_cleaned_length_m", p.rrt_cleaned_length_m},
                     {"replans", p.replans},
+                    {"replans_after_hold", p.replans_after_hold},
                     {"person_holds", p.person_holds},
                     {"person_retreats", p.person_retreats},
                     {"zigzag_waypoints", p.zigzag_waypoints},

@@ -2,6 +2,7 @@
 // pass every one of its expectations. And an autonomous run is reproducible.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
 #include "sim/simulation.hpp"
@@ -34,6 +35,11 @@ TEST(Scenarios, TunnelInspectionPassesEveryExpectation) {
   EXPECT_EQ(r.planner.final_state, "Stop");
   EXPECT_GE(r.planner.stats.rrt_calls, 1);
   EXPECT_GE(r.planner.people_tracks, 2);
+  // One entry per state visit: the walkers make the way home several legs (new plans where
+  // each hold ended), counted in the planner section, not listed as new visits.
+  const auto& states = r.metrics.mission_states;
+  EXPECT_EQ(std::adjacent_find(states.begin(), states.end()), states.end()) << ::testing::PrintToString(states);
+  EXPECT_GE(r.planner.stats.replans_after_hold, 1);
 }
 
 TEST(Scenarios, ForkliftTunnelPassesEveryExpectation) {

@@ -42,7 +42,8 @@ struct PlannerStats {
   int rrt_calls = 0, rrt_failures = 0;
   std::vector<double> rrt_solve_s;
   double rrt_raw_length_m = 0.0, rrt_cleaned_length_m = 0.0;
-  int replans = 0;
+  int replans = 0;             // the map blocked the path being flown: planned anew
+  int replans_after_hold = 0;  // a new leg from where a person hold ended (same state)
   int person_holds = 0, person_retreats = 0;
   int zigzag_waypoints = 0, zigzag_skipped = 0;
   double face_distance_m = 0.0;                                      // from where PreInspection started
@@ -65,6 +66,7 @@ class InspectionPlanner {
   Setpoint update(std::uint64_t t_us, const StateEstimate& x, const PeopleTracker& people, int map_version);
   PlannerState state() const { return state_; }
   bool finished() const { return finished_; }
+  // One entry per visit: entering the state it is already in (a replan) adds none.
   const std::vector<PlannerState>& statesEntered() const { return entered_; }
   // The latest depth frame at the estimate it was taken with. Back home, the planner aligns
   // one with the map it built at the start (before VIO drift grew) and corrects where it
