@@ -86,6 +86,7 @@ if(ADIT_FUZZ)
 endif()
 add_subdirectory(onboard)    # adit-onboard: the onboard stack as a companion process
 add_subdirectory(python)     # the Python client's generated module
+add_subdirectory(ros)        # ROS 1 when Debian's packages are there (sets ADIT_ROS)
 add_subdirectory(sim)        # the run harness: wires them together
 add_subdirectory(cli)        # the commands
 add_subdirectory(bench)

@@ -22,6 +22,11 @@ adit_test(autonomy_tests
 # The companion protocol links the autonomy's interface and protobuf, not the world.
 adit_test(protocol_tests SOURCES protocol/protocol_test.cpp LIBS adit_protocol adit_autonomy)
 
+# ROS 1 (when Debian's packages are installed): the mavros_msgs definitions adit carries.
+if(ADIT_ROS)
+  adit_test(ros_tests SOURCES ros/msgs_test.cpp LIBS adit_mavros_msgs)
+endif()
+
 # The world's tests link the physics alone (no OSMesa, no libav); rendering has its own.
 adit_test(engine_tests
   SOURCES engine/battery_test.cpp engine/rotor_test.cpp engine/vehicle_def_test.cpp engine/wind_test.cpp

@@ -1,0 +1,55 @@
+# ROS 1, from Debian's packages (tools/install-deps.sh): the messages and services of MAVROS
+# the bridge speaks. mavros_msgs is not in Debian, so the project carries the definitions it
+# uses (mavros_msgs/msg, mavros_msgs/srv) and generates their C++ headers with Debian's
+# gencpp against Debian's std_msgs and geometry_msgs; tests/ros/msgs_test.cpp pins their MD5
+# sums to the real package's, so a node built against the real mavros_msgs talks to ours.
+# Without ROS the rest of adit builds as before (ADIT_ROS is OFF).
+find_path(ADIT_ROS_INCLUDE_DIR ros/message_traits.h)
+find_program(ADIT_GENCPP gen_cpp.py PATHS /usr/lib/gencpp NO_DEFAULT_PATH)
+find_program(ADIT_ROS_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)  # Debian's, which has genmsg
+find_path(ADIT_STD_MSGS_DIR Header.msg PATHS /usr/share/std_msgs/msg NO_DEFAULT_PATH)
+find_path(ADIT_GEOMETRY_MSGS_DIR Point.msg PATHS /usr/share/geometry_msgs/msg NO_DEFAULT_PATH)
+find_path(ADIT_GENCPP_TEMPLATES msg.h.template PATHS /usr/share/gencpp NO_DEFAULT_PATH)
+find_library(ADIT_ROSTIME rostime)
+find_library(ADIT_ROSCPP_SERIALIZATION roscpp_serialization)
+find_library(ADIT_ROS_CPP_COMMON cpp_common)
+
+set(ADIT_ROS OFF PARENT_SCOPE)
+foreach(v ADIT_ROS_INCLUDE_DIR ADIT_GENCPP ADIT_ROS_PYTHON ADIT_STD_MSGS_DIR ADIT_GEOMETRY_MSGS_DIR
+          ADIT_GENCPP_TEMPLATES ADIT_ROSTIME ADIT_ROSCPP_SERIALIZATION ADIT_ROS_CPP_COMMON)
+  if(NOT ${v})
+    message(STATUS "ROS 1: ${v} not found, the ROS bridge is not built (tools/install-deps.sh installs it)")
+    return()
+  endif()
+endforeach()
+set(ADIT_ROS ON PARENT_SCOPE)
+message(STATUS "ROS 1: found (Debian's packages); building the mavros_msgs headers")
+
+set(out ${CMAKE_CURRENT_BINARY_DIR}/include/mavros_msgs)
+set(headers "")
+set(gen_args -p mavros_msgs -o ${out} -e ${ADIT_GENCPP_TEMPLATES}
+    -I mavros_msgs:${CMAKE_CURRENT_SOURCE_DIR}/mavros_msgs/msg -I std_msgs:${ADIT_STD_MSGS_DIR}
+    -I geometry_msgs:${ADIT_GEOMETRY_MSGS_DIR})
+file(GLOB msgs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mavros_msgs/msg/*.msg)
+file(GLOB srvs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mavros_msgs/srv/*.srv)
+foreach(f ${msgs} ${srvs})
+  get_filename_component(name ${f} NAME_WE)
+  get_filename_component(ext ${f} EXT)
+  set(made ${out}/${name}.h)
+  if(ext STREQUAL ".srv")
+    list(APPEND made ${out}/${name}Request.h ${out}/${name}Response.h)
+  endif()
+  add_custom_command(OUTPUT ${made}
+                     COMMAND ${ADIT_ROS_PYTHON} ${ADIT_GENCPP} ${f} ${gen_args}
+                     DEPENDS ${f} ${msgs}
+                     COMMENT "gencpp: mavros_msgs/${name}")
+  list(APPEND headers ${made})
+endforeach()
+add_custom_target(adit_mavros_msgs_headers DEPENDS ${headers})
+
+# The generated headers and what they need of roscpp's serialization and time.
+add_library(adit_mavros_msgs INTERFACE)
+add_dependencies(adit_mavros_msgs adit_mavros_msgs_headers)
+target_include_directories(adit_mavros_msgs INTERFACE ${CMAKE_CURRENT_BINARY_DIR}/include)
+target_include_directories(adit_mavros_msgs SYSTEM INTERFACE ${ADIT_ROS_INCLUDE_DIR})
+target_link_libraries(adit_mavros_msgs INTERFACE ${ADIT_ROSCPP_SERIALIZATION} ${ADIT_ROSTIME} ${ADIT_ROS_CPP_COMMON})
