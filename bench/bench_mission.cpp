@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
     }
   }
   const adit::ScenarioDef def = adit::loadScenario(file, {}, 1);
-  std::vector<double> rtf_process;
+  std::vector<double> rtf_process, pair_ratio;  // pair_ratio: each process run over its in-process twin
   std::string onboard;
   if (process) {  // built next to adit, one folder above bench/
     char self[4096];
@@ -80,6 +80,7 @@ int main(int argc, char** argv) {
       opt.onboard_process = onboard;
       const adit::RunResult p = adit::runScenario(def, opt);
       rtf_process.push_back(p.sim_time_s / p.wall_time_s);
+      pair_ratio.push_back(rtf_process.back() / rtf.back());
       std::printf("run %d through adit-onboard: %s, RTF %.2f, state_hash %016llx%s\n", i + 1,
                   adit::verdictName(p.verdict), rtf_process.back(), static_cast<unsigned long long>(p.state_hash),
                   p.state_hash == last.state_hash ? " (the same)" : " (DIFFERENT)");
@@ -90,8 +91,12 @@ int main(int argc, char** argv) {
   std::printf("\n%s, seed 1, %d run(s)\n", def.name.c_str(), runs);
   std::printf("real-time factor (median)   %.2f   (target >= 20)\n", median(rtf));
   if (process)
-    std::printf("  through adit-onboard        %.2f   (%.0f %% of in-process; target >= 80 %%)\n", median(rtf_process),
-                100.0 * median(rtf_process) / median(rtf));
+    std::printf(
+        "  through adit-onboard        %.2f   (%.0f %% of in-process, median of the pairs %.0f %%, "
+        "range %.0f-%.0f %%; target >= 80 %%)\n",
+        median(rtf_process), 100.0 * median(rtf_process) / median(rtf), 100.0 * median(pair_ratio),
+        100.0 * *std::min_element(pair_ratio.begin(), pair_ratio.end()),
+        100.0 * *std::max_element(pair_ratio.begin(), pair_ratio.end()));
   std::printf("depth frames rendered        %d of %d%s\n", last.sensors.depth_frames_rendered,
               last.sensors.depth_frames, render_all ? " (--render-all-depth)" : " (the ones the autonomy reads)");
   std::printf("breakdown of %.1f s wall:\n", w);

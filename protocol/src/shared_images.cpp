@@ -60,7 +60,7 @@ SharedImages::SharedImages(SharedImages&& o) noexcept { *this = std::move(o); }
 
 SharedImages& SharedImages::operator=(SharedImages&& o) noexcept {
   if (this != &o) {
-    this->~SharedImages();
+    release();
     fd_ = std::exchange(o.fd_, -1);
     data_ = std::exchange(o.data_, nullptr);
     bytes_ = std::exchange(o.bytes_, 0);
@@ -70,7 +70,9 @@ SharedImages& SharedImages::operator=(SharedImages&& o) noexcept {
   return *this;
 }
 
-SharedImages::~SharedImages() {
+SharedImages::~SharedImages() { release(); }
+
+void SharedImages::release() {
   if (data_ != nullptr) ::munmap(data_, bytes_);
   if (fd_ >= 0) ::close(fd_);
   data_ = nullptr;

@@ -37,6 +37,7 @@ class SharedImages {
   long long place(const void* bytes, std::size_t n);
 
  private:
+  void release();  // unmaps and closes
   int fd_ = -1;
   std::uint8_t* data_ = nullptr;
   std::size_t bytes_ = 0, used_ = 0;
