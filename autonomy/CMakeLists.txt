@@ -9,6 +9,7 @@ target_link_libraries(adit_autonomy_interface INTERFACE Eigen3::Eigen)
 # engine, Bullet, Lua or OSMesa; tests/layering_check.cmake fails the tests if it does.
 add_library(adit_autonomy STATIC
   src/flight_controller.cpp
+  src/land_detector.cpp
   src/estimator.cpp
   src/mapper.cpp
   src/map_checker.cpp

@@ -17,6 +17,7 @@ adit_test(autonomy_tests
           autonomy/map_checker_test.cpp autonomy/rrt_planner_test.cpp autonomy/people_tracker_test.cpp
           autonomy/path_follower_test.cpp autonomy/inspection_planner_test.cpp
           autonomy/geometry_test.cpp autonomy/seed_tree_test.cpp autonomy/def_validation_test.cpp
+          autonomy/land_detector_test.cpp
   LIBS adit_autonomy octomap)
 
 # The companion protocol links the autonomy's interface and protobuf, not the world.
@@ -143,8 +144,10 @@ add_test(NAME companion.onboard_process_is_the_pinned_run
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/companion/onboard_process -DFLAGS=--onboard-process
                  -DSAME_MAP=${CMAKE_CURRENT_BINARY_DIR}/pinned/experiments.tunnel_inspection/map.bt
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/pinned/check.cmake)
+# The in-process run's map is a fixture: `ctest -R companion.onboard` runs it first too.
+set_tests_properties(pinned.experiments.tunnel_inspection PROPERTIES FIXTURES_SETUP reference_map)
 set_tests_properties(companion.onboard_process_is_the_pinned_run PROPERTIES TIMEOUT 1500
-                     DEPENDS pinned.experiments.tunnel_inspection
+                     FIXTURES_REQUIRED reference_map
                      ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 # A matrix of the autonomy experiments with every onboard stack in adit-onboard: the pinned runs.
 add_test(NAME companion.matrix_onboard_process_is_the_pinned_runs
@@ -175,6 +178,11 @@ add_test(NAME companion.rgb_and_segmentation_reach_the_client
          COMMAND ${CMAKE_COMMAND} -DADIT=$<TARGET_FILE:adit> -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/companion/rgb_client.lua
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/companion/rgb -P ${CMAKE_CURRENT_SOURCE_DIR}/companion/rgb_client.cmake)
 set_tests_properties(companion.rgb_and_segmentation_reach_the_client PROPERTIES TIMEOUT 600
+                     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp;PATH=/usr/bin:$ENV{PATH}")
+add_test(NAME companion.landed_is_the_land_detectors
+         COMMAND ${CMAKE_COMMAND} -DADIT=$<TARGET_FILE:adit> -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/companion/landed_client.lua
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/companion/landed -P ${CMAKE_CURRENT_SOURCE_DIR}/companion/landed_client.cmake)
+set_tests_properties(companion.landed_is_the_land_detectors PROPERTIES TIMEOUT 600
                      ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp;PATH=/usr/bin:$ENV{PATH}")
 add_test(NAME companion.mapped_fraction_reads_the_map_of_adit_onboard
          COMMAND ${CMAKE_COMMAND} -DADIT=$<TARGET_FILE:adit> -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/companion/mapped_by_process.lua

@@ -60,6 +60,8 @@ void FlightController::reset() {
   out_ = MotorCommand{};
 }
 
+double FlightController::hoverThrust_N() const { return def_.airframe.mass_kg * kGravity; }
+
 MotorCommand FlightController::update(const StateEstimate& x, const Setpoint& sp) {
   if (!started_) {
     next_pos_us_ = next_att_us_ = next_rate_us_ = x.t_us;

@@ -245,13 +245,16 @@ bool MissionExecutor::flyAutonomy(double t_s, const autonomy::StateEstimate& x) 
     sp_ = *offboard_sp_;
     sp_.armed = armed;
   }
-  if (companion_finished_ && autonomy_t1_ < 0) autonomy_t1_ = t_s;
-  if (companion_finished_ && sp_.form != autonomy::SetpointForm::Position) {  // the next step starts from a hold here
+  // PX4's land mode runs to the end whatever the companion says: a client that is finished
+  // while its LAND descends has its step end once the vehicle is down and disarmed.
+  const bool finished = companion_finished_ && (!companion_landing_ || landed_);
+  if (finished && autonomy_t1_ < 0) autonomy_t1_ = t_s;
+  if (finished && sp_.form != autonomy::SetpointForm::Position) {  // the next step starts from a hold here
     sp_.form = autonomy::SetpointForm::Position;
     sp_.p_WB = x.p_WB;
     sp_.yaw_rad = yawOf(x.q_WB);
   }
-  return companion_finished_;
+  return finished;
 }
 
 // Descends at the step's speed; the land detector: commanded well below the vehicle, which

@@ -18,6 +18,7 @@
 
 #include "autonomy/estimator.hpp"
 #include "autonomy/inspection_planner.hpp"
+#include "autonomy/land_detector.hpp"
 #include "autonomy/mapper.hpp"
 #include "sim/companion.hpp"
 #include "sim/face_coverage.hpp"
@@ -159,6 +160,7 @@ struct Simulation::Impl {
   RunResult r;
   std::unique_ptr<World> world;
   autonomy::FlightController fc;
+  autonomy::LandDetector land;  // the FC's verdict for FcStatus.landed
   std::unique_ptr<MissionExecutor> mission;
   Monitors monitors;
   SensorsDef sd;  // the scenario's sensors with the vehicle's tracking-camera error
@@ -387,7 +389,7 @@ void Simulation::Impl::exchange() {
   pending.x = x;
   autonomy::FcStatus& st = pending.status;
   st.armed = sp.armed;
-  st.landed = mission->landed() || !sp.armed;
+  st.landed = land.landed();  // disarmed is landed
   st.offboard = mission->autonomyActive();
   st.estimate_valid = !on_ekf || ekf.initialised();
   st.battery_voltage_V = world->drone().battery.voltage_V;
@@ -435,6 +437,8 @@ bool Simulation::Impl::command() {
 
 void Simulation::Impl::stepWorld() {
   world->setMotorCommand(fc.update(x, sp).u);
+  land.update({world->tick() * world->dtMicros(), sp.armed, x.p_WB.z(), x.v_WB, fc.velocitySetpoint(), fc.collective(),
+               fc.hoverThrust_N()});
   world->step();
 }
 

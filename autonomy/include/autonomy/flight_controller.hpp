@@ -60,7 +60,8 @@ class FlightController {
   const Eigen::Vector3d& velocitySetpoint() const { return vel_sp_; }
   const Eigen::Quaterniond& attitudeSetpoint() const { return q_sp_; }
   const Eigen::Vector3d& rateSetpoint() const { return rate_sp_; }
-  double collective() const { return collective_N_; }
+  double collective() const { return collective_N_; }  // N
+  double hoverThrust_N() const;                        // the airframe's weight
   bool saturated() const { return saturated_; }
 
  private:
