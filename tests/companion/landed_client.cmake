@@ -1,15 +1,8 @@
 # FcStatus.landed is the flight controller's land detector: armed and idle on the ground it
 # says landed, hovering it does not, and after LAND it does again.
 #   -DADIT=adit -DSCENARIO=landed_client.lua -DOUT=dir
-execute_process(COMMAND "${ADIT}" run "${SCENARIO}" --quiet --out "${OUT}" RESULT_VARIABLE rc ERROR_VARIABLE err
-                TIMEOUT 600)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "exit ${rc}\n${err}")
-endif()
-file(READ "${OUT}/report.json" report)
-foreach(name armed_on_ground landed_on_ground in_air landed_in_air landed_at_end)
-  string(JSON ${name} GET "${report}" companion values ${name})
-endforeach()
+include(${CMAKE_CURRENT_LIST_DIR}/client_values.cmake)
+adit_client_values(armed_on_ground landed_on_ground in_air landed_in_air landed_at_end)
 if(armed_on_ground LESS 50 OR NOT landed_on_ground EQUAL armed_on_ground)
   message(FATAL_ERROR "armed on the ground: landed in ${landed_on_ground} of ${armed_on_ground} steps")
 endif()
