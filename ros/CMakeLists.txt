@@ -47,9 +47,59 @@ foreach(f ${msgs} ${srvs})
 endforeach()
 add_custom_target(adit_mavros_msgs_headers DEPENDS ${headers})
 
+# And their Python modules (genpy), for rospy nodes such as the bridge's test node: on
+# PYTHONPATH as ${CMAKE_CURRENT_BINARY_DIR}/python.
+find_program(ADIT_GENPY_MSG genmsg_py.py PATHS /usr/lib/genpy NO_DEFAULT_PATH)
+find_program(ADIT_GENPY_SRV gensrv_py.py PATHS /usr/lib/genpy NO_DEFAULT_PATH)
+if(ADIT_GENPY_MSG AND ADIT_GENPY_SRV)
+  set(py ${CMAKE_CURRENT_BINARY_DIR}/python/mavros_msgs)
+  set(py_args -p mavros_msgs -I mavros_msgs:${CMAKE_CURRENT_SOURCE_DIR}/mavros_msgs/msg -I std_msgs:${ADIT_STD_MSGS_DIR}
+      -I geometry_msgs:${ADIT_GEOMETRY_MSGS_DIR})
+  set(py_files "")
+  set(py_cmds "")
+  foreach(f ${msgs})
+    get_filename_component(name ${f} NAME_WE)
+    list(APPEND py_files ${py}/msg/_${name}.py)
+    list(APPEND py_cmds COMMAND ${ADIT_ROS_PYTHON} ${ADIT_GENPY_MSG} ${py_args} -o ${py}/msg ${f})
+  endforeach()
+  foreach(f ${srvs})
+    get_filename_component(name ${f} NAME_WE)
+    list(APPEND py_files ${py}/srv/_${name}.py)
+    list(APPEND py_cmds COMMAND ${ADIT_ROS_PYTHON} ${ADIT_GENPY_SRV} ${py_args} -o ${py}/srv ${f})
+  endforeach()
+  add_custom_command(OUTPUT ${py_files} ${py}/__init__.py
+                     ${py_cmds}
+                     COMMAND ${ADIT_ROS_PYTHON} ${ADIT_GENPY_MSG} --initpy -p mavros_msgs -o ${py}/msg
+                     COMMAND ${ADIT_ROS_PYTHON} ${ADIT_GENPY_SRV} --initpy -p mavros_msgs -o ${py}/srv
+                     COMMAND ${CMAKE_COMMAND} -E touch ${py}/__init__.py
+                     DEPENDS ${msgs} ${srvs}
+                     COMMENT "genpy: mavros_msgs for rospy")
+  add_custom_target(adit_mavros_msgs_python ALL DEPENDS ${py_files} ${py}/__init__.py)
+endif()
+
 # The generated headers and what they need of roscpp's serialization and time.
 add_library(adit_mavros_msgs INTERFACE)
 add_dependencies(adit_mavros_msgs adit_mavros_msgs_headers)
 target_include_directories(adit_mavros_msgs INTERFACE ${CMAKE_CURRENT_BINARY_DIR}/include)
 target_include_directories(adit_mavros_msgs SYSTEM INTERFACE ${ADIT_ROS_INCLUDE_DIR})
 target_link_libraries(adit_mavros_msgs INTERFACE ${ADIT_ROSCPP_SERIALIZATION} ${ADIT_ROSTIME} ${ADIT_ROS_CPP_COMMON})
+
+# The bridge: PX4's offboard mode rules (pure, unit-tested) and adit-ros, the companion
+# client that speaks MAVROS's topics and services (roscpp, Debian's message packages).
+add_library(adit_px4_modes STATIC bridge/px4_modes.cpp)
+target_include_directories(adit_px4_modes PUBLIC bridge)
+target_link_libraries(adit_px4_modes PUBLIC adit_autonomy_interface PRIVATE adit_warnings)
+
+find_package(roscpp CONFIG QUIET)
+if(NOT roscpp_FOUND)
+  message(STATUS "ROS 1: roscpp not found, adit-ros is not built")
+  return()
+endif()
+add_executable(adit-ros bridge/main.cpp)
+target_include_directories(adit-ros SYSTEM PRIVATE ${roscpp_INCLUDE_DIRS})
+target_link_libraries(adit-ros PRIVATE adit_px4_modes adit_protocol adit_mavros_msgs ${roscpp_LIBRARIES} adit_warnings)
+set_target_properties(adit-ros PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+find_program(ADIT_ROSCORE roscore)
+if(ADIT_ROSCORE AND TARGET adit_mavros_msgs_python)
+  set(ADIT_ROS_BRIDGE_TEST ON PARENT_SCOPE)  # roscore, rospy and the mavros_msgs modules are there
+endif()

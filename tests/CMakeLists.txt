@@ -25,7 +25,14 @@ adit_test(protocol_tests SOURCES protocol/protocol_test.cpp LIBS adit_protocol a
 
 # ROS 1 (when Debian's packages are installed): the mavros_msgs definitions adit carries.
 if(ADIT_ROS)
-  adit_test(ros_tests SOURCES ros/msgs_test.cpp LIBS adit_mavros_msgs)
+  adit_test(ros_tests SOURCES ros/msgs_test.cpp ros/px4_modes_test.cpp LIBS adit_mavros_msgs adit_px4_modes)
+endif()
+if(ADIT_ROS_BRIDGE_TEST)  # a PX4 offboard node (rospy) flies a scenario through adit-ros
+  add_test(NAME ros.offboard_node_flies_through_the_bridge
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/bridge.sh $<TARGET_FILE:adit> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/ros/bridge ${PROJECT_BINARY_DIR}/ros/python)
+  set_tests_properties(ros.offboard_node_flies_through_the_bridge PROPERTIES TIMEOUT 300
+                       ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endif()
 
 # The world's tests link the physics alone (no OSMesa, no libav); rendering has its own.

@@ -39,4 +39,5 @@ forbid_links(${COMPANION_LINKS_FILE} adit_engine adit_render adit_scripting adit
              OSMesa osmesa assimp)
 forbid_includes(protocol "(bt[A-Z][A-Za-z]*\\.h|Bullet|lua|GL/|osmesa|assimp|engine/|scripting/|sim/|cli/)" "the protocol")
 forbid_includes(onboard "(bt[A-Z][A-Za-z]*\\.h|Bullet|lua|GL/|osmesa|assimp|engine/|scripting/|sim/|cli/)" "adit-onboard")
+forbid_includes(ros "(bt[A-Z][A-Za-z]*\\.h|Bullet|lua|GL/|osmesa|assimp|engine/|scripting/|sim/|cli/)" "adit-ros")
 message(STATUS "layering ok")

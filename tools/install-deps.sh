@@ -19,10 +19,12 @@ PACKAGES=(
   liblua5.4-dev
   # the companion protocol (C++ and the Python client) and the Python client's arrays
   libprotobuf-dev protobuf-compiler python3-protobuf python3-numpy
-  # ROS 1 (Debian's own): roscpp's serialization and Debian's std_msgs/geometry_msgs, their
-  # definitions, and gencpp, which makes the C++ headers of the mavros_msgs adit carries
-  libroscpp-core-dev libstd-msgs-dev libgeometry-msgs-dev ros-std-msgs ros-geometry-msgs
-  python3-genmsg python3-gencpp
+  # ROS 1 (Debian's own): roscpp and the message packages adit-ros publishes, the message
+  # definitions and gencpp/genpy for the mavros_msgs adit carries, roscore and rospy (tests)
+  libroscpp-core-dev libroscpp-dev libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev
+  libnav-msgs-dev libros-rosgraph-msgs-dev ros-std-msgs ros-geometry-msgs
+  python3-genmsg python3-gencpp python3-genpy ros-core python3-rospy
+  python3-std-msgs python3-geometry-msgs python3-rosgraph-msgs
   # report files; sweep plots (gnuplot draws the PNGs); the Slurm job-array test
   nlohmann-json3-dev gnuplot-nox slurm-wlm munge
 )

@@ -33,9 +33,10 @@ const char* const kUsage =
     "usage:\n"
     "  adit run SCENARIO.lua [--seed N] [--set key=value]... [--out DIR] [--quiet]\n"
     "                        [--video FILE.mp4] [--video-size WxH] [--plot]\n"
+    "                        [--onboard-process | --connect | --ros]\n"
     "  adit check SCENARIO.lua [--seed N] [--set key=value]...\n"
     "  adit matrix SCENARIO.lua... [--jobs N] [--out DIR] [--junit FILE] [--seed N] [--timeout S]\n"
-    "                              [--set key=value]... [--plot]\n"
+    "                              [--set key=value]... [--plot] [--onboard-process]\n"
     "  adit sweep SCENARIO.lua [--runs N] [--seed BASE] [--jobs N] [--out DIR] [--timeout S]\n"
     "                          [--shard I/N] [--sprt p0,p1] [--set key=value]... [--no-plots]\n"
     "  adit merge SHARD_DIR... --out DIR [--no-plots]\n"
@@ -55,7 +56,7 @@ struct Args {
   bool plot = false;
   std::string video;
   int video_w = 1280, video_h = 720;
-  bool onboard_process = false, connect = false;
+  bool onboard_process = false, connect = false, ros = false;
 };
 
 void parseSize(const std::string& s, int& w, int& h) {
@@ -76,7 +77,7 @@ void parseSize(const std::string& s, int& w, int& h) {
 // One scenario file and the flags of `run` (or `check`: only --seed and --set).
 Args parseArgs(const std::vector<std::string>& a, bool allow_run_flags) {
   const Flags f = allow_run_flags ? Flags(a, {"--seed", "--set", "--out", "--video", "--video-size"},
-                                          {"--quiet", "--plot", "--onboard-process", "--connect"})
+                                          {"--quiet", "--plot", "--onboard-process", "--connect", "--ros"})
                                   : Flags(a, {"--seed", "--set"}, {});
   if (f.positional().empty()) throw InputError("no scenario file given");
   if (f.positional().size() > 1)
@@ -94,6 +95,9 @@ Args parseArgs(const std::vector<std::string>& a, bool allow_run_flags) {
   if (f.has("--video-size")) parseSize(f.text("--video-size"), out.video_w, out.video_h);
   out.onboard_process = f.has("--onboard-process");
   out.connect = f.has("--connect");
+  out.ros = f.has("--ros");
+  if (int{out.onboard_process} + int{out.connect} + int{out.ros} > 1)  // each says who flies
+    throw InputError("--onboard-process, --connect and --ros each say who flies the autonomy steps: give one");
   return out;
 }
 
@@ -146,6 +150,12 @@ int runCommand(const std::vector<std::string>& argv) {
     opt.onboard_process = (std::filesystem::path(selfExecutable()).parent_path() / "adit-onboard").string();
     if (::access(opt.onboard_process.c_str(), X_OK) != 0)
       throw InputError("--onboard-process: " + opt.onboard_process + " is missing (it is built with adit)");
+  }
+  if (a.ros) {  // adit-ros too, where Debian's ROS packages are installed
+    opt.onboard_process = (std::filesystem::path(selfExecutable()).parent_path() / "adit-ros").string();
+    if (::access(opt.onboard_process.c_str(), X_OK) != 0)
+      throw InputError("--ros: " + opt.onboard_process +
+                       " is missing (it is built where Debian's ROS 1 packages are: tools/install-deps.sh)");
   }
   if (a.connect)
     opt.connect = [](const std::string& address) {

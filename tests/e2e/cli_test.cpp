@@ -117,6 +117,10 @@ TEST(Cli, BadFlagsAndCommandsExitTwo) {
   EXPECT_EQ(size.code, 2);
   EXPECT_NE(size.out.find("even"), std::string::npos) << size.out;
   EXPECT_EQ(runAdit("run " + kScenarios + "hover.lua --video /nonexistent/dir/x.mp4 --quiet").code, 2);
+  const Result who = runAdit("run " + kScenarios + "hover.lua --ros --connect");
+  EXPECT_EQ(who.code, 2);
+  EXPECT_NE(who.out.find("each say who flies the autonomy steps"), std::string::npos) << who.out;
+  EXPECT_EQ(runAdit("run " + kScenarios + "hover.lua --onboard-process --connect").code, 2);
 }
 
 TEST(Cli, CheckValidatesWithoutRunning) {
