@@ -32,13 +32,7 @@ int main(int argc, char** argv) {
     ch.setSpin(protocol::kLockstepSpinUs);
     companion::ToClient in;
     companion::ToAdit out;
-    ch.receive(in, -1, protocol::kMaxAditMessageBytes);
-    if (!in.has_hello()) throw protocol::ProtocolError("the first message is not a hello");
-    const autonomy::CompanionConfig config = protocol::decodeHello(in.hello());
-    if (config.protocol_version != autonomy::kCompanionProtocolVersion)
-      throw protocol::ProtocolError("adit speaks protocol version " + std::to_string(config.protocol_version) +
-                                    ", adit-onboard speaks version " +
-                                    std::to_string(autonomy::kCompanionProtocolVersion));
+    const autonomy::CompanionConfig config = protocol::receiveHello(ch, in, "adit-onboard");
     autonomy::OnboardStack stack(config);
     autonomy::ClientHello hello = stack.hello();
     hello.shared_images = std::string(address).rfind("unix:", 0) == 0;  // depth frames without copies

@@ -387,6 +387,16 @@ std::pair<const char*, std::size_t> bytesOf(const std::string& inline_bytes, con
 
 }  // namespace
 
+autonomy::CompanionConfig receiveHello(Channel& ch, pb::ToClient& in, const std::string& client) {
+  ch.receive(in, -1, kMaxAditMessageBytes);
+  if (!in.has_hello()) throw ProtocolError("the first message is not a hello");
+  const autonomy::CompanionConfig config = decodeHello(in.hello());
+  if (config.protocol_version != autonomy::kCompanionProtocolVersion)
+    throw ProtocolError("adit speaks protocol version " + std::to_string(config.protocol_version) + ", " + client +
+                        " speaks version " + std::to_string(autonomy::kCompanionProtocolVersion));
+  return config;
+}
+
 void decodeStep(const pb::Step& s, CompanionInput& in, const SharedImages* shared) {
   in.clearSamples();
   in.t_us = s.t_us();

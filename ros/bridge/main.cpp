@@ -128,6 +128,44 @@ void publishStep(const autonomy::CompanionInput& in, const ros_bridge::Px4Modes&
   }
 }
 
+// What a node asks of the vehicle, as MAVROS takes it: position setpoints and the arming,
+// mode and land services, each handed to PX4's rules at the simulated time of the step.
+struct Requests {
+  ros::Subscriber setpoints;
+  ros::ServiceServer arming, set_mode, land;
+  Requests(ros::NodeHandle& nh, ros_bridge::Px4Modes& modes, const std::uint64_t& t_us) {
+    setpoints = nh.subscribe<geometry_msgs::PoseStamped>(
+        "/mavros/setpoint_position/local", 10, [&modes, &t_us](const geometry_msgs::PoseStamped::ConstPtr& m) {
+          autonomy::Setpoint sp;
+          sp.form = autonomy::SetpointForm::Position;
+          sp.p_WB = {m->pose.position.x, m->pose.position.y, m->pose.position.z};
+          const Eigen::Quaterniond q(m->pose.orientation.w, m->pose.orientation.x, m->pose.orientation.y,
+                                     m->pose.orientation.z);
+          sp.yaw_rad = q.norm() > 0.5 ? yawOf(q.normalized()) : 0.0;
+          if (sp.p_WB.allFinite() && std::isfinite(sp.yaw_rad)) modes.setpoint(t_us, sp);
+        });
+    arming = nh.advertiseService<mavros_msgs::CommandBool::Request, mavros_msgs::CommandBool::Response>(
+        "/mavros/cmd/arming", [&modes](mavros_msgs::CommandBool::Request& q, mavros_msgs::CommandBool::Response& r) {
+          modes.arm(q.value);
+          r.success = true;
+          r.result = 0;  // MAV_RESULT_ACCEPTED
+          return true;
+        });
+    set_mode = nh.advertiseService<mavros_msgs::SetMode::Request, mavros_msgs::SetMode::Response>(
+        "/mavros/set_mode", [&modes, &t_us](mavros_msgs::SetMode::Request& q, mavros_msgs::SetMode::Response& r) {
+          r.mode_sent = modes.setMode(q.custom_mode, t_us);
+          return true;
+        });
+    land = nh.advertiseService<mavros_msgs::CommandTOL::Request, mavros_msgs::CommandTOL::Response>(
+        "/mavros/cmd/land", [&modes](mavros_msgs::CommandTOL::Request&, mavros_msgs::CommandTOL::Response& r) {
+          modes.land();
+          r.success = true;
+          r.result = 0;
+          return true;
+        });
+  }
+};
+
 double realTimeFactor() {
   const char* s = std::getenv("ADIT_ROS_RTF");
   if (s == nullptr || *s == '\0') return 1.0;
@@ -164,12 +202,7 @@ int main(int argc, char** argv) {
     ch.setSpin(protocol::kLockstepSpinUs);
     companion::ToClient in;
     companion::ToAdit out;
-    ch.receive(in, -1, protocol::kMaxAditMessageBytes);
-    if (!in.has_hello()) throw protocol::ProtocolError("the first message is not a hello");
-    const autonomy::CompanionConfig config = protocol::decodeHello(in.hello());
-    if (config.protocol_version != autonomy::kCompanionProtocolVersion)
-      throw protocol::ProtocolError("adit speaks protocol version " + std::to_string(config.protocol_version) +
-                                    ", adit-ros speaks version " + std::to_string(autonomy::kCompanionProtocolVersion));
+    protocol::receiveHello(ch, in, "adit-ros");  // the configuration is not needed yet
     autonomy::ClientHello hello;
     hello.name = "adit-ros (PX4 + MAVROS)";
     hello.rate_hz = 100;  // PX4's position loop
@@ -178,37 +211,7 @@ int main(int argc, char** argv) {
 
     ros_bridge::Px4Modes modes;
     std::uint64_t t_us = 0;
-    auto onSetpoint = [&](const geometry_msgs::PoseStamped::ConstPtr& m) {
-      autonomy::Setpoint sp;
-      sp.form = autonomy::SetpointForm::Position;
-      sp.p_WB = {m->pose.position.x, m->pose.position.y, m->pose.position.z};
-      const Eigen::Quaterniond q(m->pose.orientation.w, m->pose.orientation.x, m->pose.orientation.y,
-                                 m->pose.orientation.z);
-      sp.yaw_rad = q.norm() > 0.5 ? yawOf(q.normalized()) : 0.0;
-      if (sp.p_WB.allFinite() && std::isfinite(sp.yaw_rad)) modes.setpoint(t_us, sp);
-    };
-    ros::Subscriber sub = nh.subscribe<geometry_msgs::PoseStamped>("/mavros/setpoint_position/local", 10, onSetpoint);
-    ros::ServiceServer arming =
-        nh.advertiseService<mavros_msgs::CommandBool::Request, mavros_msgs::CommandBool::Response>(
-            "/mavros/cmd/arming", [&](mavros_msgs::CommandBool::Request& q, mavros_msgs::CommandBool::Response& r) {
-              modes.arm(q.value);
-              r.success = true;
-              r.result = 0;  // MAV_RESULT_ACCEPTED
-              return true;
-            });
-    ros::ServiceServer set_mode = nh.advertiseService<mavros_msgs::SetMode::Request, mavros_msgs::SetMode::Response>(
-        "/mavros/set_mode", [&](mavros_msgs::SetMode::Request& q, mavros_msgs::SetMode::Response& r) {
-          r.mode_sent = modes.setMode(q.custom_mode, t_us);
-          return true;
-        });
-    ros::ServiceServer land = nh.advertiseService<mavros_msgs::CommandTOL::Request, mavros_msgs::CommandTOL::Response>(
-        "/mavros/cmd/land", [&](mavros_msgs::CommandTOL::Request&, mavros_msgs::CommandTOL::Response& r) {
-          modes.land();
-          r.success = true;
-          r.result = 0;
-          return true;
-        });
-
+    const Requests requests(nh, modes, t_us);
     autonomy::CompanionInput step;
     std::uint64_t next_pos_us = 0, next_state_us = 0;
     std::string last_state;

@@ -31,6 +31,9 @@ autonomy::CompanionOutput decodeAction(const companion::ToAdit& m);
 
 // The client's side.
 autonomy::CompanionConfig decodeHello(const companion::Hello& m);
+// Reads adit's first message into `in`: its hello, of this protocol version (else a
+// ProtocolError naming both versions and `client`), decoded.
+autonomy::CompanionConfig receiveHello(Channel& ch, companion::ToClient& in, const std::string& client);
 // shared: the file that ToClient.images gave (its ranges are checked against its size).
 void decodeStep(const companion::Step& m, autonomy::CompanionInput& in, const SharedImages* shared = nullptr);
 void encodeClientHello(const autonomy::ClientHello& h, companion::ToAdit& out);
