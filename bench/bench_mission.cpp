@@ -26,6 +26,25 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
+// adit-onboard is built next to adit, one folder above bench/.
+std::string onboardProgram() {
+  char self[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
+  self[n > 0 ? n : 0] = '\0';
+  return (std::filesystem::path(self).parent_path().parent_path() / "adit-onboard").string();
+}
+
+// The socket's cost: the medians' ratio, and the median and range of each pair's ratio.
+void printProcessCost(const std::vector<double>& rtf, const std::vector<double>& rtf_process,
+                      const std::vector<double>& pair_ratio) {
+  std::printf(
+      "  through adit-onboard        %.2f   (%.0f %% of in-process, median of the pairs %.0f %%, "
+      "range %.0f-%.0f %%; target >= 80 %%)\n",
+      median(rtf_process), 100.0 * median(rtf_process) / median(rtf), 100.0 * median(pair_ratio),
+      100.0 * *std::min_element(pair_ratio.begin(), pair_ratio.end()),
+      100.0 * *std::max_element(pair_ratio.begin(), pair_ratio.end()));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -49,13 +68,7 @@ int main(int argc, char** argv) {
   }
   const adit::ScenarioDef def = adit::loadScenario(file, {}, 1);
   std::vector<double> rtf_process, pair_ratio;  // pair_ratio: each process run over its in-process twin
-  std::string onboard;
-  if (process) {  // built next to adit, one folder above bench/
-    char self[4096];
-    const ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
-    self[n > 0 ? n : 0] = '\0';
-    onboard = (std::filesystem::path(self).parent_path().parent_path() / "adit-onboard").string();
-  }
+  const std::string onboard = process ? onboardProgram() : "";
   std::vector<double> rtf, wall, render, map, plan, rest, tick_med, tick_max, rrt_med, map_frame_ms;
   adit::RunResult last;
   for (int i = 0; i < runs; ++i) {
@@ -90,13 +103,7 @@ int main(int argc, char** argv) {
   const double w = median(wall);
   std::printf("\n%s, seed 1, %d run(s)\n", def.name.c_str(), runs);
   std::printf("real-time factor (median)   %.2f   (target >= 20)\n", median(rtf));
-  if (process)
-    std::printf(
-        "  through adit-onboard        %.2f   (%.0f %% of in-process, median of the pairs %.0f %%, "
-        "range %.0f-%.0f %%; target >= 80 %%)\n",
-        median(rtf_process), 100.0 * median(rtf_process) / median(rtf), 100.0 * median(pair_ratio),
-        100.0 * *std::min_element(pair_ratio.begin(), pair_ratio.end()),
-        100.0 * *std::max_element(pair_ratio.begin(), pair_ratio.end()));
+  if (process) printProcessCost(rtf, rtf_process, pair_ratio);
   std::printf("depth frames rendered        %d of %d%s\n", last.sensors.depth_frames_rendered,
               last.sensors.depth_frames, render_all ? " (--render-all-depth)" : " (the ones the autonomy reads)");
   std::printf("breakdown of %.1f s wall:\n", w);
