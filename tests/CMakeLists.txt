@@ -25,13 +25,24 @@ adit_test(protocol_tests SOURCES protocol/protocol_test.cpp LIBS adit_protocol a
 
 # ROS 1 (when Debian's packages are installed): the mavros_msgs definitions adit carries.
 if(ADIT_ROS)
-  adit_test(ros_tests SOURCES ros/msgs_test.cpp ros/px4_modes_test.cpp LIBS adit_mavros_msgs adit_px4_modes)
+  adit_test(ros_tests SOURCES ros/msgs_test.cpp ros/px4_modes_test.cpp ros/setpoints_test.cpp ros/sensor_messages_test.cpp
+                            ros/options_test.cpp LIBS adit_ros_bridge)
 endif()
 if(ADIT_ROS_BRIDGE_TEST)  # a PX4 offboard node (rospy) flies a scenario through adit-ros
-  add_test(NAME ros.offboard_node_flies_through_the_bridge
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/bridge.sh $<TARGET_FILE:adit> ${PROJECT_SOURCE_DIR}
-                   ${CMAKE_CURRENT_BINARY_DIR}/ros/bridge ${PROJECT_BINARY_DIR}/ros/python)
-  set_tests_properties(ros.offboard_node_flies_through_the_bridge PROPERTIES TIMEOUT 300
+  # NAME: the time mode and the setpoint topic; then adit-ros's and the node's settings.
+  foreach(variant "realtime;ADIT_ROS_RTF=4"
+                  "lockstep_raw_setpoints;ADIT_ROS_TIME=lockstep;ADIT_ROS_RTF=4;OFFBOARD_SETPOINTS=raw")
+    list(POP_FRONT variant name)
+    add_test(NAME ros.offboard_node_flies_through_the_bridge.${name}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/bridge.sh $<TARGET_FILE:adit> ${PROJECT_SOURCE_DIR}
+                     ${CMAKE_CURRENT_BINARY_DIR}/ros/bridge_${name} ${PROJECT_BINARY_DIR}/ros/python ${variant})
+    set_tests_properties(ros.offboard_node_flies_through_the_bridge.${name} PROPERTIES TIMEOUT 300
+                         ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+  endforeach()
+  add_test(NAME ros.bridge_starts_its_own_roscore_and_refuses_bad_settings
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/own_master.sh $<TARGET_FILE:adit> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/ros/own_master)
+  set_tests_properties(ros.bridge_starts_its_own_roscore_and_refuses_bad_settings PROPERTIES TIMEOUT 120
                        ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endif()
 

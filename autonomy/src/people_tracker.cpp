@@ -8,9 +8,7 @@
 namespace adit::autonomy {
 
 Eigen::Vector3d detectionPoint(const Detection& d, const Eigen::Isometry3d& T_WC, double body_depth_m) {
-  // Optical frame: z forward, x right, y down; azimuth is positive to the left, elevation up.
-  const Eigen::Vector3d dir_C = Eigen::Vector3d(-std::tan(d.azimuth_rad), -std::tan(d.elevation_rad), 1.0).normalized();
-  return T_WC * (dir_C * (d.range_m + body_depth_m));
+  return T_WC * (direction_C(d) * (d.range_m + body_depth_m));
 }
 
 PeopleTracker::PeopleTracker(const TrackerDef& def) : def_(def) {}

@@ -1,5 +1,7 @@
 #include "cli/commands.hpp"
 
+#include <fcntl.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -28,6 +30,28 @@
 
 namespace adit {
 namespace {
+
+// `PROGRAM --check-settings`: what it prints on stderr when it refuses its settings (exit
+// status 2), else "" (adit-ros checks its ADIT_ROS_* variables so).
+std::string refusedSettings(const std::string& program) {
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) return "";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::dup2(fds[1], STDERR_FILENO);
+    ::execl(program.c_str(), program.c_str(), "--check-settings", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(fds[1]);
+  std::string text;
+  char buf[512];
+  for (ssize_t n; pid > 0 && (n = ::read(fds[0], buf, sizeof buf)) > 0 && text.size() < 4096;) text.append(buf, n);
+  ::close(fds[0]);
+  int status = 0;
+  if (pid < 0 || ::waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 2) return "";
+  while (!text.empty() && text.back() == '\n') text.pop_back();
+  return text.empty() ? program + " refused its settings" : text;
+}
 
 const char* const kUsage =
     "usage:\n"
@@ -156,6 +180,8 @@ int runCommand(const std::vector<std::string>& argv) {
     if (::access(opt.onboard_process.c_str(), X_OK) != 0)
       throw InputError("--ros: " + opt.onboard_process +
                        " is missing (it is built where Debian's ROS 1 packages are: tools/install-deps.sh)");
+    // Its settings (ADIT_ROS_* in the environment) are input: a bad one is refused before the run.
+    if (const std::string bad = refusedSettings(opt.onboard_process); !bad.empty()) throw InputError("--ros: " + bad);
   }
   if (a.connect)
     opt.connect = [](const std::string& address) {

@@ -1,13 +1,16 @@
 #include "px4_modes.hpp"
 
+#include <algorithm>
+
 #include "autonomy/geometry.hpp"
 
 namespace adit::ros_bridge {
 
 using autonomy::VehicleCommand;
 
-void Px4Modes::setpoint(std::uint64_t t_us, const autonomy::Setpoint& sp) {
+void Px4Modes::setpoint(std::uint64_t t_us, const autonomy::Setpoint& sp, std::optional<double> velocity_yaw_rad) {
   sp_ = sp;
+  velocity_yaw_rad_ = sp.form == autonomy::SetpointForm::Velocity ? velocity_yaw_rad : std::nullopt;
   sp_t_us_ = t_us;
 }
 
@@ -62,6 +65,9 @@ autonomy::CompanionOutput Px4Modes::step(const autonomy::CompanionInput& in) {
     } else {
       out.has_setpoint = true;
       out.setpoint = *sp_;
+      if (velocity_yaw_rad_)
+        out.setpoint.yaw_rate_radps = std::clamp(def_.yaw_p * wrapPi(*velocity_yaw_rad_ - yawOf(in.x.q_WB)),
+                                                 -def_.yaw_rate_max_radps, def_.yaw_rate_max_radps);
     }
   }
   if (loss_t_us_ != 0 && mode_ == "AUTO.LOITER" &&

@@ -1,18 +1,22 @@
 #!/bin/sh
 # A ROS node written for PX4 + MAVROS (offboard_node.py) flies a scenario through adit-ros:
 # its own roscore on a free port (two CI jobs never share one), the node, then adit run --ros.
-# Both must succeed and the scenario's expectations hold.
-#   bridge.sh ADIT SOURCE_DIR OUT PYTHONPATH_OF_MAVROS_MSGS
+# A listener (check_topics.py) checks the topics' rates as `rostopic hz` measures them, the tf
+# tree and the depth image. All three must succeed and the scenario's expectations hold.
+#   bridge.sh ADIT SOURCE_DIR OUT PYTHONPATH_OF_THE_MESSAGES [VAR=VALUE ...]
+# The VAR=VALUE are exported: adit-ros's settings (ADIT_ROS_*) and the node's (OFFBOARD_*).
 ADIT=$1 SRC=$2 OUT=$3
 export PYTHONPATH="$4${PYTHONPATH:+:$PYTHONPATH}"
+shift 4
+for a in "$@"; do export "${a?}"; done
 rm -rf "$OUT" && mkdir -p "$OUT/ros"
 PY=/usr/bin/python3
 PORT=$($PY -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
 export ROS_MASTER_URI="http://127.0.0.1:$PORT" ROS_IP=127.0.0.1 ROS_HOME="$OUT/ros" ROS_LOG_DIR="$OUT/ros/log"
 roscore -p "$PORT" > "$OUT/roscore.log" 2>&1 &
 CORE=$!
-NODE=
-trap 'kill $NODE $CORE 2>/dev/null; wait 2>/dev/null' EXIT
+NODE= CHECK=
+trap 'kill $NODE $CHECK $CORE 2>/dev/null; wait 2>/dev/null' EXIT
 i=0
 until $PY -c 'import rosgraph, sys; sys.exit(0 if rosgraph.is_master_online() else 1)' 2>/dev/null; do
   i=$((i + 1))
@@ -23,15 +27,25 @@ done
 $PY -c 'import rosgraph; rosgraph.Master("/bridge_test").setParam("/use_sim_time", True)'
 $PY "$SRC/tests/ros/offboard_node.py" > "$OUT/node.log" 2>&1 &
 NODE=$!
-ADIT_ROS_RTF=4 "$ADIT" run "$SRC/tests/ros/offboard.lua" --ros --quiet --out "$OUT/run"
+$PY -u "$SRC/tests/ros/check_topics.py" > "$OUT/check.log" 2>&1 &
+CHECK=$!
+"$ADIT" run "$SRC/tests/ros/offboard.lua" --ros --quiet --out "$OUT/run"
 rc=$?
-i=0  # the node saw the landing and exits; simulated time no longer moves, so do not wait long
-while kill -0 $NODE 2>/dev/null && [ $i -lt 100 ]; do i=$((i + 1)); sleep 0.1; done
-if kill -0 $NODE 2>/dev/null; then node_rc=124; else wait $NODE; node_rc=$?; NODE=; fi
-if [ $rc -ne 0 ] || [ $node_rc -ne 0 ]; then
-  echo "adit run --ros: exit $rc; the node: exit $node_rc"
+# The node and the listener saw the landing and exit; simulated time no longer moves, so do
+# not wait long.
+finished() {  # PID: its exit status, or 124 if it is still running after 10 s
+  i=0
+  while kill -0 "$1" 2>/dev/null && [ $i -lt 100 ]; do i=$((i + 1)); sleep 0.1; done
+  if kill -0 "$1" 2>/dev/null; then kill -9 "$1"; return 124; fi
+  wait "$1"
+}
+finished $NODE; node_rc=$?
+finished $CHECK; check_rc=$?
+cat "$OUT/check.log"
+if [ $rc -ne 0 ] || [ $node_rc -ne 0 ] || [ $check_rc -ne 0 ]; then
+  echo "adit run --ros: exit $rc; the node: exit $node_rc; the listener: exit $check_rc"
   echo "--- node"; tail -20 "$OUT/node.log"
   echo "--- adit-ros"; tail -20 "$OUT/run/client.stderr.log" 2>/dev/null
   exit 1
 fi
-echo "the offboard node flew the scenario through adit-ros"
+echo "the offboard node flew the scenario through adit-ros ($*)"

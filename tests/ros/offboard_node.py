@@ -2,11 +2,13 @@
 """What a PX4 offboard node does through MAVROS (as in PX4's own MAVROS offboard example):
 stream setpoints, switch to OFFBOARD, arm, take off, fly two waypoints, land. Written for
 the real drone's topics and services; it knows nothing of adit. Exits 0 once it has landed
-and disarmed, 1 on a timeout."""
-import math, sys
+and disarmed, 1 on a timeout. OFFBOARD_SETPOINTS=raw: the setpoints go to
+/mavros/setpoint_raw/local (PositionTarget, position and yaw) instead of
+/mavros/setpoint_position/local (PoseStamped)."""
+import math, os, sys
 import rospy
 from geometry_msgs.msg import PoseStamped
-from mavros_msgs.msg import State, ExtendedState
+from mavros_msgs.msg import State, ExtendedState, PositionTarget
 from mavros_msgs.srv import CommandBool, SetMode, CommandTOL
 
 state, extended, pose = State(), ExtendedState(), None
@@ -37,7 +39,11 @@ rospy.init_node("offboard_node")
 rospy.Subscriber("/mavros/state", State, on_state)
 rospy.Subscriber("/mavros/extended_state", ExtendedState, on_extended)
 rospy.Subscriber("/mavros/local_position/pose", PoseStamped, on_pose)
-setpoints = rospy.Publisher("/mavros/setpoint_position/local", PoseStamped, queue_size=10)
+RAW = os.environ.get("OFFBOARD_SETPOINTS") == "raw"
+if RAW:
+    setpoints = rospy.Publisher("/mavros/setpoint_raw/local", PositionTarget, queue_size=10)
+else:
+    setpoints = rospy.Publisher("/mavros/setpoint_position/local", PoseStamped, queue_size=10)
 rospy.wait_for_service("/mavros/cmd/arming", timeout=60)
 arming = rospy.ServiceProxy("/mavros/cmd/arming", CommandBool)
 set_mode = rospy.ServiceProxy("/mavros/set_mode", SetMode)
@@ -50,6 +56,16 @@ home = pose.pose.position
 route = [(home.x, home.y, home.z + 1.5), (home.x + 3.0, home.y, home.z + 1.5), (home.x, home.y, home.z + 1.5)]
 
 def target(p):
+    if RAW:  # position and yaw; velocity, acceleration and yaw rate ignored
+        m = PositionTarget()
+        m.header.stamp = rospy.Time.now()
+        m.coordinate_frame = PositionTarget.FRAME_LOCAL_NED  # MAVROS: ENU in ROS, NED to PX4
+        m.type_mask = (PositionTarget.IGNORE_VX | PositionTarget.IGNORE_VY | PositionTarget.IGNORE_VZ |
+                       PositionTarget.IGNORE_AFX | PositionTarget.IGNORE_AFY | PositionTarget.IGNORE_AFZ |
+                       PositionTarget.IGNORE_YAW_RATE)
+        m.position.x, m.position.y, m.position.z = p
+        m.yaw = 0.0
+        return m
     m = PoseStamped()
     m.header.stamp = rospy.Time.now()
     m.header.frame_id = "map"

@@ -3,6 +3,7 @@
 // A SensorFrame holds the samples that arrived in one tick; each carries its timestamp.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -49,7 +50,7 @@ struct ColorImage {  // the RGB camera (the L515's colour sensor): 8-bit, top ro
   int width = 0, height = 0;
   double fx = 0, fy = 0, cx = 0, cy = 0;
   Eigen::Isometry3d T_BC = Eigen::Isometry3d::Identity();  // optical frame (z fwd, x right, y down)
-  std::vector<std::uint8_t> rgb;  // width * height * 3: red, green, blue
+  std::vector<std::uint8_t> rgb;                           // width * height * 3: red, green, blue
   // With segmentation on, width * height * 3: semantic class, material id, instance per pixel
   // (0: nothing); empty otherwise.
   std::vector<std::uint8_t> labels;
@@ -62,6 +63,11 @@ struct Detection {             // one person seen by the onboard detector
   double height_m = 0.0;  // apparent height
   double confidence = 0.0;
 };
+
+// The unit direction to a detection in the optical frame (z forward, x right, y down).
+inline Eigen::Vector3d direction_C(const Detection& d) {
+  return Eigen::Vector3d(-std::tan(d.azimuth_rad), -std::tan(d.elevation_rad), 1.0).normalized();
+}
 
 struct DetectionSample {
   std::uint64_t t_us = 0;  // capture time of the image the detections come from
