@@ -88,6 +88,7 @@ add_subdirectory(onboard)    # adit-onboard: the onboard stack as a companion pr
 add_subdirectory(python)     # the Python client's generated module
 add_subdirectory(ros)        # ROS 1 when Debian's packages are there (sets ADIT_ROS)
 add_subdirectory(sim)        # the run harness: wires them together
+add_subdirectory(bag)        # adit run --bag (librosbag) when ROS is there
 add_subdirectory(cli)        # the commands
 add_subdirectory(bench)
 

@@ -20,3 +20,6 @@ target_compile_definitions(adit_cli PRIVATE ADIT_SOURCE_DIR="${PROJECT_SOURCE_DI
 add_executable(adit src/main.cpp)
 target_link_libraries(adit PRIVATE adit_cli adit_warnings)
 set_target_properties(adit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+if(TARGET adit_bag)  # adit run --bag, where librosbag is
+  target_link_libraries(adit_cli PRIVATE adit_bag)
+endif()

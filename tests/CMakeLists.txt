@@ -39,6 +39,12 @@ if(ADIT_ROS_BRIDGE_TEST)  # a PX4 offboard node (rospy) flies a scenario through
     set_tests_properties(ros.offboard_node_flies_through_the_bridge.${name} PROPERTIES TIMEOUT 300
                          ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
   endforeach()
+  if(ADIT_BAG)  # adit run --bag, read back with python3-rosbag
+    add_test(NAME ros.bag_records_the_run_without_changing_it
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/bag.sh $<TARGET_FILE:adit> ${PROJECT_SOURCE_DIR}
+                     ${CMAKE_CURRENT_BINARY_DIR}/ros/bag ${PROJECT_BINARY_DIR}/ros/python)
+    set_tests_properties(ros.bag_records_the_run_without_changing_it PROPERTIES TIMEOUT 300)
+  endif()
   add_test(NAME ros.bridge_starts_its_own_roscore_and_refuses_bad_settings
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/own_master.sh $<TARGET_FILE:adit> ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/ros/own_master)

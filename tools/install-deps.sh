@@ -19,11 +19,12 @@ PACKAGES=(
   liblua5.4-dev
   # the companion protocol (C++ and the Python client) and the Python client's arrays
   libprotobuf-dev protobuf-compiler python3-protobuf python3-numpy
-  # ROS 1 (Debian's own): roscpp and the message packages adit-ros publishes, the message
-  # definitions and gencpp/genpy for the messages adit carries, roscore and rospy, rostopic
-  # and tf2 (tests)
+  # ROS 1 (Debian's own): roscpp and the message packages adit-ros publishes, librosbag and
+  # the markers for adit run --bag, the message definitions and gencpp/genpy for the
+  # messages adit carries, roscore and rospy, rostopic, tf2 and rosbag's Python API (tests)
   libroscpp-core-dev libroscpp-dev libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev
-  libnav-msgs-dev libros-rosgraph-msgs-dev libtf2-msgs-dev ros-std-msgs ros-geometry-msgs
+  libnav-msgs-dev libros-rosgraph-msgs-dev libtf2-msgs-dev libvisualization-msgs-dev librosbag-dev
+  ros-std-msgs ros-geometry-msgs python3-rosbag
   python3-genmsg python3-gencpp python3-genpy ros-core python3-rospy python3-rostopic
   python3-std-msgs python3-geometry-msgs python3-rosgraph-msgs python3-sensor-msgs python3-tf2-ros
   # report files; sweep plots (gnuplot draws the PNGs); the Slurm job-array test

@@ -11,6 +11,9 @@
 #include <filesystem>
 #include <iostream>
 
+#ifdef ADIT_HAS_BAG
+#include "bag/bag_recorder.hpp"
+#endif
 #include "cli/flags.hpp"
 #include "cli/matrix.hpp"
 #include "sim/mission.hpp"
@@ -56,7 +59,7 @@ std::string refusedSettings(const std::string& program) {
 const char* const kUsage =
     "usage:\n"
     "  adit run SCENARIO.lua [--seed N] [--set key=value]... [--out DIR] [--quiet]\n"
-    "                        [--video FILE.mp4] [--video-size WxH] [--plot]\n"
+    "                        [--video FILE.mp4] [--video-size WxH] [--plot] [--bag FILE.bag]\n"
     "                        [--onboard-process | --connect | --ros]\n"
     "  adit check SCENARIO.lua [--seed N] [--set key=value]...\n"
     "  adit matrix SCENARIO.lua... [--jobs N] [--out DIR] [--junit FILE] [--seed N] [--timeout S]\n"
@@ -78,7 +81,7 @@ struct Args {
   std::string out;
   bool quiet = false;
   bool plot = false;
-  std::string video;
+  std::string video, bag;
   int video_w = 1280, video_h = 720;
   bool onboard_process = false, connect = false, ros = false;
 };
@@ -100,7 +103,7 @@ void parseSize(const std::string& s, int& w, int& h) {
 
 // One scenario file and the flags of `run` (or `check`: only --seed and --set).
 Args parseArgs(const std::vector<std::string>& a, bool allow_run_flags) {
-  const Flags f = allow_run_flags ? Flags(a, {"--seed", "--set", "--out", "--video", "--video-size"},
+  const Flags f = allow_run_flags ? Flags(a, {"--seed", "--set", "--out", "--video", "--video-size", "--bag"},
                                           {"--quiet", "--plot", "--onboard-process", "--connect", "--ros"})
                                   : Flags(a, {"--seed", "--set"}, {});
   if (f.positional().empty()) throw InputError("no scenario file given");
@@ -117,6 +120,15 @@ Args parseArgs(const std::vector<std::string>& a, bool allow_run_flags) {
   if (f.has("--video") && (out.video.size() < 5 || out.video.substr(out.video.size() - 4) != ".mp4"))
     throw InputError("--video " + out.video + ": the file name must end in .mp4");
   if (f.has("--video-size")) parseSize(f.text("--video-size"), out.video_w, out.video_h);
+  out.bag = f.text("--bag");
+  if (f.has("--bag") && (out.bag.size() < 5 || out.bag.substr(out.bag.size() - 4) != ".bag"))
+    throw InputError("--bag " + out.bag + ": the file name must end in .bag");
+#ifndef ADIT_HAS_BAG
+  if (f.has("--bag"))
+    throw InputError(
+        "--bag: this adit is built without ROS 1's librosbag (tools/install-deps.sh installs it; "
+        "then build again)");
+#endif
   out.onboard_process = f.has("--onboard-process");
   out.connect = f.has("--connect");
   out.ros = f.has("--ros");
@@ -197,6 +209,13 @@ int runCommand(const std::vector<std::string>& argv) {
       std::fflush(stderr);
     };
   }
+#ifdef ADIT_HAS_BAG
+  std::unique_ptr<BagRecorder> bag;
+  if (!a.bag.empty()) {
+    bag = std::make_unique<BagRecorder>(a.bag, def, a.seed);
+    opt.observer = [&bag](const TickView& v) { bag->observe(v); };
+  }
+#endif
   const RunResult r = runScenario(def, opt);
   if (!a.quiet && tty && r.wall_time_s > opt.progress_every_s) std::fprintf(stderr, "\r%60s\r", "");
   writeRunFiles(out, def, a.seed, r);
@@ -223,6 +242,9 @@ int runCommand(const std::vector<std::string>& argv) {
     std::printf("state_hash %s\nreport: %s/report.json\n", hashHex(r.state_hash).c_str(), out.c_str());
     if (r.map_frames > 0) std::printf("map: %s/map.bt (%d depth frames)\n", out.c_str(), r.map_frames);
     if (r.video_frames > 0) std::printf("video: %s (%d frames)\n", a.video.c_str(), r.video_frames);
+#ifdef ADIT_HAS_BAG
+    if (bag) std::printf("bag: %s (%llu messages)\n", a.bag.c_str(), static_cast<unsigned long long>(bag->messages()));
+#endif
     if (plotted) std::printf("plot: %s/trajectory.png\n", out.c_str());
   }
   if (r.input_error) {

@@ -21,15 +21,6 @@ namespace {
 // companion link): local position 30 Hz, heartbeat (state) 1 Hz and on a change.
 constexpr std::uint64_t kLocalPositionPeriodUs = 33333, kStatePeriodUs = 1000000;
 
-geometry_msgs::PoseStamped poseOf(std::uint64_t t_us, const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
-  geometry_msgs::PoseStamped m;
-  m.header.stamp = stamp(t_us);
-  m.header.frame_id = frames::kMap;
-  put(m.pose.position, p);
-  put(m.pose.orientation, q);
-  return m;
-}
-
 // Pose in `map`, twist in base_link (FLU), as MAVROS's local_position/odom.
 nav_msgs::Odometry odometryOf(const geometry_msgs::PoseStamped& pose, const Eigen::Quaterniond& q_WB,
                               const Eigen::Vector3d& v_WB, const Eigen::Vector3d& w_WB_B) {
@@ -42,15 +33,9 @@ nav_msgs::Odometry odometryOf(const geometry_msgs::PoseStamped& pose, const Eige
   return o;
 }
 
-Eigen::Isometry3d poseTransform(const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = q.normalized().toRotationMatrix();
-  T.translation() = p;
-  return T;
-}
-
 // Each sensor topic's configured rate as a parameter, /adit/rates/TOPIC (Hz), for nodes
-// and tests that check what they receive (`rostopic hz`).
+// and tests that check what they receive (`rostopic hz`). Not /clock: measured in its own
+// time, by a node whose clock is that topic, its rate says more of the node than of it.
 void declareRate(const std::string& topic, double hz) {
   if (hz > 0.0) ros::param::set("/adit/rates" + topic, hz);
 }
@@ -59,32 +44,33 @@ void declareRate(const std::string& topic, double hz) {
 
 Publisher::Publisher(ros::NodeHandle& nh, const autonomy::CompanionConfig& config, const BridgeOptions& options)
     : config_(config), options_(options) {
-  clock_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
+  // Queues hold about a second of each topic at its rate (twice the IMU's and T265's), so a
+  // subscriber that keeps up on average loses nothing to the bursts of lockstep and fast time.
+  clock_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 100);
   state_ = nh.advertise<mavros_msgs::State>("/mavros/state", 10, true);
   extended_ = nh.advertise<mavros_msgs::ExtendedState>("/mavros/extended_state", 10, true);
-  pose_ = nh.advertise<geometry_msgs::PoseStamped>("/mavros/local_position/pose", 10);
-  velocity_ = nh.advertise<geometry_msgs::TwistStamped>("/mavros/local_position/velocity_local", 10);
-  odom_ = nh.advertise<nav_msgs::Odometry>("/mavros/local_position/odom", 10);
-  imu_ = nh.advertise<sensor_msgs::Imu>("/mavros/imu/data", 50);
+  pose_ = nh.advertise<geometry_msgs::PoseStamped>("/mavros/local_position/pose", 30);
+  velocity_ = nh.advertise<geometry_msgs::TwistStamped>("/mavros/local_position/velocity_local", 30);
+  odom_ = nh.advertise<nav_msgs::Odometry>("/mavros/local_position/odom", 30);
+  imu_ = nh.advertise<sensor_msgs::Imu>("/mavros/imu/data", 1000);
   battery_ = nh.advertise<sensor_msgs::BatteryState>("/mavros/battery", 10);
-  tf_ = nh.advertise<tf2_msgs::TFMessage>("/tf", 100);
+  tf_ = nh.advertise<tf2_msgs::TFMessage>("/tf", 300);
   tf_static_ = nh.advertise<tf2_msgs::TFMessage>("/tf_static", 1, true);
-  if (config.vio_rate_hz > 0) t265_ = nh.advertise<nav_msgs::Odometry>("/camera/odom/sample", 50);
+  if (config.vio_rate_hz > 0) t265_ = nh.advertise<nav_msgs::Odometry>("/camera/odom/sample", 400);
   if (config.depth.enabled) {
-    depth_ = nh.advertise<sensor_msgs::Image>("/camera/depth/image_rect_raw", 5);
-    depth_info_ = nh.advertise<sensor_msgs::CameraInfo>("/camera/depth/camera_info", 5);
-    if (options.points) points_ = nh.advertise<sensor_msgs::PointCloud2>("/camera/depth/color/points", 5);
+    depth_ = nh.advertise<sensor_msgs::Image>("/camera/depth/image_rect_raw", 30);
+    depth_info_ = nh.advertise<sensor_msgs::CameraInfo>("/camera/depth/camera_info", 30);
+    if (options.points) points_ = nh.advertise<sensor_msgs::PointCloud2>("/camera/depth/color/points", 30);
   }
   if (config.rgb.enabled) {
-    color_ = nh.advertise<sensor_msgs::Image>("/camera/color/image_raw", 5);
-    color_info_ = nh.advertise<sensor_msgs::CameraInfo>("/camera/color/camera_info", 5);
+    color_ = nh.advertise<sensor_msgs::Image>("/camera/color/image_raw", 30);
+    color_info_ = nh.advertise<sensor_msgs::CameraInfo>("/camera/color/camera_info", 30);
   }
   if (config.detector_rate_hz > 0) {
-    detections_ = nh.advertise<adit_msgs::PersonDetections>("/adit/person_detections", 10);
+    detections_ = nh.advertise<adit_msgs::PersonDetections>("/adit/person_detections", 30);
     detections_frame_ = config.rgb.enabled ? frames::kColorOptical : frames::kDepthOptical;
     T_B_detections_ = config.rgb.enabled ? config.rgb.T_BC : config.depth.T_BC;
   }
-  declareRate("/clock", 100.0);
   declareRate("/mavros/imu/data", config.imu_rate_hz);
   declareRate("/mavros/battery", config.battery_rate_hz);
   for (const char* t :
@@ -101,16 +87,11 @@ Publisher::Publisher(ros::NodeHandle& nh, const autonomy::CompanionConfig& confi
   if (config.ground_truth) {
     declareRate("/adit/ground_truth/pose", 1e6 / kLocalPositionPeriodUs);
     declareRate("/adit/ground_truth/odom", 1e6 / kLocalPositionPeriodUs);
-    truth_pose_ = nh.advertise<geometry_msgs::PoseStamped>("/adit/ground_truth/pose", 10);
-    truth_odom_ = nh.advertise<nav_msgs::Odometry>("/adit/ground_truth/odom", 10);
+    truth_pose_ = nh.advertise<geometry_msgs::PoseStamped>("/adit/ground_truth/pose", 30);
+    truth_odom_ = nh.advertise<nav_msgs::Odometry>("/adit/ground_truth/odom", 30);
   }
-  // REP 105 with no localisation of its own: map and odom coincide; adit's VIO reports the
-  // body in the world, so the T265's odometry frame is `odom` too.
   tf2_msgs::TFMessage s;
-  s.transforms = cameraTransforms(config.depth, config.rgb);
-  s.transforms.push_back(stampedTransform(frames::kMap, frames::kOdom, Eigen::Isometry3d::Identity(), 0));
-  if (config.vio_rate_hz > 0)
-    s.transforms.push_back(stampedTransform(frames::kOdom, frames::kT265Odom, Eigen::Isometry3d::Identity(), 0));
+  s.transforms = staticTransforms(config);
   tf_static_.publish(s);
 }
 
@@ -170,8 +151,7 @@ void Publisher::realsense(const autonomy::CompanionInput& in) {
   tf2_msgs::TFMessage tf;
   for (const autonomy::VioSample& v : in.vio) {
     t265_.publish(t265Odometry(v));
-    tf.transforms.push_back(
-        stampedTransform(frames::kT265Odom, frames::kT265Pose, poseTransform(v.p_WB, v.q_WB), v.t_us));
+    tf.transforms.push_back(t265Transform(v));
   }
   if (!tf.transforms.empty()) tf_.publish(tf);
   for (const autonomy::StampedDepth& d : in.depth) {
@@ -191,7 +171,7 @@ void Publisher::realsense(const autonomy::CompanionInput& in) {
 
 void Publisher::localPosition(const autonomy::CompanionInput& in) {
   const autonomy::StateEstimate& x = in.x;
-  const geometry_msgs::PoseStamped p = poseOf(in.t_us, x.p_WB, x.q_WB);
+  const geometry_msgs::PoseStamped p = poseStamped(in.t_us, x.p_WB, x.q_WB);
   pose_.publish(p);
   geometry_msgs::TwistStamped v;
   v.header = p.header;
@@ -200,11 +180,11 @@ void Publisher::localPosition(const autonomy::CompanionInput& in) {
   velocity_.publish(v);
   odom_.publish(odometryOf(p, x.q_WB, x.v_WB, x.w_WB_B));
   tf2_msgs::TFMessage tf;
-  tf.transforms.push_back(stampedTransform(frames::kOdom, frames::kBase, poseTransform(x.p_WB, x.q_WB), in.t_us));
+  tf.transforms.push_back(stampedTransform(frames::kOdom, frames::kBase, isometry(x.p_WB, x.q_WB), in.t_us));
   tf_.publish(tf);
   if (config_.ground_truth && in.has_truth) {
     const autonomy::GroundTruth& g = in.truth;
-    const geometry_msgs::PoseStamped gp = poseOf(in.t_us, g.p_WB, g.q_WB);
+    const geometry_msgs::PoseStamped gp = poseStamped(in.t_us, g.p_WB, g.q_WB);
     truth_pose_.publish(gp);
     // The truth carries no angular rate: the odometry's twist is linear only.
     truth_odom_.publish(odometryOf(gp, g.q_WB, g.v_WB, Eigen::Vector3d::Zero()));

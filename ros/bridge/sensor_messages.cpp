@@ -21,6 +21,22 @@ void put(geometry_msgs::Transform& t, const Eigen::Isometry3d& T) {
   put(t.rotation, Eigen::Quaterniond(T.linear()).normalized());
 }
 
+Eigen::Isometry3d isometry(const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = q.normalized().toRotationMatrix();
+  T.translation() = p;
+  return T;
+}
+
+geometry_msgs::PoseStamped poseStamped(std::uint64_t t_us, const Eigen::Vector3d& p_W, const Eigen::Quaterniond& q_W) {
+  geometry_msgs::PoseStamped m;
+  m.header.stamp = stamp(t_us);
+  m.header.frame_id = frames::kMap;
+  put(m.pose.position, p_W);
+  put(m.pose.orientation, q_W);
+  return m;
+}
+
 geometry_msgs::TransformStamped stampedTransform(const std::string& parent, const std::string& child,
                                                  const Eigen::Isometry3d& T_parent_child, std::uint64_t t_us) {
   geometry_msgs::TransformStamped t;
@@ -57,6 +73,14 @@ std::vector<geometry_msgs::TransformStamped> cameraTransforms(const autonomy::Ca
     out.push_back(stampedTransform(frames::kCameraLink, frames::kColor, T_BL.inverse() * rgb.T_BC * T_CO.inverse(), 0));
     out.push_back(stampedTransform(frames::kColor, frames::kColorOptical, T_CO, 0));
   }
+  return out;
+}
+
+std::vector<geometry_msgs::TransformStamped> staticTransforms(const autonomy::CompanionConfig& config) {
+  std::vector<geometry_msgs::TransformStamped> out = cameraTransforms(config.depth, config.rgb);
+  out.push_back(stampedTransform(frames::kMap, frames::kOdom, Eigen::Isometry3d::Identity(), 0));
+  if (config.vio_rate_hz > 0)
+    out.push_back(stampedTransform(frames::kOdom, frames::kT265Odom, Eigen::Isometry3d::Identity(), 0));
   return out;
 }
 
@@ -156,6 +180,10 @@ nav_msgs::Odometry t265Odometry(const autonomy::VioSample& v) {
   const double var = v.tracking ? 0.1 : 1e6;
   for (int i = 0; i < 6; ++i) o.pose.covariance[7 * i] = o.twist.covariance[7 * i] = var;
   return o;
+}
+
+geometry_msgs::TransformStamped t265Transform(const autonomy::VioSample& v) {
+  return stampedTransform(frames::kT265Odom, frames::kT265Pose, isometry(v.p_WB, v.q_WB), v.t_us);
 }
 
 adit_msgs::PersonDetections personDetections(const autonomy::DetectionSample& s, const std::string& frame,

@@ -586,6 +586,8 @@ bool Simulation::tick() {
     s.observe(frame);
     s.record();
     s.endReason();
+    if (s.opt.observer)
+      s.opt.observer({*s.world, frame, s.x, s.sp, s.companion ? s.companion->localStack() : nullptr, false});
     if (!s.ended) s.progress();
   });
   return !s.ended;
@@ -609,6 +611,10 @@ RunResult Simulation::finish() {
   }
   s.judge();
   s.summarise();
+  if (s.opt.observer) {
+    const autonomy::SensorFrame none;
+    s.opt.observer({*s.world, none, s.x, s.sp, s.companion ? s.companion->localStack() : nullptr, true});
+  }
   return std::move(s.r);
 }
 

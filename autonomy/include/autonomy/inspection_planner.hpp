@@ -77,6 +77,8 @@ class InspectionPlanner {
   const PlannerStats& stats() const { return stats_; }
   const MapChecker& checker() const { return *checker_; }
   double distanceFlown() const { return follower_.distanceFlown(); }
+  // The path being flown, from the carrot on (empty when not flying one): for viewers.
+  std::vector<Eigen::Vector3d> remainingPath() const { return follower_.remaining(); }
   // The zigzag waypoints planned over the dead-end face (empty before PreInspection).
   const std::vector<Eigen::Vector3d>& zigzag() const { return zigzag_; }
 

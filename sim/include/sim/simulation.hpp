@@ -13,9 +13,14 @@
 
 #include "autonomy/flight_controller.hpp"
 #include "autonomy/inspection_planner.hpp"
+#include "autonomy/sensor_frame.hpp"
 #include "sim/monitors.hpp"
 #include "sim/verdict.hpp"
 #include "scripting/scenario_def.hpp"
+
+namespace adit::autonomy {
+class OnboardStack;
+}
 
 namespace adit {
 
@@ -97,6 +102,17 @@ struct RunResult {
   double video_s = 0.0;  // wall time spent composing and encoding video
 };
 
+// What an observer of the run (a recorder: adit run --bag) sees after each tick. Read only,
+// valid during the call: observing never changes the run (its state_hash is the same).
+struct TickView {
+  const World& world;
+  const autonomy::SensorFrame& frame;       // what the sensors delivered this tick
+  const autonomy::StateEstimate& estimate;  // what the flight controller flew on
+  const autonomy::Setpoint& setpoint;
+  const autonomy::OnboardStack* stack;  // adit's own stack when it runs in this process, else null
+  bool last;                            // the run has ended: the call from finish()
+};
+
 struct RunOptions {
   std::uint64_t seed = 1;
   double trajectory_rate_hz = 100.0;
@@ -120,6 +136,8 @@ struct RunOptions {
   // Wait for a client started by hand instead of starting the scenario's command; told the
   // address to give it. No answer timeout: the client may sit in a debugger.
   std::function<void(const std::string& address)> connect;
+  // Called after every tick, and once more from finish() (TickView::last).
+  std::function<void(const TickView&)> observer;
 };
 
 // The airframe configuration the flight controller is set up with, from the vehicle file.

@@ -1,0 +1,20 @@
+#!/bin/sh
+# adit run --bag records the run, and recording changes nothing of it: the same state_hash
+# without --bag; the bag read back with rosbag's Python API matches the report
+# (check_bag.py); no FILE.bag.part is left.
+#   bag.sh ADIT SOURCE_DIR OUT PYTHONPATH_OF_THE_MESSAGES
+ADIT=$1 SRC=$2 OUT=$3
+export PYTHONPATH="$4${PYTHONPATH:+:$PYTHONPATH}"
+rm -rf "$OUT" && mkdir -p "$OUT"
+PY=/usr/bin/python3
+hash() { $PY -c 'import json, sys; print(json.load(open(sys.argv[1]))["state_hash"])' "$1"; }
+# The inspection does not finish in 30 s: the verdict is a failure (exit 1), the bag is judged.
+"$ADIT" run "$SRC/tests/ros/bag.lua" --bag "$OUT/run.bag" --quiet --out "$OUT/with"
+rc=$?
+[ $rc -le 1 ] || { echo "adit run --bag: exit $rc"; exit 1; }
+"$ADIT" run "$SRC/tests/ros/bag.lua" --quiet --out "$OUT/without"
+[ -f "$OUT/run.bag" ] && [ ! -e "$OUT/run.bag.part" ] || { echo "no run.bag, or a run.bag.part left"; exit 1; }
+a=$(hash "$OUT/with/report.json") b=$(hash "$OUT/without/report.json")
+[ "$a" = "$b" ] || { echo "state_hash $a with --bag, $b without"; exit 1; }
+echo "state_hash $a with and without --bag"
+$PY "$SRC/tests/ros/check_bag.py" "$OUT/run.bag" "$OUT/with/report.json"
