@@ -57,9 +57,9 @@ visualization_msgs::Marker marker(const std::string& ns, int id, int type, std::
 
 // A mesh as a TRIANGLE_LIST in `map`, placed by T_WM.
 visualization_msgs::Marker triangles(const std::string& ns, int id, const TriangleMesh& mesh,
-                                     const Eigen::Isometry3d& T_WM, const Eigen::Vector3f& colour) {
+                                     const Eigen::Isometry3d& T_WM, const Eigen::Vector3f& colour, float alpha = 1.0f) {
   visualization_msgs::Marker m = marker(ns, id, visualization_msgs::Marker::TRIANGLE_LIST, 0);
-  m.color = rgba(colour);
+  m.color = rgba(colour, alpha);
   m.points.reserve(mesh.triangles.size() * 3);
   for (const auto& t : mesh.triangles)
     for (const int i : t) {
@@ -154,9 +154,13 @@ void BagRecorder::writeStatic(const TickView& v) {
   const WorldDef& w = v.world.def();
   if (w.tunnel) {
     const TunnelMesh tm = buildTunnel(*w.tunnel);
-    for (std::size_t i = 0; i < tm.pieces.size(); ++i)
-      world.markers.push_back(triangles("tunnel", static_cast<int>(i), tm.pieces[i], Eigen::Isometry3d::Identity(),
-                                        materialColour(tm.piece_material[i])));
+    for (std::size_t i = 0; i < tm.pieces.size(); ++i) {
+      // The walls and the ceiling see-through, so a viewer outside sees what is inside.
+      const TriangleMesh& piece = tm.pieces[i];
+      const bool floor = !piece.surface.empty() && piece.surface.front() == Surface::Floor;
+      world.markers.push_back(triangles("tunnel", static_cast<int>(i), piece, Eigen::Isometry3d::Identity(),
+                                        materialColour(tm.piece_material[i]), floor ? 1.0f : 0.25f));
+    }
   }
   for (std::size_t i = 0; i < w.props.size(); ++i) {
     const PropDef& p = w.props[i];

@@ -43,7 +43,17 @@ if(ADIT_ROS_BRIDGE_TEST)  # a PX4 offboard node (rospy) flies a scenario through
     add_test(NAME ros.bag_records_the_run_without_changing_it
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/bag.sh $<TARGET_FILE:adit> ${PROJECT_SOURCE_DIR}
                      ${CMAKE_CURRENT_BINARY_DIR}/ros/bag ${PROJECT_BINARY_DIR}/ros/python)
-    set_tests_properties(ros.bag_records_the_run_without_changing_it PROPERTIES TIMEOUT 300)
+    set_tests_properties(ros.bag_records_the_run_without_changing_it PROPERTIES TIMEOUT 300 FIXTURES_SETUP ros_bag
+                         ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+    find_program(ADIT_RVIZ rviz)
+    find_program(ADIT_XVFB Xvfb)
+    find_program(ADIT_XWD xwd)
+    if(ADIT_RVIZ AND ADIT_XVFB AND ADIT_XWD)  # rviz draws that bag with ros/rviz/adit.rviz under Xvfb
+      add_test(NAME ros.rviz_draws_a_bag_of_a_run
+               COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/rviz.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/ros/rviz
+                       ${CMAKE_CURRENT_BINARY_DIR}/ros/bag/run.bag ${PROJECT_BINARY_DIR}/ros/python)
+      set_tests_properties(ros.rviz_draws_a_bag_of_a_run PROPERTIES TIMEOUT 120 FIXTURES_REQUIRED ros_bag)
+    endif()
   endif()
   add_test(NAME ros.bridge_starts_its_own_roscore_and_refuses_bad_settings
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/own_master.sh $<TARGET_FILE:adit> ${PROJECT_SOURCE_DIR}

@@ -25,6 +25,8 @@ PACKAGES=(
   libroscpp-core-dev libroscpp-dev libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev
   libnav-msgs-dev libros-rosgraph-msgs-dev libtf2-msgs-dev libvisualization-msgs-dev librosbag-dev
   ros-std-msgs ros-geometry-msgs python3-rosbag
+  # rviz drawing a bag under a virtual X server, and its screenshot (tests)
+  rviz xvfb x11-apps
   python3-genmsg python3-gencpp python3-genpy ros-core python3-rospy python3-rostopic
   python3-std-msgs python3-geometry-msgs python3-rosgraph-msgs python3-sensor-msgs python3-tf2-ros
   # report files; sweep plots (gnuplot draws the PNGs); the Slurm job-array test
