@@ -55,6 +55,12 @@ if(ADIT_ROS_BRIDGE_TEST)  # a PX4 offboard node (rospy) flies a scenario through
       set_tests_properties(ros.rviz_draws_a_bag_of_a_run PROPERTIES TIMEOUT 120 FIXTURES_REQUIRED ros_bag)
     endif()
   endif()
+  # adit matrix --ros and adit sweep --ros: each run its own roscore and offboard node (ADIT_ROS_LAUNCH)
+  add_test(NAME ros.matrix_and_sweep_run_a_ros_stack_per_run
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/matrix.sh $<TARGET_FILE:adit> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/ros/matrix ${PROJECT_BINARY_DIR}/ros/python)
+  set_tests_properties(ros.matrix_and_sweep_run_a_ros_stack_per_run PROPERTIES TIMEOUT 300
+                       ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
   add_test(NAME ros.bridge_starts_its_own_roscore_and_refuses_bad_settings
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/own_master.sh $<TARGET_FILE:adit> ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/ros/own_master)

@@ -283,7 +283,8 @@ std::string combinationLabel(const Combination& c) {
 }
 
 int matrixCommand(const std::vector<std::string>& a) {
-  const Flags flags(a, {"--jobs", "--out", "--junit", "--seed", "--timeout", "--set"}, {"--plot", "--onboard-process"});
+  const Flags flags(a, {"--jobs", "--out", "--junit", "--seed", "--timeout", "--set"},
+                    {"--plot", "--onboard-process", "--ros"});
   const std::vector<std::string>& files = flags.positional();
   const std::string out = flags.text("--out", "runs/matrix");
   std::string junit = flags.text("--junit");
@@ -293,6 +294,9 @@ int matrixCommand(const std::vector<std::string>& a) {
   const Overrides& sets = flags.sets();
   const bool plot = flags.has("--plot");
   const bool onboard_process = flags.has("--onboard-process");  // every run's onboard stack in adit-onboard
+  const bool ros = flags.has("--ros");  // every run's autonomy steps flown by a ROS stack (ADIT_ROS_LAUNCH)
+  if (onboard_process && ros)
+    throw InputError("--onboard-process and --ros each say who flies the autonomy steps: give one");
   if (files.empty()) throw InputError("matrix: no scenario file given");
   if (junit.empty()) junit = out + "/junit.xml";
   const fs::path junit_dir = fs::path(junit).parent_path();
@@ -312,6 +316,7 @@ int matrixCommand(const std::vector<std::string>& a) {
     Job j;
     j.argv = {self, "run", c.scenario_file, "--seed", seed, "--quiet", "--out", c.out_dir};
     if (onboard_process) j.argv.push_back("--onboard-process");
+    if (ros) j.argv.push_back("--ros");
     for (const auto& [k, v] : sets) j.argv.insert(j.argv.end(), {"--set", k + "=" + v});
     for (const auto& [k, v] : c.combo) j.argv.insert(j.argv.end(), {"--set", k + "=" + v});
     j.log_path = c.out_dir + "/adit.log";

@@ -13,6 +13,8 @@
 #include <set>
 #include <thread>
 
+#include <unistd.h>  // environ
+
 #include "cli/flags.hpp"
 #include "cli/plot.hpp"
 #include "cli/stats.hpp"
@@ -48,8 +50,20 @@ struct Options {
   bool sprt = false;
   Sprt test;
   bool plots = true;
+  bool ros = false;  // --ros: a ROS stack flies every run (ADIT_ROS_LAUNCH starts one per run)
   Overrides sets;
 };
+
+// --ros with the ADIT_ROS_* settings every run inherits, sorted: part of the experiment.
+std::string rosFlownBy() {
+  std::vector<std::string> vars;
+  for (char** e = environ; *e != nullptr; ++e)
+    if (std::strncmp(*e, "ADIT_ROS_", 9) == 0) vars.emplace_back(*e);
+  std::sort(vars.begin(), vars.end());
+  std::string s = "ros";
+  for (std::size_t i = 0; i < vars.size(); ++i) s += (i == 0 ? " " : "; ") + vars[i];
+  return s;
+}
 
 void parseShard(const std::string& v, int& i, int& n) {
   const auto slash = v.find('/');
@@ -73,7 +87,8 @@ Sprt parseSprt(const std::string& v) {
 }
 
 Options parseOptions(const std::vector<std::string>& a) {
-  const Flags f(a, {"--runs", "--seed", "--jobs", "--out", "--timeout", "--shard", "--sprt", "--set"}, {"--no-plots"});
+  const Flags f(a, {"--runs", "--seed", "--jobs", "--out", "--timeout", "--shard", "--sprt", "--set"},
+                {"--no-plots", "--ros"});
   if (f.positional().size() > 1)
     throw InputError("unexpected argument '" + f.positional()[1] + "' (one scenario per sweep)");
   Options o;
@@ -89,6 +104,7 @@ Options parseOptions(const std::vector<std::string>& a) {
   if (o.sprt) o.test = parseSprt(f.text("--sprt"));
   o.sets = f.sets();
   o.plots = !f.has("--no-plots");
+  o.ros = f.has("--ros");
   if (o.scenario.empty()) throw InputError("sweep: no scenario file given");
   // A Slurm job array shards by itself.
   const char* task = std::getenv("SLURM_ARRAY_TASK_ID");
@@ -181,6 +197,7 @@ std::optional<SweepLine> runLine(int index, std::uint64_t seed, const std::strin
 std::string replayCommand(const SweepIdentity& id, const Options& o, int index) {
   std::string replay = "adit run " + shellQuote(id.file) + " --seed " + std::to_string(sweepRunSeed(o.seed, index));
   for (const auto& [k, v] : o.sets) replay += " --set " + shellQuote(k + "=" + v);
+  if (o.ros) replay += " --ros";  // with the ADIT_ROS_* settings of sweep.json's flown_by
   return replay;
 }
 
@@ -216,6 +233,7 @@ void plan(const Options& o, const SweepIdentity& id, const std::string& out, con
     clearRunFiles(dir);
     Job j;
     j.argv = {self, "run", id.file, "--seed", std::to_string(sweepRunSeed(o.seed, i)), "--quiet", "--out", dir};
+    if (o.ros) j.argv.push_back("--ros");
     for (const auto& [k, v] : o.sets) j.argv.insert(j.argv.end(), {"--set", k + "=" + v});
     j.log_path = dir + "/adit.log";
     j.timeout_s = o.timeout_s;
@@ -235,8 +253,9 @@ int sweepCommand(const std::vector<std::string>& args) {
                                          : "runs/sweep-" + def.name;
   makeFolder(out + "/runs", "--out");
   const FolderLock lock(out, "adit sweep");
-  const SweepIdentity id =
-      openSweepFolder(out, SweepIdentity::of(def, o.scenario, o.seed, o.runs, o.shard, o.shards, o.sets));
+  SweepIdentity now = SweepIdentity::of(def, o.scenario, o.seed, o.runs, o.shard, o.shards, o.sets);
+  if (o.ros) now.flown_by = rosFlownBy();
+  const SweepIdentity id = openSweepFolder(out, now);
   const std::string sweep_id = id.id(), lines_path = out + "/runs.jsonl";
   std::vector<SweepLine> lines = recordedRuns(lines_path, id);
   std::set<int> done;

@@ -76,6 +76,8 @@ void SweepIdentity::requireSame(const SweepIdentity& o, const std::string& where
   if (o.shards != shards) differ("shards", std::to_string(o.shards), std::to_string(shards));
   if (same_shard && o.shard != shard) differ("shard", std::to_string(o.shard), std::to_string(shard));
   if (o.sets != sets) differ("sets", json(o.sets).dump(), json(sets).dump());
+  if (o.flown_by != flown_by)
+    differ("flown by", o.flown_by.empty() ? "adit's stack" : o.flown_by, flown_by.empty() ? "adit's stack" : flown_by);
   for (const auto& [f, d] : inputs) {
     const auto it = o.inputs.find(f);
     if (it == o.inputs.end())
@@ -98,6 +100,7 @@ void to_json(json& j, const SweepIdentity& s) {
   j = {{"scenario", s.scenario}, {"file", s.file},           {"inputs", s.inputs},
        {"build", s.build},       {"base_seed", s.base_seed}, {"runs", s.runs},
        {"shard", s.shard},       {"shards", s.shards},       {"sets", s.sets}};
+  if (!s.flown_by.empty()) j["flown_by"] = s.flown_by;  // absent for adit's own stack: its ids unchanged
 }
 
 void from_json(const json& j, SweepIdentity& s) {
@@ -110,6 +113,7 @@ void from_json(const json& j, SweepIdentity& s) {
   j.at("shard").get_to(s.shard);
   j.at("shards").get_to(s.shards);
   j.at("sets").get_to(s.sets);
+  s.flown_by = j.value("flown_by", std::string());
 }
 
 std::optional<SweepIdentity> readIdentity(const std::string& dir) {

@@ -123,12 +123,31 @@ class Pacer {
   std::uint64_t granted_ = 0;  // the setpoints counted when the last period was granted
 };
 
-// The master at $ROS_MASTER_URI, or our own there.
-void connectMaster(ros_bridge::OwnMaster& own) {
+std::string runFile(const char* name) {  // in the run folder (ADIT_RUN_DIR), else here
+  const char* dir = std::getenv("ADIT_RUN_DIR");
+  return std::string(dir != nullptr && *dir != '\0' ? dir : ".") + "/" + name;
+}
+
+// The master: with a stack to launch, our own on a free port (each run its own); else the one
+// at $ROS_MASTER_URI, or our own there when none answers. Before ros::init, which reads the URI.
+void startMaster(const ros_bridge::BridgeOptions& o, ros_bridge::OwnedProcess& own) {
+  if (!o.launch.empty()) {
+    const int port = ros_bridge::freeLocalPort();
+    if (port == 0) throw protocol::ProtocolError("no free local port for the run's roscore");
+    ::setenv("ROS_MASTER_URI", ("http://127.0.0.1:" + std::to_string(port)).c_str(), 1);
+    own.start("exec roscore -p " + std::to_string(port), runFile("roscore.log"));
+    std::fprintf(stderr, "adit-ros: started the run's own roscore on port %d\n", port);
+  }
+}
+
+void connectMaster(ros_bridge::OwnedProcess& own) {
   for (int i = 0; !ros::master::check(); ++i) {
     if (i == 0 && !own.started()) {
-      const char* dir = std::getenv("ADIT_RUN_DIR");
-      own.start(ros::master::getURI(), std::string(dir != nullptr && *dir != '\0' ? dir : ".") + "/roscore.log");
+      const int port = ros_bridge::localMasterPort(ros::master::getURI());
+      if (port == 0)
+        throw protocol::ProtocolError("no ROS master answers at " + ros::master::getURI() +
+                                      ", and it is not on this machine, so adit-ros cannot start one there");
+      own.start("exec roscore -p " + std::to_string(port), runFile("roscore.log"));
       std::fprintf(stderr, "adit-ros: no ROS master at %s: started roscore there\n", ros::master::getURI().c_str());
     }
     if (i == 300) throw protocol::ProtocolError("no ROS master at " + ros::master::getURI() + " after 30 s");
@@ -152,8 +171,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: ADIT_COMPANION=unix:PATH adit-ros (adit run --ros starts it; see docs/ros.md)\n");
     return 2;
   }
-  ros_bridge::OwnMaster own_master;  // outlives the node: stopped after ros::shutdown
+  ros_bridge::OwnedProcess own_master;  // outlive the node: stopped after ros::shutdown,
+  ros_bridge::OwnedProcess stack;       // the stack before the master
   try {
+    startMaster(options, own_master);
     ros::init(argc, argv, "adit_bridge", ros::init_options::NoSigintHandler);
     connectMaster(own_master);
     ros::param::set("/use_sim_time", true);
@@ -167,6 +188,10 @@ int main(int argc, char** argv) {
     companion::ToAdit out;
     const autonomy::CompanionConfig config = protocol::receiveHello(ch, in, "adit-ros");
     ros_bridge::Publisher publisher(nh, config, options);
+    if (!options.launch.empty()) {  // the stack, now that the master, sim time and the topics are up
+      stack.start(options.launch, runFile("ros_stack.log"));
+      std::fprintf(stderr, "adit-ros: started the stack: %s (its output: ros_stack.log)\n", options.launch.c_str());
+    }
     autonomy::ClientHello hello;
     hello.name = "adit-ros (" + ros_bridge::describe(options) + ")";  // at most 64 characters
     hello.rate_hz = 100;                                              // PX4's position loop
@@ -205,6 +230,7 @@ int main(int argc, char** argv) {
     }
     // The last state (landed, disarmed) is on its way: give roscpp a moment to deliver it.
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    stack.stop();
     ros::shutdown();
     return 0;
   } catch (const std::exception& e) {

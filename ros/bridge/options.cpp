@@ -50,6 +50,7 @@ BridgeOptions readOptions(const std::function<const char*(const char*)>& env) {
     if (p != "0" && p != "1") throw BadOption("ADIT_ROS_POINTS='" + p + "': expected 0 or 1");
     o.points = p == "1";
   }
+  if (const char* s = get("ADIT_ROS_LAUNCH")) o.launch = s;
   return o;
 }
 

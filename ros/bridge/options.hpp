@@ -10,6 +10,11 @@
 //   ADIT_ROS_LOCKSTEP_WAIT_S  lockstep: how long (wall) to wait for the next setpoint before
 //                      time moves on a period anyway (default 1)
 //   ADIT_ROS_POINTS    1: also publish /camera/depth/color/points (default 0)
+//   ADIT_ROS_LAUNCH    a command that starts the stack (`roslaunch my_pkg stack.launch`): the
+//                      bridge then starts its own roscore on a free port, runs the command
+//                      with ROS_MASTER_URI set to it once /use_sim_time is set, and stops
+//                      both at the end, so each run of a matrix or a sweep has its own stack
+//                      and master (default: none; the stack is already running)
 // Pure: tests/ros/options_test.cpp. A bad value is a BadOption naming the variable.
 #include <functional>
 #include <stdexcept>
@@ -25,6 +30,7 @@ struct BridgeOptions {
   double setpoint_hz = 20.0;
   double lockstep_wait_s = 1.0;
   bool points = false;
+  std::string launch;
 };
 
 struct BadOption : std::runtime_error {

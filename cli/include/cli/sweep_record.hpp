@@ -29,6 +29,9 @@ struct SweepIdentity {
   int runs = 0;
   int shard = 0, shards = 1;
   std::vector<std::string> sets;  // "key=value", in the order given
+  // Who flies the autonomy steps when not adit's own stack: "ros" and the ADIT_ROS_* settings
+  // ("ros ADIT_ROS_LAUNCH=...; ADIT_ROS_RTF=4") for --ros; empty (and not in sweep.json) otherwise.
+  std::string flown_by;
 
   // The identity of a sweep of def (loaded from file) with these numbers.
   static SweepIdentity of(const ScenarioDef& def, const std::string& file, std::uint64_t base_seed, int runs, int shard,
