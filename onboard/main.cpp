@@ -6,8 +6,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
-#include <filesystem>
-#include <fstream>
 #include <string>
 
 #include "autonomy/onboard_stack.hpp"
@@ -54,17 +52,10 @@ int main(int argc, char** argv) {
     }
     // The map, where adit writes its own in-process one.
     if (const char* dir = std::getenv("ADIT_RUN_DIR"); dir != nullptr && *dir != '\0' && stack.mapper()) {
-      // Written whole under another name, then renamed: a full disk or a kill leaves the
-      // part file, never a truncated map.bt that adit would judge.
-      const std::string path = std::string(dir) + "/map.bt", part = path + ".part";
-      std::ofstream f(part, std::ios::binary | std::ios::trunc);
-      stack.mapper()->write(f);
-      f.close();
-      std::error_code ec;
-      if (f) std::filesystem::rename(part, path, ec);
-      if (!f || ec) {
-        std::filesystem::remove(part, ec);
-        std::fprintf(stderr, "adit-onboard: could not write %s\n", path.c_str());
+      try {
+        stack.mapper()->write(std::string(dir) + "/map.bt");
+      } catch (const std::runtime_error& e) {
+        std::fprintf(stderr, "adit-onboard: %s\n", e.what());
         return 1;
       }
     }

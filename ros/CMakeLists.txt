@@ -93,7 +93,8 @@ target_include_directories(adit_px4_modes PUBLIC bridge)
 target_link_libraries(adit_px4_modes PUBLIC adit_autonomy_interface PRIVATE adit_warnings)
 # The bridge's pure parts: ROS messages to setpoints and adit's samples to the drivers'
 # messages, its options and its roscore (tests/ros/*_test.cpp).
-add_library(adit_ros_bridge STATIC bridge/setpoints.cpp bridge/sensor_messages.cpp bridge/options.cpp bridge/master.cpp)
+add_library(adit_ros_bridge STATIC bridge/setpoints.cpp bridge/sensor_messages.cpp bridge/from_ros.cpp bridge/options.cpp
+                                   bridge/master.cpp)
 target_link_libraries(adit_ros_bridge PUBLIC adit_px4_modes adit_mavros_msgs PRIVATE adit_warnings)
 
 find_package(roscpp CONFIG QUIET)
@@ -109,3 +110,10 @@ find_program(ADIT_ROSCORE roscore)
 if(ADIT_ROSCORE AND TARGET mavros_msgs_python)
   set(ADIT_ROS_BRIDGE_TEST ON PARENT_SCOPE)  # roscore, rospy and the mavros_msgs modules are there
 endif()
+
+# adit's onboard stack as a ROS node (docs/ros.md): the autonomy library and roscpp, nothing
+# of the world; it talks to adit-ros as it would to MAVROS and the RealSense driver.
+add_executable(adit-onboard-ros onboard_node/main.cpp)
+target_include_directories(adit-onboard-ros SYSTEM PRIVATE ${roscpp_INCLUDE_DIRS})
+target_link_libraries(adit-onboard-ros PRIVATE adit_ros_bridge adit_autonomy ${roscpp_LIBRARIES} adit_warnings)
+set_target_properties(adit-onboard-ros PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

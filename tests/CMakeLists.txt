@@ -26,7 +26,7 @@ adit_test(protocol_tests SOURCES protocol/protocol_test.cpp LIBS adit_protocol a
 # ROS 1 (when Debian's packages are installed): the mavros_msgs definitions adit carries.
 if(ADIT_ROS)
   adit_test(ros_tests SOURCES ros/msgs_test.cpp ros/px4_modes_test.cpp ros/setpoints_test.cpp ros/sensor_messages_test.cpp
-                            ros/options_test.cpp LIBS adit_ros_bridge)
+                            ros/options_test.cpp ros/from_ros_test.cpp LIBS adit_ros_bridge)
 endif()
 if(ADIT_ROS_BRIDGE_TEST)  # a PX4 offboard node (rospy) flies a scenario through adit-ros
   # NAME: the time mode and the setpoint topic; then adit-ros's and the node's settings.
@@ -60,6 +60,12 @@ if(ADIT_ROS_BRIDGE_TEST)  # a PX4 offboard node (rospy) flies a scenario through
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/matrix.sh $<TARGET_FILE:adit> ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/ros/matrix ${PROJECT_BINARY_DIR}/ros/python)
   set_tests_properties(ros.matrix_and_sweep_run_a_ros_stack_per_run PROPERTIES TIMEOUT 300
+                       ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+  # adit's own stack as a ROS node flies the reference mission through the bridge
+  add_test(NAME ros.onboard_node_flies_the_reference_mission
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/onboard_node.sh $<TARGET_FILE:adit> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/ros/onboard_node $<TARGET_FILE:adit-onboard-ros>)
+  set_tests_properties(ros.onboard_node_flies_the_reference_mission PROPERTIES TIMEOUT 1200
                        ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
   add_test(NAME ros.bridge_starts_its_own_roscore_and_refuses_bad_settings
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/own_master.sh $<TARGET_FILE:adit> ${PROJECT_SOURCE_DIR}

@@ -12,7 +12,9 @@
 #include <mavros_msgs/SetMode.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
+#include <std_msgs/String.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -36,10 +38,11 @@ namespace {
 // and the arming, mode and land services, each handed to PX4's rules at the simulated time
 // of the step. A setpoint PX4 would drop is dropped, with a warning in the bridge's log.
 struct Requests {
-  ros::Subscriber position, velocity, raw;
+  ros::Subscriber position, velocity, raw, states;
   ros::ServiceServer arming, set_mode, land;
   std::uint64_t setpoints = 0, refused = 0;  // how many came, taken and dropped
   std::uint64_t last_t_us = 0;               // the simulated time of the last one
+  std::vector<std::string> states_entered;   // from /adit/mission_state since the last exchange
 
   Requests(ros::NodeHandle& nh, ros_bridge::Px4Modes& modes, const autonomy::CompanionInput& now) {
     const auto take = [this, &modes, &now](const SetpointOrWhy& s) {
@@ -62,6 +65,15 @@ struct Requests {
                                                     [take, &now](const mavros_msgs::PositionTarget::ConstPtr& m) {
                                                       take(ros_bridge::fromPositionTarget(*m, now.x));
                                                     });
+    // A stack's own states (its FSM), one message per state entered, for the report's
+    // mission_states and the scenario's states_in_order: adit's evaluation channel.
+    // A name the protocol would refuse (empty, too long, a control character) is dropped here.
+    states = nh.subscribe<std_msgs::String>("/adit/mission_state", 100, [this](const std_msgs::String::ConstPtr& m) {
+      const std::string& n = m->data;
+      const bool ok = !n.empty() && n.size() <= protocol::kMaxNameChars &&
+                      std::none_of(n.begin(), n.end(), [](unsigned char c) { return c < 0x20 || c == 0x7f; });
+      if (ok && states_entered.size() < 1000) states_entered.push_back(n);
+    });
     arming = nh.advertiseService<mavros_msgs::CommandBool::Request, mavros_msgs::CommandBool::Response>(
         "/mavros/cmd/arming", [&modes](mavros_msgs::CommandBool::Request& q, mavros_msgs::CommandBool::Response& r) {
           modes.arm(q.value);
@@ -219,6 +231,10 @@ int main(int argc, char** argv) {
       publisher.step(step, modes);
       pacer.pace(step.t_us, requests);
       autonomy::CompanionOutput action = modes.step(step);
+      std::vector<std::string>& states = requests.states_entered;  // at most the protocol's per action
+      const auto n = std::min<std::size_t>(states.size(), protocol::kMaxStatesPerAction);
+      action.states_entered.assign(states.begin(), states.begin() + static_cast<std::ptrdiff_t>(n));
+      states.erase(states.begin(), states.begin() + static_cast<std::ptrdiff_t>(n));
       if (step.t_us >= next_report_us || action.finished) {  // for report.json: the latest wins
         next_report_us = step.t_us + 1000000;
         action.values = {{"ros.rtf_reached", pacer.reached(step.t_us)},

@@ -20,6 +20,7 @@ namespace {
 // MAVROS's rates for what the flight controller streams (PX4's default MAVLink streams on a
 // companion link): local position 30 Hz, heartbeat (state) 1 Hz and on a change.
 constexpr std::uint64_t kLocalPositionPeriodUs = 33333, kStatePeriodUs = 1000000;
+const std::string kMissionMode = "AUTO.MISSION";
 
 // Pose in `map`, twist in base_link (FLU), as MAVROS's local_position/odom.
 nav_msgs::Odometry odometryOf(const geometry_msgs::PoseStamped& pose, const Eigen::Quaterniond& q_WB,
@@ -126,8 +127,11 @@ void Publisher::mavros(const autonomy::CompanionInput& in, const Px4Modes& modes
     m.present = true;
     battery_.publish(m);
   }
+  // While the scenario's own steps fly (takeoff, go_to, land: no autonomy step runs), PX4
+  // flies its mission, AUTO.MISSION; the node's mode shows once an autonomy step hands over.
+  const std::string& mode = in.status.offboard ? modes.mode() : kMissionMode;
   const std::string state_key =
-      modes.mode() + (in.status.armed ? "/armed" : "/disarmed") + (in.status.landed ? "/landed" : "/flying");
+      mode + (in.status.armed ? "/armed" : "/disarmed") + (in.status.landed ? "/landed" : "/flying");
   if (in.t_us < next_state_us_ && state_key == last_state_) return;
   next_state_us_ = in.t_us + kStatePeriodUs;
   last_state_ = state_key;
@@ -136,7 +140,7 @@ void Publisher::mavros(const autonomy::CompanionInput& in, const Px4Modes& modes
   s.connected = true;
   s.armed = in.status.armed;
   s.guided = true;
-  s.mode = modes.mode();
+  s.mode = mode;
   s.system_status = in.status.armed ? 4 : 3;  // MAV_STATE_ACTIVE, MAV_STATE_STANDBY
   state_.publish(s);
   mavros_msgs::ExtendedState e;

@@ -46,7 +46,9 @@ class Mapper {
   double resolution() const { return def_.resolution_m; }
   // Occupancy at a world point: 1 occupied, 0 free, -1 unknown.
   int occupancy(const Eigen::Vector3d& p_W) const;
-  void write(const std::string& path) const;  // binary .bt, readable by OctoMap's tools
+  // Binary .bt, readable by OctoMap's tools, written as PATH.part and renamed (std::runtime_error
+  // naming the path when it cannot be).
+  void write(const std::string& path) const;
   void write(std::ostream& out) const;  // the same bytes, to a stream
 
  private:
