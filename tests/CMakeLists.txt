@@ -31,7 +31,7 @@ endif()
 if(ADIT_ROS_BRIDGE_TEST)  # a PX4 offboard node (rospy) flies a scenario through adit-ros
   # NAME: the time mode and the setpoint topic; then adit-ros's and the node's settings.
   foreach(variant "realtime;ADIT_ROS_RTF=4"
-                  "lockstep_raw_setpoints;ADIT_ROS_TIME=lockstep;ADIT_ROS_RTF=4;OFFBOARD_SETPOINTS=raw")
+                  "lockstep_raw_setpoints_rgb_people_truth;ADIT_ROS_TIME=lockstep;ADIT_ROS_RTF=4;OFFBOARD_SETPOINTS=raw;SCENARIO=offboard_people.lua;RUN_FLAGS=--ground-truth")
     list(POP_FRONT variant name)
     add_test(NAME ros.offboard_node_flies_through_the_bridge.${name}
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/bridge.sh $<TARGET_FILE:adit> ${PROJECT_SOURCE_DIR}

@@ -60,7 +60,7 @@ const char* const kUsage =
     "usage:\n"
     "  adit run SCENARIO.lua [--seed N] [--set key=value]... [--out DIR] [--quiet]\n"
     "                        [--video FILE.mp4] [--video-size WxH] [--plot] [--bag FILE.bag]\n"
-    "                        [--onboard-process | --connect | --ros]\n"
+    "                        [--onboard-process | --connect | --ros] [--ground-truth]\n"
     "  adit check SCENARIO.lua [--seed N] [--set key=value]...\n"
     "  adit matrix SCENARIO.lua... [--jobs N] [--out DIR] [--junit FILE] [--seed N] [--timeout S]\n"
     "                              [--set key=value]... [--plot] [--onboard-process | --ros]\n"
@@ -83,7 +83,7 @@ struct Args {
   bool plot = false;
   std::string video, bag;
   int video_w = 1280, video_h = 720;
-  bool onboard_process = false, connect = false, ros = false;
+  bool onboard_process = false, connect = false, ros = false, ground_truth = false;
 };
 
 void parseSize(const std::string& s, int& w, int& h) {
@@ -103,9 +103,10 @@ void parseSize(const std::string& s, int& w, int& h) {
 
 // One scenario file and the flags of `run` (or `check`: only --seed and --set).
 Args parseArgs(const std::vector<std::string>& a, bool allow_run_flags) {
-  const Flags f = allow_run_flags ? Flags(a, {"--seed", "--set", "--out", "--video", "--video-size", "--bag"},
-                                          {"--quiet", "--plot", "--onboard-process", "--connect", "--ros"})
-                                  : Flags(a, {"--seed", "--set"}, {});
+  const Flags f = allow_run_flags
+                      ? Flags(a, {"--seed", "--set", "--out", "--video", "--video-size", "--bag"},
+                              {"--quiet", "--plot", "--onboard-process", "--connect", "--ros", "--ground-truth"})
+                      : Flags(a, {"--seed", "--set"}, {});
   if (f.positional().empty()) throw InputError("no scenario file given");
   if (f.positional().size() > 1)
     throw InputError("unexpected argument '" + f.positional()[1] + "' (one scenario per run)");
@@ -134,6 +135,9 @@ Args parseArgs(const std::vector<std::string>& a, bool allow_run_flags) {
   out.ros = f.has("--ros");
   if (int{out.onboard_process} + int{out.connect} + int{out.ros} > 1)  // each says who flies
     throw InputError("--onboard-process, --connect and --ros each say who flies the autonomy steps: give one");
+  out.ground_truth = f.has("--ground-truth");
+  if (out.ground_truth && !out.onboard_process && !out.connect && !out.ros)
+    throw InputError("--ground-truth is for the companion process of --ros, --connect or --onboard-process");
   return out;
 }
 
@@ -195,6 +199,7 @@ int runCommand(const std::vector<std::string>& argv) {
     // Its settings (ADIT_ROS_* in the environment) are input: a bad one is refused before the run.
     if (const std::string bad = refusedSettings(opt.onboard_process); !bad.empty()) throw InputError("--ros: " + bad);
   }
+  opt.ground_truth = a.ground_truth;
   if (a.connect)
     opt.connect = [](const std::string& address) {
       std::fprintf(stderr, "[adit] waiting for a client: start it with ADIT_COMPANION=%s\n", address.c_str());

@@ -330,7 +330,9 @@ void Simulation::Impl::startCompanion(bool plan) {
       companion_config.ground_truth = c.ground_truth;
     } else if (!opt.onboard_process.empty()) {
       spec.command = {opt.onboard_process};
+      companion_config.ground_truth = opt.ground_truth;
     }
+    if (opt.connect) companion_config.ground_truth = companion_config.ground_truth || opt.ground_truth;
     if (opt.connect) {
       spec.command.clear();
       spec.timeout_s = 0.0;

@@ -4,7 +4,9 @@
 # A listener (check_topics.py) checks the topics' rates as `rostopic hz` measures them, the tf
 # tree and the depth image. All three must succeed and the scenario's expectations hold.
 #   bridge.sh ADIT SOURCE_DIR OUT PYTHONPATH_OF_THE_MESSAGES [VAR=VALUE ...]
-# The VAR=VALUE are exported: adit-ros's settings (ADIT_ROS_*) and the node's (OFFBOARD_*).
+# The VAR=VALUE are exported: adit-ros's settings (ADIT_ROS_*), the node's (OFFBOARD_*), and
+# the test's: SCENARIO (a file in tests/ros, default offboard.lua), RUN_FLAGS (more flags of
+# adit run, e.g. --ground-truth).
 ADIT=$1 SRC=$2 OUT=$3
 export PYTHONPATH="$4${PYTHONPATH:+:$PYTHONPATH}"
 shift 4
@@ -29,7 +31,8 @@ $PY "$SRC/tests/ros/offboard_node.py" > "$OUT/node.log" 2>&1 &
 NODE=$!
 $PY -u "$SRC/tests/ros/check_topics.py" > "$OUT/check.log" 2>&1 &
 CHECK=$!
-"$ADIT" run "$SRC/tests/ros/offboard.lua" --ros --quiet --out "$OUT/run"
+# shellcheck disable=SC2086  # RUN_FLAGS is a list of flags
+"$ADIT" run "$SRC/tests/ros/${SCENARIO:-offboard.lua}" --ros $RUN_FLAGS --quiet --out "$OUT/run"
 rc=$?
 # The node and the listener saw the landing and exit; simulated time no longer moves, so do
 # not wait long.

@@ -5,16 +5,19 @@
 - the tf tree is complete: map -> odom -> base_link -> the camera optical frames, and the
   T265's camera_pose_frame, all reachable from `map`;
 - the depth image is what the RealSense driver sends: 16UC1 millimetres, 0 for no return,
-  with a camera_info that matches it.
+  with a camera_info that matches it;
+- with the detector on, some of its messages hold a person (the scenario puts one ahead).
 Stops when the vehicle has flown and is disarmed (or on SIGINT); exits 0 if all held."""
 import sys, time
 import rospy, rostopic, tf2_ros
 from mavros_msgs.msg import State
 from sensor_msgs.msg import Image, CameraInfo
+from adit_msgs.msg import PersonDetections
 
 FRAMES = ["odom", "base_link", "camera_link", "camera_depth_optical_frame", "camera_pose_frame"]
 flew, done = False, False
-depth, info = None, None
+depth, info, people = None, None, None
+seen = 0  # detector messages with someone in them
 
 def on_state(m):
     global flew, done
@@ -39,7 +42,12 @@ def keep(name):  # rospy subscribes to a topic once, with the first class: typed
         globals()[name] = m
         hz.callback_hz(m, topic)
     return on
-typed = {"/camera/depth/image_rect_raw": (Image, keep("depth")), "/camera/depth/camera_info": (CameraInfo, keep("info"))}
+def on_people(m, topic):
+    global seen
+    seen += 1 if m.detections else 0
+    keep("people")(m, topic)
+typed = {"/camera/depth/image_rect_raw": (Image, keep("depth")), "/camera/depth/camera_info": (CameraInfo, keep("info")),
+         "/adit/person_detections": (PersonDetections, on_people)}
 for topic in rates:
     cls, on = typed.get(topic, (rospy.AnyMsg, hz.callback_hz))
     rospy.Subscriber(topic, cls, on, callback_args=topic)
@@ -60,6 +68,12 @@ for topic, want in sorted(rates.items()):
     print("%-40s %8.2f Hz  want %6.1f  (%d messages)%s" % (topic, rate, want, n, "" if ok else "  <-- off"))
     if not ok:
         failures.append("%s: %.2f Hz, want %.1f within 5 %%" % (topic, rate, want))
+if "/camera/color/image_raw" in rates:
+    FRAMES.append("camera_color_optical_frame")
+if "/adit/person_detections" in rates:
+    print("person detections: %d messages with someone in them" % seen)
+    if seen == 0:
+        failures.append("the detector never reported the worker ahead")
 for f in FRAMES:
     if not tf.can_transform("map", f, rospy.Time(0)):
         failures.append("tf: no transform map -> %s (%s)" % (f, tf.all_frames_as_string().replace("\n", "; ")))

@@ -23,4 +23,8 @@ msg=$(ADIT_ROS_TIME=slow "$ADIT" run "$SRC/tests/ros/no_node.lua" --ros --quiet 
 rc=$?
 [ $rc -eq 2 ] || fail "ADIT_ROS_TIME=slow: exit $rc, expected 2"
 case "$msg" in *"ADIT_ROS_TIME='slow': expected realtime, fast or lockstep"*) ;; *) fail "ADIT_ROS_TIME=slow: $msg" ;; esac
+msg=$("$ADIT" run "$SRC/tests/ros/no_node.lua" --ground-truth --quiet --out "$OUT/bad2" 2>&1)
+rc=$?
+[ $rc -eq 2 ] || fail "--ground-truth without a companion process: exit $rc, expected 2"
+case "$msg" in *"--ground-truth is for the companion process"*) ;; *) fail "--ground-truth alone: $msg" ;; esac
 echo "adit-ros started roscore at $ROS_MASTER_URI and stopped it; a bad setting was refused"

@@ -136,6 +136,9 @@ struct RunOptions {
   // Wait for a client started by hand instead of starting the scenario's command; told the
   // address to give it. No answer timeout: the client may sit in a debugger.
   std::function<void(const std::string& address)> connect;
+  // The companion process (onboard_process, connect) gets the evaluation channel: the true
+  // state in every step (adit run --ground-truth; a scenario's client step says so itself).
+  bool ground_truth = false;
   // Called after every tick, and once more from finish() (TickView::last).
   std::function<void(const TickView&)> observer;
 };
