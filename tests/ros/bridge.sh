@@ -12,21 +12,9 @@ export PYTHONPATH="$4${PYTHONPATH:+:$PYTHONPATH}"
 shift 4
 for a in "$@"; do export "${a?}"; done
 rm -rf "$OUT" && mkdir -p "$OUT/ros"
-PY=/usr/bin/python3
-PORT=$($PY -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
-export ROS_MASTER_URI="http://127.0.0.1:$PORT" ROS_IP=127.0.0.1 ROS_HOME="$OUT/ros" ROS_LOG_DIR="$OUT/ros/log"
-roscore -p "$PORT" > "$OUT/roscore.log" 2>&1 &
-CORE=$!
-NODE= CHECK=
+NODE= CHECK= CORE=
 trap 'kill $NODE $CHECK $CORE 2>/dev/null; wait 2>/dev/null' EXIT
-i=0
-until $PY -c 'import rosgraph, sys; sys.exit(0 if rosgraph.is_master_online() else 1)' 2>/dev/null; do
-  i=$((i + 1))
-  if [ $i -gt 300 ]; then echo "roscore did not start:"; cat "$OUT/roscore.log"; exit 1; fi
-  sleep 0.1
-done
-# As a node on the real drone would be, the test node runs on simulated time.
-$PY -c 'import rosgraph; rosgraph.Master("/bridge_test").setParam("/use_sim_time", True)'
+. "$SRC/tests/ros/roscore.sh"
 $PY "$SRC/tests/ros/offboard_node.py" > "$OUT/node.log" 2>&1 &
 NODE=$!
 $PY -u "$SRC/tests/ros/check_topics.py" > "$OUT/check.log" 2>&1 &
