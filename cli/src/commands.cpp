@@ -169,23 +169,9 @@ void printExpectations(const RunResult& r) {
                 e.actual.c_str());
 }
 
-}  // namespace
-
-int runCommand(const std::vector<std::string>& argv) {
-  const Args a = parseArgs(argv, true);
-  const ScenarioDef def = loadScenario(a.scenario, a.sets, a.seed);
-  checkTableMetrics(def);
-  const std::string out = a.out.empty() ? "runs/" + def.name + "-" + std::to_string(a.seed) : a.out;
-  RunOptions opt;
-  opt.seed = a.seed;
-  opt.video_path = a.video;
-  opt.video_width = a.video_w;
-  opt.video_height = a.video_h;
-  makeFolder(out, "--out");
-  const FolderLock lock(out, "adit run");
-  clearRunFiles(out);  // a killed run leaves no report, never an earlier run's
-  opt.map_path = out + "/map.bt";
-  opt.run_dir = out;
+// Who flies the autonomy steps, from the flags: adit-onboard or adit-ros (built next to adit)
+// as the companion process, or a client started by hand; and whether it sees the truth.
+void setCompanion(const Args& a, RunOptions& opt) {
   if (a.onboard_process) {  // adit-onboard is built next to adit
     opt.onboard_process = (std::filesystem::path(selfExecutable()).parent_path() / "adit-onboard").string();
     if (::access(opt.onboard_process.c_str(), X_OK) != 0)
@@ -205,6 +191,26 @@ int runCommand(const std::vector<std::string>& argv) {
       std::fprintf(stderr, "[adit] waiting for a client: start it with ADIT_COMPANION=%s\n", address.c_str());
       std::fflush(stderr);
     };
+}
+
+}  // namespace
+
+int runCommand(const std::vector<std::string>& argv) {
+  const Args a = parseArgs(argv, true);
+  const ScenarioDef def = loadScenario(a.scenario, a.sets, a.seed);
+  checkTableMetrics(def);
+  const std::string out = a.out.empty() ? "runs/" + def.name + "-" + std::to_string(a.seed) : a.out;
+  RunOptions opt;
+  opt.seed = a.seed;
+  opt.video_path = a.video;
+  opt.video_width = a.video_w;
+  opt.video_height = a.video_h;
+  makeFolder(out, "--out");
+  const FolderLock lock(out, "adit run");
+  clearRunFiles(out);  // a killed run leaves no report, never an earlier run's
+  opt.map_path = out + "/map.bt";
+  opt.run_dir = out;
+  setCompanion(a, opt);
   const bool tty = isatty(STDERR_FILENO) != 0;
   if (!a.quiet) {
     opt.progress_every_s = tty ? 0.5 : 10.0;

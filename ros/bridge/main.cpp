@@ -167,6 +167,36 @@ void connectMaster(ros_bridge::OwnedProcess& own) {
   }
 }
 
+autonomy::ClientHello helloFor(const autonomy::CompanionConfig& config, const ros_bridge::BridgeOptions& options,
+                               const std::string& address) {
+  autonomy::ClientHello hello;
+  hello.name = "adit-ros (" + ros_bridge::describe(options) + ")";  // at most 64 characters
+  hello.rate_hz = 100;                                              // PX4's position loop
+  hello.depth_every_nth = config.depth.enabled ? 1 : 0;             // the driver publishes every frame
+  hello.rgb_every_nth = config.rgb.enabled ? 1 : 0;
+  hello.shared_images = address.rfind("unix:", 0) == 0;
+  return hello;
+}
+
+// This exchange's answer: what PX4's rules make of the node's requests, the stack's states
+// (at most the protocol's per action; the rest go with the next), and about once a second
+// of simulated time the bridge's figures for report.json (the latest wins).
+autonomy::CompanionOutput actionFor(const autonomy::CompanionInput& step, ros_bridge::Px4Modes& modes,
+                                    Requests& requests, const Pacer& pacer, std::uint64_t& next_report_us) {
+  autonomy::CompanionOutput action = modes.step(step);
+  std::vector<std::string>& states = requests.states_entered;
+  const auto n = static_cast<std::ptrdiff_t>(std::min<std::size_t>(states.size(), protocol::kMaxStatesPerAction));
+  action.states_entered.assign(states.begin(), states.begin() + n);
+  states.erase(states.begin(), states.begin() + n);
+  if (step.t_us >= next_report_us || action.finished) {
+    next_report_us = step.t_us + 1000000;
+    action.values = {{"ros.rtf_reached", pacer.reached(step.t_us)},
+                     {"ros.setpoints", static_cast<double>(requests.setpoints)},
+                     {"ros.setpoints_dropped", static_cast<double>(requests.refused)}};
+  }
+  return action;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -204,13 +234,7 @@ int main(int argc, char** argv) {
       stack.start(options.launch, runFile("ros_stack.log"));
       std::fprintf(stderr, "adit-ros: started the stack: %s (its output: ros_stack.log)\n", options.launch.c_str());
     }
-    autonomy::ClientHello hello;
-    hello.name = "adit-ros (" + ros_bridge::describe(options) + ")";  // at most 64 characters
-    hello.rate_hz = 100;                                              // PX4's position loop
-    hello.depth_every_nth = config.depth.enabled ? 1 : 0;             // the driver publishes every frame
-    hello.rgb_every_nth = config.rgb.enabled ? 1 : 0;
-    hello.shared_images = std::string(address).rfind("unix:", 0) == 0;
-    protocol::encodeClientHello(hello, out);
+    protocol::encodeClientHello(helloFor(config, options, address), out);
     ch.send(out);
 
     ros_bridge::Px4Modes modes;
@@ -230,18 +254,7 @@ int main(int argc, char** argv) {
       protocol::decodeStep(in.step(), step, &images);
       publisher.step(step, modes);
       pacer.pace(step.t_us, requests);
-      autonomy::CompanionOutput action = modes.step(step);
-      std::vector<std::string>& states = requests.states_entered;  // at most the protocol's per action
-      const auto n = std::min<std::size_t>(states.size(), protocol::kMaxStatesPerAction);
-      action.states_entered.assign(states.begin(), states.begin() + static_cast<std::ptrdiff_t>(n));
-      states.erase(states.begin(), states.begin() + static_cast<std::ptrdiff_t>(n));
-      if (step.t_us >= next_report_us || action.finished) {  // for report.json: the latest wins
-        next_report_us = step.t_us + 1000000;
-        action.values = {{"ros.rtf_reached", pacer.reached(step.t_us)},
-                         {"ros.setpoints", static_cast<double>(requests.setpoints)},
-                         {"ros.setpoints_dropped", static_cast<double>(requests.refused)}};
-      }
-      protocol::encodeAction(action, out);
+      protocol::encodeAction(actionFor(step, modes, requests, pacer, next_report_us), out);
       ch.send(out);
     }
     // The last state (landed, disarmed) is on its way: give roscpp a moment to deliver it.
