@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -213,8 +214,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: ADIT_COMPANION=unix:PATH adit-ros (adit run --ros starts it; see docs/ros.md)\n");
     return 2;
   }
-  ros_bridge::OwnedProcess own_master;  // outlive the node: stopped after ros::shutdown,
-  ros_bridge::OwnedProcess stack;       // the stack before the master
+  ros_bridge::OwnedProcess own_master;       // outlive the node: stopped after ros::shutdown,
+  ros_bridge::OwnedProcess stack;            // the stack before the master
+  std::optional<protocol::Channel> channel;  // closed after an error is told (adit quotes it)
   try {
     startMaster(options, own_master);
     ros::init(argc, argv, "adit_bridge", ros::init_options::NoSigintHandler);
@@ -224,7 +226,8 @@ int main(int argc, char** argv) {
     ros::CallbackQueue queue;
     nh.setCallbackQueue(&queue);
 
-    protocol::Channel ch(protocol::connectTo(address));
+    channel.emplace(protocol::connectTo(address));
+    protocol::Channel& ch = *channel;
     ch.setSpin(protocol::kLockstepSpinUs);
     companion::ToClient in;
     companion::ToAdit out;
@@ -252,6 +255,10 @@ int main(int argc, char** argv) {
       }
       if (!in.has_step()) throw protocol::ProtocolError("expected a step or a goodbye");
       protocol::decodeStep(in.step(), step, &images);
+      // A launched stack that fails ends the run (one that finishes its task and exits 0 may).
+      if (const std::optional<int> rc = stack.exited(); rc && *rc != 0)
+        throw protocol::ProtocolError("the stack (ADIT_ROS_LAUNCH) exited with status " + std::to_string(*rc) +
+                                      "; its output is in ros_stack.log");
       publisher.step(step, modes);
       pacer.pace(step.t_us, requests);
       protocol::encodeAction(actionFor(step, modes, requests, pacer, next_report_us), out);

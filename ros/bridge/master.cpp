@@ -65,15 +65,17 @@ void OwnedProcess::start(const std::string& command, const std::string& log_path
   ::close(fd);
   ::setpgid(pid, pid);
   pid_ = pid;
+  status_.reset();
 }
 
-bool OwnedProcess::running() {
-  if (pid_ <= 0) return false;
-  if (::waitpid(pid_, nullptr, WNOHANG) == pid_) {
+std::optional<int> OwnedProcess::exited() {
+  int status = 0;
+  if (pid_ > 0 && ::waitpid(pid_, &status, WNOHANG) == pid_) {
+    ::kill(-pid_, SIGKILL);  // what the group left behind
     pid_ = -1;
-    return false;
+    status_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   }
-  return true;
+  return status_;
 }
 
 void OwnedProcess::stop() {

@@ -7,6 +7,7 @@
 // bridge ends.
 #include <sys/types.h>
 
+#include <optional>
 #include <string>
 
 namespace adit::ros_bridge {
@@ -25,10 +26,12 @@ class OwnedProcess {
   // 10 s; waits for it.
   void stop();
   bool started() const { return pid_ > 0; }
-  bool running();  // started and not yet exited
+  // Once it has exited: its exit status (128 + the signal's number when a signal ended it).
+  std::optional<int> exited();
 
  private:
   pid_t pid_ = -1;
+  std::optional<int> status_;
 };
 
 // The port of a master URI on this machine (localhost, 127.x, ::1 or this host's name), or 0.

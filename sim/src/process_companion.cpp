@@ -116,8 +116,9 @@ struct ProcessCompanion::Impl {
   // The reason a run ends for the client: what went wrong, then how the client ended.
   [[noreturn]] void fail(const std::string& what) {
     std::string why = "autonomy client " + name + ": " + what;
-    if (pid >= 0 && ended(200)) {
-      why += "; the client ended with " + statusText(status);
+    if (pid >= 0) {
+      if (ended(200)) why += "; the client ended with " + statusText(status);
+      // Also while it is still ending (stopping what it started): what it said is the why.
       const std::string last = lastLine(err_log);
       if (!last.empty()) why += "; its last line on stderr: " + last;
     }

@@ -1,7 +1,8 @@
 #!/bin/sh
 # With no ROS master at $ROS_MASTER_URI, adit-ros starts roscore there itself (its log in the
 # run folder) and stops it when the run ends: nothing of it is left running. And a bad
-# ADIT_ROS_* setting is refused before the run (exit 2).
+# ADIT_ROS_* setting is refused before the run (exit 2), --ground-truth without a companion
+# process too, and a launched stack that fails ends the run in error (exit 3).
 #   own_master.sh ADIT SOURCE_DIR OUT
 ADIT=$1 SRC=$2 OUT=$3
 rm -rf "$OUT" && mkdir -p "$OUT/ros"
@@ -23,6 +24,11 @@ msg=$(ADIT_ROS_TIME=slow "$ADIT" run "$SRC/tests/ros/no_node.lua" --ros --quiet 
 rc=$?
 [ $rc -eq 2 ] || fail "ADIT_ROS_TIME=slow: exit $rc, expected 2"
 case "$msg" in *"ADIT_ROS_TIME='slow': expected realtime, fast or lockstep"*) ;; *) fail "ADIT_ROS_TIME=slow: $msg" ;; esac
+# A launched stack that fails ends the run in error (exit 3), saying so.
+msg=$(ADIT_ROS_LAUNCH="exit 3" ADIT_ROS_TIME=fast "$ADIT" run "$SRC/tests/ros/no_node.lua" --ros --quiet --out "$OUT/bad3" 2>&1)
+rc=$?
+[ $rc -eq 3 ] || fail "a stack that exits 3: exit $rc, expected 3 ($msg)"
+case "$msg" in *"the stack (ADIT_ROS_LAUNCH) exited with status 3"*) ;; *) fail "a stack that exits 3: $msg" ;; esac
 msg=$("$ADIT" run "$SRC/tests/ros/no_node.lua" --ground-truth --quiet --out "$OUT/bad2" 2>&1)
 rc=$?
 [ $rc -eq 2 ] || fail "--ground-truth without a companion process: exit $rc, expected 2"
