@@ -9,7 +9,9 @@
 //
 // Parameters (private): ~seed (1: the planner's random stream), ~depth_min_range_m (0.25),
 // ~depth_max_range_m (9.0: the L515's), ~map_path (default $ADIT_RUN_DIR/map.bt when adit runs
-// it, else none): where the map is written when the node ends.
+// it, else none): where the map is written when the node ends; and the stack's own settings
+// under ~planner/, ~mapping/, ~tracker/ and ~onboard/ (~planner/cruise_speed_mps is the
+// stack's planner.cruise_speed_mps), numbers, checked as the stack checks a scenario's.
 #include <adit_msgs/PersonDetections.h>
 #include <mavros_msgs/CommandBool.h>
 #include <mavros_msgs/CommandTOL.h>
@@ -65,6 +67,37 @@ class StaticFrames {
   std::map<std::string, std::pair<std::string, Eigen::Isometry3d>> parent_;
 };
 
+// The stack's settings among the node's private parameters: ~planner/X -> planner.X, likewise
+// mapping/, tracker/ and onboard/. A value that is not a number stops the node, naming it.
+std::vector<std::pair<std::string, double>> stackParameters(const ros::NodeHandle& pnh) {
+  std::vector<std::string> names;
+  ros::param::getParamNames(names);
+  std::vector<std::pair<std::string, double>> out;
+  const std::string ns = pnh.getNamespace() + "/";
+  for (const std::string& full : names) {
+    if (full.rfind(ns, 0) != 0) continue;
+    std::string name = full.substr(ns.size());
+    const auto slash = name.find('/');
+    if (slash == std::string::npos) continue;
+    const std::string group = name.substr(0, slash);
+    if (group != "planner" && group != "mapping" && group != "tracker" && group != "onboard") continue;
+    name[slash] = '.';
+    double v = 0.0;
+    if (!pnh.getParam(full, v)) {
+      bool b = false;
+      int i = 0;
+      if (pnh.getParam(full, b))
+        v = b ? 1.0 : 0.0;
+      else if (pnh.getParam(full, i))
+        v = i;
+      else
+        throw std::runtime_error(full + ": expected a number");
+    }
+    out.emplace_back(name, v);
+  }
+  return out;
+}
+
 class OnboardNode {
  public:
   explicit OnboardNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
@@ -74,6 +107,8 @@ class OnboardNode {
     const char* run_dir = std::getenv("ADIT_RUN_DIR");
     pnh.param("map_path", map_path_,
               run_dir != nullptr && *run_dir != '\0' ? std::string(run_dir) + "/map.bt" : std::string());
+    parameters_ = stackParameters(pnh);
+    autonomy::onboardDefFrom(parameters_);  // a bad setting stops the node now, naming it
     subs_ = {
         nh.subscribe("/mavros/state", 10, &OnboardNode::onState, this),
         nh.subscribe("/mavros/extended_state", 10, &OnboardNode::onExtended, this),
@@ -115,6 +150,7 @@ class OnboardNode {
   }
   void command(autonomy::VehicleCommand c);
 
+  std::vector<std::pair<std::string, double>> parameters_;  // the stack's settings
   int seed_ = 1;
   double min_range_m_ = 0.25, max_range_m_ = 9.0;
   std::string map_path_;
@@ -169,6 +205,7 @@ bool OnboardNode::step() {
   const ros::Time now = ros::Time::now();
   if (!stack_) {  // PX4's home: where the vehicle stands when the node starts
     autonomy::CompanionConfig config;
+    config.parameters = parameters_;
     config.seed = static_cast<std::uint64_t>(seed_);
     config.home_W = x->p_WB;
     config.home_yaw_rad = yawOf(x->q_WB);
@@ -216,7 +253,14 @@ bool OnboardNode::step() {
 int main(int argc, char** argv) {
   ros::init(argc, argv, "adit_onboard");
   ros::NodeHandle nh, pnh("~");
-  OnboardNode node(nh, pnh);
+  std::unique_ptr<OnboardNode> made;
+  try {
+    made = std::make_unique<OnboardNode>(nh, pnh);
+  } catch (const std::exception& e) {
+    ROS_FATAL("adit-onboard-ros: %s", e.what());
+    return 2;
+  }
+  OnboardNode& node = *made;
   ros::Rate rate(100);  // in simulated time when use_sim_time is set
   while (ros::ok()) {
     ros::spinOnce();

@@ -589,7 +589,7 @@ bool Simulation::tick() {
     s.record();
     s.endReason();
     if (s.opt.observer)
-      s.opt.observer({*s.world, frame, s.x, s.sp, s.companion ? s.companion->localStack() : nullptr, false});
+      s.opt.observer({*s.world, frame, s.x, s.companion ? s.companion->localStack() : nullptr, false});
     if (!s.ended) s.progress();
   });
   return !s.ended;
@@ -615,7 +615,7 @@ RunResult Simulation::finish() {
   s.summarise();
   if (s.opt.observer) {
     const autonomy::SensorFrame none;
-    s.opt.observer({*s.world, none, s.x, s.sp, s.companion ? s.companion->localStack() : nullptr, true});
+    s.opt.observer({*s.world, none, s.x, s.companion ? s.companion->localStack() : nullptr, true});
   }
   return std::move(s.r);
 }

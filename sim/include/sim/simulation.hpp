@@ -108,7 +108,6 @@ struct TickView {
   const World& world;
   const autonomy::SensorFrame& frame;       // what the sensors delivered this tick
   const autonomy::StateEstimate& estimate;  // what the flight controller flew on
-  const autonomy::Setpoint& setpoint;
   const autonomy::OnboardStack* stack;  // adit's own stack when it runs in this process, else null
   bool last;                            // the run has ended: the call from finish()
 };
