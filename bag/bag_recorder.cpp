@@ -12,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <vector>
 
 #include "autonomy/mapper.hpp"
 #include "autonomy/onboard_stack.hpp"
@@ -96,7 +97,22 @@ BagRecorder::BagRecorder(const std::string& path, const ScenarioDef& def, std::u
   open_ = true;
 }
 
-BagRecorder::~BagRecorder() = default;
+namespace {
+// Closes the bag; when even that fails (the disk is full), keeps the object without
+// destroying it: rosbag's destructor would close again and throw out of a destructor. Kept
+// where the process can still reach it, so a leak check does not count it.
+void closeOrLeave(std::unique_ptr<rosbag::Bag>& bag) {
+  if (!bag) return;
+  try {
+    bag->close();
+  } catch (const std::exception&) {
+    static auto* kept = new std::vector<rosbag::Bag*>();
+    kept->push_back(bag.release());
+  }
+}
+}  // namespace
+
+BagRecorder::~BagRecorder() { closeOrLeave(bag_); }
 
 template <class M>
 void BagRecorder::write(const std::string& topic, std::uint64_t t_us, const M& m) {
@@ -138,11 +154,12 @@ void BagRecorder::observe(const TickView& v) {
       open_ = false;
       std::error_code ec;
       std::filesystem::rename(part_, path_, ec);
-      if (ec) throw IoError("--bag: cannot rename " + part_ + " to " + path_ + ": " + ec.message());
+      if (ec) failed_ = "--bag: cannot rename " + part_ + " to " + path_ + ": " + ec.message();
     }
-  } catch (const rosbag::BagException& e) {
+  } catch (const rosbag::BagException& e) {  // a full disk: the run goes on, its report is kept
     open_ = false;
-    throw IoError("--bag: writing " + part_ + ": " + e.what());
+    failed_ = "--bag: writing " + part_ + ": " + e.what() + " (the recording stopped there)";
+    closeOrLeave(bag_);
   }
 }
 

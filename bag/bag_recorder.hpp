@@ -25,9 +25,12 @@ class BagRecorder {
  public:
   // Throws IoError naming the file when it cannot be written.
   BagRecorder(const std::string& path, const ScenarioDef& def, std::uint64_t seed);
-  ~BagRecorder();                   // a bag not closed by the last observe() is left as FILE.bag.part
-  void observe(const TickView& v);  // RunOptions::observer; the last call closes the bag
+  ~BagRecorder();  // a bag not closed by the last observe() is left as FILE.bag.part
+  // RunOptions::observer; the last call closes the bag. A write that fails (a full disk) stops
+  // the recording, never the run: failed() then says what happened.
+  void observe(const TickView& v);
   std::uint64_t messages() const { return messages_; }
+  const std::string& failed() const { return failed_; }
 
  private:
   template <class M>
@@ -44,6 +47,7 @@ class BagRecorder {
   std::unique_ptr<rosbag::Bag> bag_;
   bool open_ = false;
   std::uint64_t messages_ = 0;
+  std::string failed_;
   std::uint64_t next_pose_us_ = 0, next_actors_us_ = 0, next_map_us_ = 0, next_path_us_ = 0;
 };
 

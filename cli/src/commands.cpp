@@ -262,6 +262,12 @@ int runCommand(const std::vector<std::string>& argv) {
     std::fprintf(stderr, "adit: error: %s\n", r.end_reason.c_str());
     return 2;
   }
+#ifdef ADIT_HAS_BAG
+  if (bag && !bag->failed().empty()) {  // the run's own files are written; the bag is not whole
+    std::fprintf(stderr, "adit: I/O error: %s; the run's report is in %s\n", bag->failed().c_str(), out.c_str());
+    return kExitIo;
+  }
+#endif
   if (r.verdict == Verdict::Error) {
     std::fprintf(stderr, "adit: run ended in error: %s\n", r.end_reason.c_str());
     return 3;
