@@ -38,15 +38,7 @@ int main(int argc, char** argv) {
     ch.send(out);
     autonomy::CompanionInput step;
     protocol::SharedImages images;
-    for (;;) {
-      ch.receive(in, -1, protocol::kMaxAditMessageBytes);
-      if (in.has_goodbye()) break;
-      if (in.has_images()) {
-        images = protocol::SharedImages::map(ch.takeFd(), in.images().bytes());
-        continue;
-      }
-      if (!in.has_step()) throw protocol::ProtocolError("expected a step or a goodbye");
-      protocol::decodeStep(in.step(), step, &images);
+    while (protocol::receiveStep(ch, in, step, images)) {
       protocol::encodeAction(stack.exchange(step), out);
       ch.send(out);
     }

@@ -397,6 +397,20 @@ autonomy::CompanionConfig receiveHello(Channel& ch, pb::ToClient& in, const std:
   return config;
 }
 
+bool receiveStep(Channel& ch, pb::ToClient& in, CompanionInput& step, SharedImages& images) {
+  for (;;) {
+    ch.receive(in, -1, kMaxAditMessageBytes);
+    if (in.has_goodbye()) return false;
+    if (in.has_images()) {
+      images = SharedImages::map(ch.takeFd(), in.images().bytes());
+      continue;
+    }
+    if (!in.has_step()) throw ProtocolError("expected a step or a goodbye");
+    decodeStep(in.step(), step, &images);
+    return true;
+  }
+}
+
 void decodeStep(const pb::Step& s, CompanionInput& in, const SharedImages* shared) {
   in.clearSamples();
   in.t_us = s.t_us();

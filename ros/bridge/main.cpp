@@ -246,15 +246,7 @@ int main(int argc, char** argv) {
     Pacer pacer(options, queue);
     protocol::SharedImages images;
     std::uint64_t next_report_us = 0;
-    for (;;) {
-      ch.receive(in, -1, protocol::kMaxAditMessageBytes);
-      if (in.has_goodbye()) break;
-      if (in.has_images()) {
-        images = protocol::SharedImages::map(ch.takeFd(), in.images().bytes());
-        continue;
-      }
-      if (!in.has_step()) throw protocol::ProtocolError("expected a step or a goodbye");
-      protocol::decodeStep(in.step(), step, &images);
+    while (protocol::receiveStep(ch, in, step, images)) {
       // A launched stack that fails ends the run (one that finishes its task and exits 0 may).
       if (const std::optional<int> rc = stack.exited(); rc && *rc != 0)
         throw protocol::ProtocolError("the stack (ADIT_ROS_LAUNCH) exited with status " + std::to_string(*rc) +

@@ -36,6 +36,9 @@ autonomy::CompanionConfig decodeHello(const companion::Hello& m);
 autonomy::CompanionConfig receiveHello(Channel& ch, companion::ToClient& in, const std::string& client);
 // shared: the file that ToClient.images gave (its ranges are checked against its size).
 void decodeStep(const companion::Step& m, autonomy::CompanionInput& in, const SharedImages* shared = nullptr);
+// Reads adit's next step into `step`, mapping a shared-images file announced on the way into
+// `images`; false on the goodbye (the run is over). Anything else is a ProtocolError.
+bool receiveStep(Channel& ch, companion::ToClient& in, autonomy::CompanionInput& step, SharedImages& images);
 void encodeClientHello(const autonomy::ClientHello& h, companion::ToAdit& out);
 void encodeAction(const autonomy::CompanionOutput& o, companion::ToAdit& out);
 
