@@ -4,6 +4,7 @@
 #include <octomap/OcTree.h>
 
 #include "autonomy/map_tree.hpp"
+#include "autonomy/ray_keys.hpp"
 
 #include <algorithm>
 #include <array>
@@ -13,53 +14,30 @@
 #include <fstream>
 #include <stdexcept>
 #include <unordered_map>
+#include <unordered_set>
 
 namespace adit::autonomy {
 
-// What the mapper keeps per cell: whether this frame passed through it or hit it (a frame
-// updates each cell once, as OctoMap's insertPointCloud with discretize does), and whether
-// its occupancy sits at a clamping bound (a further update towards that bound changes
-// nothing; OctoMap's updateNode finds that out only after searching the tree for the cell,
-// so the mapper asks here first: most of a frame's free cells are saturated once the drone
-// has looked at a place for a second).
-//
-// Kept in bricks of 16 x 16 x 16 cells found through a hash of brick coordinates: a ray walks
-// through neighbouring cells, so it stays in one brick, and in the cache, for many steps,
-// where a hash over single keys misses the cache on nearly every cell. A frame's marks are
-// a generation stamp, so starting a frame clears nothing.
+// What the mapper remembers of each cell between frames: whether its occupancy sits at a
+// clamping bound (a further update towards that bound changes nothing; OctoMap's updateNode
+// finds that out only after searching the tree for the cell, so the mapper asks here first:
+// most of a frame's free cells are saturated once the drone has looked at a place for a
+// second). Kept in bricks of 16 x 16 x 16 cells found through a hash of brick coordinates:
+// cells looked up one after another are mostly neighbours, so they share a brick.
 class Mapper::CellTable {
  public:
   enum Saturation : std::uint8_t { None = 0, Free = 1, Occupied = 2 };
-  void beginFrame() {
-    if (++gen_ == 0) {  // the stamps wrapped (after 65535 frames): clear them once
-      for (auto& b : bricks_) b->passed.fill(0), b->hit.fill(0);
-      gen_ = 1;
-    }
+  std::uint8_t& saturation(std::uint64_t k) {
+    Brick& b = brick(k >> 4 & 0xfff, k >> 20 & 0xfff, k >> 36 & 0xfff);
+    return b.saturation[(k & 15) | (k >> 16 & 15) << 4 | (k >> 32 & 15) << 8];
   }
-  // Each returns whether the cell was not yet marked this frame, and marks it.
-  bool markPassed(const octomap::OcTreeKey& k) { return mark(brick(k).passed[cell(k)]); }
-  bool markHit(const octomap::OcTreeKey& k) { return mark(brick(k).hit[cell(k)]); }
-  bool hit(const octomap::OcTreeKey& k) { return brick(k).hit[cell(k)] == gen_; }
-  std::uint8_t& saturation(const octomap::OcTreeKey& k) { return brick(k).saturation[cell(k)]; }
 
  private:
-  static constexpr int kCells = 16 * 16 * 16;
   struct Brick {
-    std::array<std::uint16_t, kCells> passed{}, hit{};
-    std::array<std::uint8_t, kCells> saturation{};
+    std::array<std::uint8_t, 16 * 16 * 16> saturation{};
   };
-  bool mark(std::uint16_t& stamp) const {
-    if (stamp == gen_) return false;
-    stamp = gen_;
-    return true;
-  }
-  static std::size_t cell(const octomap::OcTreeKey& k) {
-    return static_cast<std::size_t>(k[0] & 15) | static_cast<std::size_t>(k[1] & 15) << 4 |
-           static_cast<std::size_t>(k[2] & 15) << 8;
-  }
-  Brick& brick(const octomap::OcTreeKey& k) {
-    const std::uint64_t id = static_cast<std::uint64_t>(k[0] >> 4) | static_cast<std::uint64_t>(k[1] >> 4) << 16 |
-                             static_cast<std::uint64_t>(k[2] >> 4) << 32;
+  Brick& brick(std::uint64_t bx, std::uint64_t by, std::uint64_t bz) {
+    const std::uint64_t id = bx | by << 16 | bz << 32;
     if (id == last_id_ && last_ != nullptr) return *last_;
     auto [it, fresh] = index_.try_emplace(id, bricks_.size());
     if (fresh) bricks_.push_back(std::make_unique<Brick>());
@@ -71,15 +49,81 @@ class Mapper::CellTable {
   std::unordered_map<std::uint64_t, std::size_t> index_;
   std::uint64_t last_id_ = 0;
   Brick* last_ = nullptr;
-  std::uint16_t gen_ = 0;
 };
+
+// This frame's marks: whether a ray passed through a cell or ended in it (a frame updates
+// each cell once, as OctoMap's insertPointCloud with discretize does). Bits of a cube of
+// cells around the camera, which holds every ray of a frame (a key outside it, from a ray
+// longer than the ranges the cube was sized for, goes to a hash set); the bits a frame set
+// are cleared at its end from the lists of cells it marked.
+class Mapper::FrameMarks {
+ public:
+  explicit FrameMarks(int radius_cells)
+      : radius_(radius_cells),
+        side_(2 * static_cast<std::uint64_t>(radius_cells) + 1),
+        passed_((side_ * side_ * side_ + 63) / 64),
+        hit_(passed_.size()) {}
+  void begin(std::uint64_t origin) {
+    for (int i = 0; i < 3; ++i) base_[i] = static_cast<std::int64_t>(origin >> (16 * i) & 0xffff) - radius_;
+    far_passed_.clear();
+    far_hit_.clear();
+  }
+  // Each returns whether the cell was not yet marked this frame, and marks it.
+  bool markPassed(std::uint64_t k) { return mark(k, passed_, far_passed_); }
+  bool markHit(std::uint64_t k) { return mark(k, hit_, far_hit_); }
+  bool hit(std::uint64_t k) const {
+    const std::uint64_t i = index(k);
+    return i == kFar ? far_hit_.count(k) > 0 : (hit_[i >> 6] >> (i & 63) & 1) != 0;
+  }
+  void clear(const std::vector<std::uint64_t>& keys) {
+    for (std::uint64_t k : keys) {
+      const std::uint64_t i = index(k);
+      if (i != kFar)
+        passed_[i >> 6] &= ~(std::uint64_t{1} << (i & 63)), hit_[i >> 6] &= ~(std::uint64_t{1} << (i & 63));
+    }
+  }
+
+ private:
+  static constexpr std::uint64_t kFar = ~std::uint64_t{0};
+  std::uint64_t index(std::uint64_t k) const {
+    const auto x = static_cast<std::uint64_t>(static_cast<std::int64_t>(k & 0xffff) - base_[0]);
+    const auto y = static_cast<std::uint64_t>(static_cast<std::int64_t>(k >> 16 & 0xffff) - base_[1]);
+    const auto z = static_cast<std::uint64_t>(static_cast<std::int64_t>(k >> 32 & 0xffff) - base_[2]);
+    if (x >= side_ || y >= side_ || z >= side_) return kFar;
+    return x + side_ * (y + side_ * z);
+  }
+  bool mark(std::uint64_t k, std::vector<std::uint64_t>& bits, std::unordered_set<std::uint64_t>& far) {
+    const std::uint64_t i = index(k);
+    if (i == kFar) return far.insert(k).second;
+    std::uint64_t& w = bits[i >> 6];
+    const std::uint64_t b = std::uint64_t{1} << (i & 63);
+    if ((w & b) != 0) return false;
+    w |= b;
+    return true;
+  }
+  std::int64_t radius_;
+  std::uint64_t side_;
+  std::int64_t base_[3] = {0, 0, 0};
+  std::vector<std::uint64_t> passed_, hit_;
+  std::unordered_set<std::uint64_t> far_passed_, far_hit_;
+};
+
+namespace {
+// The cube of cells around the camera that holds a frame's rays: the longest ray the
+// mapper casts (max_range, or free_range and two cells), and a margin; at most 255 cells a
+// side (2 MB of bits each for passed and hit), so fine resolutions send far cells to the set.
+int frameRadiusCells(const MapperDef& d) {
+  const double cells = std::max(d.max_range_m, d.free_range_m + 2 * d.resolution_m) / d.resolution_m;
+  return static_cast<int>(std::min(125.0, std::ceil(cells))) + 2;
+}
+}  // namespace
 
 Mapper::Mapper(const MapperDef& def)
     : def_(validated(def, "mapping", validateMapper)),
       map_(std::make_shared<MapTree>(def_.resolution_m)),
       tree_(map_),
       cells_(std::make_unique<CellTable>()),
-      ray_(std::make_unique<octomap::KeyRay>()) {}
+      marks_(std::make_unique<FrameMarks>(frameRadiusCells(def_))) {}
 Mapper::~Mapper() = default;
 
 bool Mapper::insert(const DepthImage& d, const StateEstimate& x, const std::vector<Eigen::Vector3d>& people,
@@ -88,7 +132,8 @@ bool Mapper::insert(const DepthImage& d, const StateEstimate& x, const std::vect
   const Eigen::Isometry3d T_WC = T_WB(x) * d.T_BC;
   const Eigen::Vector3d o = T_WC.translation();
   const octomap::point3d origin(static_cast<float>(o.x()), static_cast<float>(o.y()), static_cast<float>(o.z()));
-  cells_->beginFrame();
+  const octomap::OcTreeKey origin_key = tree_->coordToKey(origin);
+  marks_->begin(packKey(origin_key));
   passed_.clear();
   hit_.clear();
   const double r2 = person_radius_m * person_radius_m;
@@ -100,9 +145,9 @@ bool Mapper::insert(const DepthImage& d, const StateEstimate& x, const std::vect
   // Free cells along the ray from the camera to p (p's own cell excluded).
   auto carve = [&](const Eigen::Vector3d& p) {
     const octomap::point3d end(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
-    if (!tree_->computeRayKeys(origin, end, *ray_)) return;
-    for (const octomap::OcTreeKey& k : *ray_)
-      if (cells_->markPassed(k)) passed_.push_back(k);
+    forEachRayKey(*tree_, origin, end, [&](std::uint64_t k) {
+      if (marks_->markPassed(k)) passed_.push_back(k);
+    });
   };
   // The same update as OctoMap's insertPointCloud(..., discretize): returns within max_range
   // mark their cell occupied (one ray per distinct cell) and the cells before it free;
@@ -132,8 +177,8 @@ bool Mapper::insert(const DepthImage& d, const StateEstimate& x, const std::vect
       }
       octomap::OcTreeKey key;
       if (!tree_->coordToKeyChecked(p.x(), p.y(), p.z(), key)) continue;
-      if (cells_->markHit(key))
-        hit_.push_back(key);
+      if (marks_->markHit(packKey(key)))
+        hit_.push_back(packKey(key));
       else if (def_.discretize)
         continue;  // this cell's ray is cast already
       carve(p);
@@ -144,14 +189,17 @@ bool Mapper::insert(const DepthImage& d, const StateEstimate& x, const std::vect
   // A cell at the bound its update goes towards is skipped: exactly what updateNode's own
   // early abort does, without the tree search. The rest go down the tree in one walk.
   const float lo = tree_->getClampingThresMinLog(), hi = tree_->getClampingThresMaxLog();
-  auto add = [&](const octomap::OcTreeKey& key, bool occupied) {
-    if (cells_->saturation(key) != (occupied ? CellTable::Occupied : CellTable::Free)) map_->add(key, occupied);
+  auto add = [&](std::uint64_t key, bool occupied) {
+    if (cells_->saturation(key) != (occupied ? CellTable::Occupied : CellTable::Free))
+      map_->add(unpackKey(key), occupied);
   };
-  for (const octomap::OcTreeKey& key : passed_)
-    if (!cells_->hit(key)) add(key, false);
-  for (const octomap::OcTreeKey& key : hit_) add(key, true);
+  for (std::uint64_t key : passed_)
+    if (!marks_->hit(key)) add(key, false);
+  for (std::uint64_t key : hit_) add(key, true);
+  marks_->clear(passed_);
+  marks_->clear(hit_);
   map_->apply([&](const MapTree::Update& u, float l) {
-    cells_->saturation(u.key) = l <= lo ? CellTable::Free : l >= hi ? CellTable::Occupied : CellTable::None;
+    cells_->saturation(packKey(u.key)) = l <= lo ? CellTable::Free : l >= hi ? CellTable::Occupied : CellTable::None;
   });
   ++inserted_;
   return true;

@@ -1,5 +1,6 @@
 #include "autonomy/mapper.hpp"
 #include "autonomy/map_tree.hpp"
+#include "autonomy/ray_keys.hpp"
 
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
@@ -157,4 +158,55 @@ TEST(MapTree, PathsSortInTheTreesDepthFirstOrder) {
   EXPECT_EQ(MapTree::path(b) >> 45, 2u);
   EXPECT_EQ(MapTree::path(c) >> 45, 4u);
   EXPECT_EQ(MapTree::path(octomap::OcTreeKey(1, 0, 0)), 1u);
+}
+
+// forEachRayKey must give exactly computeRayKeys' cells, in its order: the mapper's map is
+// then the one OctoMap's own ray casting makes.
+TEST(RayKeys, TheSameCellsInTheSameOrderAsComputeRayKeys) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<float> pos(-12.f, 12.f), unit(-1.f, 1.f), len(0.f, 9.f);
+  std::uniform_int_distribution<int> grid(-120, 120), kind(0, 5);
+  octomap::KeyRay expected;
+  std::vector<octomap::OcTreeKey> got;
+  std::size_t cells = 0;
+  for (const double res : {0.1, 0.05, 0.3}) {
+    const octomap::OcTree tree(res);
+    for (int i = 0; i < 400000; ++i) {
+      octomap::point3d o(pos(rng), pos(rng), pos(rng)), d(unit(rng), unit(rng), unit(rng));
+      switch (kind(rng)) {
+        case 0:  // on cell borders
+          o = octomap::point3d(grid(rng) * 0.1f, grid(rng) * 0.1f, grid(rng) * 0.1f);
+          break;
+        case 1:  // along an axis or in a plane
+          d(rng() % 3) = 0.f;
+          if (rng() % 2) d(rng() % 3) = 0.f;
+          break;
+        case 2:  // short
+          d *= 0.02f;
+          break;
+        default: break;
+      }
+      const octomap::point3d e = o + d * len(rng);
+      got.clear();
+      const bool ok = forEachRayKey(tree, o, e, [&](std::uint64_t k) { got.push_back(unpackKey(k)); });
+      ASSERT_EQ(ok, tree.computeRayKeys(o, e, expected));
+      ASSERT_EQ(got.size(), expected.size()) << "ray " << i << " at resolution " << res;
+      std::size_t j = 0;
+      for (const octomap::OcTreeKey& k : expected) ASSERT_TRUE(got[j++] == k) << "ray " << i << ", cell " << j;
+      cells += got.size();
+    }
+    // Out of the tree's bounds: nothing, and false, as computeRayKeys.
+    got.clear();
+    const octomap::point3d far(1e5f, 0.f, 0.f);
+    EXPECT_FALSE(
+        forEachRayKey(tree, octomap::point3d(0, 0, 0), far, [&](std::uint64_t k) { got.push_back(unpackKey(k)); }));
+    EXPECT_TRUE(got.empty());
+  }
+  EXPECT_GT(cells, 10'000'000u);  // the comparison really walked long rays
+}
+
+TEST(RayKeys, PackedKeysRoundTrip) {
+  const octomap::OcTreeKey k(1, 65535, 32768);
+  EXPECT_TRUE(unpackKey(packKey(k)) == k);
+  EXPECT_EQ(packKey(k), 1u | 65535ull << 16 | 32768ull << 32);
 }

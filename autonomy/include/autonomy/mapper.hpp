@@ -3,6 +3,7 @@
 // sensor pose. Pixels with no return carve free space up to a range, so people who walked
 // through leave no ghosts behind. Inner nodes are kept current for collision queries.
 #include <algorithm>
+#include <cstdint>
 #include <iosfwd>
 #include <memory>
 #include <string>
@@ -14,8 +15,6 @@
 
 namespace octomap {
 class OcTree;
-class OcTreeKey;
-class KeyRay;
 }  // namespace octomap
 
 namespace adit::autonomy {
@@ -54,11 +53,12 @@ class Mapper {
  private:
   MapperDef def_;
   class CellTable;
+  class FrameMarks;
   std::shared_ptr<MapTree> map_;
   std::shared_ptr<octomap::OcTree> tree_;  // map_, as what the planner and FCL read
   std::unique_ptr<CellTable> cells_;
-  std::unique_ptr<octomap::KeyRay> ray_;
-  std::vector<octomap::OcTreeKey> passed_, hit_;  // this frame's cells, in the order first reached
+  std::unique_ptr<FrameMarks> marks_;
+  std::vector<std::uint64_t> passed_, hit_;  // this frame's cells (packed keys), in the order first reached
   int inserted_ = 0, masked_ = 0;
 };
 
