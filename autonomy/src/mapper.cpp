@@ -54,57 +54,62 @@ class Mapper::CellTable {
 // This frame's marks: whether a ray passed through a cell or ended in it (a frame updates
 // each cell once, as OctoMap's insertPointCloud with discretize does). Bits of a cube of
 // cells around the camera, which holds every ray of a frame (a key outside it, from a ray
-// longer than the ranges the cube was sized for, goes to a hash set); the bits a frame set
-// are cleared at its end from the lists of cells it marked.
+// longer than the ranges the cube was sized for, goes to a hash set). A word holds a block
+// of 4 x 4 x 4 cells, its passed and hit words side by side: a ray stays in one block for
+// several steps, so the marks stay in the cache. The bits a frame set are cleared at its end
+// from the lists of cells it marked.
 class Mapper::FrameMarks {
  public:
   explicit FrameMarks(int radius_cells)
       : radius_(radius_cells),
         side_(2 * static_cast<std::uint64_t>(radius_cells) + 1),
-        passed_((side_ * side_ * side_ + 63) / 64),
-        hit_(passed_.size()) {}
+        blocks_((side_ + 3) / 4),
+        words_(2 * blocks_ * blocks_ * blocks_) {}
   void begin(std::uint64_t origin) {
     for (int i = 0; i < 3; ++i) base_[i] = static_cast<std::int64_t>(origin >> (16 * i) & 0xffff) - radius_;
     far_passed_.clear();
     far_hit_.clear();
   }
   // Each returns whether the cell was not yet marked this frame, and marks it.
-  bool markPassed(std::uint64_t k) { return mark(k, passed_, far_passed_); }
-  bool markHit(std::uint64_t k) { return mark(k, hit_, far_hit_); }
+  bool markPassed(std::uint64_t k) { return mark(k, 0, far_passed_); }
+  bool markHit(std::uint64_t k) { return mark(k, 1, far_hit_); }
   bool hit(std::uint64_t k) const {
-    const std::uint64_t i = index(k);
-    return i == kFar ? far_hit_.count(k) > 0 : (hit_[i >> 6] >> (i & 63) & 1) != 0;
+    const Bit b = bit(k);
+    return b.word == kFar ? far_hit_.count(k) > 0 : (words_[b.word + 1] & b.mask) != 0;
   }
   void clear(const std::vector<std::uint64_t>& keys) {
     for (std::uint64_t k : keys) {
-      const std::uint64_t i = index(k);
-      if (i != kFar)
-        passed_[i >> 6] &= ~(std::uint64_t{1} << (i & 63)), hit_[i >> 6] &= ~(std::uint64_t{1} << (i & 63));
+      const Bit b = bit(k);
+      if (b.word != kFar) words_[b.word] &= ~b.mask, words_[b.word + 1] &= ~b.mask;
     }
   }
 
  private:
   static constexpr std::uint64_t kFar = ~std::uint64_t{0};
-  std::uint64_t index(std::uint64_t k) const {
+  struct Bit {
+    std::uint64_t word, mask;  // the block's passed word (hit is the next), the cell's bit
+  };
+  Bit bit(std::uint64_t k) const {
     const auto x = static_cast<std::uint64_t>(static_cast<std::int64_t>(k & 0xffff) - base_[0]);
     const auto y = static_cast<std::uint64_t>(static_cast<std::int64_t>(k >> 16 & 0xffff) - base_[1]);
     const auto z = static_cast<std::uint64_t>(static_cast<std::int64_t>(k >> 32 & 0xffff) - base_[2]);
-    if (x >= side_ || y >= side_ || z >= side_) return kFar;
-    return x + side_ * (y + side_ * z);
+    if (x >= side_ || y >= side_ || z >= side_) return {kFar, 0};
+    return {2 * ((x >> 2) + blocks_ * ((y >> 2) + blocks_ * (z >> 2))),
+            std::uint64_t{1} << ((x & 3) | (y & 3) << 2 | (z & 3) << 4)};
   }
-  bool mark(std::uint64_t k, std::vector<std::uint64_t>& bits, std::unordered_set<std::uint64_t>& far) {
-    const std::uint64_t i = index(k);
-    if (i == kFar) return far.insert(k).second;
-    std::uint64_t& w = bits[i >> 6];
-    const std::uint64_t b = std::uint64_t{1} << (i & 63);
-    if ((w & b) != 0) return false;
-    w |= b;
-    return true;
+  // Without a branch on whether the cell is new: that is a coin flip along a ray.
+  bool mark(std::uint64_t k, int which, std::unordered_set<std::uint64_t>& far) {
+    const Bit b = bit(k);
+    if (b.word == kFar) return far.insert(k).second;
+    std::uint64_t& w = words_[b.word + which];
+    const bool fresh = (w & b.mask) == 0;
+    w |= b.mask;
+    return fresh;
   }
   std::int64_t radius_;
-  std::uint64_t side_;
+  std::uint64_t side_, blocks_;
   std::int64_t base_[3] = {0, 0, 0};
-  std::vector<std::uint64_t> passed_, hit_;
+  std::vector<std::uint64_t> words_;
   std::unordered_set<std::uint64_t> far_passed_, far_hit_;
 };
 
@@ -142,11 +147,18 @@ bool Mapper::insert(const DepthImage& d, const StateEstimate& x, const std::vect
       if ((p - c).head<2>().squaredNorm() < r2 && std::abs(p.z() - c.z()) < 1.2) return true;
     return false;
   };
-  // Free cells along the ray from the camera to p (p's own cell excluded).
+  // Free cells along the ray from the camera to p (p's own cell excluded), appended to
+  // passed_ when new this frame (room made first, at most three cells per cell of length,
+  // so the append needs no branch).
+  std::size_t n_passed = 0;
   auto carve = [&](const Eigen::Vector3d& p) {
     const octomap::point3d end(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+    const auto most = static_cast<std::size_t>(3 * std::ceil((p - o).norm() / def_.resolution_m) + 8);
+    if (passed_.size() < n_passed + most) passed_.resize(2 * (n_passed + most));
+    std::uint64_t* out = passed_.data();
     forEachRayKey(*tree_, origin, end, [&](std::uint64_t k) {
-      if (marks_->markPassed(k)) passed_.push_back(k);
+      out[n_passed] = k;
+      n_passed += marks_->markPassed(k);
     });
   };
   // The same update as OctoMap's insertPointCloud(..., discretize): returns within max_range
@@ -183,6 +195,7 @@ bool Mapper::insert(const DepthImage& d, const StateEstimate& x, const std::vect
         continue;  // this cell's ray is cast already
       carve(p);
     }
+  passed_.resize(n_passed);
   // lazy_eval = false: OctoMap updates the inner nodes on every touched path, so collision
   // queries (FCL reads inner nodes) see the new map without a whole-tree
   // updateInnerOccupancy(), which costs O(map size) per frame.
