@@ -14,3 +14,7 @@ target_compile_definitions(bench_mission PRIVATE ADIT_SOURCE_DIR="${PROJECT_SOUR
 add_executable(calibrate_hover calibrate_hover.cpp)
 target_link_libraries(calibrate_hover PRIVATE adit_sim adit_warnings)
 target_compile_definitions(calibrate_hover PRIVATE ADIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_mapping bench_mapping.cpp)
+target_link_libraries(bench_mapping PRIVATE adit_sim adit_warnings)
+target_compile_definitions(bench_mapping PRIVATE ADIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

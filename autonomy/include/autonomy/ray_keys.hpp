@@ -10,6 +10,7 @@
 // and nothing is copied into a KeyRay.
 #include <octomap/OcTree.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -58,18 +59,24 @@ bool forEachRayKey(const octomap::OcTree& tree, const octomap::point3d& origin, 
       t_delta[i] = std::numeric_limits<double>::max();
     }
   }
-  // computeRayKeys' choice: the smallest t_max, ties to the higher axis.
-  auto smallest = [&t_max]() {
-    const int a = t_max[0] < t_max[1] ? 0 : 1;
-    return t_max[a] < t_max[2] ? a : 2;
-  };
-  int dim = smallest();
+  // In registers: the axis to step is picked by selects, not by indexing (a store and a
+  // reload on every step) or by branching. Adding 0.0 to the axes not stepped leaves them as
+  // they are (at most a -0.0 becomes +0.0, which compares the same).
+  double t0 = t_max[0], t1 = t_max[1], t2 = t_max[2];
+  const double d0 = t_delta[0], d1 = t_delta[1], d2 = t_delta[2];
+  const double len = length;
   for (;;) {
-    key += step[dim];
-    t_max[dim] += t_delta[dim];
+    // computeRayKeys' choice: the smallest t_max, ties to the higher axis.
+    const bool x_first = t0 < t1;
+    const double ta = x_first ? t0 : t1;
+    const bool z = !(ta < t2);
+    const bool x = x_first && !z, y = !x_first && !z;
+    key += x ? step[0] : y ? step[1] : step[2];
+    t0 += x ? d0 : 0.0;
+    t1 += y ? d1 : 0.0;
+    t2 += z ? d2 : 0.0;
     if (key == last) return true;
-    dim = smallest();
-    if (t_max[dim] > length) return true;  // past the end (rounding kept it off the end cell)
+    if (std::min(std::min(t0, t1), t2) > len) return true;  // past the end (rounding kept it off the end cell)
     visit(key);
   }
 }
