@@ -210,8 +210,9 @@ void BagRecorder::writeSensors(const TickView& v, std::uint64_t t_us) {
     tf.transforms.push_back(t265Transform(*f.vio));
     write("/tf", t_us, tf);
   }
-  if (f.depth) {
-    const autonomy::DepthImage& d = *f.depth;
+  // The whole frame the autonomy's grid was cut from, when it reads only a grid.
+  if (const autonomy::DepthImage* whole = v.whole_depth != nullptr ? v.whole_depth : f.depth) {
+    const autonomy::DepthImage& d = *whole;
     write("/camera/depth/image_rect_raw", t_us, depthImage(d));
     write("/camera/depth/camera_info", t_us,
           cameraInfo(d.t_us, frames::kDepthOptical, d.width, d.height, d.fx, d.fy, d.cx, d.cy));

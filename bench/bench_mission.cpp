@@ -104,8 +104,9 @@ int main(int argc, char** argv) {
   std::printf("\n%s, seed 1, %d run(s)\n", def.name.c_str(), runs);
   std::printf("real-time factor (median)   %.2f   (target >= 20)\n", median(rtf));
   if (process) printProcessCost(rtf, rtf_process, pair_ratio);
-  std::printf("depth frames rendered        %d of %d%s\n", last.sensors.depth_frames_rendered,
-              last.sensors.depth_frames, render_all ? " (--render-all-depth)" : " (the ones the autonomy reads)");
+  std::printf("depth frames rendered        %d of %d%s, %d of them whole\n", last.sensors.depth_frames_rendered,
+              last.sensors.depth_frames, render_all ? " (--render-all-depth)" : " (the ones the autonomy reads)",
+              last.sensors.depth_frames_whole);
   std::printf("breakdown of %.1f s wall:\n", w);
   std::printf("  rendering (depth, detector)  %6.1f s  %4.1f %%\n", median(render), 100 * median(render) / w);
   std::printf("  mapping (OctoMap inserts)    %6.1f s  %4.1f %%   %.2f ms per inserted frame\n", median(map),

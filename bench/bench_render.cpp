@@ -1,6 +1,7 @@
 // Rendering benchmark. Fixed workload: scenarios/reference_tunnel.lua (40 m tunnel, 2 people,
 // forklift, fan) seen from the drone 8 m in, 1.2 m up. Prints median milliseconds per frame
-// for depth 320 x 240 and 640 x 480 (render + L515 noise model), RGB + segmentation at the
+// for depth 320 x 240 (whole, and the mapper's grid of one pixel in 8 x 8) and 640 x 480
+// (render + L515 noise model), RGB + segmentation at the
 // RGB camera, and a full 1280 x 720 video frame (compose + H.264 encode); then the real-time
 // factor of scenarios/hover.lua with the default sensors (depth 30 Hz, detector 10 Hz), and
 // with --video 1280 x 720.
@@ -48,7 +49,8 @@ adit::ScenarioDef benchScenario() {
   return def;
 }
 
-double depthMs(const adit::ScenarioDef& def, int width, int height, int frames) {
+// stride 1: whole frames; k: only the grid of one pixel in k x k (what the mapper reads).
+double depthMs(const adit::ScenarioDef& def, int width, int height, int frames, int stride = 1) {
   adit::SensorsDef s;
   s.detector.enabled = false;
   s.depth.camera.width = width;
@@ -56,6 +58,7 @@ double depthMs(const adit::ScenarioDef& def, int width, int height, int frames) 
   adit::World world(def.world, 1);
   adit::Scene scene(def.world);
   adit::SensorSuite sensors(s, &scene, 1);
+  sensors.setDepthDemand([stride](std::uint64_t) { return adit::DepthDemand{stride, false}; });
   std::vector<double> t;
   while (static_cast<int>(t.size()) < frames) {
     world.step();
@@ -92,6 +95,7 @@ int main(int argc, char** argv) {
   }
   const adit::ScenarioDef def = benchScenario();
   std::printf("depth 320x240 (render + noise): %.2f ms median\n", depthMs(def, 320, 240, frames));
+  std::printf("depth 320x240, the mapper's grid of 1 in 8x8: %.2f ms median\n", depthMs(def, 320, 240, frames, 8));
   std::printf("depth 640x480 (render + noise): %.2f ms median\n", depthMs(def, 640, 480, frames));
 
   adit::World world(def.world, 1);

@@ -168,6 +168,7 @@ bool Mapper::insert(const DepthImage& d, const StateEstimate& x, const std::vect
   const int k = std::max(1, def_.pixel_stride);
   for (int v = k / 2; v < d.height; v += k)
     for (int u = k / 2; u < d.width; u += k) {
+      if (!d.measured(u, v)) continue;  // a frame made for another grid: not a "no return"
       const float z = d.depth_m[static_cast<std::size_t>(v) * d.width + u];
       const Eigen::Vector3d ray((u + 0.5 - d.cx) / d.fx, (v + 0.5 - d.cy) / d.fy, 1.0);
       if (std::isnan(z)) {

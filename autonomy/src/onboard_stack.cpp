@@ -153,6 +153,7 @@ ClientHello OnboardStack::hello() const {
   h.name = def_.plan ? "adit onboard: tunnel_inspection" : "adit onboard: mapping";
   h.rate_hz = def_.rate_hz;
   h.depth_every_nth = std::max(1, def_.mapping.every_nth_frame);
+  h.depth_pixel_stride = std::max(1, def_.mapping.pixel_stride);  // the mapper reads its grid only
   return h;
 }
 

@@ -110,8 +110,17 @@ struct Renderer::Impl {
     return fbos.emplace(std::make_pair(w, h), f).first->second;
   }
 
-  PixelRect begin(const CameraModel& cam, const PixelRect* only);
-  void draw(const Eigen::Isometry3d& T_WC, const CameraModel& cam, bool lit);
+  // The near-plane window of a frustum: left, right, bottom, top at distance near.
+  struct Window {
+    double l, r, b, t;
+  };
+  static Window whole(const CameraModel& cam) {
+    const double tx = cam.near_m * std::tan(radians(0.5 * cam.hfov_deg));
+    const double ty = cam.near_m * std::tan(radians(0.5 * cam.vfov_deg));
+    return {-tx, tx, -ty, ty};
+  }
+  PixelRect begin(int w, int h, const PixelRect* only);
+  void draw(const Eigen::Isometry3d& T_WC, const CameraModel& cam, const Window& win, bool lit);
   void readColour(const PixelRect& rect, RenderOutput& out);
   void readDepth(const PixelRect& rect, const CameraModel& cam, RenderOutput& out);
 };
@@ -217,10 +226,9 @@ PixelRect Renderer::footprint(const Eigen::Isometry3d& T_WC, const CameraModel& 
   return r.empty() ? PixelRect{} : r;
 }
 
-// Binds the camera's framebuffer, clears it and limits drawing to `only` (when given);
-// returns the rectangle that will be drawn.
-PixelRect Renderer::Impl::begin(const CameraModel& cam, const PixelRect* only) {
-  const int w = cam.width, h = cam.height;
+// Binds a w x h framebuffer, clears it and limits drawing to `only` (when given); returns the
+// rectangle that will be drawn.
+PixelRect Renderer::Impl::begin(int w, int h, const PixelRect* only) {
   makeCurrent();
   glBindFramebuffer(GL_FRAMEBUFFER, fbo(w, h).fb);
   glViewport(0, 0, w, h);
@@ -242,13 +250,11 @@ PixelRect Renderer::Impl::begin(const CameraModel& cam, const PixelRect* only) {
 
 // Culls meshes outside the frustum and draws the rest front to back, so the depth test
 // rejects hidden fragments early (llvmpipe's cost is mostly fill).
-void Renderer::Impl::draw(const Eigen::Isometry3d& T_WC, const CameraModel& cam, bool lit) {
+void Renderer::Impl::draw(const Eigen::Isometry3d& T_WC, const CameraModel& cam, const Window& win, bool lit) {
   const double n = cam.near_m, f = cam.far_m;
   glMatrixMode(GL_PROJECTION);
   glLoadIdentity();
-  const double tx = n * std::tan(radians(0.5 * cam.hfov_deg));
-  const double ty = n * std::tan(radians(0.5 * cam.vfov_deg));
-  glFrustum(-tx, tx, -ty, ty, n, f);
+  glFrustum(win.l, win.r, win.b, win.t, n, f);
 
   glMatrixMode(GL_MODELVIEW);
   glLoadIdentity();
@@ -345,13 +351,37 @@ void Renderer::render(const Eigen::Isometry3d& T_WC, const CameraModel& cam, Pas
   out.width = cam.width;
   out.height = cam.height;
   out.rgba.resize(static_cast<std::size_t>(cam.width) * cam.height * 4);
-  const PixelRect rect = impl_->begin(cam, only);
-  impl_->draw(T_WC, cam, pass == Pass::Lit);
+  const PixelRect rect = impl_->begin(cam.width, cam.height, only);
+  impl_->draw(T_WC, cam, Impl::whole(cam), pass == Pass::Lit);
   impl_->readColour(rect, out);
   if (want_depth)
     impl_->readDepth(rect, cam, out);
   else
     out.depth_m.clear();
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+void Renderer::renderGrid(const Eigen::Isometry3d& T_WC, const CameraModel& cam, int stride, int ox, int oy, Pass pass,
+                          RenderOutput& out) {
+  const int w = (cam.width - ox + stride - 1) / stride, h = (cam.height - oy + stride - 1) / stride;
+  // Pixel u of the whole image has its centre at l + (u + 0.5) (r - l) / width on the near
+  // plane; the small image's pixel i must have its centre at that of u = ox + stride i, so
+  // its window starts (ox + 0.5 - stride / 2) whole pixels in and is w * stride of them wide.
+  // Rows likewise, from the top.
+  const Impl::Window all = Impl::whole(cam);
+  const double px = (all.r - all.l) / cam.width, py = (all.t - all.b) / cam.height;
+  Impl::Window win;
+  win.l = all.l + (ox + 0.5 - 0.5 * stride) * px;
+  win.r = win.l + w * stride * px;
+  win.t = all.t - (oy + 0.5 - 0.5 * stride) * py;
+  win.b = win.t - h * stride * py;
+  out.width = w;
+  out.height = h;
+  out.rgba.resize(static_cast<std::size_t>(w) * h * 4);
+  const PixelRect rect = impl_->begin(w, h, nullptr);
+  impl_->draw(T_WC, cam, win, pass == Pass::Lit);
+  impl_->readColour(rect, out);
+  impl_->readDepth(rect, cam, out);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 

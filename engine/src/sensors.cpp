@@ -14,8 +14,8 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Standard normal quantiles at 2^16 evenly spaced probabilities (Acklam's rational
-// approximation of the inverse CDF): one 64-bit draw gives four normals, which keeps
-// per-pixel noise cheap and the stream identical everywhere.
+// approximation of the inverse CDF): 16 bits of a pixel's draw give its normal, which keeps
+// per-pixel noise cheap and identical everywhere.
 const std::array<float, 65536>& normalTable() {
   static const std::array<float, 65536> table = [] {
     std::array<float, 65536> t{};
@@ -49,27 +49,6 @@ const std::array<float, 65536>& normalTable() {
   return table;
 }
 
-class FastNormals {
- public:
-  explicit FastNormals(Rng& rng) : rng_(rng), table_(normalTable()) {}
-  float next() {
-    if (left_ == 0) {
-      bits_ = rng_.next();
-      left_ = 4;
-    }
-    const float v = table_[bits_ & 0xffff];
-    bits_ >>= 16;
-    --left_;
-    return v;
-  }
-
- private:
-  Rng& rng_;
-  const std::array<float, 65536>& table_;
-  std::uint64_t bits_ = 0;
-  int left_ = 0;
-};
-
 Eigen::Vector3d gaussian3(Rng& r) { return Eigen::Vector3d(r.normal(), r.normal(), r.normal()); }
 
 }  // namespace
@@ -84,7 +63,6 @@ SensorSuite::SensorSuite(const SensorsDef& def, Scene* scene, std::uint64_t run_
     : def_(validated(def, "sensors", validateSensors)),
       scene_(scene),
       depth_seed_(streamSeed(run_seed, Stream::Depth)),
-      depth_rng_(Rng::stream(depth_seed_, 0)),
       det_rng_(Rng::stream(run_seed, Stream::Detector)),
       vio_rng_(Rng::stream(run_seed, Stream::Vio)),
       imu_rng_(Rng::stream(run_seed, Stream::Imu)),
@@ -109,6 +87,7 @@ SensorSuite::SensorSuite(const SensorsDef& def, Scene* scene, std::uint64_t run_
   depth_.max_range_m = def.depth.max_range_m;
   depth_.T_BC = forwardCamera(def.depth.p_BC, def.depth.pitch_deg);
   depth_.depth_m.assign(static_cast<std::size_t>(c.width) * c.height, std::numeric_limits<float>::quiet_NaN());
+  whole_depth_ = depth_;
   drift_dir_ = gaussian3(vio_rng_) / std::sqrt(3.0);
   if (def.vio.wander_m > 0) wander_ = Eigen::Vector2d(wander_rng_.normal(), wander_rng_.normal());
   const auto delay = static_cast<std::size_t>(std::llround(def.vio.latency_s * def.vio.rate_hz));
@@ -125,19 +104,30 @@ const autonomy::SensorFrame& SensorSuite::sample(const World& w) {
   frame_.depth = nullptr;
   frame_.rgb = nullptr;
   frame_.detections.reset();
-  bool depth_due = depth_sched_.due(t_us);
-  if (depth_due) {
+  whole_now_ = nullptr;
+  DepthDemand want;
+  if (depth_sched_.due(t_us)) {
     const std::uint64_t seq = depth_seq_++;
-    depth_due = !depth_demand_ || depth_demand_(seq);
-    if (depth_due) depth_.seq = seq;
+    want = depth_demand_ ? depth_demand_(seq) : DepthDemand{1, false};
+    if (want.autonomy_stride == 1) want.whole = false;  // the autonomy's frame is whole: theirs too
+    depth_.seq = whole_depth_.seq = seq;
   }
+  const bool depth_due = want.autonomy_stride > 0 || want.whole;
   const bool rgb_due = rgb_sched_.due(t_us);
   const bool det_due = det_sched_.due(t_us);
   if ((depth_due || rgb_due || det_due) && scene_ != nullptr) {
     const auto t0 = std::chrono::steady_clock::now();
     scene_->update(w);
     scene_->setDroneVisible(false);  // onboard cameras do not see their own frame
-    if (depth_due) sampleDepth(w, t_us);
+    if (want.autonomy_stride > 0) {
+      sampleDepth(w, t_us, want.autonomy_stride, depth_, depth_render_);
+      frame_.depth = &depth_;
+      if (want.autonomy_stride == 1) whole_now_ = last_whole_ = &depth_;
+    }
+    if (want.whole) {
+      sampleDepth(w, t_us, 1, whole_depth_, whole_render_);
+      whole_now_ = last_whole_ = &whole_depth_;
+    }
     if (rgb_due) sampleRgb(w, t_us);
     if (det_due) sampleDetections(w, t_us);
     scene_->setDroneVisible(true);
@@ -163,64 +153,96 @@ const autonomy::SensorFrame& SensorSuite::sample(const World& w) {
   return frame_;
 }
 
-void SensorSuite::sampleDepth(const World& w, std::uint64_t t_us) {
+// One depth frame, whole (stride 1) or only the pixels (k/2 + k i, k/2 + k j) of stride k,
+// into img (the other pixels NaN). Each pixel's noise is its own 64-bit draw, childSeed of the
+// frame's and the pixel's number: its low 16 bits pick the normal, the next 24 and the top 24
+// are the uniforms of the reflective and absorbing models. A pixel therefore reads the same
+// in a whole frame and in a grid (up to the renderer's rounding of its depth).
+void SensorSuite::sampleDepth(const World& w, std::uint64_t t_us, int stride, autonomy::DepthImage& img,
+                              RenderOutput& render) {
   const DepthCameraDef& d = def_.depth;
-  const Eigen::Isometry3d T_WC = w.drone().T_WB() * depth_.T_BC;
-  scene_->renderer().render(T_WC, d.camera, Renderer::Pass::Labels, depth_render_);
+  const CameraModel& cam = d.camera;
+  const int W = cam.width, H = cam.height;
+  const int off = stride > 1 ? stride / 2 : 0;
+  const Eigen::Isometry3d T_WC = w.drone().T_WB() * img.T_BC;
+  Renderer& renderer = scene_->renderer();
+  if (stride > 1)
+    renderer.renderGrid(T_WC, cam, stride, off, off, Renderer::Pass::Labels, render);
+  else
+    renderer.render(T_WC, cam, Renderer::Pass::Labels, render);
   ++depth_rendered_;
-  depth_rng_ = Rng::stream(depth_seed_, depth_.seq);
-  FastNormals gauss(depth_rng_);
+  const std::uint64_t frame_key = childSeed(depth_seed_, img.seq);
+  const std::array<float, 65536>& normal = normalTable();
   const auto& mats = materials();
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  const std::size_t n = depth_render_.depth_m.size();
-  const int W = depth_render_.width, H = depth_render_.height;
-  const CameraModel& cam = d.camera;
+  const int rw = render.width, rh = render.height;
   const double fx = cam.fx(), fy = cam.fy(), cx = cam.cx(), cy = cam.cy();
   const double cos_specular = std::cos(radians(d.reflective_specular_deg));
-  // Back-projection of pixel (u, v) at its rendered depth, in the camera frame.
-  auto point = [&](int u, int v) {
-    const double zz = depth_render_.depth_m[static_cast<std::size_t>(v) * W + u];
-    return Eigen::Vector3d((u + 0.5 - cx) / fx * zz, (v + 0.5 - cy) / fy * zz, zz);
+  // Back-projection of pixel (u, v) at depth z, in the camera frame.
+  auto point = [&](int u, int v, double z) {
+    return Eigen::Vector3d((u + 0.5 - cx) / fx * z, (v + 0.5 - cy) / fy * z, z);
   };
-  // Cosine of the incidence angle at pixel i, from the surface normal of its neighbours.
-  auto incidenceCos = [&](std::size_t i) {
-    const int u = static_cast<int>(i % static_cast<std::size_t>(W)),
-              v = static_cast<int>(i / static_cast<std::size_t>(W));
-    const Eigen::Vector3d p = point(u, v);
-    const Eigen::Vector3d du = u + 1 < W ? point(u + 1, v) - p : p - point(u - 1, v);
-    const Eigen::Vector3d dv = v + 1 < H ? point(u, v + 1) - p : p - point(u, v - 1);
+  // The surface's neighbours of grid pixel (i, j): the pixel right of it (left at the last
+  // column) and below it (above at the last row); a grid's are two more grids one pixel
+  // over, rendered only when a reflective pixel asks.
+  const bool right = off + stride * (rw - 1) + 1 < W, down = off + stride * (rh - 1) + 1 < H;
+  bool have_beside = stride == 1;
+  auto depthBeside = [&](int i, int j, int di, int dj) -> double {
+    if (stride == 1) return render.depth_m[static_cast<std::size_t>(j + dj) * rw + (i + di)];
+    if (!have_beside) {
+      renderer.renderGrid(T_WC, cam, stride, off + (right ? 1 : -1), off, Renderer::Pass::Labels, beside_);
+      renderer.renderGrid(T_WC, cam, stride, off, off + (down ? 1 : -1), Renderer::Pass::Labels, below_);
+      have_beside = true;
+    }
+    const RenderOutput& o = di != 0 ? beside_ : below_;
+    return o.depth_m[static_cast<std::size_t>(j) * o.width + i];
+  };
+  // Cosine of the incidence angle at grid pixel (i, j), from the surface normal there.
+  auto incidenceCos = [&](int i, int j, int u, int v, double z) {
+    const Eigen::Vector3d p = point(u, v, z);
+    const int su = stride == 1 ? (u + 1 < W ? 1 : -1) : (right ? 1 : -1);
+    const int sv = stride == 1 ? (v + 1 < H ? 1 : -1) : (down ? 1 : -1);
+    const Eigen::Vector3d du = (point(u + su, v, depthBeside(i, j, stride == 1 ? su : 1, 0)) - p) * su;
+    const Eigen::Vector3d dv = (point(u, v + sv, depthBeside(i, j, 0, stride == 1 ? sv : 1)) - p) * sv;
     const Eigen::Vector3d nrm = du.cross(dv);
     const double den = nrm.norm() * p.norm();
     return den > 0 ? std::abs(nrm.dot(p)) / den : 0.0;
   };
-  for (std::size_t i = 0; i < n; ++i) {
-    const float z = depth_render_.depth_m[i];
-    float out = nan;
-    if (z >= d.min_range_m && z <= d.max_range_m) {
-      const std::uint8_t m = depth_render_.rgba[4 * i + 1];
-      const MaterialClass cls = m < mats.size() ? mats[m].cls : MaterialClass::Matte;
-      bool keep = true;
-      if (cls == MaterialClass::Reflective && incidenceCos(i) < cos_specular) {
-        const double u = depth_rng_.uniform();
-        if (u < d.reflective_dropout)
-          keep = false;
-        else if (u < d.reflective_dropout + d.reflective_garbage) {
-          // Multipath: the beam bounces off the mirror and returns from further away.
-          out = static_cast<float>(std::min<double>(d.max_range_m, z * depth_rng_.uniform(1.2, 2.5)));
-          keep = false;
+  if (stride > 1) std::fill(img.depth_m.begin(), img.depth_m.end(), nan);
+  img.pixel_stride = stride;
+  constexpr double k24 = 0x1.0p-24;
+  for (int j = 0; j < rh; ++j)
+    for (int i = 0; i < rw; ++i) {
+      const int u = off + stride * i, v = off + stride * j;
+      const std::size_t r = static_cast<std::size_t>(j) * rw + i;
+      const std::size_t pixel = static_cast<std::size_t>(v) * W + u;
+      const float z = render.depth_m[r];
+      float out = nan;
+      if (z >= d.min_range_m && z <= d.max_range_m) {
+        const std::uint64_t h = childSeed(frame_key, pixel);
+        const double u1 = static_cast<double>(h >> 16 & 0xffffff) * k24, u2 = static_cast<double>(h >> 40) * k24;
+        const std::uint8_t m = render.rgba[4 * r + 1];
+        const MaterialClass cls = m < mats.size() ? mats[m].cls : MaterialClass::Matte;
+        bool keep = true;
+        if (cls == MaterialClass::Reflective && incidenceCos(i, j, u, v, z) < cos_specular) {
+          if (u1 < d.reflective_dropout)
+            keep = false;
+          else if (u1 < d.reflective_dropout + d.reflective_garbage) {
+            // Multipath: the beam bounces off the mirror and returns from further away.
+            out = static_cast<float>(std::min<double>(d.max_range_m, z * (1.2 + 1.3 * u2)));
+            keep = false;
+          }
+        } else if (cls == MaterialClass::Absorbing) {
+          keep = u1 >= d.absorbing_dropout;
         }
-      } else if (cls == MaterialClass::Absorbing) {
-        keep = depth_rng_.uniform() >= d.absorbing_dropout;
+        if (keep) {
+          const double sigma = d.noise_base_m + d.noise_quadratic_per_m * z * z;
+          out = static_cast<float>(z + sigma * normal[h & 0xffff]);
+        }
       }
-      if (keep) {
-        const double sigma = d.noise_base_m + d.noise_quadratic_per_m * z * z;
-        out = static_cast<float>(z + sigma * gauss.next());
-      }
+      img.depth_m[pixel] = out;
     }
-    depth_.depth_m[i] = out;
-  }
-  depth_.t_us = t_us;
-  frame_.depth = &depth_;
+  img.t_us = t_us;
 }
 
 // The RGB camera's frame for the loop, with its labels when segmentation is on. No random
@@ -262,7 +284,7 @@ void SensorSuite::sampleDetections(const World& w, std::uint64_t t_us) {
   // the same there as a whole one. With nobody in view, nothing is drawn.
   const Eigen::Isometry3d T_WC = w.drone().T_WB() * T_BC;
   const PixelRect where = scene_->renderer().footprint(T_WC, cam, SemanticClass::Person);
-  scene_->renderer().render(T_WC, cam, Renderer::Pass::Labels, seg_render_, true, &where);
+  if (!where.empty()) scene_->renderer().render(T_WC, cam, Renderer::Pass::Labels, seg_render_, true, &where);
   // Group person pixels by instance: count, bounding box, nearest depth.
   struct Blob {
     int count = 0, x0 = 1 << 30, x1 = -1, y0 = 1 << 30, y1 = -1;
@@ -333,13 +355,16 @@ void SensorSuite::sampleVio(const World& w, std::uint64_t t_us) {
   last_p_ = x.p_WB;
   have_last_p_ = true;
   bool tracking = true;
-  if (d.tracking_loss && !depth_render_.rgba.empty()) {
+  // What the depth camera last showed the autonomy (every pixel or its grid), else what it
+  // last showed an observer.
+  const RenderOutput& view = depth_render_.rgba.empty() ? whole_render_ : depth_render_;
+  if (d.tracking_loss && !view.rgba.empty()) {
     std::size_t featureless = 0;
     const auto& mats = materials();
-    const std::size_t n = depth_render_.rgba.size() / 4;
+    const std::size_t n = view.rgba.size() / 4;
     for (std::size_t i = 0; i < n; ++i) {
-      const std::uint8_t m = depth_render_.rgba[4 * i + 1];
-      featureless += m < mats.size() && mats[m].featureless && depth_render_.rgba[4 * i] != 0;
+      const std::uint8_t m = view.rgba[4 * i + 1];
+      featureless += m < mats.size() && mats[m].featureless && view.rgba[4 * i] != 0;
     }
     tracking = featureless < d.featureless_fraction * n;
   }

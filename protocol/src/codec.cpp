@@ -151,6 +151,7 @@ void putImages(const CompanionInput& in, pb::Step* s, SharedImages* shared) {
     m->set_min_range_m(im.min_range_m);
     m->set_max_range_m(im.max_range_m);
     put(m->mutable_t_bc(), im.T_BC);
+    if (im.pixel_stride > 1) m->set_pixel_stride(static_cast<std::uint32_t>(im.pixel_stride));
     static_assert(sizeof(float) == 4, "float32 pixels");
     putBytes(im.depth_m.data(), im.depth_m.size() * sizeof(float), shared, m->mutable_depth_m(),
              [m] { return m->mutable_depth_m_shared(); });
@@ -280,6 +281,8 @@ autonomy::ClientHello decodeClientHello(const pb::ToAdit& m, std::uint32_t physi
   c.rate_hz = static_cast<int>(h.rate_hz());
   if (h.depth_every_nth() > 1000000) bad("hello.depth_every_nth", "expected 0..1000000");
   c.depth_every_nth = static_cast<int>(h.depth_every_nth());
+  if (h.depth_pixel_stride() > 64) bad("hello.depth_pixel_stride", "expected 0..64 (0 or 1: every pixel)");
+  c.depth_pixel_stride = static_cast<int>(h.depth_pixel_stride());
   if (h.rgb_every_nth() > 1000000) bad("hello.rgb_every_nth", "expected 0..1000000");
   c.rgb_every_nth = static_cast<int>(h.rgb_every_nth());
   c.shared_images = h.shared_images();
@@ -438,6 +441,8 @@ void decodeStep(const pb::Step& s, CompanionInput& in, const SharedImages* share
     im.min_range_m = m.min_range_m();
     im.max_range_m = m.max_range_m();
     im.T_BC = get(m.t_bc());
+    if (m.pixel_stride() > 64) throw ProtocolError("step.depth.pixel_stride: expected 0..64");
+    im.pixel_stride = std::max(1, static_cast<int>(m.pixel_stride()));
     im.depth_m.resize(n / sizeof(float));
     if (n > 0) std::memcpy(im.depth_m.data(), px, n);
     d.x = get(m.x());
@@ -486,6 +491,7 @@ void encodeClientHello(const autonomy::ClientHello& c, pb::ToAdit& out) {
   h->set_name(c.name);
   h->set_rate_hz(static_cast<std::uint32_t>(c.rate_hz));
   h->set_depth_every_nth(static_cast<std::uint32_t>(c.depth_every_nth));
+  h->set_depth_pixel_stride(static_cast<std::uint32_t>(c.depth_pixel_stride));
   h->set_rgb_every_nth(static_cast<std::uint32_t>(c.rgb_every_nth));
   h->set_shared_images(c.shared_images);
 }

@@ -77,9 +77,12 @@ def label_image(c):
 class Client:
     """One connection to adit, in lockstep: nothing moves between a step and its answer."""
 
-    def __init__(self, name="python client", rate_hz=30, depth_every_nth=0, rgb_every_nth=0, address=None):
+    def __init__(self, name="python client", rate_hz=30, depth_every_nth=0, rgb_every_nth=0, address=None,
+                 depth_pixel_stride=0):
+        """depth_pixel_stride k >= 2: only the depth pixels (k//2 + k*i, k//2 + k*j) are made
+        (the rest read NaN), which costs adit about 1/k^2 of a whole frame to render."""
         self.name, self.rate_hz, self.depth_every_nth = name, int(rate_hz), int(depth_every_nth)
-        self.rgb_every_nth = int(rgb_every_nth)
+        self.rgb_every_nth, self.depth_pixel_stride = int(rgb_every_nth), int(depth_pixel_stride)
         self.address = address or os.environ.get("ADIT_COMPANION", "")
         if not self.address:
             raise RuntimeError("ADIT_COMPANION is not set: adit sets it when it starts a client")
@@ -159,7 +162,8 @@ class Client:
             raise RuntimeError("adit speaks protocol %d, this client %d" % (self.config.protocol_version, PROTOCOL_VERSION))
         self._send(pb.ToAdit(hello=pb.ClientHello(protocol_version=PROTOCOL_VERSION, name=self.name,
                                                   rate_hz=self.rate_hz, depth_every_nth=self.depth_every_nth,
-                                                  rgb_every_nth=self.rgb_every_nth)))
+                                                  rgb_every_nth=self.rgb_every_nth,
+                                                  depth_pixel_stride=self.depth_pixel_stride)))
         return self._next()
 
     def enter(self, state):

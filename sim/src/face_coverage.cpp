@@ -66,6 +66,19 @@ void FaceCoverage::observe(const Eigen::Isometry3d& T_WC, const autonomy::DepthI
   }
 }
 
+bool FaceCoverage::wouldSee(const Eigen::Isometry3d& T_WC, const autonomy::DepthImage& d) const {
+  if (seen_count_ == samples_.size() || d.width <= 0) return false;
+  const Eigen::Isometry3d T_CW = T_WC.inverse();
+  for (std::size_t i = 0; i < samples_.size(); ++i) {
+    if (seen_[i]) continue;
+    const Eigen::Vector3d p = T_CW * samples_[i];
+    if (p.z() <= 0.05 || p.norm() > max_range_m_) continue;
+    const double u = d.fx * p.x() / p.z() + d.cx, v = d.fy * p.y() / p.z() + d.cy;
+    if (u >= 0 && v >= 0 && u < d.width && v < d.height) return true;
+  }
+  return false;
+}
+
 double FaceCoverage::fraction() const {
   return samples_.empty() ? 0.0 : static_cast<double>(seen_count_) / static_cast<double>(samples_.size());
 }

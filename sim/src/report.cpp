@@ -78,6 +78,7 @@ json diagnosticsOf(const ScenarioDef& def, const RunResult& r) {
   const SensorStats& st = r.sensors;
   j["sensors"] = {{"depth_frames", st.depth_frames},
                   {"depth_frames_rendered", st.depth_frames_rendered},
+                  {"depth_frames_whole", st.depth_frames_whole},
                   {"depth_valid_fraction", st.depth_valid_fraction},
                   {"detection_samples", st.detection_samples},
                   {"detections", st.detections},

@@ -62,12 +62,19 @@ autonomy::StateEstimate truthEstimate(const World& w) {
 
 namespace {
 // Counts what the sensors delivered, for the report.
-void tally(SensorStats& st, const autonomy::SensorFrame& frame, const World& world, double& valid_sum) {
-  if (frame.depth != nullptr) {
-    ++st.depth_frames_rendered;
-    std::size_t valid = 0;
-    for (float z : frame.depth->depth_m) valid += !std::isnan(z);
-    valid_sum += static_cast<double>(valid) / frame.depth->depth_m.size();
+void tally(SensorStats& st, const autonomy::SensorFrame& frame, const SensorSuite& sensors, const World& world,
+           double& valid_sum, int& valid_frames) {
+  st.depth_frames_rendered += frame.depth != nullptr || sensors.wholeDepth() != nullptr;
+  st.depth_frames_whole += sensors.wholeDepth() != nullptr;
+  if (frame.depth != nullptr) {  // the valid share of the pixels the autonomy got (all, or the grid's)
+    const autonomy::DepthImage& d = *frame.depth;
+    ++valid_frames;
+    const int k = std::max(1, d.pixel_stride);
+    std::size_t valid = 0, made = 0;
+    for (int v = k / 2; v < d.height; v += k)
+      for (int u = k / 2; u < d.width; u += k, ++made)
+        valid += !std::isnan(d.depth_m[static_cast<std::size_t>(v) * d.width + u]);
+    valid_sum += made > 0 ? static_cast<double>(valid) / static_cast<double>(made) : 0.0;
   }
   if (frame.detections) {
     ++st.detection_samples;
@@ -86,7 +93,7 @@ void copyInto(autonomy::DepthImage& to, const autonomy::DepthImage& from) {
   std::vector<float> pixels = std::move(to.depth_m);
   pixels.assign(from.depth_m.begin(), from.depth_m.end());
   to = autonomy::DepthImage{from.t_us, from.seq, from.width,       from.height,      from.fx,   from.fy,
-                            from.cx,   from.cy,  from.min_range_m, from.max_range_m, from.T_BC, {}};
+                            from.cx,   from.cy,  from.min_range_m, from.max_range_m, from.T_BC, {}, from.pixel_stride};
   to.depth_m = std::move(pixels);
 }
 
@@ -146,6 +153,7 @@ struct Simulation::Impl {
   void startCompanion(bool plan);
   void collect(const autonomy::SensorFrame& frame, bool have_fix);
   bool companionWantsDepth(std::uint64_t seq) const;
+  int companionDepthStride() const;
   const autonomy::Mapper* localMapper() const {
     const autonomy::OnboardStack* s = companion ? companion->localStack() : nullptr;
     return s ? s->mapper() : nullptr;
@@ -170,7 +178,8 @@ struct Simulation::Impl {
   std::unique_ptr<VideoWriter> writer;
   std::unique_ptr<VideoComposer> composer;
   RateSchedule video_sched{30};
-  double valid_sum = 0.0;  // depth pixels with a return, summed over rendered frames
+  double valid_sum = 0.0;  // shares of depth pixels with a return, summed over the autonomy's frames
+  int valid_frames = 0;
   std::uint64_t log_every = 1, max_ticks = 0;
   std::chrono::time_point<Clock, std::chrono::duration<double, std::nano>> next_progress;
   bool completed = false, ended = false;
@@ -188,6 +197,7 @@ struct Simulation::Impl {
   autonomy::CompanionOutput answer;
   std::vector<autonomy::StampedDepth> depth_pool;
   FaceCoverage coverage;
+  bool coverage_frame = false;  // this tick's whole depth frame is one the coverage asked for
   RateSchedule mocap_sched;
   Rng mocap_rng;
 };
@@ -269,11 +279,19 @@ Simulation::Impl::Impl(const ScenarioDef& d, const RunOptions& o)
       ended = true;
     }
   }
-  // The depth frames anyone reads: the companion's, all of them for the video's depth panel,
-  // and the coverage monitor's when there is no companion (with one, coverage counts what
-  // the companion saw).
+  // The depth frames anyone reads. The companion's, with only the pixels it reads. Whole
+  // frames besides, for observers, which change nothing the autonomy sees (a pixel reads the
+  // same in both): every frame for the video's depth panel (and --render-all-depth); the
+  // frames the companion takes for a bag; for the face coverage, the frames the companion
+  // takes (every frame without one) when they would show some of the face not yet seen.
   sensors.setDepthDemand([this](std::uint64_t seq) {
-    return opt.render_all_depth || video || (companion ? companionWantsDepth(seq) : coverage.active());
+    DepthDemand d;
+    const bool taken = companion ? companionWantsDepth(seq) : true;
+    if (companion && taken) d.autonomy_stride = companionDepthStride();
+    const autonomy::DepthImage& cam = sensors.lastDepth();
+    coverage_frame = coverage.active() && taken && coverage.wouldSee(world->drone().T_WB() * cam.T_BC, cam);
+    d.whole = opt.render_all_depth || video || (opt.observer && d.autonomy_stride > 1) || coverage_frame;
+    return d;
   });
   if (def.mocap.rate_hz > 0) r.mocap.reserve(static_cast<std::size_t>(def.duration_s * def.mocap.rate_hz) + 16);
 }
@@ -351,6 +369,12 @@ void Simulation::Impl::startCompanion(bool plan) {
   if (const auto* p = dynamic_cast<const ProcessCompanion*>(companion.get()))
     cr.images = p->sharesImages() ? "shared memory" : "socket";
   exchange_sched = std::make_unique<RateSchedule>(client.rate_hz);
+}
+
+// Every pixel while the stack asks for all frames (its planner then reads more than the
+// mapper's grid), else the pixels it said it reads.
+int Simulation::Impl::companionDepthStride() const {
+  return answer.want_all_depth ? 1 : std::max(1, client.depth_pixel_stride);
 }
 
 bool Simulation::Impl::companionWantsDepth(std::uint64_t seq) const {
@@ -458,9 +482,10 @@ void Simulation::Impl::onboard(const autonomy::SensorFrame& frame) {
 
 // The ground-truth side: face coverage, sensor tallies, the video and the monitors.
 void Simulation::Impl::observe(const autonomy::SensorFrame& frame) {
-  if (frame.depth != nullptr && coverage.active())
-    coverage.observe(world->drone().T_WB() * frame.depth->T_BC, *frame.depth);
-  tally(r.sensors, frame, *world, valid_sum);
+  if (coverage_frame && sensors.wholeDepth() != nullptr)
+    coverage.observe(world->drone().T_WB() * sensors.wholeDepth()->T_BC, *sensors.wholeDepth());
+  coverage_frame = false;
+  tally(r.sensors, frame, sensors, *world, valid_sum, valid_frames);
   if (video && video_sched.due(world->tick() * world->dtMicros())) videoFrame();
   monitors.update(*world, *mission);
 }
@@ -549,7 +574,7 @@ void Simulation::Impl::summarise() {
   r.sim_time_s = world->time_s();
   SensorStats& st = r.sensors;
   st.depth_frames = static_cast<int>(sensors.depthFramesDue());
-  st.depth_valid_fraction = st.depth_frames_rendered > 0 ? valid_sum / st.depth_frames_rendered : 0.0;
+  st.depth_valid_fraction = valid_frames > 0 ? valid_sum / valid_frames : 0.0;
   st.distance_flown_m = sensors.distanceFlown();
   st.render_s = sensors.renderSeconds();
   st.vio_rejected = ekf.rejectedVio();
@@ -589,7 +614,8 @@ bool Simulation::tick() {
     s.record();
     s.endReason();
     if (s.opt.observer)
-      s.opt.observer({*s.world, frame, s.x, s.companion ? s.companion->localStack() : nullptr, false});
+      s.opt.observer(
+          {*s.world, frame, s.sensors.wholeDepth(), s.x, s.companion ? s.companion->localStack() : nullptr, false});
     if (!s.ended) s.progress();
   });
   return !s.ended;
@@ -615,7 +641,7 @@ RunResult Simulation::finish() {
   s.summarise();
   if (s.opt.observer) {
     const autonomy::SensorFrame none;
-    s.opt.observer({*s.world, none, s.x, s.companion ? s.companion->localStack() : nullptr, true});
+    s.opt.observer({*s.world, none, nullptr, s.x, s.companion ? s.companion->localStack() : nullptr, true});
   }
   return std::move(s.r);
 }

@@ -77,7 +77,7 @@ TEST(DepthSensor, FramesNobodyWantsAreSkippedAndChangeNothingElse) {
   std::vector<std::uint64_t> asked;
   some.sensors.setDepthDemand([&](std::uint64_t seq) {
     asked.push_back(seq);
-    return seq % 3 == 0;
+    return DepthDemand{seq % 3 == 0 ? 1 : 0, false};
   });
   int made = 0;
   while (all.sensors.depthFramesDue() < 9) {
@@ -105,6 +105,65 @@ TEST(DepthSensor, FramesNobodyWantsAreSkippedAndChangeNothingElse) {
   EXPECT_EQ(some.sensors.depthFramesDue(), 9u);
   EXPECT_EQ(some.sensors.depthFramesRendered(), 3u);
   EXPECT_EQ(all.sensors.depthFramesRendered(), 9u);
+}
+
+// A reader of one pixel in 8 x 8 gets those pixels as a whole frame has them: the same noise
+// (each pixel's own draw) on the same rendered depth, up to the renderer's rounding. The
+// rest read NaN, and the frame says which pixels were made.
+TEST(DepthSensor, AGridFrameHoldsTheWholeFramesPixelsAtTheGrid) {
+  for (const char* material : {"concrete", "steel"}) {  // steel: the reflective model's neighbours
+    Rig whole(wallAhead(2.5, material)), grid(wallAhead(2.5, material));
+    grid.sensors.setDepthDemand([](std::uint64_t) { return DepthDemand{8, false}; });
+    for (int frames = 0; frames < 3;) {
+      whole.world.step();
+      grid.world.step();
+      const autonomy::SensorFrame& a = whole.sensors.sample(whole.world);
+      const autonomy::SensorFrame& b = grid.sensors.sample(grid.world);
+      if (a.depth == nullptr) continue;
+      ++frames;
+      ASSERT_NE(b.depth, nullptr);
+      EXPECT_EQ(a.depth->pixel_stride, 1);
+      ASSERT_EQ(b.depth->pixel_stride, 8);
+      int compared = 0, returns = 0;
+      for (int v = 0; v < b.depth->height; ++v)
+        for (int u = 0; u < b.depth->width; ++u) {
+          const std::size_t i = static_cast<std::size_t>(v) * b.depth->width + u;
+          const float za = a.depth->depth_m[i], zb = b.depth->depth_m[i];
+          if (!b.depth->measured(u, v)) {
+            ASSERT_TRUE(std::isnan(zb)) << u << ", " << v;
+            continue;
+          }
+          ASSERT_TRUE(u % 8 == 4 && v % 8 == 4);
+          ++compared;
+          ASSERT_EQ(std::isnan(za), std::isnan(zb)) << material << " pixel " << u << ", " << v;
+          if (std::isnan(za)) continue;
+          ++returns;
+          ASSERT_NEAR(za, zb, 1e-4) << material << " pixel " << u << ", " << v;
+        }
+      EXPECT_EQ(compared, 40 * 30);
+      EXPECT_GT(returns, 400) << material;  // steel drops some at oblique angles
+    }
+  }
+}
+
+// A whole frame made for an observer besides the autonomy's grid changes nothing in the grid.
+TEST(DepthSensor, AWholeFrameForObserversLeavesTheAutonomysGridAsItIs) {
+  Rig alone(wallAhead(2.0, "steel")), watched(wallAhead(2.0, "steel"));
+  alone.sensors.setDepthDemand([](std::uint64_t) { return DepthDemand{8, false}; });
+  watched.sensors.setDepthDemand([](std::uint64_t) { return DepthDemand{8, true}; });
+  for (int frames = 0; frames < 3;) {
+    alone.world.step();
+    watched.world.step();
+    const autonomy::SensorFrame& a = alone.sensors.sample(alone.world);
+    const autonomy::SensorFrame& b = watched.sensors.sample(watched.world);
+    if (a.depth == nullptr) continue;
+    ++frames;
+    ASSERT_NE(b.depth, nullptr);
+    EXPECT_EQ(alone.sensors.wholeDepth(), nullptr);
+    ASSERT_NE(watched.sensors.wholeDepth(), nullptr);
+    EXPECT_EQ(watched.sensors.wholeDepth()->pixel_stride, 1);
+    ASSERT_EQ(std::memcmp(a.depth->depth_m.data(), b.depth->depth_m.data(), a.depth->depth_m.size() * sizeof(float)), 0);
+  }
 }
 
 TEST(DepthSensor, BeyondMaximumRangeIsNoReturnNotZero) {

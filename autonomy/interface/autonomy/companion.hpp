@@ -53,6 +53,9 @@ struct ClientHello {
   std::string name;            // the stack's name, for the report
   int rate_hz = 0;             // exchanges per second of simulated time
   int depth_every_nth = 0;     // depth frames it wants: every nth (0: none, 1: all)
+  // The pixels of those frames it reads: 0 or 1 all; k >= 2 only (k/2 + k i, k/2 + k j), the
+  // rest then read NaN (DepthImage::pixel_stride). A frame costs about 1/k^2 of a whole one.
+  int depth_pixel_stride = 0;
   int rgb_every_nth = 0;       // RGB frames (with their labels when segmentation is on) likewise
   bool shared_images = false;  // the transport's concern: it maps images from shared memory
 };

@@ -41,7 +41,14 @@ struct DepthImage {  // depth camera (L515): z-depth per pixel, NaN where there 
   double fx = 0, fy = 0, cx = 0, cy = 0;
   double min_range_m = 0.0, max_range_m = 0.0;
   Eigen::Isometry3d T_BC = Eigen::Isometry3d::Identity();  // optical frame (z fwd, x right, y down)
-  std::vector<float> depth_m;
+  std::vector<float> depth_m;  // width * height, top row first
+  // 1: every pixel measured. k >= 2: only the pixels (k/2 + k i, k/2 + k j) were made (what a
+  // reader of that grid asked for, ClientHello::depth_pixel_stride); the rest read NaN.
+  int pixel_stride = 1;
+  bool measured(int u, int v) const {
+    const int o = pixel_stride / 2;
+    return pixel_stride <= 1 || ((u - o) % pixel_stride == 0 && (v - o) % pixel_stride == 0 && u >= o && v >= o);
+  }
 };
 
 struct ColorImage {  // the RGB camera (the L515's colour sensor): 8-bit, top row first

@@ -52,6 +52,13 @@ class Renderer {
   // rest of out is background (label None, depth +inf).
   void render(const Eigen::Isometry3d& T_WC, const CameraModel& cam, Pass pass, RenderOutput& out,
               bool want_depth = true, const PixelRect* only = nullptr);
+  // Only the pixels (ox + stride i, oy + stride j) of the camera's image, each exactly where it
+  // is in the whole image (the frustum is cut so that this small image's pixel centres fall on
+  // them): out is (width - ox + stride - 1) / stride wide, likewise high, labels and depth.
+  // Rendering a depth camera's frame for a reader of one pixel in stride x stride costs about
+  // that fraction of a whole one.
+  void renderGrid(const Eigen::Isometry3d& T_WC, const CameraModel& cam, int stride, int ox, int oy, Pass pass,
+                  RenderOutput& out);
   // The pixels where visible meshes of class cls can appear in this camera (the projections
   // of their bounding boxes, a pixel wider; the whole image when one reaches behind the
   // camera); empty when none is in view. Occlusion is not considered.

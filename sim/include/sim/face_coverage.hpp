@@ -18,6 +18,9 @@ class FaceCoverage {
   bool active() const { return !samples_.empty(); }
   // T_WC: the true pose of the depth camera that took the frame.
   void observe(const Eigen::Isometry3d& T_WC, const autonomy::DepthImage& depth);
+  // Whether a frame of this camera (its intrinsics, as in any of its images) at T_WC would
+  // show a sample not yet seen: only then does observe() need the frame.
+  bool wouldSee(const Eigen::Isometry3d& T_WC, const autonomy::DepthImage& camera) const;
   double fraction() const;
   std::size_t sampleCount() const { return samples_.size(); }
 

@@ -40,6 +40,9 @@ struct MocapRow {  // one motion-capture sample of the ground truth
 
 struct SensorStats {
   int depth_frames_rendered = 0;  // of depth_frames, those someone used (the rest are not made)
+  // Of those, the ones made whole: for an autonomy that reads every pixel, or for observers
+  // (video, face coverage, a bag) besides the autonomy's grid.
+  int depth_frames_whole = 0;
   int depth_frames = 0, detection_samples = 0, detections = 0, vio_samples = 0, imu_samples = 0;
   int vio_lost = 0;                   // VIO samples without tracking
   double depth_valid_fraction = 0.0;  // mean share of pixels with a return
@@ -107,6 +110,9 @@ struct RunResult {
 struct TickView {
   const World& world;
   const autonomy::SensorFrame& frame;       // what the sensors delivered this tick
+  // This tick's whole depth frame when one was made (frame.depth may hold only the pixels the
+  // autonomy reads: an observer records this one), else null.
+  const autonomy::DepthImage* whole_depth;
   const autonomy::StateEstimate& estimate;  // what the flight controller flew on
   const autonomy::OnboardStack* stack;  // adit's own stack when it runs in this process, else null
   bool last;                            // the run has ended: the call from finish()
