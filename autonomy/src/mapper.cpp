@@ -149,17 +149,25 @@ bool Mapper::insert(const DepthImage& d, const StateEstimate& x, const std::vect
   };
   // Free cells along the ray from the camera to p (p's own cell excluded), appended to
   // passed_ when new this frame (room made first, at most three cells per cell of length,
-  // so the append needs no branch).
+  // so the append needs no branch). A cell already at the free bound is left out: its free
+  // update would change nothing, and if a ray ends in it, the hit updates it all the same.
   std::size_t n_passed = 0;
   auto carve = [&](const Eigen::Vector3d& p) {
     const octomap::point3d end(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
     const auto most = static_cast<std::size_t>(3 * std::ceil((p - o).norm() / def_.resolution_m) + 8);
     if (passed_.size() < n_passed + most) passed_.resize(2 * (n_passed + most));
+    if (ray_.size() < most) ray_.resize(most);
+    // The walk first, alone in its loop (its state stays in registers), then the cells it gave.
+    std::uint64_t* ray = ray_.data();
+    std::size_t n_ray = 0;
+    forEachRayKey(*tree_, origin, end, [&](std::uint64_t k) { ray[n_ray++] = k; });
     std::uint64_t* out = passed_.data();
-    forEachRayKey(*tree_, origin, end, [&](std::uint64_t k) {
+    for (std::size_t i = 0; i < n_ray; ++i) {
+      const std::uint64_t k = ray[i];
+      if (cells_->saturation(k) == CellTable::Free) continue;
       out[n_passed] = k;
       n_passed += marks_->markPassed(k);
-    });
+    }
   };
   // The same update as OctoMap's insertPointCloud(..., discretize): returns within max_range
   // mark their cell occupied (one ray per distinct cell) and the cells before it free;
@@ -203,13 +211,10 @@ bool Mapper::insert(const DepthImage& d, const StateEstimate& x, const std::vect
   // A cell at the bound its update goes towards is skipped: exactly what updateNode's own
   // early abort does, without the tree search. The rest go down the tree in one walk.
   const float lo = tree_->getClampingThresMinLog(), hi = tree_->getClampingThresMaxLog();
-  auto add = [&](std::uint64_t key, bool occupied) {
-    if (cells_->saturation(key) != (occupied ? CellTable::Occupied : CellTable::Free))
-      map_->add(unpackKey(key), occupied);
-  };
   for (std::uint64_t key : passed_)
-    if (!marks_->hit(key)) add(key, false);
-  for (std::uint64_t key : hit_) add(key, true);
+    if (!marks_->hit(key)) map_->add(unpackKey(key), false);  // none of them at the free bound
+  for (std::uint64_t key : hit_)
+    if (cells_->saturation(key) != CellTable::Occupied) map_->add(unpackKey(key), true);
   marks_->clear(passed_);
   marks_->clear(hit_);
   map_->apply([&](const MapTree::Update& u, float l) {

@@ -10,7 +10,6 @@
 // and nothing is copied into a KeyRay.
 #include <octomap/OcTree.h>
 
-#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -76,7 +75,8 @@ bool forEachRayKey(const octomap::OcTree& tree, const octomap::point3d& origin, 
     t1 += y ? d1 : 0.0;
     t2 += z ? d2 : 0.0;
     if (key == last) return true;
-    if (std::min(std::min(t0, t1), t2) > len) return true;  // past the end (rounding kept it off the end cell)
+    const double t01 = t0 < t1 ? t0 : t1;  // by value: std::min's references would put them in memory
+    if ((t01 < t2 ? t01 : t2) > len) return true;  // past the end (rounding kept it off the end cell)
     visit(key);
   }
 }
