@@ -66,32 +66,44 @@ void Estimator::predict(const ImuSample& imu) {
   v_ += a * dt;
   q_ = (q_ * expq(w * dt)).normalized();
 
-  Eigen::Matrix<double, 15, 15> F = Eigen::Matrix<double, 15, 15>::Identity();
-  F.block<3, 3>(P, V) = Eigen::Matrix3d::Identity() * dt;
-  F.block<3, 3>(V, TH) = -R * skew(f) * dt;
-  F.block<3, 3>(V, BA) = -R * dt;
-  F.block<3, 3>(TH, TH) = Eigen::Matrix3d::Identity() - skew(w) * dt;
-  F.block<3, 3>(TH, BG) = -Eigen::Matrix3d::Identity() * dt;
+  // P <- F P F^T for the error-state transition F: the identity but for
+  //   F(p, v) = I dt, F(v, th) = -R [f]x dt, F(v, ba) = -R dt, F(th, th) = I - [w]x dt,
+  //   F(th, bg) = -I dt.
+  // Done block by block, A = F P then A F^T: only the rows (then columns) of p, v and theta
+  // change, a tenth of the dense 15 x 15 products' work at the IMU's rate.
+  const Eigen::Matrix3d F_v_th = -R * skew(f) * dt, F_v_ba = -R * dt;
+  const Eigen::Matrix3d F_th_th = Eigen::Matrix3d::Identity() - skew(w) * dt;
+  Eigen::Matrix<double, 15, 15> A = P_;
+  A.middleRows<3>(P) += dt * P_.middleRows<3>(V);
+  A.middleRows<3>(V) += F_v_th * P_.middleRows<3>(TH) + F_v_ba * P_.middleRows<3>(BA);
+  A.middleRows<3>(TH) = F_th_th * P_.middleRows<3>(TH) - dt * P_.middleRows<3>(BG);
+  P_ = A;
+  P_.middleCols<3>(P) += dt * A.middleCols<3>(V);
+  P_.middleCols<3>(V) += A.middleCols<3>(TH) * F_v_th.transpose() + A.middleCols<3>(BA) * F_v_ba.transpose();
+  P_.middleCols<3>(TH) = A.middleCols<3>(TH) * F_th_th.transpose() - dt * A.middleCols<3>(BG);
   Eigen::Matrix<double, 15, 1> q;
   q << Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(def_.accel_noise * def_.accel_noise * dt),
       Eigen::Vector3d::Constant(def_.gyro_noise * def_.gyro_noise * dt),
       Eigen::Vector3d::Constant(def_.accel_bias_walk * def_.accel_bias_walk * dt),
       Eigen::Vector3d::Constant(def_.gyro_bias_walk * def_.gyro_bias_walk * dt);
-  P_ = F * P_ * F.transpose();
   P_.diagonal() += q;
 }
 
 template <int M>
 void Estimator::correct(const Eigen::Matrix<double, M, 15>& H, const Eigen::Matrix<double, M, 1>& r,
                         const Eigen::Matrix<double, M, 1>& sigma) {
-  // Fixed sizes throughout: no heap allocation in the loop.
+  // Fixed sizes throughout: no heap allocation in the loop. The products are coefficient-wise
+  // (lazyProduct): at 15 x 15 Eigen's blocked kernel spends more packing than multiplying.
   const Eigen::Matrix<double, M, M> Rm = sigma.cwiseAbs2().asDiagonal();
-  const Eigen::Matrix<double, M, M> S = H * P_ * H.transpose() + Rm;
-  const Eigen::Matrix<double, 15, M> K = P_ * H.transpose() * S.inverse();
+  const Eigen::Matrix<double, 15, M> PHt = P_.lazyProduct(H.transpose());
+  const Eigen::Matrix<double, M, M> S = H.lazyProduct(PHt) + Rm;
+  const Eigen::Matrix<double, 15, M> K = PHt.lazyProduct(S.inverse());
   const Eigen::Matrix<double, 15, 1> dx = K * r;
-  const Eigen::Matrix<double, 15, 15> I_KH = Eigen::Matrix<double, 15, 15>::Identity() - K * H;
+  const Eigen::Matrix<double, 15, 15> I_KH = Eigen::Matrix<double, 15, 15>::Identity() - K.lazyProduct(H);
   // Joseph form keeps P symmetric and positive definite.
-  P_ = I_KH * P_ * I_KH.transpose() + K * Rm * K.transpose();
+  const Eigen::Matrix<double, 15, 15> A = I_KH.lazyProduct(P_);
+  const Eigen::Matrix<double, 15, M> KR = K * Rm;
+  P_ = A.lazyProduct(I_KH.transpose()) + KR.lazyProduct(K.transpose());
   P_ = 0.5 * (P_ + P_.transpose());
   p_ += dx.segment<3>(P);
   v_ += dx.segment<3>(V);

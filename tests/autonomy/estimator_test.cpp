@@ -103,3 +103,41 @@ TEST(Estimator, FollowsADriftingVioWithoutDivergingOrLaggingBehind) {
   EXPECT_LT(sigma, 0.05);
   EXPECT_TRUE(e.covariance().allFinite());
 }
+
+// The IMU prediction's covariance step, done block by block, is the dense F P F^T + Q of the
+// error-state transition (to rounding).
+TEST(Estimator, PredictsTheCovarianceAsTheDenseTransitionDoes) {
+  Estimator e;
+  const std::uint64_t t = feedAtRest(e, 0, 2.0, {1, 2, 1}, 0.4, {0.02, -0.01, 0.03}, true);  // a full P
+  const Eigen::Matrix<double, 15, 15> P0 = e.covariance();
+  const Eigen::Matrix3d R = e.estimate(t).q_WB.toRotationMatrix();
+  const Eigen::Vector3d accel(0.7, -0.4, 10.3), gyro(0.3, -0.2, 0.5);
+  SensorFrame f;
+  f.t_us = t;  // feedAtRest stopped before this time's sample: 2 ms after the last one
+  f.imu = ImuSample{f.t_us, accel, gyro};
+  e.update(f);
+  const double dt = 0.002;
+  auto skew = [](const Eigen::Vector3d& v) {
+    Eigen::Matrix3d m;
+    m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+    return m;
+  };
+  const Eigen::Vector3d fb = accel - e.accelBias(), wb = gyro - e.gyroBias();  // biases: no IMU-only change
+  Eigen::Matrix<double, 15, 15> F = Eigen::Matrix<double, 15, 15>::Identity();
+  F.block<3, 3>(0, 3) = Eigen::Matrix3d::Identity() * dt;
+  F.block<3, 3>(3, 6) = -R * skew(fb) * dt;
+  F.block<3, 3>(3, 9) = -R * dt;
+  F.block<3, 3>(6, 6) = Eigen::Matrix3d::Identity() - skew(wb) * dt;
+  F.block<3, 3>(6, 12) = -Eigen::Matrix3d::Identity() * dt;
+  const EstimatorDef d;
+  Eigen::Matrix<double, 15, 1> q;
+  q << Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(d.accel_noise * d.accel_noise * dt),
+      Eigen::Vector3d::Constant(d.gyro_noise * d.gyro_noise * dt),
+      Eigen::Vector3d::Constant(d.accel_bias_walk * d.accel_bias_walk * dt),
+      Eigen::Vector3d::Constant(d.gyro_bias_walk * d.gyro_bias_walk * dt);
+  Eigen::Matrix<double, 15, 15> expected = F * P0 * F.transpose();
+  expected.diagonal() += q;
+  const double scale = expected.cwiseAbs().maxCoeff();
+  EXPECT_GT((e.covariance() - P0).cwiseAbs().maxCoeff(), 1e-3 * scale);  // the step changed P
+  EXPECT_LT((e.covariance() - expected).cwiseAbs().maxCoeff(), 1e-12 * scale);
+}
