@@ -36,17 +36,29 @@ class Mapper::CellTable {
   struct Brick {
     std::array<std::uint8_t, 16 * 16 * 16> saturation{};
   };
+  // The last brick, then a small direct-mapped cache of recent ones (a frame's rays fan out
+  // over a few hundred bricks, each left and re-entered many times), then the hash.
   Brick& brick(std::uint64_t bx, std::uint64_t by, std::uint64_t bz) {
     const std::uint64_t id = bx | by << 16 | bz << 32;
     if (id == last_id_ && last_ != nullptr) return *last_;
-    auto [it, fresh] = index_.try_emplace(id, bricks_.size());
-    if (fresh) bricks_.push_back(std::make_unique<Brick>());
+    Recent& r = recent_[(id * 0x9E3779B97F4A7C15ull) >> (64 - kRecentBits)];
+    if (r.brick == nullptr || r.id != id) {
+      auto [it, fresh] = index_.try_emplace(id, bricks_.size());
+      if (fresh) bricks_.push_back(std::make_unique<Brick>());
+      r = {id, bricks_[it->second].get()};
+    }
     last_id_ = id;
-    last_ = bricks_[it->second].get();
+    last_ = r.brick;
     return *last_;
   }
+  static constexpr int kRecentBits = 10;
+  struct Recent {
+    std::uint64_t id = 0;
+    Brick* brick = nullptr;
+  };
   std::vector<std::unique_ptr<Brick>> bricks_;
   std::unordered_map<std::uint64_t, std::size_t> index_;
+  std::array<Recent, std::size_t{1} << kRecentBits> recent_{};
   std::uint64_t last_id_ = 0;
   Brick* last_ = nullptr;
 };
@@ -77,9 +89,9 @@ class Mapper::FrameMarks {
     const Bit b = bit(k);
     return b.word == kFar ? far_hit_.count(k) > 0 : (words_[b.word + 1] & b.mask) != 0;
   }
-  void clear(const std::vector<std::uint64_t>& keys) {
-    for (std::uint64_t k : keys) {
-      const Bit b = bit(k);
+  void clear(const std::uint64_t* keys, const std::uint64_t* end) {
+    for (; keys != end; ++keys) {
+      const Bit b = bit(*keys);
       if (b.word != kFar) words_[b.word] &= ~b.mask, words_[b.word + 1] &= ~b.mask;
     }
   }
@@ -139,8 +151,7 @@ bool Mapper::insert(const DepthImage& d, const StateEstimate& x, const std::vect
   const octomap::point3d origin(static_cast<float>(o.x()), static_cast<float>(o.y()), static_cast<float>(o.z()));
   const octomap::OcTreeKey origin_key = tree_->coordToKey(origin);
   marks_->begin(packKey(origin_key));
-  passed_.clear();
-  hit_.clear();
+  hit_.clear();  // passed_ keeps its size: it is filled by index, and growing it zero-fills
   const double r2 = person_radius_m * person_radius_m;
   auto onPerson = [&](const Eigen::Vector3d& p) {
     for (const Eigen::Vector3d& c : people)
@@ -204,19 +215,19 @@ bool Mapper::insert(const DepthImage& d, const StateEstimate& x, const std::vect
         continue;  // this cell's ray is cast already
       carve(p);
     }
-  passed_.resize(n_passed);
   // lazy_eval = false: OctoMap updates the inner nodes on every touched path, so collision
   // queries (FCL reads inner nodes) see the new map without a whole-tree
   // updateInnerOccupancy(), which costs O(map size) per frame.
   // A cell at the bound its update goes towards is skipped: exactly what updateNode's own
   // early abort does, without the tree search. The rest go down the tree in one walk.
   const float lo = tree_->getClampingThresMinLog(), hi = tree_->getClampingThresMaxLog();
-  for (std::uint64_t key : passed_)
-    if (!marks_->hit(key)) map_->add(unpackKey(key), false);  // none of them at the free bound
+  const std::uint64_t* const passed = passed_.data();
+  for (const std::uint64_t* key = passed; key != passed + n_passed; ++key)
+    if (!marks_->hit(*key)) map_->add(unpackKey(*key), false);  // none of them at the free bound
   for (std::uint64_t key : hit_)
     if (cells_->saturation(key) != CellTable::Occupied) map_->add(unpackKey(key), true);
-  marks_->clear(passed_);
-  marks_->clear(hit_);
+  marks_->clear(passed, passed + n_passed);
+  marks_->clear(hit_.data(), hit_.data() + hit_.size());
   map_->apply([&](const MapTree::Update& u, float l) {
     cells_->saturation(packKey(u.key)) = l <= lo ? CellTable::Free : l >= hi ? CellTable::Occupied : CellTable::None;
   });

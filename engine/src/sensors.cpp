@@ -208,7 +208,8 @@ void SensorSuite::sampleDepth(const World& w, std::uint64_t t_us, int stride, au
     const double den = nrm.norm() * p.norm();
     return den > 0 ? std::abs(nrm.dot(p)) / den : 0.0;
   };
-  if (stride > 1) std::fill(img.depth_m.begin(), img.depth_m.end(), nan);
+  // A grid's other pixels read NaN; after a frame of the same grid they already do.
+  if (stride > 1 && img.pixel_stride != stride) std::fill(img.depth_m.begin(), img.depth_m.end(), nan);
   img.pixel_stride = stride;
   constexpr double k24 = 0x1.0p-24;
   for (int j = 0; j < rh; ++j)

@@ -285,13 +285,13 @@ Simulation::Impl::Impl(const ScenarioDef& d, const RunOptions& o)
   // frames the companion takes for a bag; for the face coverage, the frames the companion
   // takes (every frame without one) when they would show some of the face not yet seen.
   sensors.setDepthDemand([this](std::uint64_t seq) {
-    DepthDemand d;
+    DepthDemand want;
     const bool taken = companion ? companionWantsDepth(seq) : true;
-    if (companion && taken) d.autonomy_stride = companionDepthStride();
+    if (companion && taken) want.autonomy_stride = companionDepthStride();
     const autonomy::DepthImage& cam = sensors.lastDepth();
     coverage_frame = coverage.active() && taken && coverage.wouldSee(world->drone().T_WB() * cam.T_BC, cam);
-    d.whole = opt.render_all_depth || video || (opt.observer && d.autonomy_stride > 1) || coverage_frame;
-    return d;
+    want.whole = opt.render_all_depth || video || (opt.observer && want.autonomy_stride > 1) || coverage_frame;
+    return want;
   });
   if (def.mocap.rate_hz > 0) r.mocap.reserve(static_cast<std::size_t>(def.duration_s * def.mocap.rate_hz) + 16);
 }

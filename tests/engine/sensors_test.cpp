@@ -146,6 +146,39 @@ TEST(DepthSensor, AGridFrameHoldsTheWholeFramesPixelsAtTheGrid) {
   }
 }
 
+// The autonomy's frames switch between whole (its planner relocalising) and its grid: a grid
+// frame after a whole one reads NaN off the grid (the buffer is cleared only on a switch).
+TEST(DepthSensor, AGridFrameAfterAWholeOneReadsNoReturnOffTheGrid) {
+  Rig rig(wallAhead(2.5, "concrete"));
+  rig.sensors.setDepthDemand([](std::uint64_t seq) { return DepthDemand{seq % 3 == 1 ? 1 : 8, false}; });
+  int grids_after_whole = 0;
+  bool last_whole = false;
+  for (int frames = 0; frames < 7;) {
+    rig.world.step();
+    const autonomy::SensorFrame& f = rig.sensors.sample(rig.world);
+    if (f.depth == nullptr) continue;
+    ++frames;
+    const autonomy::DepthImage& d = *f.depth;
+    ASSERT_EQ(d.pixel_stride, d.seq % 3 == 1 ? 1 : 8);
+    int off_grid = 0, returns = 0;
+    for (int v = 0; v < d.height; ++v)
+      for (int u = 0; u < d.width; ++u) {
+        const bool nan = std::isnan(d.depth_m[static_cast<std::size_t>(v) * d.width + u]);
+        if (!d.measured(u, v)) {
+          ASSERT_TRUE(nan) << "frame " << d.seq << " pixel " << u << ", " << v;
+          ++off_grid;
+        } else {
+          returns += !nan;
+        }
+      }
+    EXPECT_EQ(off_grid, d.pixel_stride == 1 ? 0 : 320 * 240 - 40 * 30);
+    EXPECT_GT(returns, d.pixel_stride == 1 ? 40000 : 700);  // the wall fills most of the view
+    grids_after_whole += last_whole && d.pixel_stride == 8;
+    last_whole = d.pixel_stride == 1;
+  }
+  EXPECT_GE(grids_after_whole, 2);
+}
+
 // A whole frame made for an observer besides the autonomy's grid changes nothing in the grid.
 TEST(DepthSensor, AWholeFrameForObserversLeavesTheAutonomysGridAsItIs) {
   Rig alone(wallAhead(2.0, "steel")), watched(wallAhead(2.0, "steel"));

@@ -59,6 +59,7 @@ class Mapper {
   std::unique_ptr<CellTable> cells_;
   std::unique_ptr<FrameMarks> marks_;
   std::vector<std::uint64_t> passed_, hit_;  // this frame's cells (packed keys), in the order first reached
+  // (passed_ is a buffer that only grows: insert counts the cells it holds this frame)
   std::vector<std::uint64_t> ray_;           // one ray's cells, as the walk gives them
   int inserted_ = 0, masked_ = 0;
 };
