@@ -88,10 +88,20 @@ void tally(SensorStats& st, const autonomy::SensorFrame& frame, const SensorSuit
   if (frame.imu) ++st.imu_samples;
 }
 
-// A depth image into `to`, reusing its pixel buffer.
+// A depth image into `to`, reusing its pixel buffer. When both are frames of one grid of the
+// same size, only the grid's pixels are copied: the others read NaN in both.
 void copyInto(autonomy::DepthImage& to, const autonomy::DepthImage& from) {
   std::vector<float> pixels = std::move(to.depth_m);
-  pixels.assign(from.depth_m.begin(), from.depth_m.end());
+  const int k = from.pixel_stride;
+  if (k > 1 && to.pixel_stride == k && pixels.size() == from.depth_m.size() && to.width == from.width) {
+    for (int v = k / 2; v < from.height; v += k)
+      for (int u = k / 2; u < from.width; u += k) {
+        const std::size_t i = static_cast<std::size_t>(v) * from.width + u;
+        pixels[i] = from.depth_m[i];
+      }
+  } else {
+    pixels.assign(from.depth_m.begin(), from.depth_m.end());
+  }
   to = autonomy::DepthImage{from.t_us, from.seq, from.width,       from.height,      from.fx,   from.fy,
                             from.cx,   from.cy,  from.min_range_m, from.max_range_m, from.T_BC, {}, from.pixel_stride};
   to.depth_m = std::move(pixels);
