@@ -215,11 +215,18 @@ bool Mapper::insert(const DepthImage& d, const StateEstimate& x, const std::vect
         continue;  // this cell's ray is cast already
       carve(p);
     }
-  // lazy_eval = false: OctoMap updates the inner nodes on every touched path, so collision
-  // queries (FCL reads inner nodes) see the new map without a whole-tree
-  // updateInnerOccupancy(), which costs O(map size) per frame.
-  // A cell at the bound its update goes towards is skipped: exactly what updateNode's own
-  // early abort does, without the tree search. The rest go down the tree in one walk.
+  updateTree(n_passed);
+  ++inserted_;
+  return true;
+}
+
+// The frame's marks into the tree: its passed cells free unless hit, its hit cells occupied.
+// lazy_eval = false: OctoMap updates the inner nodes on every touched path, so collision
+// queries (FCL reads inner nodes) see the new map without a whole-tree
+// updateInnerOccupancy(), which costs O(map size) per frame.
+// A cell at the bound its update goes towards is skipped: exactly what updateNode's own
+// early abort does, without the tree search. The rest go down the tree in one walk.
+void Mapper::updateTree(std::size_t n_passed) {
   const float lo = tree_->getClampingThresMinLog(), hi = tree_->getClampingThresMaxLog();
   const std::uint64_t* const passed = passed_.data();
   for (const std::uint64_t* key = passed; key != passed + n_passed; ++key)
@@ -231,8 +238,6 @@ bool Mapper::insert(const DepthImage& d, const StateEstimate& x, const std::vect
   map_->apply([&](const MapTree::Update& u, float l) {
     cells_->saturation(packKey(u.key)) = l <= lo ? CellTable::Free : l >= hi ? CellTable::Occupied : CellTable::None;
   });
-  ++inserted_;
-  return true;
 }
 
 void Mapper::markFree(const Eigen::Vector3d& c, const Eigen::Vector3d& half) {

@@ -49,6 +49,26 @@ const std::array<float, 65536>& normalTable() {
   return table;
 }
 
+// One pixel's reading of a surface of class cls at true depth z (within range), from the
+// pixel's own 64-bit draw h: its low 16 bits pick the normal of the range noise, the next 24
+// and the top 24 are the uniforms of the reflective and absorbing models. incidenceCos() is
+// asked only on a reflective surface (it may render the pixel's neighbours).
+template <class IncidenceCos>
+float readPixel(const DepthCameraDef& d, float z, MaterialClass cls, std::uint64_t h, double cos_specular,
+                const std::array<float, 65536>& normal, IncidenceCos&& incidenceCos) {
+  constexpr double k24 = 0x1.0p-24;
+  const double u1 = static_cast<double>(h >> 16 & 0xffffff) * k24, u2 = static_cast<double>(h >> 40) * k24;
+  if (cls == MaterialClass::Reflective && incidenceCos() < cos_specular) {
+    if (u1 < d.reflective_dropout) return std::numeric_limits<float>::quiet_NaN();
+    if (u1 < d.reflective_dropout + d.reflective_garbage)  // multipath: off the mirror, from further away
+      return static_cast<float>(std::min<double>(d.max_range_m, z * (1.2 + 1.3 * u2)));
+  } else if (cls == MaterialClass::Absorbing && u1 < d.absorbing_dropout) {
+    return std::numeric_limits<float>::quiet_NaN();
+  }
+  const double sigma = d.noise_base_m + d.noise_quadratic_per_m * z * z;
+  return static_cast<float>(z + sigma * normal[h & 0xffff]);
+}
+
 Eigen::Vector3d gaussian3(Rng& r) { return Eigen::Vector3d(r.normal(), r.normal(), r.normal()); }
 
 }  // namespace
@@ -211,7 +231,6 @@ void SensorSuite::sampleDepth(const World& w, std::uint64_t t_us, int stride, au
   // A grid's other pixels read NaN; after a frame of the same grid they already do.
   if (stride > 1 && img.pixel_stride != stride) std::fill(img.depth_m.begin(), img.depth_m.end(), nan);
   img.pixel_stride = stride;
-  constexpr double k24 = 0x1.0p-24;
   for (int j = 0; j < rh; ++j)
     for (int i = 0; i < rw; ++i) {
       const int u = off + stride * i, v = off + stride * j;
@@ -220,26 +239,10 @@ void SensorSuite::sampleDepth(const World& w, std::uint64_t t_us, int stride, au
       const float z = render.depth_m[r];
       float out = nan;
       if (z >= d.min_range_m && z <= d.max_range_m) {
-        const std::uint64_t h = childSeed(frame_key, pixel);
-        const double u1 = static_cast<double>(h >> 16 & 0xffffff) * k24, u2 = static_cast<double>(h >> 40) * k24;
         const std::uint8_t m = render.rgba[4 * r + 1];
         const MaterialClass cls = m < mats.size() ? mats[m].cls : MaterialClass::Matte;
-        bool keep = true;
-        if (cls == MaterialClass::Reflective && incidenceCos(i, j, u, v, z) < cos_specular) {
-          if (u1 < d.reflective_dropout)
-            keep = false;
-          else if (u1 < d.reflective_dropout + d.reflective_garbage) {
-            // Multipath: the beam bounces off the mirror and returns from further away.
-            out = static_cast<float>(std::min<double>(d.max_range_m, z * (1.2 + 1.3 * u2)));
-            keep = false;
-          }
-        } else if (cls == MaterialClass::Absorbing) {
-          keep = u1 >= d.absorbing_dropout;
-        }
-        if (keep) {
-          const double sigma = d.noise_base_m + d.noise_quadratic_per_m * z * z;
-          out = static_cast<float>(z + sigma * normal[h & 0xffff]);
-        }
+        out = readPixel(d, z, cls, childSeed(frame_key, pixel), cos_specular, normal,
+                        [&] { return incidenceCos(i, j, u, v, z); });
       }
       img.depth_m[pixel] = out;
     }

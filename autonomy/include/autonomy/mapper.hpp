@@ -54,6 +54,7 @@ class Mapper {
   MapperDef def_;
   class CellTable;
   class FrameMarks;
+  void updateTree(std::size_t n_passed);  // the frame's first n_passed passed_ cells and its hit_ ones
   std::shared_ptr<MapTree> map_;
   std::shared_ptr<octomap::OcTree> tree_;  // map_, as what the planner and FCL read
   std::unique_ptr<CellTable> cells_;
