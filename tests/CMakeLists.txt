@@ -248,6 +248,7 @@ foreach(case "hang|no answer within 2 s" "crash|exit status 1; its last line on 
              "nan|action.setpoint.p_WB.z: not a finite number" "hello_again|expected an action"
              "bad_form|action.setpoint.form: unknown form 7" "long_state|longer than 64 characters"
              "version|protocol version 99, adit speaks version 1" "rate|hello.rate_hz: expected 1..1000"
+             "stride|hello.depth_pixel_stride: expected 0..64"
              "no_connect|ended before connecting; the client ended with exit status 5")
   string(REPLACE "|" ";" parts "${case}")
   list(GET parts 0 mode)

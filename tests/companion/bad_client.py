@@ -16,6 +16,8 @@ if mode == "version":
     time.sleep(30)
 if mode == "rate":
     c.rate_hz = 5000
+if mode == "stride":
+    c.depth_every_nth, c.depth_pixel_stride = 6, 65
 obs = c.reset()
 n = 0
 while obs is not None:

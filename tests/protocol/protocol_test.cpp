@@ -49,6 +49,7 @@ autonomy::CompanionInput sampleInput() {
   d.image.fx = 228.5;
   d.image.depth_m = {1.0f, std::numeric_limits<float>::quiet_NaN(), 2.5f, 0.25f, 9.0f, 1e-7f, 3.0f, 4.0f};
   d.image.T_BC.translation() = Eigen::Vector3d(0.1, 0, 0);
+  d.image.pixel_stride = 8;  // a grid frame (the other pixels NaN; here just a number to carry)
   d.x = in.x;
   d.pose_valid = true;
   in.depth.push_back(d);
@@ -81,6 +82,7 @@ TEST(Protocol, AStepSurvivesTheWireBitForBit) {
   ASSERT_EQ(a.size(), b.size());
   EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(float)), 0);  // NaN pixels too
   EXPECT_EQ(out.depth[0].image.seq, 42u);
+  EXPECT_EQ(out.depth[0].image.pixel_stride, 8);
   EXPECT_TRUE(out.depth[0].image.T_BC.isApprox(in.depth[0].image.T_BC, 0.0));
   ASSERT_EQ(out.detections.size(), 1u);
   EXPECT_EQ(out.detections[0].sample.detections[0].range_m, 4.2);
@@ -102,6 +104,25 @@ TEST(Protocol, TheOnboardSettingsRoundTripThroughTheHello) {
   EXPECT_THROW(autonomy::onboardDefFrom({{"planner.cruise_sped_mps", 1.0}}), InputError);
   EXPECT_THROW(autonomy::onboardDefFrom({{"mapping.every_nth_frame", 2.5}}), InputError);
   EXPECT_THROW(autonomy::onboardDefFrom({{"planner.cruise_speed_mps", -1.0}}), InputError);
+}
+
+// The client's depth grid reaches adit; a stride past 64 is refused with its field's name.
+TEST(Protocol, TheClientsDepthGridRoundTripsAndIsChecked) {
+  autonomy::ClientHello h;
+  h.protocol_version = 1;
+  h.rate_hz = 30;
+  h.depth_every_nth = 6;
+  h.depth_pixel_stride = 8;
+  pb::ToAdit m;
+  protocol::encodeClientHello(h, m);
+  EXPECT_EQ(protocol::decodeClientHello(reparsed(m), 1000).depth_pixel_stride, 8);
+  m.mutable_hello()->set_depth_pixel_stride(65);
+  try {
+    protocol::decodeClientHello(m, 1000);
+    FAIL();
+  } catch (const protocol::ProtocolError& e) {
+    EXPECT_NE(std::string(e.what()).find("hello.depth_pixel_stride: expected 0..64"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Protocol, AClientOfAnotherVersionIsRefusedWithBothVersions) {
