@@ -193,7 +193,8 @@ int Renderer::addMesh(const TriangleMesh& m, const Eigen::Vector3f& rgb, Label l
 void Renderer::setPose(int handle, const Eigen::Isometry3d& T_WM) { impl_->meshes.at(handle).T_WM = T_WM.matrix(); }
 void Renderer::setVisible(int handle, bool visible) { impl_->meshes.at(handle).visible = visible; }
 
-PixelRect Renderer::footprint(const Eigen::Isometry3d& T_WC, const CameraModel& cam, SemanticClass cls) const {
+PixelRect Renderer::footprint(const Eigen::Isometry3d& T_WC, const CameraModel& cam, SemanticClass cls,
+                              double max_depth_m) const {
   const Eigen::Isometry3d T_CW = T_WC.inverse();
   const double fx = cam.fx(), fy = cam.fy(), cx = cam.cx(), cy = cam.cy();
   const PixelRect whole{0, 0, cam.width, cam.height};
@@ -201,11 +202,12 @@ PixelRect Renderer::footprint(const Eigen::Isometry3d& T_WC, const CameraModel& 
   for (const GpuMesh& m : impl_->meshes) {
     if (!m.visible || m.label.cls != cls || m.vertices == 0) continue;
     int behind = 0;
-    double mu0 = 1e300, mu1 = -1e300, mv0 = 1e300, mv1 = -1e300;
+    double mu0 = 1e300, mu1 = -1e300, mv0 = 1e300, mv1 = -1e300, nearest = 1e300;
     for (int c = 0; c < 8; ++c) {
       const Eigen::Vector3d p_M((c & 1) ? m.hi_M.x() : m.lo_M.x(), (c & 2) ? m.hi_M.y() : m.lo_M.y(),
                                 (c & 4) ? m.hi_M.z() : m.lo_M.z());
       const Eigen::Vector3d p = T_CW * (m.T_WM.topLeftCorner<3, 3>() * p_M + m.T_WM.topRightCorner<3, 1>());
+      nearest = std::min(nearest, p.z());
       if (p.z() < cam.near_m) {
         ++behind;
         continue;
@@ -214,6 +216,7 @@ PixelRect Renderer::footprint(const Eigen::Isometry3d& T_WC, const CameraModel& 
       mu0 = std::min(mu0, u), mu1 = std::max(mu1, u), mv0 = std::min(mv0, v), mv1 = std::max(mv1, v);
     }
     if (behind == 8) continue;     // wholly behind the near plane: never drawn
+    if (nearest > max_depth_m) continue;  // wholly beyond the reader's depth
     if (behind > 0) return whole;  // straddles it: its projection is unbounded
     u0 = std::min(u0, mu0), u1 = std::max(u1, mu1), v0 = std::min(v0, mv0), v1 = std::max(v1, mv1);
   }

@@ -287,7 +287,9 @@ void SensorSuite::sampleDetections(const World& w, std::uint64_t t_us) {
   // Only where a person can be is drawn: the detector looks at nothing else, and the image is
   // the same there as a whole one. With nobody in view, nothing is drawn.
   const Eigen::Isometry3d T_WC = w.drone().T_WB() * T_BC;
-  const PixelRect where = scene_->renderer().footprint(T_WC, cam, SemanticClass::Person);
+  // A person wholly beyond the detector's range is never reported (its nearest pixel is
+  // too far), so it needs no drawing; the margin is far above the depth buffer's rounding.
+  const PixelRect where = scene_->renderer().footprint(T_WC, cam, SemanticClass::Person, d.max_range_m + 0.1);
   if (!where.empty()) scene_->renderer().render(T_WC, cam, Renderer::Pass::Labels, seg_render_, true, &where);
   // Group person pixels by instance: count, bounding box, nearest depth.
   struct Blob {

@@ -1,6 +1,8 @@
 #include "engine/renderer.hpp"
 
 #include <gtest/gtest.h>
+#include <algorithm>
+#include <limits>
 
 #include <cmath>
 #include <cstring>
@@ -113,6 +115,16 @@ TEST(Renderer, FootprintHoldsEveryPixelOfTheClassAndLittleElse) {
       Eigen::Isometry3d(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ())) * lookingForward();
   EXPECT_TRUE(r.footprint(back, cam, SemanticClass::Person).empty());
   EXPECT_TRUE(r.footprint(lookingForward(), cam, SemanticClass::Forklift).empty());
+  // A reader blind beyond some depth: a person wholly deeper is left out, one reaching
+  // nearer is kept (its nearest pixel is no nearer than its box's nearest corner).
+  float nearest = std::numeric_limits<float>::infinity();
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x)
+      if (out.labelAt(x, y).cls == SemanticClass::Person)
+        nearest = std::min(nearest, out.depth_m[static_cast<std::size_t>(y) * cam.width + x]);
+  ASSERT_TRUE(std::isfinite(nearest));
+  EXPECT_FALSE(r.footprint(lookingForward(), cam, SemanticClass::Person, nearest + 0.01).empty());
+  EXPECT_TRUE(r.footprint(lookingForward(), cam, SemanticClass::Person, nearest - 1.0).empty());  // a box < 1 m deep
 }
 
 TEST(Renderer, APartialRenderIsTheWholeImageInsideAndBackgroundOutside) {

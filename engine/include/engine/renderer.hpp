@@ -4,6 +4,7 @@
 // encode semantic class, material and instance per pixel). Both give the depth buffer.
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -62,7 +63,10 @@ class Renderer {
   // The pixels where visible meshes of class cls can appear in this camera (the projections
   // of their bounding boxes, a pixel wider; the whole image when one reaches behind the
   // camera); empty when none is in view. Occlusion is not considered.
-  PixelRect footprint(const Eigen::Isometry3d& T_WC, const CameraModel& cam, SemanticClass cls) const;
+  // Meshes wholly deeper than max_depth_m (every corner of their box: z-depth along the
+  // optical axis) are left out, for a reader that ignores what lies beyond that depth.
+  PixelRect footprint(const Eigen::Isometry3d& T_WC, const CameraModel& cam, SemanticClass cls,
+                      double max_depth_m = std::numeric_limits<double>::infinity()) const;
 
  private:
   struct Impl;
