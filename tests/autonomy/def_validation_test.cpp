@@ -21,7 +21,11 @@ TEST(OnboardDefValidation, MapperRefusesAResolutionOutOfRange) {
   EXPECT_EQ(refusal([&] { Mapper mapper(m); }), "mapping.resolution: expected 0.02..1 m");
   m = {};
   m.pixel_stride = 0;
-  EXPECT_EQ(refusal([&] { Mapper mapper(m); }), "mapping.pixel_stride: must be >= 1");
+  EXPECT_EQ(refusal([&] { Mapper mapper(m); }), "mapping.pixel_stride: expected 1..64 (1: every pixel)");
+  m.pixel_stride = 65;
+  EXPECT_EQ(refusal([&] { Mapper mapper(m); }), "mapping.pixel_stride: expected 1..64 (1: every pixel)");
+  m.pixel_stride = 64;
+  EXPECT_NO_THROW(Mapper mapper(m));
 }
 
 TEST(OnboardDefValidation, PlannerRefusesWhatItCannotFly) {

@@ -21,7 +21,8 @@ inline void validateMapper(const MapperDef& m, const std::string& path = "mappin
   const DefCheck c(path);
   c.within("resolution", m.resolution_m, 0.02, 1.0, "expected 0.02..1 m");
   if (m.every_nth_frame < 1) c.fail("every_nth_frame", "must be >= 1");
-  if (m.pixel_stride < 1) c.fail("pixel_stride", "must be >= 1");
+  // At most what a client may ask of the depth camera (ClientHello.depth_pixel_stride).
+  if (m.pixel_stride < 1 || m.pixel_stride > 64) c.fail("pixel_stride", "expected 1..64 (1: every pixel)");
   c.positive("max_range", m.max_range_m);
   c.positive("free_range", m.free_range_m);
 }
