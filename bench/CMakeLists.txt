@@ -21,6 +21,6 @@ target_compile_definitions(bench_mapping PRIVATE ADIT_SOURCE_DIR="${PROJECT_SOUR
 
 # Runs the adit binary itself, as a user's sweep does.
 add_executable(bench_sweep bench_sweep.cpp)
-target_link_libraries(bench_sweep PRIVATE nlohmann_json::nlohmann_json adit_warnings)
+target_link_libraries(bench_sweep PRIVATE adit_engine nlohmann_json::nlohmann_json adit_warnings)
 target_compile_definitions(bench_sweep PRIVATE ADIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ADIT_EXE="$<TARGET_FILE:adit>")
 add_dependencies(bench_sweep adit)

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "autonomy/mapper.hpp"
+#include "engine/state_hash.hpp"
 #include "scripting/scenario_def.hpp"
 #include "sim/simulation.hpp"
 
@@ -23,12 +24,6 @@ struct Recorded {
   adit::autonomy::DepthImage image;
   adit::autonomy::StateEstimate x;
 };
-
-std::uint64_t fnv1a(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -53,7 +48,7 @@ int main(int argc, char** argv) {
   };
   adit::runScenario(def, opt);
   std::vector<double> ms;
-  std::uint64_t map_hash = 0;
+  std::string map_hash;
   for (int r = 0; r < repeat; ++r) {
     adit::autonomy::Mapper m(mapping);
     const auto t0 = std::chrono::steady_clock::now();
@@ -62,11 +57,13 @@ int main(int argc, char** argv) {
                  static_cast<double>(frames.size()));
     std::ostringstream bytes;
     m.write(bytes);
-    map_hash = fnv1a(bytes.str());
+    adit::StateHasher h;
+    h.add(bytes.str());
+    map_hash = adit::hashHex(h.value());
   }
   std::sort(ms.begin(), ms.end());
   std::printf("%zu frames of the reference mission, %d repeat(s)\n", frames.size(), repeat);
   std::printf("insert: %.3f ms per frame (median; range %.3f-%.3f)\n", ms[ms.size() / 2], ms.front(), ms.back());
-  std::printf("map bytes fnv1a %016llx\n", static_cast<unsigned long long>(map_hash));
+  std::printf("map bytes fnv1a %s\n", map_hash.c_str());
   return 0;
 }

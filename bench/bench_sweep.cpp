@@ -22,6 +22,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/state_hash.hpp"
+
 namespace {
 
 struct Options {
@@ -65,11 +67,6 @@ double median(std::vector<double> v) {
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
-std::uint64_t fnv1a(std::uint64_t h, const std::string& s) {
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -98,7 +95,7 @@ int main(int argc, char** argv) {
   }
   const fs::path root(tmpl);
   std::vector<double> per_hour, mission_s, busy;
-  std::uint64_t hashes = 1469598103934665603ull;
+  adit::StateHasher hashes;
   std::map<std::string, int> outcomes;
   for (int r = 0; r < o.repeat; ++r) {
     const fs::path out = root / ("sweep" + std::to_string(r));
@@ -122,7 +119,7 @@ int main(int argc, char** argv) {
       walls.push_back(row.value("wall_s", 0.0));
       sum += walls.back();
       if (r == 0) {
-        hashes = fnv1a(hashes, row.value("state_hash", std::string()));
+        hashes.add(row.value("state_hash", std::string()));
         ++outcomes[row.value("status", std::string("?"))];
       }
     }
@@ -139,7 +136,7 @@ int main(int argc, char** argv) {
   std::printf("workers busy                 %.0f %% of jobs x wall\n", 100.0 * median(busy));
   std::printf("outcomes:");
   for (const auto& [status, n] : outcomes) std::printf(" %s %d", status.c_str(), n);
-  std::printf("; state hashes fnv1a %016llx\n", static_cast<unsigned long long>(hashes));
+  std::printf("; state hashes fnv1a %s\n", adit::hashHex(hashes.value()).c_str());
   std::error_code ec;
   fs::remove_all(root, ec);
   return 0;

@@ -18,6 +18,13 @@ void StateHasher::add(double x) {
   add(bits);
 }
 
+void StateHasher::add(std::string_view bytes) {
+  for (unsigned char c : bytes) {
+    h_ ^= c;
+    h_ *= 0x100000001b3ull;
+  }
+}
+
 std::string hashHex(std::uint64_t h) {
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));

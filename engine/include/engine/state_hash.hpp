@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 namespace adit {
 
@@ -10,6 +11,7 @@ class StateHasher {
  public:
   void add(std::uint64_t x);
   void add(double x);
+  void add(std::string_view bytes);  // byte by byte (a file's contents)
   template <class Derived>
   void add(const Eigen::MatrixBase<Derived>& m) {
     for (Eigen::Index i = 0; i < m.size(); ++i) add(static_cast<double>(m.derived().coeff(i)));
