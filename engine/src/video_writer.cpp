@@ -9,7 +9,13 @@ extern "C" {
 }
 
 #include <cerrno>
+#include <condition_variable>
 #include <cstdio>
+#include <cstring>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
 
 #include "engine/errors.hpp"
 
@@ -33,11 +39,79 @@ struct VideoWriter::Impl {
   bool open = false, complete = false;
   std::string path, part;  // the file, and the name it is written under until complete
 
+  // The encoder thread: the caller copies a frame into a free slot and goes on; the thread
+  // converts, encodes and writes the slots in order. Two slots: composing frame n + 1
+  // overlaps encoding frame n, and a caller faster than the encoder waits for it.
+  static constexpr int kSlots = 2;
+  std::vector<std::uint8_t> slots[kSlots];
+  std::mutex mu;
+  std::condition_variable cv;
+  long queued = 0, done = 0;  // frames handed over, frames encoded (slot = number % kSlots)
+  bool stop = false;
+  std::exception_ptr error;  // the encoder thread's failure, rethrown to the caller
+  std::thread worker;
+
+  void encodeLoop() {
+    while (true) {
+      long n;
+      {
+        std::unique_lock<std::mutex> lock(mu);
+        cv.wait(lock, [&] { return stop || queued > done; });
+        if (queued == done) return;  // stopped, nothing left
+        n = done;
+      }
+      try {
+        encode(slots[n % kSlots].data(), n);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mu);
+        error = std::current_exception();
+        done = queued;  // drop the rest: the file is lost anyway
+        cv.notify_all();
+        return;
+      }
+      std::lock_guard<std::mutex> lock(mu);
+      ++done;
+      cv.notify_all();
+    }
+  }
+
+  void encode(const std::uint8_t* rgb24, long pts) {
+    av_frame_make_writable(frame);
+    const std::uint8_t* src[1] = {rgb24};
+    const int stride[1] = {3 * width};
+    sws_scale(sws, src, stride, 0, height, frame->data, frame->linesize);
+    frame->pts = pts;
+    const int r = avcodec_send_frame(enc, frame);
+    if (r < 0) throw std::runtime_error("video encoding failed: " + avError(r));
+    drain();
+    checkIo();
+  }
+
+  // Waits until the encoder thread has nothing left and stops it; rethrows its failure.
+  void finishWorker() {
+    if (worker.joinable()) {
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        stop = true;
+      }
+      cv.notify_all();
+      worker.join();
+    }
+    rethrow();
+  }
+  void rethrow() {
+    std::lock_guard<std::mutex> lock(mu);
+    if (error) std::rethrow_exception(error);
+  }
+
   void drain() {
     while (true) {
       const int r = avcodec_receive_packet(enc, packet);
       if (r == AVERROR(EAGAIN) || r == AVERROR_EOF) return;
       if (r < 0) throw std::runtime_error("video encoding failed: " + avError(r));
+      // Every frame lasts one tick: without it the MP4's edit list ends at the last frame's
+      // start and players (and libavformat) drop that frame.
+      if (packet->duration == 0) packet->duration = 1;
       av_packet_rescale_ts(packet, enc->time_base, stream->time_base);
       packet->stream_index = stream->index;
       const int w = av_interleaved_write_frame(fmt, packet);
@@ -55,6 +129,9 @@ struct VideoWriter::Impl {
   }
 
   ~Impl() {
+    try {
+      finishWorker();
+    } catch (...) {}
     sws_freeContext(sws);
     av_packet_free(&packet);
     av_frame_free(&frame);
@@ -110,6 +187,8 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, int fps
   v.packet = av_packet_alloc();
   v.sws = sws_getContext(width, height, AV_PIX_FMT_RGB24, width, height, AV_PIX_FMT_YUV420P, SWS_BILINEAR, nullptr,
                          nullptr, nullptr);
+  for (auto& slot : v.slots) slot.resize(static_cast<std::size_t>(width) * height * 3);
+  v.worker = std::thread([&v] { v.encodeLoop(); });
 }
 
 VideoWriter::~VideoWriter() {
@@ -121,21 +200,28 @@ VideoWriter::~VideoWriter() {
 void VideoWriter::addFrame(const std::uint8_t* rgb24) {
   Impl& v = *impl_;
   if (!v.open) throw std::logic_error("VideoWriter: frame after close");
-  av_frame_make_writable(v.frame);
-  const std::uint8_t* src[1] = {rgb24};
-  const int stride[1] = {3 * v.width};
-  sws_scale(v.sws, src, stride, 0, v.height, v.frame->data, v.frame->linesize);
-  v.frame->pts = v.count++;
-  const int r = avcodec_send_frame(v.enc, v.frame);
-  if (r < 0) throw std::runtime_error("video encoding failed: " + avError(r));
-  v.drain();
-  v.checkIo();
+  long n;
+  {
+    std::unique_lock<std::mutex> lock(v.mu);
+    v.cv.wait(lock, [&] { return v.queued - v.done < Impl::kSlots || v.error; });
+    if (v.error) std::rethrow_exception(v.error);
+    n = v.queued;
+  }
+  // Slot n % kSlots is free: the thread has encoded frame n - kSlots and does not touch it.
+  std::memcpy(v.slots[n % Impl::kSlots].data(), rgb24, v.slots[0].size());
+  {
+    std::lock_guard<std::mutex> lock(v.mu);
+    ++v.queued;
+  }
+  v.cv.notify_all();
+  ++v.count;
 }
 
 void VideoWriter::close() {
   Impl& v = *impl_;
   if (!v.open) return;
   v.open = false;
+  v.finishWorker();
   avcodec_send_frame(v.enc, nullptr);
   v.drain();
   int r = av_write_trailer(v.fmt);

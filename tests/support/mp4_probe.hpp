@@ -6,6 +6,7 @@ extern "C" {
 }
 
 #include <string>
+#include <vector>
 
 namespace adit::test {
 
@@ -13,6 +14,7 @@ struct Mp4Info {
   std::string codec;
   int width = 0, height = 0, frames = 0;
   double fps = 0.0;
+  std::vector<double> mean_luma;  // per decoded frame, in display order: the mean of its Y plane
 };
 
 inline Mp4Info probeMp4(const std::string& path) {
@@ -34,7 +36,13 @@ inline Mp4Info probeMp4(const std::string& path) {
     AVPacket* pkt = av_packet_alloc();
     AVFrame* frame = av_frame_alloc();
     auto receive = [&] {
-      while (avcodec_receive_frame(ctx, frame) == 0) ++info.frames;
+      while (avcodec_receive_frame(ctx, frame) == 0) {
+        ++info.frames;
+        double sum = 0;
+        for (int y = 0; y < frame->height; ++y)
+          for (int x = 0; x < frame->width; ++x) sum += frame->data[0][y * frame->linesize[0] + x];
+        info.mean_luma.push_back(sum / (static_cast<double>(frame->width) * frame->height));
+      }
     };
     while (av_read_frame(fmt, pkt) >= 0) {
       if (pkt->stream_index == s && avcodec_send_packet(ctx, pkt) == 0) receive();
