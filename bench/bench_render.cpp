@@ -1,10 +1,12 @@
 // Rendering benchmark. Fixed workload: scenarios/reference_tunnel.lua (40 m tunnel, 2 people,
 // forklift, fan) seen from the drone 8 m in, 1.2 m up. Prints median milliseconds per frame
 // for depth 320 x 240 (whole, and the mapper's grid of one pixel in 8 x 8) and 640 x 480
-// (render + L515 noise model), RGB + segmentation at the
-// RGB camera, and a full 1280 x 720 video frame (compose + H.264 encode); then the real-time
-// factor of scenarios/hover.lua with the default sensors (depth 30 Hz, detector 10 Hz), and
-// with --video 1280 x 720.
+// (render + L515 noise model), RGB + segmentation at the RGB camera, and a 1280 x 720 video
+// frame (compose alone, and compose + H.264 encode sustained over 150 frames); each of the
+// depth and video figures again with a 120,000-triangle mesh 3 m ahead. Then the real-time
+// factor of scenarios/hover.lua with the default sensors (depth 30 Hz, detector 10 Hz), with
+// --video 1280 x 720, and both again with the mesh 3 m ahead of the drone.
+// --frame-ppm writes the last video frame composed, to look at.
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,6 +19,7 @@
 
 #include "sim/simulation.hpp"
 #include "engine/sensors.hpp"
+#include "engine/triangle_mesh.hpp"
 #include "engine/video_frame.hpp"
 #include "engine/video_writer.hpp"
 
@@ -49,6 +52,30 @@ adit::ScenarioDef benchScenario() {
   return def;
 }
 
+// A 120,000-triangle machine, 1.6 m across: a rippled sphere resting on the floor (at its
+// origin), as an OBJ file for the mesh loader. Returns its path.
+std::string writeHeavyMesh() {
+  const std::string path = "/tmp/adit_bench_heavy_" + std::to_string(::getpid()) + ".obj";
+  const adit::TriangleMesh m = adit::sphereMesh(0.8, Eigen::Vector3d(0, 0, 0.85), 201, 300, 0.06);
+  FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) return {};
+  for (const auto& v : m.vertices) std::fprintf(f, "v %.5f %.5f %.5f\n", v.x(), v.y(), v.z());
+  for (const auto& t : m.triangles) std::fprintf(f, "f %d %d %d\n", t[0] + 1, t[1] + 1, t[2] + 1);
+  std::fclose(f);
+  return path;
+}
+
+// The machine on the floor 3 m ahead of the drone, a little to the right.
+adit::ScenarioDef withHeavyMesh(adit::ScenarioDef def, const std::string& obj) {
+  adit::PropDef machine;
+  machine.name = "machine";
+  machine.shape = adit::PropShape::Mesh;
+  machine.mesh_file = obj;
+  machine.p_W = def.world.drone.start_W + Eigen::Vector3d(3.0, -0.2, -def.world.drone.start_W.z());
+  def.world.props.push_back(machine);
+  return def;
+}
+
 // stride 1: whole frames; k: only the grid of one pixel in k x k (what the mapper reads).
 double depthMs(const adit::ScenarioDef& def, int width, int height, int frames, int stride = 1) {
   adit::SensorsDef s;
@@ -70,8 +97,9 @@ double depthMs(const adit::ScenarioDef& def, int width, int height, int frames, 
   return t[1 + (t.size() - 1) / 2];
 }
 
-double hoverRtf(const char* video) {
-  const adit::ScenarioDef def = adit::loadScenario(ADIT_SOURCE_DIR "/scenarios/hover.lua");
+double hoverRtf(const char* video, const std::string& heavy_obj = {}) {
+  adit::ScenarioDef def = adit::loadScenario(ADIT_SOURCE_DIR "/scenarios/hover.lua");
+  if (!heavy_obj.empty()) def = withHeavyMesh(def, heavy_obj);
   adit::RunOptions o;
   o.render_all_depth = true;  // nothing reads hover.lua's depth frames: render them anyway
   if (video != nullptr) o.video_path = video;
@@ -79,17 +107,56 @@ double hoverRtf(const char* video) {
   return r.sim_time_s / r.wall_time_s;
 }
 
+struct VideoFigures {
+  double compose_ms = 0, sustained_ms = 0;
+};
+
+// Median compose time over `frames`, and the wall time per frame of composing and encoding
+// kFilmed frames (5 s of video), the file closed (so the encoder thread has caught up).
+constexpr int kFilmed = 150;
+VideoFigures videoFrame(const adit::ScenarioDef& def, int frames, const std::string& path, const char* frame_ppm) {
+  adit::World world(def.world, 1);
+  adit::Scene scene(def.world);
+  adit::SensorsDef sd;
+  adit::SensorSuite sensors(sd, &scene, 1);
+  for (int i = 0; i < 100; ++i) world.step(), sensors.sample(world);
+  adit::VideoComposer composer(1280, 720, sd);
+  adit::OverlayInfo info{"reference_tunnel", "Hold", 3.0};
+  VideoFigures f;
+  f.compose_ms = medianMs(frames, [&] { composer.compose(scene, world, sensors, info); });
+  const auto a = Clock::now();
+  {
+    adit::VideoWriter writer(path, 1280, 720, 30);
+    for (int i = 0; i < kFilmed; ++i) writer.addFrame(composer.compose(scene, world, sensors, info).rgb.data());
+    writer.close();
+  }
+  f.sustained_ms = std::chrono::duration<double, std::milli>(Clock::now() - a).count() / kFilmed;
+  if (frame_ppm != nullptr) {
+    const adit::Image& img = composer.compose(scene, world, sensors, info);
+    if (FILE* out = std::fopen(frame_ppm, "wb")) {
+      std::fprintf(out, "P6\n%d %d\n255\n", img.width, img.height);
+      std::fwrite(img.rgb.data(), 1, img.rgb.size(), out);
+      std::fclose(out);
+    }
+  }
+  return f;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int frames = 60, repeat = 3;
+  const char* frame_ppm = nullptr;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--frames") && i + 1 < argc)
       frames = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--frame-ppm") && i + 1 < argc)
+      frame_ppm = argv[++i];
     else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc)
       repeat = std::atoi(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: bench_render [--frames N] [--repeat N]\n");
+      std::fprintf(stderr, "usage: bench_render [--frames N] [--repeat N] [--frame-ppm FILE]\n"
+                         "  --frame-ppm: also write the last video frame composed, as a binary PPM\n");
       return 2;
     }
   }
@@ -97,6 +164,10 @@ int main(int argc, char** argv) {
   std::printf("depth 320x240 (render + noise): %.2f ms median\n", depthMs(def, 320, 240, frames));
   std::printf("depth 320x240, the mapper's grid of 1 in 8x8: %.2f ms median\n", depthMs(def, 320, 240, frames, 8));
   std::printf("depth 640x480 (render + noise): %.2f ms median\n", depthMs(def, 640, 480, frames));
+  const std::string heavy = writeHeavyMesh();
+  const adit::ScenarioDef heavy_def = withHeavyMesh(def, heavy);
+  std::printf("  with a 120k-triangle mesh in view: depth 320x240 %.2f ms, the mapper's grid %.2f ms\n",
+              depthMs(heavy_def, 320, 240, frames), depthMs(heavy_def, 320, 240, frames, 8));
 
   adit::World world(def.world, 1);
   adit::Scene scene(def.world);
@@ -113,33 +184,32 @@ int main(int argc, char** argv) {
   std::printf("RGB + segmentation %dx%d: %.2f ms median\n", sd.rgb.camera.width, sd.rgb.camera.height, rgbseg);
 
   const std::string path = "/tmp/adit_bench_render_" + std::to_string(::getpid()) + ".mp4";
-  {
-    adit::VideoWriter writer(path, 1280, 720, 30);
-    adit::VideoComposer composer(1280, 720, sd);
-    adit::OverlayInfo info{"reference_tunnel", "Hold", 3.0};
-    double compose_ms = 0;
-    const double full = medianMs(frames, [&] {
-      const auto a = Clock::now();
-      const adit::Image& img = composer.compose(scene, world, sensors, info);
-      compose_ms = std::chrono::duration<double, std::milli>(Clock::now() - a).count();
-      writer.addFrame(img.rgb.data());
-    });
-    std::printf("full video frame 1280x720 (compose + encode): %.2f ms median (compose %.2f ms of the last)\n", full,
-                compose_ms);
-  }
-  std::remove(path.c_str());
+  const VideoFigures v = videoFrame(def, frames, path, frame_ppm);
+  const VideoFigures vh = videoFrame(heavy_def, frames, path, nullptr);
+  std::printf("video frame 1280x720: compose %.2f ms median; compose + encode %.2f ms a frame sustained over %d "
+              "(the encoder runs beside the next compose)\n",
+              v.compose_ms, v.sustained_ms, kFilmed);
+  std::printf("  with a 120k-triangle mesh in view: compose %.2f ms, sustained %.2f ms (%.2fx the plain tunnel's)\n",
+              vh.compose_ms, vh.sustained_ms, vh.sustained_ms / v.sustained_ms);
 
-  std::vector<double> plain, filmed;
+  std::vector<double> plain, filmed, heavy_plain, heavy_filmed;
   for (int i = 0; i < repeat; ++i) {
     plain.push_back(hoverRtf(nullptr));
     filmed.push_back(hoverRtf(path.c_str()));
+    heavy_plain.push_back(hoverRtf(nullptr, heavy));
+    heavy_filmed.push_back(hoverRtf(path.c_str(), heavy));
   }
   std::remove(path.c_str());
-  std::sort(plain.begin(), plain.end());
-  std::sort(filmed.begin(), filmed.end());
-  std::printf("hover.lua with depth 30 Hz + detector 10 Hz: RTF median %.1f over %d runs\n", plain[plain.size() / 2],
-              repeat);
+  std::remove(heavy.c_str());
+  auto median = [](std::vector<double> x) {
+    std::sort(x.begin(), x.end());
+    return x[x.size() / 2];
+  };
+  std::printf("hover.lua with depth 30 Hz + detector 10 Hz: RTF median %.1f over %d runs\n", median(plain), repeat);
   std::printf("hover.lua with --video 1280x720: RTF median %.1f over %d runs (target for the mission later: >= 2)\n",
-              filmed[filmed.size() / 2], repeat);
+              median(filmed), repeat);
+  std::printf("  with the 120k-triangle mesh 3 m ahead: RTF median %.1f, with --video %.1f (video costs %.2fx the "
+              "plain floor's wall time)\n",
+              median(heavy_plain), median(heavy_filmed), median(filmed) / median(heavy_filmed));
   return 0;
 }

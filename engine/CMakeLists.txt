@@ -15,6 +15,7 @@ add_library(adit_engine STATIC
   src/state_hash.cpp
   src/materials.cpp
   src/primitives.cpp
+  src/mesh_simplify.cpp
 )
 target_include_directories(adit_engine PUBLIC include)
 target_link_libraries(adit_engine PUBLIC Eigen3::Eigen bullet_f64 adit_autonomy_interface PRIVATE assimp::assimp adit_warnings)

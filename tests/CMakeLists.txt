@@ -78,7 +78,7 @@ endif()
 adit_test(engine_tests
   SOURCES engine/battery_test.cpp engine/rotor_test.cpp engine/vehicle_def_test.cpp engine/wind_test.cpp
           engine/actors_test.cpp engine/tunnel_test.cpp engine/mesh_test.cpp engine/world_test.cpp
-          engine/def_validation_test.cpp
+          engine/def_validation_test.cpp engine/mesh_simplify_test.cpp
   LIBS adit_engine)
 
 adit_test(render_tests

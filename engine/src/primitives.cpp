@@ -35,4 +35,27 @@ TriangleMesh cylinderMesh(double r, double height, const Eigen::Vector3d& base, 
   return m;
 }
 
+TriangleMesh sphereMesh(double radius, const Eigen::Vector3d& centre, int rings, int segments, double bumps) {
+  TriangleMesh m;
+  m.vertices.push_back(centre + Eigen::Vector3d(0, 0, radius));  // the poles
+  m.vertices.push_back(centre - Eigen::Vector3d(0, 0, radius));
+  for (int i = 1; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const double th = M_PI * i / rings, ph = 2 * M_PI * j / segments;
+      const double r = radius * (1 + bumps * std::sin(9 * ph) * std::sin(7 * th));
+      m.vertices.push_back(centre + r * Eigen::Vector3d(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph),
+                                                        std::cos(th)));
+    }
+  auto at = [&](int i, int j) { return 2 + (i - 1) * segments + (j % segments); };  // ring i in 1..rings-1
+  for (int j = 0; j < segments; ++j) {
+    m.triangles.push_back({0, at(1, j), at(1, j + 1)});
+    m.triangles.push_back({1, at(rings - 1, j + 1), at(rings - 1, j)});
+    for (int i = 1; i + 1 < rings; ++i) {
+      m.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      m.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  }
+  return m;
+}
+
 }  // namespace adit

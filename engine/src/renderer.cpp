@@ -1,5 +1,6 @@
 #include "engine/renderer.hpp"
 #include "autonomy/geometry.hpp"
+#include "engine/mesh_simplify.hpp"
 
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/osmesa.h>
@@ -18,9 +19,18 @@
 namespace adit {
 
 namespace {
+// One triangle mesh in GL buffers.
+struct GpuGeometry {
+  GLuint vbo = 0;        // lit pass: three vertices per triangle, each with the face normal
+  GLuint positions = 0;  // labels pass: the mesh's own vertices, shared by its triangles,
+  GLuint indices = 0;    // and their indices (the same triangles in the same order)
+  GLsizei vertices = 0;  // three per triangle
+  double cell_m = 0;     // 0: the mesh as given; else a clustered copy with cubes this big
+};
+
 struct GpuMesh {
-  GLuint vbo = 0;
-  GLsizei vertices = 0;
+  std::vector<GpuGeometry> levels;  // [0] the mesh itself, then coarser copies (mesh_simplify)
+  GLsizei vertices = 0;             // levels[0]'s
   Eigen::Vector3d centre_M = Eigen::Vector3d::Zero();  // bounding sphere, model frame
   double radius = 0.0;
   Eigen::Vector3d lo_M = Eigen::Vector3d::Zero(), hi_M = Eigen::Vector3d::Zero();  // bounding box, model frame
@@ -46,10 +56,10 @@ varying vec3 n_eye;
 varying vec3 p_eye;
 uniform vec3 colour;
 void main() {
-  float d = length(p_eye);
-  vec3 l = -p_eye / max(d, 1e-6);
-  float lambert = abs(dot(normalize(n_eye), l));
-  float lamp = min(1.0, lambert / (0.6 + 0.05 * d + 0.01 * d * d));
+  float d2 = dot(p_eye, p_eye);
+  float lambert = abs(dot(n_eye, p_eye)) * inversesqrt(max(dot(n_eye, n_eye) * d2, 1e-24));
+  float d = sqrt(d2);
+  float lamp = min(1.0, lambert / (0.6 + 0.05 * d + 0.01 * d2));
   gl_FragColor = vec4(min(colour * (0.18 + lamp), vec3(1.0)), 1.0);
 })";
 
@@ -120,7 +130,8 @@ struct Renderer::Impl {
     return {-tx, tx, -ty, ty};
   }
   PixelRect begin(int w, int h, const PixelRect* only);
-  void draw(const Eigen::Isometry3d& T_WC, const CameraModel& cam, const Window& win, bool lit);
+  void draw(const Eigen::Isometry3d& T_WC, const CameraModel& cam, const Window& win, bool lit,
+            Detail detail = Detail::Exact);
   void readColour(const PixelRect& rect, RenderOutput& out);
   void readDepth(const PixelRect& rect, const CameraModel& cam, RenderOutput& out);
 };
@@ -145,7 +156,11 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
 Renderer::~Renderer() {
   if (impl_->ctx != nullptr) {
     impl_->makeCurrent();
-    for (auto& m : impl_->meshes) glDeleteBuffers(1, &m.vbo);
+    for (auto& m : impl_->meshes)
+      for (auto& g : m.levels) {
+        const GLuint buffers[3] = {g.vbo, g.positions, g.indices};
+        glDeleteBuffers(3, buffers);
+      }
     for (auto& [size, f] : impl_->fbos) {
       glDeleteFramebuffers(1, &f.fb);
       glDeleteRenderbuffers(1, &f.colour);
@@ -157,8 +172,8 @@ Renderer::~Renderer() {
   }
 }
 
-int Renderer::addMesh(const TriangleMesh& m, const Eigen::Vector3f& rgb, Label label) {
-  impl_->makeCurrent();
+namespace {
+GpuGeometry upload(const TriangleMesh& m, double cell_m) {
   std::vector<float> data;
   data.reserve(m.triangles.size() * 18);
   for (const auto& t : m.triangles) {
@@ -170,6 +185,37 @@ int Renderer::addMesh(const TriangleMesh& m, const Eigen::Vector3f& rgb, Label l
                                static_cast<float>(n.x()), static_cast<float>(n.y()), static_cast<float>(n.z())});
     }
   }
+  GpuGeometry g;
+  g.cell_m = cell_m;
+  g.vertices = static_cast<GLsizei>(m.triangles.size() * 3);
+  glGenBuffers(1, &g.vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
+  // The labels pass needs no normals: each vertex is transformed once however many triangles
+  // share it. The same float positions give the same pixels as the lit buffer's.
+  std::vector<float> xyz;
+  xyz.reserve(m.vertices.size() * 3);
+  for (const auto& p : m.vertices)
+    xyz.insert(xyz.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});
+  std::vector<GLuint> index;
+  index.reserve(m.triangles.size() * 3);
+  for (const auto& t : m.triangles)
+    index.insert(index.end(), {static_cast<GLuint>(t[0]), static_cast<GLuint>(t[1]), static_cast<GLuint>(t[2])});
+  glGenBuffers(1, &g.positions);
+  glBindBuffer(GL_ARRAY_BUFFER, g.positions);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(xyz.size() * sizeof(float)), xyz.data(), GL_STATIC_DRAW);
+  glGenBuffers(1, &g.indices);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.indices);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(index.size() * sizeof(GLuint)), index.data(),
+               GL_STATIC_DRAW);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+  return g;
+}
+}  // namespace
+
+int Renderer::addMesh(const TriangleMesh& m, const Eigen::Vector3f& rgb, Label label) {
+  impl_->makeCurrent();
   GpuMesh g;
   if (!m.vertices.empty()) {
     Eigen::Vector3d lo = m.vertices[0], hi = lo;
@@ -181,12 +227,10 @@ int Renderer::addMesh(const TriangleMesh& m, const Eigen::Vector3f& rgb, Label l
   }
   g.rgb = rgb;
   g.label = label;
-  g.vertices = static_cast<GLsizei>(m.triangles.size() * 3);
-  glGenBuffers(1, &g.vbo);
-  glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
-  glBindBuffer(GL_ARRAY_BUFFER, 0);
-  impl_->meshes.push_back(g);
+  g.levels.push_back(upload(m, 0.0));
+  for (const MeshLevel& l : detailLevels(m)) g.levels.push_back(upload(l.mesh, l.cell_m));
+  g.vertices = g.levels[0].vertices;
+  impl_->meshes.push_back(std::move(g));
   return static_cast<int>(impl_->meshes.size()) - 1;
 }
 
@@ -253,7 +297,8 @@ PixelRect Renderer::Impl::begin(int w, int h, const PixelRect* only) {
 
 // Culls meshes outside the frustum and draws the rest front to back, so the depth test
 // rejects hidden fragments early (llvmpipe's cost is mostly fill).
-void Renderer::Impl::draw(const Eigen::Isometry3d& T_WC, const CameraModel& cam, const Window& win, bool lit) {
+void Renderer::Impl::draw(const Eigen::Isometry3d& T_WC, const CameraModel& cam, const Window& win, bool lit,
+                          Detail detail) {
   const double n = cam.near_m, f = cam.far_m;
   glMatrixMode(GL_PROJECTION);
   glLoadIdentity();
@@ -288,20 +333,37 @@ void Renderer::Impl::draw(const Eigen::Isometry3d& T_WC, const CameraModel& cam,
   std::sort(order.begin(), order.end());
   glEnableClientState(GL_VERTEX_ARRAY);
   if (lit) glEnableClientState(GL_NORMAL_ARRAY);
+  // Screen detail: the coarsest copy whose cubes, at the nearest point of the mesh's box,
+  // are at most kScreenCellPixels wide in this camera.
+  const double px_per_m = std::max(cam.fx(), cam.fy());
   for (const auto& [dist, index] : order) {
-    const GpuMesh& m = meshes[index];
-    const Eigen::Matrix4d mv = view * m.T_WM;
+    const GpuMesh& mesh = meshes[index];
+    const GpuGeometry* m = &mesh.levels[0];
+    if (detail == Detail::Screen && mesh.levels.size() > 1) {
+      const Eigen::Matrix3d R_WM = mesh.T_WM.topLeftCorner<3, 3>();
+      const Eigen::Vector3d p_M = R_WM.inverse() * (T_WC.translation() - mesh.T_WM.topRightCorner<3, 1>());
+      const double box_m = (p_M - p_M.cwiseMax(mesh.lo_M).cwiseMin(mesh.hi_M)).norm();
+      for (const GpuGeometry& g : mesh.levels)
+        if (g.cell_m * px_per_m <= kScreenCellPixels * std::max(box_m, n)) m = &g;
+    }
+    const Eigen::Matrix4d mv = view * mesh.T_WM;
     glLoadMatrixd(mv.data());
-    if (lit)
-      glUniform3f(colour_loc, m.rgb.x(), m.rgb.y(), m.rgb.z());
-    else
-      glColor3ub(static_cast<GLubyte>(m.label.cls), m.label.material, m.label.instance);
-    glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
-    glVertexPointer(3, GL_FLOAT, 6 * sizeof(float), nullptr);
-    if (lit) glNormalPointer(GL_FLOAT, 6 * sizeof(float), reinterpret_cast<const void*>(3 * sizeof(float)));
-    glDrawArrays(GL_TRIANGLES, 0, m.vertices);
+    if (lit) {
+      glUniform3f(colour_loc, mesh.rgb.x(), mesh.rgb.y(), mesh.rgb.z());
+      glBindBuffer(GL_ARRAY_BUFFER, m->vbo);
+      glVertexPointer(3, GL_FLOAT, 6 * sizeof(float), nullptr);
+      glNormalPointer(GL_FLOAT, 6 * sizeof(float), reinterpret_cast<const void*>(3 * sizeof(float)));
+      glDrawArrays(GL_TRIANGLES, 0, m->vertices);
+    } else {
+      glColor3ub(static_cast<GLubyte>(mesh.label.cls), mesh.label.material, mesh.label.instance);
+      glBindBuffer(GL_ARRAY_BUFFER, m->positions);
+      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m->indices);
+      glVertexPointer(3, GL_FLOAT, 3 * sizeof(float), nullptr);
+      glDrawElements(GL_TRIANGLES, m->vertices, GL_UNSIGNED_INT, nullptr);
+    }
   }
   glBindBuffer(GL_ARRAY_BUFFER, 0);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
   glDisableClientState(GL_VERTEX_ARRAY);
   glDisableClientState(GL_NORMAL_ARRAY);
   glUseProgram(0);
@@ -361,6 +423,19 @@ void Renderer::render(const Eigen::Isometry3d& T_WC, const CameraModel& cam, Pas
     impl_->readDepth(rect, cam, out);
   else
     out.depth_m.clear();
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+void Renderer::renderRgb(const Eigen::Isometry3d& T_WC, const CameraModel& cam, Pass pass, std::uint8_t* rgb24,
+                         std::size_t row_bytes, Detail detail) {
+  impl_->begin(cam.width, cam.height, nullptr);
+  Impl::Window win = Impl::whole(cam);
+  std::swap(win.b, win.t);  // GL row 0 is the image's top row
+  impl_->draw(T_WC, cam, win, pass == Pass::Lit, detail);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glPixelStorei(GL_PACK_ROW_LENGTH, static_cast<GLint>(row_bytes / 3));
+  glReadPixels(0, 0, cam.width, cam.height, GL_RGB, GL_UNSIGNED_BYTE, rgb24);
+  glPixelStorei(GL_PACK_ROW_LENGTH, 0);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 

@@ -35,19 +35,21 @@ VideoComposer::VideoComposer(int width, int height, const SensorsDef& sensors) {
   rgb_mount_ = sensors.rgb.p_BC;
 }
 
-void VideoComposer::blit(const RenderOutput& r, int x0, int y0, bool labels) {
-  for (int y = 0; y < r.height && y0 + y < frame_.height; ++y)
-    for (int x = 0; x < r.width && x0 + x < frame_.width; ++x) {
-      const std::uint8_t* s = &r.rgba[4 * (static_cast<std::size_t>(y) * r.width + x)];
-      std::uint8_t* d = frame_.at(x0 + x, y0 + y);
-      if (labels) {
-        const Eigen::Vector3f c = semanticColour(static_cast<SemanticClass>(s[0]));
-        d[0] = static_cast<std::uint8_t>(255 * c.x()), d[1] = static_cast<std::uint8_t>(255 * c.y()),
-        d[2] = static_cast<std::uint8_t>(255 * c.z());
-      } else {
-        d[0] = s[0], d[1] = s[1], d[2] = s[2];
-      }
+// The labels pass drew class, material, instance into the panel: each pixel becomes its
+// class's colour.
+void VideoComposer::paintLabels(int x0, int y0, int w, int h) {
+  std::array<std::array<std::uint8_t, 3>, 256> lut{};
+  for (int c = 0; c < 256; ++c) {
+    const Eigen::Vector3f f = semanticColour(static_cast<SemanticClass>(c));
+    for (int k = 0; k < 3; ++k) lut[c][k] = static_cast<std::uint8_t>(255 * f[k]);
+  }
+  for (int y = y0; y < y0 + h; ++y) {
+    std::uint8_t* p = frame_.at(x0, y);
+    for (int x = 0; x < w; ++x, p += 3) {
+      const auto& c = lut[p[0]];
+      p[0] = c[0], p[1] = c[1], p[2] = c[2];
     }
+  }
 }
 
 void VideoComposer::blitDepth(const autonomy::DepthImage& d, int x0, int y0, int w, int h) {
@@ -56,19 +58,29 @@ void VideoComposer::blitDepth(const autonomy::DepthImage& d, int x0, int y0, int
   const double s = std::min(static_cast<double>(w) / d.width, static_cast<double>(h) / d.height);
   const int dw = static_cast<int>(d.width * s), dh = static_cast<int>(d.height * s);
   const int ox = x0 + (w - dw) / 2, oy = y0 + (h - dh) / 2;
-  for (int y = 0; y < dh; ++y)
-    for (int x = 0; x < dw; ++x) {
-      const int sx = std::min(d.width - 1, static_cast<int>(x / s)),
-                sy = std::min(d.height - 1, static_cast<int>(y / s));
-      const float z = d.depth_m[static_cast<std::size_t>(sy) * d.width + sx];
-      std::uint8_t* p = frame_.at(ox + x, oy + y);
+  // The colour map in 1024 steps over the range (a step is under 1 cm for the L515's 9 m).
+  constexpr int kSteps = 1024;
+  static const std::array<std::array<std::uint8_t, 3>, kSteps> lut = [] {
+    std::array<std::array<std::uint8_t, 3>, kSteps> t{};
+    for (int i = 0; i < kSteps; ++i) t[i] = colourMap((i + 0.5) / kSteps);
+    return t;
+  }();
+  const float z0 = static_cast<float>(d.min_range_m), scale = kSteps / static_cast<float>(d.max_range_m - d.min_range_m);
+  xs_.resize(static_cast<std::size_t>(dw));
+  for (int x = 0; x < dw; ++x) xs_[x] = std::min(d.width - 1, static_cast<int>(x / s));
+  for (int y = 0; y < dh; ++y) {
+    const float* row = &d.depth_m[static_cast<std::size_t>(std::min(d.height - 1, static_cast<int>(y / s))) * d.width];
+    std::uint8_t* p = frame_.at(ox, oy + y);
+    for (int x = 0; x < dw; ++x, p += 3) {
+      const float z = row[xs_[x]];
       if (std::isnan(z)) {
         p[0] = p[1] = p[2] = 0;
       } else {
-        const auto c = colourMap((z - d.min_range_m) / (d.max_range_m - d.min_range_m));
+        const auto& c = lut[static_cast<std::size_t>(std::clamp((z - z0) * scale, 0.0f, kSteps - 1.0f))];
         p[0] = c[0], p[1] = c[1], p[2] = c[2];
       }
     }
+  }
 }
 
 const Image& VideoComposer::compose(Scene& scene, const World& w, const SensorSuite& s, const OverlayInfo& info) {
@@ -90,16 +102,16 @@ const Image& VideoComposer::compose(Scene& scene, const World& w, const SensorSu
   T_WChase.translate(eye);
   T_WChase.rotate(R);
   scene.setDroneVisible(true);
-  scene.renderer().render(T_WChase, chase_, Renderer::Pass::Lit, scratch_, false);
-  blit(scratch_, 0, 0, false);
+  const std::size_t row = 3 * static_cast<std::size_t>(frame_.width);
+  scene.renderer().renderRgb(T_WChase, chase_, Renderer::Pass::Lit, frame_.at(0, 0), row, Detail::Screen);
 
   const Eigen::Isometry3d T_WRgb = d.T_WB() * forwardCamera(rgb_mount_, 0.0);
   scene.setDroneVisible(false);
-  scene.renderer().render(T_WRgb, rgb_, Renderer::Pass::Lit, scratch_, false);
-  blit(scratch_, main_w_, 0, false);
+  scene.renderer().renderRgb(T_WRgb, rgb_, Renderer::Pass::Lit, frame_.at(main_w_, 0), row, Detail::Screen);
   blitDepth(s.lastDepth(), main_w_, side_h_, side_w_, side_h_);
-  scene.renderer().render(T_WRgb, rgb_, Renderer::Pass::Labels, scratch_, false);
-  blit(scratch_, main_w_, 2 * side_h_, true);
+  scene.renderer().renderRgb(T_WRgb, rgb_, Renderer::Pass::Labels, frame_.at(main_w_, 2 * side_h_), row,
+                             Detail::Screen);
+  paintLabels(main_w_, 2 * side_h_, rgb_.width, rgb_.height);
   scene.setDroneVisible(true);
 
   // Panel borders and captions.

@@ -154,3 +154,81 @@ TEST(Renderer, APartialRenderIsTheWholeImageInsideAndBackgroundOutside) {
   r.render(lookingForward(), cam, Renderer::Pass::Labels, again);
   EXPECT_EQ(again.rgba, whole.rgba);
 }
+
+namespace {
+// Class of each pixel of an RGB24 labels image.
+std::vector<std::uint8_t> classes(const std::vector<std::uint8_t>& rgb) {
+  std::vector<std::uint8_t> c(rgb.size() / 3);
+  for (std::size_t i = 0; i < c.size(); ++i) c[i] = rgb[3 * i];
+  return c;
+}
+std::size_t differing(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) n += a[i] != b[i];
+  return n;
+}
+// A 120,000-triangle prop (level 0) with a wall behind it, and an RGB24 canvas.
+struct HeavyScene {
+  Renderer r;
+  CameraModel cam;
+  HeavyScene() {
+    r.addMesh(boxMesh(Eigen::Vector3d(0.2, 100, 100), Eigen::Vector3d(12, 0, 0)), {1, 1, 1},
+              {SemanticClass::Wall, 0, 0});
+    r.addMesh(sphereMesh(0.8, Eigen::Vector3d::Zero(), 201, 300, 0.06), {0.7f, 0.7f, 0.7f}, {SemanticClass::Prop, 3, 0});
+    cam.width = 424;
+  }
+  void place(double x) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translate(Eigen::Vector3d(x, 0, 0));
+    r.setPose(1, T);
+  }
+  std::vector<std::uint8_t> rgb(Renderer::Pass pass, Detail detail, int row_px = 0) {
+    const int row = row_px > 0 ? row_px : cam.width;
+    std::vector<std::uint8_t> img(static_cast<std::size_t>(row) * cam.height * 3, 77);
+    r.renderRgb(lookingForward(), cam, pass, img.data(), 3 * static_cast<std::size_t>(row), detail);
+    return img;
+  }
+};
+}  // namespace
+
+// renderRgb is render()'s picture, written top row first into a wider image, untouched
+// outside its columns; edge pixels may differ by the fill rule of the flipped raster.
+TEST(Renderer, RenderRgbIsTheSamePictureWrittenInPlace) {
+  HeavyScene s;
+  s.place(3.0);
+  RenderOutput out;
+  s.r.render(lookingForward(), s.cam, Renderer::Pass::Labels, out, false);
+  const int row = s.cam.width + 10;
+  const std::vector<std::uint8_t> img = s.rgb(Renderer::Pass::Labels, Detail::Exact, row);
+  std::size_t differ = 0, prop = 0;
+  for (int y = 0; y < s.cam.height; ++y) {
+    for (int x = 0; x < s.cam.width; ++x) {
+      const std::uint8_t* p = &img[3 * (static_cast<std::size_t>(y) * row + x)];
+      differ += p[0] != static_cast<std::uint8_t>(out.labelAt(x, y).cls);
+      prop += out.labelAt(x, y).cls == SemanticClass::Prop;
+    }
+    for (int x = s.cam.width; x < row; ++x) ASSERT_EQ(img[3 * (static_cast<std::size_t>(y) * row + x)], 77);
+  }
+  EXPECT_GT(prop, 5000u);
+  EXPECT_LT(differ, prop / 100) << differ << " of " << prop;
+}
+
+// Screen detail draws a far large mesh from a coarser copy: the picture barely changes;
+// near the camera it draws the mesh itself. Exact never uses a copy.
+TEST(Renderer, ScreenDetailUsesCoarserCopiesOnlyWhereTheyAreSmallOnScreen) {
+  HeavyScene s;
+  s.place(6.0);
+  const auto exact = classes(s.rgb(Renderer::Pass::Labels, Detail::Exact));
+  const auto screen = classes(s.rgb(Renderer::Pass::Labels, Detail::Screen));
+  const std::size_t prop = static_cast<std::size_t>(std::count(exact.begin(), exact.end(),
+                                                               static_cast<std::uint8_t>(SemanticClass::Prop)));
+  ASSERT_GT(prop, 2000u);
+  const std::size_t changed = differing(exact, screen);
+  EXPECT_GT(changed, 0u);            // a copy was drawn
+  EXPECT_LT(changed, prop * 5 / 100) << changed << " of " << prop;
+  EXPECT_EQ(s.rgb(Renderer::Pass::Lit, Detail::Exact), s.rgb(Renderer::Pass::Lit, Detail::Exact));  // repeatable
+
+  s.place(1.2);  // 0.35 m from the camera: a cube of the finest copy would span ~20 pixels
+  EXPECT_EQ(s.rgb(Renderer::Pass::Labels, Detail::Screen), s.rgb(Renderer::Pass::Labels, Detail::Exact));
+  EXPECT_EQ(s.rgb(Renderer::Pass::Lit, Detail::Screen), s.rgb(Renderer::Pass::Lit, Detail::Exact));
+}

@@ -36,6 +36,12 @@ struct PixelRect {
   bool empty() const { return x1 <= x0 || y1 <= y0; }
 };
 
+// Exact: every mesh as given (sensors). Screen: a large mesh (mesh_simplify's detailLevels)
+// may be drawn from a coarser copy whose merged vertices, where the mesh comes nearest the
+// camera, span at most kScreenCellPixels pixels (pictures for people: the video).
+enum class Detail { Exact, Screen };
+inline constexpr double kScreenCellPixels = 6.0;
+
 class Renderer {
  public:
   enum class Pass { Lit, Labels };
@@ -53,6 +59,13 @@ class Renderer {
   // rest of out is background (label None, depth +inf).
   void render(const Eigen::Isometry3d& T_WC, const CameraModel& cam, Pass pass, RenderOutput& out,
               bool want_depth = true, const PixelRect* only = nullptr);
+  // Colour only, written as RGB24 straight into an image: pixel (x, y) of the camera at
+  // rgb24 + y * row_bytes + 3 x, top row first (labels pass: r = class, g = material, b =
+  // instance); row_bytes a multiple of 3. For video panels: no depth, no intermediate copy.
+  // The image is drawn upside down so that GL's bottom-up rows read out top-down; a pixel on
+  // a triangle edge may differ from render()'s by the rasteriser's fill rule.
+  void renderRgb(const Eigen::Isometry3d& T_WC, const CameraModel& cam, Pass pass, std::uint8_t* rgb24,
+                 std::size_t row_bytes, Detail detail);
   // Only the pixels (ox + stride i, oy + stride j) of the camera's image, each exactly where it
   // is in the whole image (the frustum is cut so that this small image's pixel centres fall on
   // them): out is (width - ox + stride - 1) / stride wide, likewise high, labels and depth.

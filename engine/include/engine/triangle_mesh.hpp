@@ -22,4 +22,8 @@ namespace adit {
 // Simple solids, for props and for fallbacks when a mesh asset is not given.
 TriangleMesh boxMesh(const Eigen::Vector3d& size, const Eigen::Vector3d& centre);
 TriangleMesh cylinderMesh(double radius, double height, const Eigen::Vector3d& base_centre, int sides = 24);
+// A UV sphere: `rings` bands from pole to pole, `segments` around, 2 * segments * (rings - 1)
+// triangles, outward facing; `bumps` > 0 ripples the radius by that fraction (a fine,
+// irregular surface for benchmarks and tests of large meshes).
+TriangleMesh sphereMesh(double radius, const Eigen::Vector3d& centre, int rings, int segments, double bumps = 0.0);
 }  // namespace adit

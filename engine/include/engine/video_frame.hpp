@@ -22,13 +22,13 @@ class VideoComposer {
   const Image& compose(Scene& scene, const World& w, const SensorSuite& s, const OverlayInfo& info);
 
  private:
-  void blit(const RenderOutput& r, int x0, int y0, bool labels);
+  void paintLabels(int x0, int y0, int w, int h);
   void blitDepth(const autonomy::DepthImage& d, int x0, int y0, int w, int h);
   Image frame_;
   int main_w_, side_w_, side_h_;
   CameraModel chase_, rgb_;
   Eigen::Vector3d rgb_mount_;
-  RenderOutput scratch_;
+  std::vector<int> xs_;  // blitDepth's source column per panel column
 };
 
 // Turbo-like colour map for 0..1.
