@@ -165,6 +165,10 @@ int main(int argc, char** argv) {
   std::printf("depth 320x240, the mapper's grid of 1 in 8x8: %.2f ms median\n", depthMs(def, 320, 240, frames, 8));
   std::printf("depth 640x480 (render + noise): %.2f ms median\n", depthMs(def, 640, 480, frames));
   const std::string heavy = writeHeavyMesh();
+  if (heavy.empty()) {
+    std::fprintf(stderr, "bench_render: cannot write the 120k-triangle mesh under /tmp\n");
+    return 1;
+  }
   const adit::ScenarioDef heavy_def = withHeavyMesh(def, heavy);
   std::printf("  with a 120k-triangle mesh in view: depth 320x240 %.2f ms, the mapper's grid %.2f ms\n",
               depthMs(heavy_def, 320, 240, frames), depthMs(heavy_def, 320, 240, frames, 8));
@@ -208,8 +212,11 @@ int main(int argc, char** argv) {
   std::printf("hover.lua with depth 30 Hz + detector 10 Hz: RTF median %.1f over %d runs\n", median(plain), repeat);
   std::printf("hover.lua with --video 1280x720: RTF median %.1f over %d runs (target for the mission later: >= 2)\n",
               median(filmed), repeat);
-  std::printf("  with the 120k-triangle mesh 3 m ahead: RTF median %.1f, with --video %.1f (video costs %.2fx the "
-              "plain floor's wall time)\n",
-              median(heavy_plain), median(heavy_filmed), median(filmed) / median(heavy_filmed));
+  std::printf("  with the 120k-triangle mesh 3 m ahead: RTF median %.1f, with --video %.1f\n", median(heavy_plain),
+              median(heavy_filmed));
+  // What filming adds: wall seconds per simulated second, with and without the mesh.
+  const double cost = 1 / median(filmed) - 1 / median(plain), heavy_cost = 1 / median(heavy_filmed) - 1 / median(heavy_plain);
+  std::printf("  --video adds %.0f ms of wall per simulated second on the plain floor, %.0f with the mesh (%.2fx)\n",
+              1e3 * cost, 1e3 * heavy_cost, heavy_cost / cost);
   return 0;
 }
