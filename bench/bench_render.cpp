@@ -108,7 +108,7 @@ double hoverRtf(const char* video, const std::string& heavy_obj = {}) {
 }
 
 struct VideoFigures {
-  double compose_ms = 0, sustained_ms = 0;
+  double compose_ms = 0, sustained_ms = 0, encode_ms = 0;
 };
 
 // Median compose time over `frames`, and the wall time per frame of composing and encoding
@@ -131,6 +131,14 @@ VideoFigures videoFrame(const adit::ScenarioDef& def, int frames, const std::str
     writer.close();
   }
   f.sustained_ms = std::chrono::duration<double, std::milli>(Clock::now() - a).count() / kFilmed;
+  {  // the encoder alone: the last frame, kFilmed times
+    const adit::Image& img = composer.compose(scene, world, sensors, info);
+    const auto b = Clock::now();
+    adit::VideoWriter writer(path, 1280, 720, 30);
+    for (int i = 0; i < kFilmed; ++i) writer.addFrame(img.rgb.data());
+    writer.close();
+    f.encode_ms = std::chrono::duration<double, std::milli>(Clock::now() - b).count() / kFilmed;
+  }
   if (frame_ppm != nullptr) {
     const adit::Image& img = composer.compose(scene, world, sensors, info);
     if (FILE* out = std::fopen(frame_ppm, "wb")) {
@@ -191,8 +199,8 @@ int main(int argc, char** argv) {
   const VideoFigures v = videoFrame(def, frames, path, frame_ppm);
   const VideoFigures vh = videoFrame(heavy_def, frames, path, nullptr);
   std::printf("video frame 1280x720: compose %.2f ms median; compose + encode %.2f ms a frame sustained over %d "
-              "(the encoder runs beside the next compose)\n",
-              v.compose_ms, v.sustained_ms, kFilmed);
+              "(the encoder runs beside the next compose; alone it takes %.2f ms a frame)\n",
+              v.compose_ms, v.sustained_ms, kFilmed, v.encode_ms);
   std::printf("  with a 120k-triangle mesh in view: compose %.2f ms, sustained %.2f ms (%.2fx the plain tunnel's)\n",
               vh.compose_ms, vh.sustained_ms, vh.sustained_ms / v.sustained_ms);
 
