@@ -30,7 +30,6 @@ struct GpuGeometry {
 
 struct GpuMesh {
   std::vector<GpuGeometry> levels;  // [0] the mesh itself, then coarser copies (mesh_simplify)
-  GLsizei vertices = 0;             // levels[0]'s
   Eigen::Vector3d centre_M = Eigen::Vector3d::Zero();  // bounding sphere, model frame
   double radius = 0.0;
   Eigen::Vector3d lo_M = Eigen::Vector3d::Zero(), hi_M = Eigen::Vector3d::Zero();  // bounding box, model frame
@@ -229,7 +228,6 @@ int Renderer::addMesh(const TriangleMesh& m, const Eigen::Vector3f& rgb, Label l
   g.label = label;
   g.levels.push_back(upload(m, 0.0));
   for (const MeshLevel& l : detailLevels(m)) g.levels.push_back(upload(l.mesh, l.cell_m));
-  g.vertices = g.levels[0].vertices;
   impl_->meshes.push_back(std::move(g));
   return static_cast<int>(impl_->meshes.size()) - 1;
 }
@@ -244,7 +242,7 @@ PixelRect Renderer::footprint(const Eigen::Isometry3d& T_WC, const CameraModel& 
   const PixelRect whole{0, 0, cam.width, cam.height};
   double u0 = 1e300, u1 = -1e300, v0 = 1e300, v1 = -1e300;
   for (const GpuMesh& m : impl_->meshes) {
-    if (!m.visible || m.label.cls != cls || m.vertices == 0) continue;
+    if (!m.visible || m.label.cls != cls || m.levels[0].vertices == 0) continue;
     int behind = 0;
     double mu0 = 1e300, mu1 = -1e300, mv0 = 1e300, mv1 = -1e300, nearest = 1e300;
     for (int c = 0; c < 8; ++c) {

@@ -38,11 +38,14 @@ VideoComposer::VideoComposer(int width, int height, const SensorsDef& sensors) {
 // The labels pass drew class, material, instance into the panel: each pixel becomes its
 // class's colour.
 void VideoComposer::paintLabels(int x0, int y0, int w, int h) {
-  std::array<std::array<std::uint8_t, 3>, 256> lut{};
-  for (int c = 0; c < 256; ++c) {
-    const Eigen::Vector3f f = semanticColour(static_cast<SemanticClass>(c));
-    for (int k = 0; k < 3; ++k) lut[c][k] = static_cast<std::uint8_t>(255 * f[k]);
-  }
+  static const std::array<std::array<std::uint8_t, 3>, 256> lut = [] {
+    std::array<std::array<std::uint8_t, 3>, 256> t{};
+    for (int c = 0; c < 256; ++c) {
+      const Eigen::Vector3f f = semanticColour(static_cast<SemanticClass>(c));
+      for (int k = 0; k < 3; ++k) t[c][k] = static_cast<std::uint8_t>(255 * f[k]);
+    }
+    return t;
+  }();
   for (int y = y0; y < y0 + h; ++y) {
     std::uint8_t* p = frame_.at(x0, y);
     for (int x = 0; x < w; ++x, p += 3) {
