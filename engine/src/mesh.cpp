@@ -34,6 +34,7 @@ namespace {
 
 // What the child sends: a status byte, then either an error text or the mesh.
 enum : char { kMesh = 'M', kFailed = 'F' };
+constexpr std::uint32_t kMaxFailure = 4096;  // bytes of the importer's error text passed on
 
 // The child's writes: whole or not at all (fd_io's writeAll gives the errno; here only
 // success matters, the parent sees a cut stream).
@@ -78,10 +79,10 @@ void importAndSend(const std::string& path, int fd) {
   const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                                                      aiProcess_PreTransformVertices | aiProcess_SortByPType);
   if (scene == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 || scene->mNumMeshes == 0) {
-    const std::string why = importer.GetErrorString();
+    const std::string why = std::string(importer.GetErrorString()).substr(0, kMaxFailure);
     const char tag = kFailed;
-    sendAll(fd, &tag, 1);
-    sendAll(fd, why.data(), why.size());
+    const auto n = static_cast<std::uint32_t>(why.size());
+    if (sendAll(fd, &tag, 1) && sendAll(fd, &n, sizeof n)) sendAll(fd, why.data(), n);
     return;
   }
   std::vector<double> v;
@@ -128,17 +129,58 @@ bool readString(int fd, std::string* s, std::uint32_t max) {
   return readAll(fd, s->data(), n);
 }
 
-// Reads path with assimp in a child process; InputError for a file it cannot read or that
-// makes it crash.
-Parsed importIsolated(const std::string& path) {
+// One file's import as the child sent it: its mesh, the importer's error, or nothing whole
+// (the child stopped before it: a crash, or a cut stream).
+struct Imported {
+  enum Status { Mesh, Failed, Cut } status = Cut;
+  Parsed parsed;
+  std::string failure;
+};
+
+// Reads one file's result from the child.
+Imported readImported(int fd) {
+  Imported r;
+  char tag = 0;
+  if (!readAll(fd, &tag, 1)) return r;
+  if (tag == kFailed) {
+    if (readString(fd, &r.failure, kMaxFailure)) r.status = Imported::Failed;
+    return r;
+  }
+  if (tag != kMesh) return r;
+  Parsed& parsed = r.parsed;
+  std::int32_t up = 0;
+  bool whole = readAll(fd, &up, sizeof up) && up > 0 && up <= static_cast<std::int32_t>(MeshUp::NegZ) &&
+               readAll(fd, &parsed.facts.metres_per_unit, sizeof(double)) &&
+               readString(fd, &parsed.facts.format, 256) && readString(fd, &parsed.facts.up_from, 256);
+  parsed.facts.up = static_cast<MeshUp>(up);
+  std::uint64_t nv = 0, nt = 0;
+  whole = whole && readAll(fd, &nv, sizeof nv) && readAll(fd, &nt, sizeof nt) && nv % 3 == 0 && nt % 3 == 0 &&
+          nv < (1ull << 34) && nt < (1ull << 34);
+  std::vector<double> v(whole ? nv : 0);
+  std::vector<std::int32_t> t(whole ? nt : 0);
+  whole = whole && readAll(fd, v.data(), nv * sizeof(double)) && readAll(fd, t.data(), nt * sizeof(std::int32_t));
+  if (!whole) return r;
+  TriangleMesh& out = parsed.mesh;
+  for (std::size_t i = 0; i < v.size(); i += 3) out.vertices.emplace_back(v[i], v[i + 1], v[i + 2]);
+  for (std::size_t i = 0; i < t.size(); i += 3) out.triangles.push_back({t[i], t[i + 1], t[i + 2]});
+  parsed.facts.triangles = out.triangles.size();
+  r.status = Imported::Mesh;
+  return r;
+}
+
+// Reads the files with assimp, one after the other in one child process (the importer's
+// first file costs the most: it faults in its buffers, which the next files reuse). Returns
+// a result per file; *status is the child's wait status.
+std::vector<Imported> importIsolated(const std::vector<std::string>& paths, int* status) {
+  const std::string& first = paths.front();
   int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0) throwIo("cannot read the mesh", path, errno);
+  if (::pipe2(fds, O_CLOEXEC) != 0) throwIo("cannot read the mesh", first, errno);
   const pid_t pid = ::fork();
   if (pid < 0) {
     const int err = errno;
     ::close(fds[0]);
     ::close(fds[1]);
-    throwIo("cannot read the mesh", path, err);
+    throwIo("cannot read the mesh", first, err);
   }
   if (pid == 0) {
     ::close(fds[0]);
@@ -147,47 +189,34 @@ Parsed importIsolated(const std::string& path) {
     for (const int sig : {SIGPIPE, SIGSEGV, SIGBUS, SIGABRT, SIGFPE, SIGILL}) std::signal(sig, SIG_DFL);
     const int null = ::open("/dev/null", O_WRONLY);
     if (null >= 0) ::dup2(null, STDERR_FILENO);
-    importAndSend(path, fds[1]);
+    for (const std::string& path : paths) importAndSend(path, fds[1]);
     ::_exit(0);
   }
   ::close(fds[1]);
-  char tag = 0;
-  Parsed parsed;
-  TriangleMesh& out = parsed.mesh;
-  std::string failure;
-  bool whole = readAll(fds[0], &tag, 1);
-  if (whole && tag == kMesh) {
-    std::int32_t up = 0;
-    whole = readAll(fds[0], &up, sizeof up) && up > 0 && up <= static_cast<std::int32_t>(MeshUp::NegZ) &&
-            readAll(fds[0], &parsed.facts.metres_per_unit, sizeof(double)) &&
-            readString(fds[0], &parsed.facts.format, 256) && readString(fds[0], &parsed.facts.up_from, 256);
-    parsed.facts.up = static_cast<MeshUp>(up);
-    std::uint64_t nv = 0, nt = 0;
-    whole = whole && readAll(fds[0], &nv, sizeof nv) && readAll(fds[0], &nt, sizeof nt) && nv % 3 == 0 && nt % 3 == 0 &&
-            nv < (1ull << 34) && nt < (1ull << 34);
-    std::vector<double> v(whole ? nv : 0);
-    std::vector<std::int32_t> t(whole ? nt : 0);
-    whole =
-        whole && readAll(fds[0], v.data(), nv * sizeof(double)) && readAll(fds[0], t.data(), nt * sizeof(std::int32_t));
-    for (std::size_t i = 0; whole && i < v.size(); i += 3) out.vertices.emplace_back(v[i], v[i + 1], v[i + 2]);
-    for (std::size_t i = 0; whole && i < t.size(); i += 3) out.triangles.push_back({t[i], t[i + 1], t[i + 2]});
-  } else if (whole && tag == kFailed) {
-    char buf[4096];
-    ssize_t n;
-    while ((n = ::read(fds[0], buf, sizeof buf)) > 0) failure.append(buf, static_cast<std::size_t>(n));
+  std::vector<Imported> out(paths.size());
+  for (Imported& r : out) {
+    r = readImported(fds[0]);
+    if (r.status == Imported::Cut) break;  // the rest stay Cut
   }
   ::close(fds[0]);
+  *status = 0;
+  while (::waitpid(pid, status, 0) < 0 && errno == EINTR) {}
+  return out;
+}
+
+// Reads path with assimp in a child process; InputError for a file it cannot read or that
+// makes it crash.
+Parsed importIsolated(const std::string& path) {
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
+  Imported r = std::move(importIsolated(std::vector<std::string>{path}, &status).front());
   if (WIFSIGNALED(status))
     throw InputError("mesh file " + path + ": the importer (assimp) crashed reading it (signal " +
                      std::to_string(WTERMSIG(status)) + "): the file is damaged or cut short");
-  if (tag == kFailed)
-    throw InputError("mesh file " + path + " could not be read" + (failure.empty() ? "" : ": " + failure));
-  if (!whole || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+  if (r.status == Imported::Failed)
+    throw InputError("mesh file " + path + " could not be read" + (r.failure.empty() ? "" : ": " + r.failure));
+  if (r.status != Imported::Mesh || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
     throw InputError("mesh file " + path + " could not be read (the importer stopped part way)");
-  parsed.facts.triangles = out.triangles.size();
-  return parsed;
+  return std::move(r.parsed);
 }
 
 // The rotation that turns the file's up axis to +z: about x for y, about y for x.
@@ -213,38 +242,83 @@ struct Cached {
   std::shared_ptr<const Parsed> parsed;
 };
 
+// A file as the cache knows it: a file whose size or modification time changed is parsed
+// again.
+struct FileId {
+  std::string key;  // the canonical path
+  std::uintmax_t size = 0;
+  std::int64_t mtime_ns = 0;
+};
+bool fileId(const std::string& path, FileId* id) {
+  std::error_code ec;
+  struct stat st {};
+  if (!std::filesystem::is_regular_file(path, ec) || ::stat(path.c_str(), &st) != 0) return false;
+  id->key = std::filesystem::weakly_canonical(path, ec).string();
+  id->size = static_cast<std::uintmax_t>(st.st_size);
+  id->mtime_ns = static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec;
+  return true;
+}
+
+std::mutex g_cache_mutex;
+std::map<std::string, Cached> g_cache;
+
+std::shared_ptr<const Parsed> cached(const FileId& id) {
+  std::lock_guard<std::mutex> lock(g_cache_mutex);
+  const auto it = g_cache.find(id.key);
+  if (it != g_cache.end() && it->second.size == id.size && it->second.mtime_ns == id.mtime_ns) return it->second.parsed;
+  return nullptr;
+}
+
+void store(const FileId& id, std::shared_ptr<const Parsed> parsed) {
+  std::lock_guard<std::mutex> lock(g_cache_mutex);
+  g_cache[id.key] = {id.size, id.mtime_ns, std::move(parsed)};
+}
+
+// Why a parsed file cannot be used (" has no triangles"), or "".
+std::string unusable(const Parsed& p) {
+  if (p.mesh.triangles.empty()) return " has no triangles";
+  for (const auto& v : p.mesh.vertices)
+    if (!v.allFinite()) return " has non-finite vertices";
+  if (!(p.facts.metres_per_unit > 0) || !std::isfinite(p.facts.metres_per_unit))
+    return " gives a unit that is not a positive length";
+  return "";
+}
+
 // The file as parsed, from this process's cache or the importer.
 std::shared_ptr<const Parsed> parsedFile(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError("mesh file not found: " + path);
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) throw InputError("mesh file not found: " + path);
-  const std::string key = std::filesystem::weakly_canonical(path, ec).string();
-  const std::int64_t mtime_ns = static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec;
-  static std::mutex m;
-  static std::map<std::string, Cached> cache;
-  {
-    std::lock_guard<std::mutex> lock(m);
-    const auto it = cache.find(key);
-    if (it != cache.end() && it->second.size == static_cast<std::uintmax_t>(st.st_size) &&
-        it->second.mtime_ns == mtime_ns)
-      return it->second.parsed;
-  }
+  FileId id;
+  if (!fileId(path, &id)) throw InputError("mesh file not found: " + path);
+  if (auto hit = cached(id)) return hit;
   ++g_imports;
   auto fresh = std::make_shared<Parsed>(importIsolated(path));
-  if (fresh->mesh.triangles.empty()) throw InputError("mesh file " + path + " has no triangles");
-  for (const auto& v : fresh->mesh.vertices)
-    if (!v.allFinite()) throw InputError("mesh file " + path + " has non-finite vertices");
-  if (!(fresh->facts.metres_per_unit > 0) || !std::isfinite(fresh->facts.metres_per_unit))
-    throw InputError("mesh file " + path + " gives a unit that is not a positive length");
-  std::lock_guard<std::mutex> lock(m);
-  cache[key] = {static_cast<std::uintmax_t>(st.st_size), mtime_ns, fresh};
+  const std::string why = unusable(*fresh);
+  if (!why.empty()) throw InputError("mesh file " + path + why);
+  store(id, fresh);
   return fresh;
 }
 
 }  // namespace
 
 int meshImports() { return g_imports; }
+
+void preloadMeshFiles(const std::vector<std::string>& paths) {
+  std::vector<std::string> todo;
+  std::vector<FileId> ids;
+  for (const std::string& path : paths) {
+    FileId id;
+    if (path.empty() || !fileId(path, &id) || cached(id)) continue;
+    if (std::any_of(ids.begin(), ids.end(), [&](const FileId& o) { return o.key == id.key; })) continue;
+    todo.push_back(path);
+    ids.push_back(std::move(id));
+  }
+  if (todo.size() < 2) return;  // one file: loadMeshFile's own import is the same work
+  g_imports += static_cast<int>(todo.size());
+  int status = 0;
+  std::vector<Imported> got = importIsolated(todo, &status);
+  for (std::size_t i = 0; i < got.size(); ++i)
+    if (got[i].status == Imported::Mesh && unusable(got[i].parsed).empty())
+      store(ids[i], std::make_shared<Parsed>(std::move(got[i].parsed)));
+}
 
 TriangleMesh loadMeshFile(const std::string& path, const MeshFrame& frame) {
   const std::shared_ptr<const Parsed> parsed = parsedFile(path);

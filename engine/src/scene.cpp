@@ -18,13 +18,30 @@ Eigen::Isometry3d poseYaw(const Eigen::Vector3d& p, double yaw_rad) {
   return T;
 }
 
-TriangleMesh meshOr(const std::string& file, TriangleMesh fallback) {
+// The appearance mesh of a kind of actor, or the fallback box; neither when there is none of
+// that kind in the world.
+TriangleMesh meshOr(bool used, const std::string& file, TriangleMesh fallback) {
+  if (!used) return {};
   return file.empty() ? fallback : loadMeshFile(file);
+}
+
+// Every mesh file the scene will draw, for one import of them all.
+std::vector<std::string> meshFiles(const WorldDef& def) {
+  std::vector<std::string> files;
+  if (def.tunnel) files.push_back(def.tunnel->mesh_file);
+  for (const PropDef& p : def.props)
+    if (p.shape == PropShape::Mesh) files.push_back(p.mesh_file);
+  if (!def.fans.empty()) files.push_back(def.appearance.fan_mesh);
+  if (!def.persons.empty()) files.push_back(def.appearance.person_mesh);
+  if (!def.forklifts.empty()) files.push_back(def.appearance.forklift_mesh);
+  files.push_back(def.appearance.drone_mesh);
+  return files;
 }
 
 }  // namespace
 
 Scene::Scene(const WorldDef& def) {
+  preloadMeshFiles(meshFiles(def));
   if (def.tunnel) {
     const TunnelMesh tm = buildTunnel(*def.tunnel);
     for (std::size_t i = 0; i < tm.pieces.size(); ++i) {
@@ -53,8 +70,8 @@ Scene::Scene(const WorldDef& def) {
     const int h = renderer_.addMesh(m, materials()[mat].rgb, {SemanticClass::Prop, mat, 0});
     renderer_.setPose(h, poseYaw(p.p_W, radians(p.yaw_deg)));
   }
-  const TriangleMesh fan =
-      meshOr(def.appearance.fan_mesh, boxMesh(Eigen::Vector3d(0.5, 0.7, 0.7), Eigen::Vector3d(-0.25, 0, 0)));
+  const TriangleMesh fan = meshOr(!def.fans.empty(), def.appearance.fan_mesh,
+                                  boxMesh(Eigen::Vector3d(0.5, 0.7, 0.7), Eigen::Vector3d(-0.25, 0, 0)));
   for (const FanDef& f : def.fans) {
     const std::uint8_t mat = materialId("steel");
     const int h = renderer_.addMesh(fan, materials()[mat].rgb, {SemanticClass::Fan, mat, 0});
@@ -63,16 +80,16 @@ Scene::Scene(const WorldDef& def) {
     T.rotate(Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), f.dir_W));
     renderer_.setPose(h, T);
   }
-  const TriangleMesh person =
-      meshOr(def.appearance.person_mesh, boxMesh(Eigen::Vector3d(0.3, 0.5, 1.75), Eigen::Vector3d(0, 0, 0.875)));
+  const TriangleMesh person = meshOr(!def.persons.empty(), def.appearance.person_mesh,
+                                     boxMesh(Eigen::Vector3d(0.3, 0.5, 1.75), Eigen::Vector3d(0, 0, 0.875)));
   for (std::size_t i = 0; i < def.persons.size(); ++i) {
     const std::uint8_t mat = materialId("hivis");
     persons_.push_back(renderer_.addMesh(person, materials()[mat].rgb,
                                          {SemanticClass::Person, mat, static_cast<std::uint8_t>(i + 1)}));
   }
   // The forklift asset is 2.5 x 1.2 x 2.1 m with its ground centre at the origin.
-  const TriangleMesh fork =
-      meshOr(def.appearance.forklift_mesh, boxMesh(Eigen::Vector3d(2.5, 1.2, 2.1), Eigen::Vector3d(0, 0, 1.05)));
+  const TriangleMesh fork = meshOr(!def.forklifts.empty(), def.appearance.forklift_mesh,
+                                   boxMesh(Eigen::Vector3d(2.5, 1.2, 2.1), Eigen::Vector3d(0, 0, 1.05)));
   for (std::size_t i = 0; i < def.forklifts.size(); ++i) {
     TriangleMesh m = fork;
     const Eigen::Vector3d s = def.forklifts[i].size_m.cwiseQuotient(Eigen::Vector3d(2.5, 1.2, 2.1));
@@ -82,7 +99,7 @@ Scene::Scene(const WorldDef& def) {
         renderer_.addMesh(m, materials()[mat].rgb, {SemanticClass::Forklift, mat, static_cast<std::uint8_t>(i + 1)}));
   }
   const TriangleMesh drone =
-      meshOr(def.appearance.drone_mesh, boxMesh(Eigen::Vector3d(0.35, 0.35, 0.08), Eigen::Vector3d::Zero()));
+      meshOr(true, def.appearance.drone_mesh, boxMesh(Eigen::Vector3d(0.35, 0.35, 0.08), Eigen::Vector3d::Zero()));
   const std::uint8_t mat = materialId("carbon");
   drone_ = renderer_.addMesh(drone, Eigen::Vector3f(0.85f, 0.15f, 0.1f), {SemanticClass::Drone, mat, 0});
 }

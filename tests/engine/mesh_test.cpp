@@ -116,6 +116,37 @@ TEST(Mesh, EachFileIsParsedOncePerProcessUntilItChanges) {
   EXPECT_EQ(meshImports(), before + 2);
 }
 
+// A scene's files are parsed together in one child: after the preload, loading them parses
+// nothing more and gives what a load of its own gives. A file that crashes the importer part
+// way leaves the files before it parsed and itself to loadMeshFile, which reports it as ever.
+TEST(Mesh, PreloadedFilesAreParsedTogetherAndLoadAsAlone) {
+  const std::string a = tmpFile("pre_a.obj", kObjQuad).string();
+  const std::string b = tmpFile("pre_b.ply", cutBinaryPly(1.0)).string();
+  const std::string cut = tmpFile("pre_cut.ply", cutBinaryPly(0.5)).string();
+  const std::string c = tmpFile("pre_c.obj", "v 0 0 0\nv 1 0 0\nv 0 0 1\nf 1 2 3\n").string();
+  const int before = meshImports();
+  preloadMeshFiles({a, "", b, a, "/nonexistent/x.obj"});  // the empty, repeated and missing are skipped
+  EXPECT_EQ(meshImports(), before + 2);
+  EXPECT_EQ(loadMeshFile(a).triangles.size(), 2u);
+  EXPECT_EQ(loadMeshFile(b).triangles.size(), 2u * 89u);
+  EXPECT_EQ(meshImports(), before + 2);  // both from the cache
+
+  const std::string d = tmpFile("pre_d.obj", kObjQuad).string();
+  preloadMeshFiles({d, cut, c});
+  EXPECT_EQ(meshImports(), before + 5);
+  EXPECT_EQ(loadMeshFile(d).vertices, loadMeshFile(a).vertices);
+  EXPECT_EQ(meshImports(), before + 5);  // d was parsed before the crash
+  EXPECT_EQ(loadMeshFile(c).triangles.size(), 1u);
+  EXPECT_EQ(meshImports(), before + 6);  // c was not: the importer had crashed
+  try {
+    loadMeshFile(cut);
+    ADD_FAILURE() << "a cut PLY loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(cut + ": the importer (assimp) crashed reading it"), std::string::npos)
+        << e.what();
+  }
+}
+
 namespace {
 
 // The extents of a mesh along adit's x, y, z.

@@ -3,6 +3,7 @@
 // flattened to one triangle mesh in adit's frame: x forward, y left, z up, metres.
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
 #include "engine/triangle_mesh.hpp"
 
@@ -38,6 +39,10 @@ struct MeshFileFacts {
 // process (again only when its size or modification time changes), then placed per call.
 TriangleMesh loadMeshFile(const std::string& path, const MeshFrame& frame = {});
 MeshFileFacts meshFileFacts(const std::string& path);
+// Parses the files not yet in the cache together, in one child process, which costs less
+// than one by one (each import's first file faults in the importer's 32 MB of buffers). A
+// file that is missing, unreadable or unusable is skipped: loadMeshFile reports it.
+void preloadMeshFiles(const std::vector<std::string>& paths);
 // How many files this process has parsed (for tests of the cache).
 int meshImports();
 
