@@ -151,6 +151,25 @@ TEST(MapTree, ABatchMakesTheTreeThatOneByOneUpdatesMake) {
   EXPECT_GT(plain.getNumLeafNodes(), pruned_at_20);
 }
 
+// The batch goes down the tree in path order (the walk relies on it): leaves come out sorted
+// by path, wherever in the key space the cells are.
+TEST(MapTree, AppliesTheUpdatesInPathOrder) {
+  MapTree tree(0.1);
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> any(0, 65535), near(-40, 40);
+  std::set<std::uint64_t> paths;
+  for (int i = 0; i < 3000; ++i) {  // half spread over the whole key space, half in a small block
+    const bool spread = i % 2 == 0;
+    const octomap::OcTreeKey k(static_cast<std::uint16_t>(spread ? any(rng) : 32768 + near(rng)),
+                               static_cast<std::uint16_t>(spread ? any(rng) : 32768 + near(rng)),
+                               static_cast<std::uint16_t>(spread ? any(rng) : 32768 + near(rng)));
+    if (paths.insert(MapTree::path(k)).second) tree.add(k, i % 3 == 0);
+  }
+  std::vector<std::uint64_t> order;
+  tree.apply([&](const MapTree::Update& u, float) { order.push_back(u.path); });
+  EXPECT_EQ(order, std::vector<std::uint64_t>(paths.begin(), paths.end()));
+}
+
 TEST(MapTree, PathsSortInTheTreesDepthFirstOrder) {
   // The path's top three bits are the root's child index of the key.
   const octomap::OcTreeKey a(32768, 0, 0), b(0, 32768, 0), c(0, 0, 32768);

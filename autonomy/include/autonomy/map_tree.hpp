@@ -39,7 +39,7 @@ class MapTree : public octomap::OcTree {
   void apply(const Done& done) {
     std::vector<Update>& ups = pending_;
     if (ups.empty()) return;
-    std::sort(ups.begin(), ups.end(), [](const Update& a, const Update& b) { return a.path < b.path; });
+    sortByPath(ups);
     bool created = false;
     if (root == nullptr) {
       root = new octomap::OcTreeNode();
@@ -51,7 +51,24 @@ class MapTree : public octomap::OcTree {
   }
 
  private:
-  std::vector<Update> pending_;
+  std::vector<Update> pending_, sorted_;
+  // Least significant digit first, 8 bits a pass, skipping the digits every path shares (a
+  // frame's cells lie in a few metres, so the high ones do). The paths are distinct (a cell
+  // is updated once a frame), so this is the order std::sort gives, at a fraction of its cost.
+  void sortByPath(std::vector<Update>& ups) {
+    std::uint64_t all_or = 0, all_and = ~std::uint64_t{0};
+    for (const Update& u : ups) all_or |= u.path, all_and &= u.path;
+    const std::uint64_t varies = all_or ^ all_and;
+    sorted_.resize(ups.size());
+    for (unsigned shift = 0; shift < 64; shift += 8) {
+      if ((varies >> shift & 0xff) == 0) continue;
+      std::size_t start[257] = {};
+      for (const Update& u : ups) ++start[(u.path >> shift & 0xff) + 1];
+      for (int d = 0; d < 256; ++d) start[d + 1] += start[d];
+      for (const Update& u : ups) sorted_[start[u.path >> shift & 0xff]++] = u;
+      ups.swap(sorted_);
+    }
+  }
   template <class Done>
   void walk(octomap::OcTreeNode* node, bool just_created, unsigned depth, const Update* b, const Update* e,
             const Done& done) {
