@@ -89,22 +89,45 @@ void Estimator::predict(const ImuSample& imu) {
   P_.diagonal() += q;
 }
 
-template <int M>
-void Estimator::correct(const Eigen::Matrix<double, M, 15>& H, const Eigen::Matrix<double, M, 1>& r,
+// The measurement matrices are zero but for a block: H = [0 Hb 0], Hb in the W columns from
+// C. So P H^T reads W columns of P, and in the Joseph form (I - K H) P (I - K H)^T + K R K^T
+// the matrix K H is nonzero only in those columns: (I - K H) P = P - (K Hb) P's W rows, and
+// the same on the right. A third of the dense 15 x 15 products' work (tested against them).
+// Fixed sizes throughout: no heap allocation in the loop. The products are coefficient-wise
+// (lazyProduct): at these sizes Eigen's blocked kernel spends more packing than multiplying.
+template <int C, int M, int W>
+void Estimator::correct(const Eigen::Matrix<double, M, W>& Hb, const Eigen::Matrix<double, M, 1>& r,
                         const Eigen::Matrix<double, M, 1>& sigma) {
-  // Fixed sizes throughout: no heap allocation in the loop. The products are coefficient-wise
-  // (lazyProduct): at 15 x 15 Eigen's blocked kernel spends more packing than multiplying.
-  const Eigen::Matrix<double, M, M> Rm = sigma.cwiseAbs2().asDiagonal();
-  const Eigen::Matrix<double, 15, M> PHt = P_.lazyProduct(H.transpose());
-  const Eigen::Matrix<double, M, M> S = H.lazyProduct(PHt) + Rm;
+  const Eigen::Matrix<double, 15, M> PHt = P_.middleCols<W>(C).lazyProduct(Hb.transpose());
+  Eigen::Matrix<double, M, M> S = Hb.lazyProduct(PHt.template middleRows<W>(C));
+  S.diagonal() += sigma.cwiseAbs2();
   const Eigen::Matrix<double, 15, M> K = PHt.lazyProduct(S.inverse());
+  const Eigen::Matrix<double, 15, W> KH = K.lazyProduct(Hb);
+  update<C>(K, KH, r, sigma);
+}
+
+// correct() for a measurement of W = M error states themselves (Hb = I): no products with I.
+template <int C, int M>
+void Estimator::correctDirect(const Eigen::Matrix<double, M, 1>& r, const Eigen::Matrix<double, M, 1>& sigma) {
+  const Eigen::Matrix<double, 15, M> PHt = P_.middleCols<M>(C);
+  Eigen::Matrix<double, M, M> S = P_.block<M, M>(C, C);
+  S.diagonal() += sigma.cwiseAbs2();
+  const Eigen::Matrix<double, 15, M> K = PHt.lazyProduct(S.inverse());
+  update<C>(K, K, r, sigma);
+}
+
+// The gain K applied: the state moves by K r, the covariance by the Joseph form (it keeps P
+// symmetric and positive definite), KH = K Hb.
+template <int C, int M, int W>
+void Estimator::update(const Eigen::Matrix<double, 15, M>& K, const Eigen::Matrix<double, 15, W>& KH,
+                       const Eigen::Matrix<double, M, 1>& r, const Eigen::Matrix<double, M, 1>& sigma) {
+  using M15 = Eigen::Matrix<double, 15, 15>;
   const Eigen::Matrix<double, 15, 1> dx = K * r;
-  const Eigen::Matrix<double, 15, 15> I_KH = Eigen::Matrix<double, 15, 15>::Identity() - K.lazyProduct(H);
-  // Joseph form keeps P symmetric and positive definite.
-  const Eigen::Matrix<double, 15, 15> A = I_KH.lazyProduct(P_);
-  const Eigen::Matrix<double, 15, M> KR = K * Rm;
-  P_ = A.lazyProduct(I_KH.transpose()) + KR.lazyProduct(K.transpose());
-  P_ = 0.5 * (P_ + P_.transpose());
+  const M15 A = P_ - M15(KH.lazyProduct(P_.middleRows<W>(C)));              // (I - K H) P
+  const M15 AJt = A - M15(A.middleCols<W>(C).lazyProduct(KH.transpose()));  // ... (I - K H)^T
+  const Eigen::Matrix<double, 15, M> KR = K * sigma.cwiseAbs2().asDiagonal();
+  const M15 Pn = AJt + M15(KR.lazyProduct(K.transpose()));
+  P_ = 0.5 * (Pn + Pn.transpose());
   p_ += dx.segment<3>(P);
   v_ += dx.segment<3>(V);
   q_ = (q_ * expq(dx.segment<3>(TH))).normalized();
@@ -120,24 +143,20 @@ void Estimator::fuseVio(const VioSample& s) {
     ++rejected_;
     if (rejected_ % 50 != 0) return;  // persistent disagreement: accept it eventually (re-anchor)
   }
-  Eigen::Matrix<double, 9, 15> H = Eigen::Matrix<double, 9, 15>::Zero();
-  H.block<3, 3>(0, P).setIdentity();
-  H.block<3, 3>(3, V).setIdentity();
-  H.block<3, 3>(6, TH).setIdentity();
+  // Measures p, v and theta (the first nine error states) themselves.
   Eigen::Matrix<double, 9, 1> r, sigma;
   r << rp, s.v_WB - v_, logq(q_.conjugate() * s.q_WB);
   sigma << Eigen::Vector3d::Constant(def_.vio_position_m), Eigen::Vector3d::Constant(def_.vio_velocity_mps),
       Eigen::Vector3d::Constant(def_.vio_attitude_rad);
-  correct(H, r, sigma);
+  correctDirect<P, 9>(r, sigma);
 }
 
 void Estimator::fuseCompass(const CompassSample& c) {
   double r = c.heading_rad - yawOf(q_);
   r = std::atan2(std::sin(r), std::cos(r));  // not wrapPi(): see docs/architecture.md, "Geometry"
-  Eigen::Matrix<double, 1, 15> H = Eigen::Matrix<double, 1, 15>::Zero();
   // yaw changes by (R dtheta)_z for a body-frame attitude error dtheta
-  H.block<1, 3>(0, TH) = q_.toRotationMatrix().row(2);
-  correct<1>(H, Eigen::Matrix<double, 1, 1>(r), Eigen::Matrix<double, 1, 1>(def_.compass_rad));
+  const Eigen::Matrix<double, 1, 3> H_th = q_.toRotationMatrix().row(2);
+  correct<TH>(H_th, Eigen::Matrix<double, 1, 1>(r), Eigen::Matrix<double, 1, 1>(def_.compass_rad));
 }
 
 StateEstimate Estimator::estimate(std::uint64_t t_us) const {

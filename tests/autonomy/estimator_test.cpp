@@ -141,3 +141,70 @@ TEST(Estimator, PredictsTheCovarianceAsTheDenseTransitionDoes) {
   EXPECT_GT((e.covariance() - P0).cwiseAbs().maxCoeff(), 1e-3 * scale);  // the step changed P
   EXPECT_LT((e.covariance() - expected).cwiseAbs().maxCoeff(), 1e-12 * scale);
 }
+
+namespace {
+
+// The dense Kalman update the estimator's block-wise one must equal: K = P H^T S^-1,
+// P <- (I - K H) P (I - K H)^T + K R K^T.
+template <int M>
+Eigen::Matrix<double, 15, 15> denseJoseph(const Eigen::Matrix<double, 15, 15>& P, const Eigen::Matrix<double, M, 15>& H,
+                                          const Eigen::Matrix<double, M, 1>& sigma,
+                                          Eigen::Matrix<double, 15, M>* gain) {
+  const Eigen::Matrix<double, M, M> R = sigma.cwiseAbs2().asDiagonal();
+  const Eigen::Matrix<double, 15, M> K = P * H.transpose() * (H * P * H.transpose() + R).inverse();
+  const Eigen::Matrix<double, 15, 15> J = Eigen::Matrix<double, 15, 15>::Identity() - K * H;
+  *gain = K;
+  return J * P * J.transpose() + K * R * K.transpose();
+}
+
+double relativeError(const Eigen::Matrix<double, 15, 15>& a, const Eigen::Matrix<double, 15, 15>& b) {
+  return (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
+}
+
+}  // namespace
+
+// The VIO and compass updates, done on the blocks of P their measurements touch, are the
+// dense Joseph-form update (to rounding), and move the state by K r.
+TEST(Estimator, CorrectsAsTheDenseKalmanUpdateDoes) {
+  Estimator e;
+  std::uint64_t t = feedAtRest(e, 0, 2.0, {1, 2, 1}, 0.4, {0.02, -0.01, 0.03}, true);  // a full P
+  const EstimatorDef d;
+  {  // VIO: H = [I_9 0], a residual in position, velocity and attitude
+    const Eigen::Matrix<double, 15, 15> P0 = e.covariance();
+    const StateEstimate x0 = e.estimate(t);
+    const Eigen::Vector3d dp(0.004, -0.003, 0.002), v(0.01, 0.02, -0.01), th(0.002, -0.001, 0.003);
+    const Eigen::Quaterniond q = x0.q_WB * Eigen::Quaterniond(Eigen::AngleAxisd(th.norm(), th.normalized()));
+    SensorFrame f;
+    f.t_us = t;
+    f.vio = VioSample{t, true, x0.p_WB + dp, x0.v_WB + v, q};
+    e.update(f);
+    Eigen::Matrix<double, 9, 15> H = Eigen::Matrix<double, 9, 15>::Zero();
+    H.leftCols<9>().setIdentity();
+    Eigen::Matrix<double, 9, 1> sigma, r;
+    sigma << Eigen::Vector3d::Constant(d.vio_position_m), Eigen::Vector3d::Constant(d.vio_velocity_mps),
+        Eigen::Vector3d::Constant(d.vio_attitude_rad);
+    r << dp, v, th;
+    Eigen::Matrix<double, 15, 9> K;
+    const Eigen::Matrix<double, 15, 15> expected = denseJoseph<9>(P0, H, sigma, &K);
+    EXPECT_GT(relativeError(P0, expected), 1e-3);  // the update changed P
+    EXPECT_LT(relativeError(e.covariance(), expected), 1e-12);
+    const Eigen::Matrix<double, 15, 1> dx = K * r;
+    EXPECT_LT((e.estimate(t).p_WB - (x0.p_WB + dx.head<3>())).norm(), 1e-12);
+    EXPECT_LT((e.estimate(t).v_WB - (x0.v_WB + dx.segment<3>(3))).norm(), 1e-12);
+  }
+  {  // compass: H nonzero only in the attitude columns
+    const Eigen::Matrix<double, 15, 15> P0 = e.covariance();
+    const Eigen::Matrix3d R = e.estimate(t).q_WB.toRotationMatrix();
+    SensorFrame f;
+    f.t_us = t;
+    f.compass = CompassSample{t, 0.45};
+    e.update(f);
+    Eigen::Matrix<double, 1, 15> H = Eigen::Matrix<double, 1, 15>::Zero();
+    H.middleCols<3>(6) = R.row(2);
+    Eigen::Matrix<double, 15, 1> K;
+    const Eigen::Matrix<double, 15, 15> expected =
+        denseJoseph<1>(P0, H, Eigen::Matrix<double, 1, 1>(d.compass_rad), &K);
+    EXPECT_GT(relativeError(P0, expected), 1e-6);
+    EXPECT_LT(relativeError(e.covariance(), expected), 1e-12);
+  }
+}

@@ -34,9 +34,16 @@ class Estimator {
 
  private:
   void predict(const ImuSample& imu);
-  template <int M>
-  void correct(const Eigen::Matrix<double, M, 15>& H, const Eigen::Matrix<double, M, 1>& r,
+  // Kalman updates by a measurement r of noise sigma with H = [0 Hb 0] (Hb in the columns
+  // from C), and with H = [0 I 0].
+  template <int C, int M, int W>
+  void correct(const Eigen::Matrix<double, M, W>& Hb, const Eigen::Matrix<double, M, 1>& r,
                const Eigen::Matrix<double, M, 1>& sigma);
+  template <int C, int M>
+  void correctDirect(const Eigen::Matrix<double, M, 1>& r, const Eigen::Matrix<double, M, 1>& sigma);
+  template <int C, int M, int W>
+  void update(const Eigen::Matrix<double, 15, M>& K, const Eigen::Matrix<double, 15, W>& KH,
+              const Eigen::Matrix<double, M, 1>& r, const Eigen::Matrix<double, M, 1>& sigma);
   void fuseVio(const VioSample& v);
   void fuseCompass(const CompassSample& c);
 
