@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace adit::autonomy {
@@ -73,8 +74,11 @@ class MapTree : public octomap::OcTree {
   void walk(octomap::OcTreeNode* node, bool just_created, unsigned depth, const Update* b, const Update* e,
             const Done& done) {
     if (depth == tree_depth) {
-      updateNodeLogOdds(node, b->occupied ? prob_hit_log : prob_miss_log);
-      done(*b, node->getLogOdds());
+      // updateNodeLogOdds: add, then clamp
+      float l = node->getLogOdds() + (b->occupied ? prob_hit_log : prob_miss_log);
+      l = l < clamping_thres_min ? clamping_thres_min : l > clamping_thres_max ? clamping_thres_max : l;
+      node->setLogOdds(l);
+      done(*b, l);
       return;
     }
     const unsigned shift = 3 * (tree_depth - 1 - depth);
@@ -94,7 +98,25 @@ class MapTree : public octomap::OcTree {
       walk(getNodeChild(node, pos), child_created, depth + 1, p, q, done);
       p = q;
     }
-    if (!pruneNode(node)) node->updateOccupancyChildren();
+    if (!(collapsible(node) && pruneNode(node))) node->setLogOdds(maxChildLogOdds(node));
+  }
+  // OctoMap's isNodeCollapsible and getMaxChildLogOdds, inline: theirs are a virtual call and
+  // a call into liboctomap for a few loads, on every node of every touched path.
+  bool collapsible(const octomap::OcTreeNode* node) const {
+    if (!nodeChildExists(node, 0)) return false;
+    const octomap::OcTreeNode* first = getNodeChild(node, 0);
+    if (nodeHasChildren(first)) return false;
+    for (unsigned i = 1; i < 8; ++i)
+      if (!nodeChildExists(node, i) || nodeHasChildren(getNodeChild(node, i)) ||
+          getNodeChild(node, i)->getLogOdds() != first->getLogOdds())
+        return false;
+    return true;
+  }
+  float maxChildLogOdds(const octomap::OcTreeNode* node) const {
+    float m = -std::numeric_limits<float>::max();
+    for (unsigned i = 0; i < 8; ++i)
+      if (nodeChildExists(node, i) && getNodeChild(node, i)->getLogOdds() > m) m = getNodeChild(node, i)->getLogOdds();
+    return m;
   }
 };
 
