@@ -259,19 +259,29 @@ bool fileId(const std::string& path, FileId* id) {
   return true;
 }
 
-std::mutex g_cache_mutex;
-std::map<std::string, Cached> g_cache;
+// The process's parsed files (a function's static: built on first use, whatever order the
+// translation units start in).
+struct Cache {
+  std::mutex m;
+  std::map<std::string, Cached> files;
+};
+Cache& cache() {
+  static Cache c;
+  return c;
+}
 
 std::shared_ptr<const Parsed> cached(const FileId& id) {
-  std::lock_guard<std::mutex> lock(g_cache_mutex);
-  const auto it = g_cache.find(id.key);
-  if (it != g_cache.end() && it->second.size == id.size && it->second.mtime_ns == id.mtime_ns) return it->second.parsed;
+  Cache& c = cache();
+  std::lock_guard<std::mutex> lock(c.m);
+  const auto it = c.files.find(id.key);
+  if (it != c.files.end() && it->second.size == id.size && it->second.mtime_ns == id.mtime_ns) return it->second.parsed;
   return nullptr;
 }
 
 void store(const FileId& id, std::shared_ptr<const Parsed> parsed) {
-  std::lock_guard<std::mutex> lock(g_cache_mutex);
-  g_cache[id.key] = {id.size, id.mtime_ns, std::move(parsed)};
+  Cache& c = cache();
+  std::lock_guard<std::mutex> lock(c.m);
+  c.files[id.key] = {id.size, id.mtime_ns, std::move(parsed)};
 }
 
 // Why a parsed file cannot be used (" has no triangles"), or "".
