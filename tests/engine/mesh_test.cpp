@@ -86,20 +86,23 @@ std::string cutBinaryPly(double fraction) {
   }
   return s.substr(0, static_cast<std::size_t>(s.size() * fraction));
 }
+// Loading path is the InputError that names it and says the importer crashed.
+void expectImporterCrash(const std::string& path) {
+  try {
+    loadMeshFile(path);
+    ADD_FAILURE() << "a cut PLY loaded: " << path;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": the importer (assimp) crashed reading it"), std::string::npos)
+        << e.what();
+  }
+}
 }  // namespace
 
 // The importer runs in a child process: a file that makes it crash is an InputError naming
 // the file, and this process goes on.
 TEST(Mesh, AFileThatCrashesTheImporterIsAnInputError) {
   for (double f : {0.5, 0.9}) {
-    const std::string path = tmpFile("cut" + std::to_string(f) + ".ply", cutBinaryPly(f)).string();
-    try {
-      loadMeshFile(path);
-      ADD_FAILURE() << "a cut PLY loaded";
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(path + ": the importer (assimp) crashed reading it"), std::string::npos)
-          << e.what();
-    }
+    expectImporterCrash(tmpFile("cut" + std::to_string(f) + ".ply", cutBinaryPly(f)).string());
   }
   EXPECT_EQ(loadMeshFile(tmpFile("whole.ply", cutBinaryPly(1.0)).string()).triangles.size(), 2u * 89u);
 }
@@ -138,13 +141,7 @@ TEST(Mesh, PreloadedFilesAreParsedTogetherAndLoadAsAlone) {
   EXPECT_EQ(meshImports(), before + 5);  // d was parsed before the crash
   EXPECT_EQ(loadMeshFile(c).triangles.size(), 1u);
   EXPECT_EQ(meshImports(), before + 6);  // c was not: the importer had crashed
-  try {
-    loadMeshFile(cut);
-    ADD_FAILURE() << "a cut PLY loaded";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(cut + ": the importer (assimp) crashed reading it"), std::string::npos)
-        << e.what();
-  }
+  expectImporterCrash(cut);
 }
 
 namespace {
