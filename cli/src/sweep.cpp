@@ -179,6 +179,8 @@ std::optional<SweepLine> runLine(int index, std::uint64_t seed, const std::strin
     const RunMetrics& m = rep->metrics;
     line.collision = m.collisions > 0;
     line.min_separation_m = m.min_separation_to_people_m;
+    line.min_clearance_m = m.min_clearance_m;
+    for (const ExpectationResult& e : rep->expectations) line.expectations.push_back({e.name, e.passed, e.robustness});
     line.near_miss_m = rep->near_miss_m;
     line.near_miss = line.min_separation_m && *line.min_separation_m < rep->near_miss_m;
     line.state_hash = hashHex(rep->state_hash);

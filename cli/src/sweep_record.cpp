@@ -140,10 +140,14 @@ void to_json(json& j, const SweepLine& l) {
        {"collision", opt(l.collision)},
        {"near_miss", opt(l.near_miss)},
        {"min_separation_m", opt(l.min_separation_m)},
+       {"min_clearance_m", opt(l.min_clearance_m)},
+       {"expectations", json::array()},
        {"near_miss_m", l.near_miss_m},
        {"state_hash", l.state_hash},
        {"reason", l.reason},
        {"replay", l.replay}};
+  for (const SweepScore& e : l.expectations)
+    j["expectations"].push_back({{"name", e.name}, {"pass", e.passed}, {"robustness", opt(e.robustness)}});
 }
 
 void from_json(const json& j, SweepLine& l) {
@@ -166,6 +170,15 @@ void from_json(const json& j, SweepLine& l) {
   opt("collision", l.collision);
   opt("near_miss", l.near_miss);
   opt("min_separation_m", l.min_separation_m);
+  opt("min_clearance_m", l.min_clearance_m);
+  l.expectations.clear();
+  for (const json& e : j.at("expectations")) {
+    SweepScore s;
+    e.at("name").get_to(s.name);
+    e.at("pass").get_to(s.passed);
+    if (!e.at("robustness").is_null()) s.robustness = e.at("robustness").get<double>();
+    l.expectations.push_back(s);
+  }
   j.at("near_miss_m").get_to(l.near_miss_m);
   j.at("state_hash").get_to(l.state_hash);
   j.at("reason").get_to(l.reason);

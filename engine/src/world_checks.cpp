@@ -198,3 +198,66 @@ std::optional<World::Hit> World::Impl::staticHit(const Eigen::Vector3d& a, const
 }
 
 }  // namespace adit
+
+namespace adit {
+
+// Bullet's contactTest looks for partners with the body's own box, so a wall a metre away is
+// never offered: the partners come from the broadphase with the box grown by max_m, and each
+// pair is asked for its closest points within max_m.
+double World::Impl::clearance(double max_m) {
+  struct Near : btBroadphaseAabbCallback {
+    Near(const btCollisionObject* body, const std::vector<BodyInfo>& bodies) : self(body), infos(bodies) {}
+    bool process(const btBroadphaseProxy* proxy) override {
+      auto* o = static_cast<btCollisionObject*>(proxy->m_clientObject);
+      if (o != self && !infos[static_cast<std::size_t>(o->getUserIndex())].floor) found.push_back(o);
+      return true;
+    }
+    const btCollisionObject* self;
+    const std::vector<BodyInfo>& infos;
+    std::vector<btCollisionObject*> found;
+  } near(drone_body, infos);
+  btVector3 lo, hi;
+  drone_body->getCollisionShape()->getAabb(drone_body->getWorldTransform(), lo, hi);
+  const btVector3 grow(max_m, max_m, max_m);
+  broadphase.aabbTest(lo - grow, hi + grow, near);
+  struct Closest : btCollisionWorld::ContactResultCallback {
+    Closest(const btCollisionObject* body, const World::Impl& impl, double max_m) : self(body), w(impl), best(max_m) {
+      m_closestDistanceThreshold = static_cast<btScalar>(max_m);
+    }
+    btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper* a, int, int,
+                             const btCollisionObjectWrapper* b, int, int) override {
+      const bool self_is_a = a->getCollisionObject() == self;
+      const btCollisionObject* other = self_is_a ? b->getCollisionObject() : a->getCollisionObject();
+      const BodyKind kind = w.infos[static_cast<std::size_t>(other->getUserIndex())].kind;
+      // The floor, by the rule a contact is classed with (its normal points up at the drone).
+      const double nz = (self_is_a ? 1.0 : -1.0) * cp.m_normalWorldOnB.z();
+      if ((kind == BodyKind::Tunnel || kind == BodyKind::Ground) && nz > 0.7) return 0;
+      best = std::min(best, static_cast<double>(cp.getDistance()));
+      return 0;
+    }
+    const btCollisionObject* self;
+    const World::Impl& w;
+    double best;
+  } closest(drone_body, *this, max_m);
+  for (btCollisionObject* o : near.found) world.contactPairTest(drone_body, o, closest);
+  return closest.best;
+}
+
+double World::clearance(double max_m) const { return impl_->clearance(max_m); }
+
+double World::droneReach_m() const {
+  btVector3 centre;
+  btScalar radius = 0;
+  impl_->drone_body->getCollisionShape()->getBoundingSphere(centre, radius);
+  return centre.length() + radius;
+}
+
+double World::obstacleSpeedBound_mps() const {
+  double v = 0.0;
+  for (const PersonDef& p : impl_->def.persons) v = std::max(v, p.path.speed_mps);
+  for (const ForkliftDef& f : impl_->def.forklifts)
+    if (f.path.points.size() > 1) return std::numeric_limits<double>::infinity();
+  return v;
+}
+
+}  // namespace adit

@@ -39,6 +39,7 @@ inline btTransform poseYaw(const Eigen::Vector3d& p, double yaw_rad) {
 struct BodyInfo {
   std::string name;
   BodyKind kind;
+  bool floor = false;  // the ground slab or a tunnel piece that is all floor: no clearance to it
 };
 
 struct ActiveContact {
@@ -154,13 +155,17 @@ struct World::Impl {
       auto* slab = makeShape<btBoxShape>(btVector3(half, half, 0.5));
       btTransform below = id;
       below.setOrigin(btVector3(0, 0, -0.5));
-      addBody(slab, below, 0.0, {"ground", BodyKind::Ground}, kStatic, kStaticMask)->setFriction(0.8);
+      addBody(slab, below, 0.0, {"ground", BodyKind::Ground, true}, kStatic, kStaticMask)->setFriction(0.8);
     }
     if (def.tunnel) {
       tunnel_mesh = buildTunnel(*def.tunnel);
       const TunnelMesh& tm = tunnel_mesh;
-      for (const TriangleMesh& piece : tm.pieces)
-        tunnel_bodies.push_back(addBody(meshShape(piece), id, 0.0, {"tunnel", BodyKind::Tunnel}, kStatic, kStaticMask));
+      for (const TriangleMesh& piece : tm.pieces) {
+        const bool floor = std::all_of(piece.surface.begin(), piece.surface.end(),
+                                       [](Surface f) { return f == Surface::Floor; });
+        tunnel_bodies.push_back(
+            addBody(meshShape(piece), id, 0.0, {"tunnel", BodyKind::Tunnel, floor}, kStatic, kStaticMask));
+      }
       for (btRigidBody* b : tunnel_bodies) b->setFriction(0.8);
     }
     for (const PropDef& p : def.props) {
@@ -285,6 +290,7 @@ struct World::Impl {
   std::optional<BodyHit> firstHit(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Accept& accept) const;
   const btCollisionObject* containing(const Eigen::Vector3d& p, const Accept& accept);
   std::optional<World::Hit> staticHit(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+  double clearance(double max_m);
   bool isFixed(const btCollisionObject& o) const;
 
   void readDrone() {

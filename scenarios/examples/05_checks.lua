@@ -19,7 +19,9 @@ expect {
   battery_left():above(80),
   -- user checks: a function of the ground truth (s.x, s.y, s.z, s.speed, s.yaw, s.state,
   -- s.battery_left, s.separation, s.collisions, s.landed, s.time, ...); it may return a
-  -- number to show as the actual value
-  always(function(s) return s.z < 3.0 end, "clear of the crown"),
-  check("landed near the start", function(s) return s.landed and s.distance_from_start < 0.3, s.distance_from_start end),
+  -- number, shown as the actual value and recorded as the robustness: how far from failing,
+  -- positive when the check holds
+  always(function(s) return s.z < 3.0, 3.0 - s.z end, "clear of the crown"),
+  check("landed near the start", function(s) return s.landed and s.distance_from_start < 0.3,
+                                                    0.3 - s.distance_from_start end),
 }

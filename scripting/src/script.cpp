@@ -129,24 +129,25 @@ ScriptTick ScenarioScript::tick(const ScriptView& v, bool step_done) {
   return k;
 }
 
-std::pair<bool, std::string> ScenarioScript::check(int index, const ScriptView& v) {
+ScenarioScript::Checked ScenarioScript::check(int index, const ScriptView& v) {
   lua_State* L = s_->L.get();
   const int top = lua_gettop(L);
   lua_getglobal(L, "__adit_check");
   lua_pushinteger(L, index);
   pushView(L, v);
   call(L, 2, 2);
-  const bool ok = lua_toboolean(L, top + 1) != 0;
-  std::string actual;
-  if (lua_isnumber(L, top + 2)) {
+  Checked c;
+  c.ok = lua_toboolean(L, top + 1) != 0;
+  if (lua_type(L, top + 2) == LUA_TNUMBER) {
+    c.number = lua_tonumber(L, top + 2);
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%.4g", lua_tonumber(L, top + 2));
-    actual = buf;
+    std::snprintf(buf, sizeof buf, "%.4g", *c.number);
+    c.actual = buf;
   } else if (lua_isstring(L, top + 2)) {
-    actual = lua_tostring(L, top + 2);
+    c.actual = lua_tostring(L, top + 2);
   }
   lua_settop(L, top);
-  return {ok, actual};
+  return c;
 }
 
 }  // namespace adit

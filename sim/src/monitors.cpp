@@ -37,6 +37,19 @@ const char* opText(CompareOp op) {
 
 double groundDistance(const World& w) { return (w.drone().p_WB - w.def().drone.start_W).head<2>().norm(); }
 
+bool isUpper(CompareOp op) { return op == CompareOp::Less || op == CompareOp::LessEq; }
+
+// How far v is inside the comparison: positive when it holds.
+double marginOf(CompareOp op, double v, double threshold) { return isUpper(op) ? threshold - v : v - threshold; }
+
+// Always and never keep the smallest margin, eventually and within the largest.
+bool keepsSmallest(Temporal t) { return t == Temporal::Always || t == Temporal::Never; }
+
+std::optional<double> finiteOrNone(double v) {
+  if (std::isfinite(v)) return v;
+  return std::nullopt;
+}
+
 }  // namespace
 
 Monitors::Monitors(const ScenarioDef& def, std::function<ScriptView()> view)
@@ -45,15 +58,22 @@ Monitors::Monitors(const ScenarioDef& def, std::function<ScriptView()> view)
       state_(def.expects.size(), 0),
       witness_(def.expects.size(), 0.0),
       when_(def.expects.size(), -1.0),
-      actual_(def.expects.size()) {
+      actual_(def.expects.size()),
+      margin_(def.expects.size(), std::numeric_limits<double>::quiet_NaN()) {
   for (std::size_t i = 0; i < def.expects.size(); ++i) {
     const ExpectDef& e = def.expects[i];
     if (e.kind == ExpectDef::Kind::UserCheck && !view_) throw std::logic_error("Monitors: user checks need a view");
-    if (e.kind == ExpectDef::Kind::Predicate && e.temporal == Temporal::Always) {
-      const bool upper = e.op == CompareOp::Less || e.op == CompareOp::LessEq;
-      witness_[i] = upper ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
-    }
+    if (e.kind == ExpectDef::Kind::Predicate && e.temporal == Temporal::Always)
+      witness_[i] = isUpper(e.op) ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
+    clearance_wanted_ = clearance_wanted_ || e.kind == ExpectDef::Kind::NoCollision;
   }
+}
+
+void Monitors::track(std::size_t i, double margin) {
+  if (std::isnan(margin)) return;
+  double& m = margin_[i];
+  if (def_.expects[i].temporal == Temporal::Never) margin = -margin;  // never p: how far p is from holding
+  m = std::isnan(m) ? margin : keepsSmallest(def_.expects[i].temporal) ? std::min(m, margin) : std::max(m, margin);
 }
 
 double Monitors::signal(const ExpectDef& e, const World& w) const {
@@ -90,9 +110,10 @@ Monitors::Eval Monitors::evaluate(std::size_t i, const World& w, const MissionEx
   const ExpectDef& e = def_.expects[i];
   Eval r;
   if (e.kind == ExpectDef::Kind::UserCheck) {
-    auto [ok, actual] = def_.script->check(e.check, view_());
-    r.ok = ok;
-    r.actual = actual;
+    const ScenarioScript::Checked c = def_.script->check(e.check, view_());
+    r.ok = c.ok;
+    r.actual = c.actual;
+    if (c.number) r.margin = *c.number;
     return r;
   }
   if (e.signal == Signal::State) {  // in the state now, or passed through it since the last look
@@ -101,6 +122,7 @@ Monitors::Eval Monitors::evaluate(std::size_t i, const World& w, const MissionEx
     r.v = in ? 1.0 : 0.0;
   } else {
     r.v = signal(e, w);
+    r.margin = marginOf(e.op, r.v, e.threshold);
   }
   r.ok = compare(e.op, r.v, e.threshold);
   return r;
@@ -125,10 +147,22 @@ void Monitors::update(const World& w, const MissionExecutor& mission) {
   const double t = w.time_s();
   const bool checks_due = t >= next_check_s_ - 1e-9;
   if (checks_due) next_check_s_ = t + kScriptPollPeriod_s;
+  if (clearance_wanted_) {
+    if (reach_m_ == 0.0) reach_m_ = w.droneReach_m(), obstacle_speed_mps_ = w.obstacleSpeedBound_mps();
+    travel_m_ += (d.v_WB.norm() + d.w_WB_B.norm() * reach_m_ + obstacle_speed_mps_) * w.dtMicros() * 1e-6;
+    if (checks_due && (!m_.min_clearance_m || last_clearance_m_ - travel_m_ < *m_.min_clearance_m)) {
+      last_clearance_m_ = w.clearance(kClearanceCap_m);
+      travel_m_ = 0.0;
+      m_.min_clearance_m = std::min(m_.min_clearance_m.value_or(last_clearance_m_), last_clearance_m_);
+    }
+  }
   for (std::size_t i = 0; i < def_.expects.size(); ++i) {
     const ExpectDef& e = def_.expects[i];
     const bool user = e.kind == ExpectDef::Kind::UserCheck;
-    if ((e.kind != ExpectDef::Kind::Predicate && !user) || e.temporal == Temporal::AtEnd || state_[i] != 0) continue;
+    if ((e.kind != ExpectDef::Kind::Predicate && !user) || e.temporal == Temporal::AtEnd) continue;
+    // A decided comparison is still followed for its robustness over the whole run (within:
+    // up to its time); a user check runs until it is decided.
+    if (state_[i] != 0 && (user || e.signal == Signal::State || (e.temporal == Temporal::Within && t > e.within_s + 1e-9))) continue;
     if (user && !checks_due) continue;
     if (e.temporal == Temporal::Within && t > e.within_s + 1e-9) {  // too late
       state_[i] = -1;
@@ -136,9 +170,10 @@ void Monitors::update(const World& w, const MissionExecutor& mission) {
       continue;
     }
     const Eval ev = evaluate(i, w, mission);
+    if (user || e.signal != Signal::State) track(i, ev.margin);
+    if (state_[i] != 0) continue;
     if (e.temporal == Temporal::Always) {
-      const bool upper = e.op == CompareOp::Less || e.op == CompareOp::LessEq;
-      if (!user) witness_[i] = upper ? std::max(witness_[i], ev.v) : std::min(witness_[i], ev.v);
+      if (!user) witness_[i] = isUpper(e.op) ? std::max(witness_[i], ev.v) : std::min(witness_[i], ev.v);
       if (!ev.ok) state_[i] = -1, when_[i] = t, actual_[i] = ev.actual;
     } else if (e.temporal == Temporal::Never) {
       if (ev.ok) state_[i] = -1, when_[i] = t, witness_[i] = ev.v, actual_[i] = ev.actual;
@@ -153,10 +188,13 @@ void Monitors::update(const World& w, const MissionExecutor& mission) {
 
 namespace {
 
-ExpectationResult judgeNoCollision(const World& w, int collisions) {
+// Robustness: the smallest clearance, and at most 0 once anything was touched (the 10 ms
+// samples of the clearance may miss the touch itself).
+ExpectationResult judgeNoCollision(const World& w, int collisions, const std::optional<double>& clearance_m) {
   ExpectationResult r;
   r.expected = "0 collisions";
   r.passed = collisions == 0;
+  if (clearance_m) r.robustness = collisions > 0 ? std::min(*clearance_m, 0.0) : std::max(*clearance_m, 0.0);
   r.actual = std::to_string(collisions) + " collision" + (collisions == 1 ? "" : "s");
   for (const ContactEvent& c : w.contacts())
     if (c.isCollision()) {
@@ -172,8 +210,12 @@ ExpectationResult judgeNoCrash(const World& w, double crash_impulse_Ns) {
   ExpectationResult r;
   int crashes = 0;
   const ContactEvent* first = nullptr;
-  for (const ContactEvent& c : w.contacts())
+  double hardest_Ns = 0.0;
+  for (const ContactEvent& c : w.contacts()) {
     if (c.crash && ++crashes == 1) first = &c;
+    hardest_Ns = std::max(hardest_Ns, c.peak_impulse_Ns);
+  }
+  r.robustness = crash_impulse_Ns - hardest_Ns;
   r.expected = "no contact above " + fmt(crash_impulse_Ns) + " N s";
   r.passed = crashes == 0;
   r.actual = std::to_string(crashes) + " crash" + (crashes == 1 ? "" : "es");
@@ -189,6 +231,7 @@ ExpectationResult judgeReturned(const ExpectDef& e, const std::optional<double>&
   if (distance_m) {
     r.passed = *distance_m <= e.tolerance_m;
     r.actual = "landed " + fmt(*distance_m) + " m from the start";
+    r.robustness = e.tolerance_m - *distance_m;
   } else {
     r.actual = "did not land";
   }
@@ -226,9 +269,10 @@ ExpectationResult Monitors::judgeTemporal(std::size_t i, const World& w, const M
   if (e.temporal == Temporal::AtEnd) {
     r.expected = cond + " at the end";
     if (user) {
-      const auto [ok, a] = def_.script->check(e.check, view_());
-      r.passed = ok;
-      r.actual = std::string(ok ? "true" : "false") + shown(0, a);
+      const ScenarioScript::Checked c = def_.script->check(e.check, view_());
+      r.passed = c.ok;
+      r.actual = std::string(c.ok ? "true" : "false") + shown(0, c.actual);
+      if (c.number) r.robustness = finiteOrNone(*c.number);
     } else if (is_state) {
       r.passed = e.target == mission.currentStateName();
       r.actual = std::string("in state ") + mission.currentStateName();
@@ -236,6 +280,7 @@ ExpectationResult Monitors::judgeTemporal(std::size_t i, const World& w, const M
       const double v = signal(e, w);
       r.passed = compare(e.op, v, e.threshold);
       r.actual = fmt(v);
+      r.robustness = finiteOrNone(marginOf(e.op, v, e.threshold));
     }
   } else if (e.temporal == Temporal::Always) {
     r.expected = cond + " at all times";
@@ -256,6 +301,7 @@ ExpectationResult Monitors::judgeTemporal(std::size_t i, const World& w, const M
     r.passed = state_[i] == 1;
     r.actual = r.passed ? "at t=" + fmt(when_[i]) + " s" + shown(witness_[i], actual_[i]) : "never";
   }
+  if (e.temporal != Temporal::AtEnd && !is_state) r.robustness = finiteOrNone(margin_[i]);
   return r;
 }
 
@@ -274,7 +320,7 @@ std::vector<ExpectationResult> Monitors::finish(const World& w, const MissionExe
     const ExpectDef& e = def_.expects[i];
     ExpectationResult r;
     switch (e.kind) {
-      case ExpectDef::Kind::NoCollision: r = judgeNoCollision(w, m_.collisions); break;
+      case ExpectDef::Kind::NoCollision: r = judgeNoCollision(w, m_.collisions, m_.min_clearance_m); break;
       case ExpectDef::Kind::NoCrash: r = judgeNoCrash(w, def_.world.drone.vehicle.crash_impulse_Ns); break;
       case ExpectDef::Kind::ReturnedToStart:
         r = judgeReturned(e, mission.landed() ? m_.distance_from_start_at_land_m : std::nullopt);

@@ -209,12 +209,16 @@ void to_json(json& j, const RunReport& r) {
   for (const auto& [k, v] : r.parameters) j["parameters"][k] = v;
   j["expectations"] = json::array();
   for (const auto& e : r.expectations)
-    j["expectations"].push_back(
-        {{"name", e.name}, {"status", e.passed ? "pass" : "fail"}, {"expected", e.expected}, {"actual", e.actual}});
+    j["expectations"].push_back({{"name", e.name},
+                                 {"status", e.passed ? "pass" : "fail"},
+                                 {"expected", e.expected},
+                                 {"actual", e.actual},
+                                 {"robustness", optional(e.robustness)}});
   const RunMetrics& m = r.metrics;
   json metrics;
   metrics["collisions"] = m.collisions;
   metrics["min_separation_to_people_m"] = optional(m.min_separation_to_people_m);
+  if (m.min_clearance_m) metrics["min_clearance_m"] = *m.min_clearance_m;
   metrics["mission_states"] = m.mission_states;
   metrics["battery_used_pct"] = m.battery_used_pct;
   metrics["distance_from_start_at_land_m"] = optional(m.distance_from_start_at_land_m);
@@ -266,7 +270,8 @@ void from_json(const json& j, RunReport& r) {
   for (const json& e : at(j, "expectations", w)) {
     const std::string we = w + ".expectations[" + std::to_string(r.expectations.size()) + "]";
     r.expectations.push_back({get<std::string>(e, "name", we), get<std::string>(e, "status", we) == "pass",
-                              get<std::string>(e, "expected", we), get<std::string>(e, "actual", we)});
+                              get<std::string>(e, "expected", we), get<std::string>(e, "actual", we),
+                              getOptional(e, "robustness", we)});
   }
   const json& mj = at(j, "metrics", w);
   const std::string wm = w + ".metrics";
@@ -274,6 +279,7 @@ void from_json(const json& j, RunReport& r) {
   m = RunMetrics{};
   m.collisions = get<int>(mj, "collisions", wm);
   m.min_separation_to_people_m = getOptional(mj, "min_separation_to_people_m", wm);
+  if (mj.contains("min_clearance_m")) m.min_clearance_m = get<double>(mj, "min_clearance_m", wm);
   m.mission_states = get<std::vector<std::string>>(mj, "mission_states", wm);
   m.battery_used_pct = get<double>(mj, "battery_used_pct", wm);
   m.distance_from_start_at_land_m = getOptional(mj, "distance_from_start_at_land_m", wm);

@@ -51,6 +51,13 @@ void from_json(const nlohmann::json& j, SweepIdentity& s);
 // sweep.json of dir; nullopt when there is none; InputError when it cannot be read as one.
 std::optional<SweepIdentity> readIdentity(const std::string& dir);
 
+// An expectation of a recorded run: passed, and how far from failing (report.json's).
+struct SweepScore {
+  std::string name;
+  bool passed = false;
+  std::optional<double> robustness;
+};
+
 // One recorded run.
 struct SweepLine {
   int index = 0;
@@ -63,6 +70,8 @@ struct SweepLine {
   std::map<std::string, nlohmann::json> parameters;
   std::optional<bool> collision, near_miss;  // known when the run completed
   std::optional<double> min_separation_m;
+  std::optional<double> min_clearance_m;  // with no_collision() among the expectations
+  std::vector<SweepScore> expectations;   // known when the run completed, in the scenario's order
   double near_miss_m = 1.0;
   std::string state_hash;
   std::string reason;

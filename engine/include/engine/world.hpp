@@ -74,6 +74,15 @@ class World {
   ActorPose personPose(std::size_t i) const;
   ActorPose forkliftPose(std::size_t i) const;
   double separationToPeople() const;  // drone centre to the nearest person's capsule surface
+  // The smallest distance (m) from the drone's collision shape to anything a touch of which
+  // is a collision (walls, ceiling, props, people, forklifts; not the floor under it), at most
+  // max_m; negative while they overlap. Changes nothing in the world.
+  double clearance(double max_m) const;
+  // Bounds for how fast clearance can shrink: the drone's reach (CoM to the farthest point
+  // of its collision shape, m) and the fastest an obstacle point moves (m/s; infinite while a
+  // forklift drives, since its box turns at once at each corner of its path).
+  double droneReach_m() const;
+  double obstacleSpeedBound_mps() const;
 
   // Scenario events (from the mission script; the autonomy never calls these). A started
   // actor's path clock runs, a stopped one stands where it is. False: no such name.

@@ -8,6 +8,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -63,8 +64,14 @@ class ScenarioScript {
   // (every 10 ms of simulated time) or the vehicle step just finished.
   bool due(double t_s, bool step_done) const;
   ScriptTick tick(const ScriptView& v, bool step_done);
-  // A user check: passed, and what to show as the actual value ("" if the check gave none).
-  std::pair<bool, std::string> check(int index, const ScriptView& v);
+  // A user check: passed, what to show as the actual value ("" if the check gave none) and
+  // the number it gave, if it gave one (its robustness).
+  struct Checked {
+    bool ok = false;
+    std::string actual;
+    std::optional<double> number;
+  };
+  Checked check(int index, const ScriptView& v);
 
  private:
   std::unique_ptr<ScriptState> s_;

@@ -2,6 +2,7 @@
 // Ground-truth monitors: metrics of the run and the scenario's expectations. The autonomy
 // never sees any of this.
 #include <functional>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -18,11 +19,25 @@ struct ExpectationResult {
   bool passed = false;
   std::string expected;
   std::string actual;
+  // How far it was from failing, in the units of what it measures: positive when it held
+  // with room to spare, zero or below when it failed (see docs/scenarios.md). For a
+  // comparison, the value's margin to the threshold (at the end; for always the worst over
+  // the run, for eventually and within the best); no_collision: the smallest clearance
+  // (m); no_crash: the crash impulse less the hardest contact's (N s); returned_to_start:
+  // the tolerance less the distance; a user check: the number it returned, if any. None
+  // for state predicates, states_in_order and mission_completed, and when not measured.
+  std::optional<double> robustness;
 };
+
+// Clearances are measured up to this distance: a wider one is reported as this.
+inline constexpr double kClearanceCap_m = 0.5;
 
 struct RunMetrics {
   int collisions = 0;
   std::optional<double> min_separation_to_people_m;
+  // The drone's collision shape to anything a touch of which is a collision, every 10 ms,
+  // at most kClearanceCap_m: measured when an expectation is no_collision().
+  std::optional<double> min_clearance_m;
   std::vector<std::string> mission_states;
   double battery_used_pct = 0.0;
   std::optional<double> distance_from_start_at_land_m;
@@ -54,7 +69,9 @@ class Monitors {
     bool ok = false;
     double v = 0.0;
     std::string actual;  // user checks: what the function gave
+    double margin = std::numeric_limits<double>::quiet_NaN();  // NaN: none
   };
+  void track(std::size_t i, double margin);
   Eval evaluate(std::size_t i, const World& w, const MissionExecutor& m);
   std::function<ScriptView()> view_;
   double next_check_s_ = 0.0;            // user checks run every kScriptPollPeriod_s
@@ -69,6 +86,15 @@ class Monitors {
   std::vector<double> witness_;  // value at the deciding moment (or worst so far)
   std::vector<double> when_;
   std::vector<std::string> actual_;  // user checks: actual at the deciding moment
+  // The temporal operator's robustness so far (always, never: the smallest margin; eventually,
+  // within: the largest), NaN while nothing was measured (a user check without a number).
+  std::vector<double> margin_;
+  bool clearance_wanted_ = false;
+  // The clearance is sampled every 10 ms, but a sample is taken only when it could be below
+  // the smallest so far: since the last one (last_clearance_m_) no point of the drone or of an
+  // obstacle has moved further than travel_m_ (the speeds after each tick times its dt, as
+  // the integrator moves them), so the minimum is the one every sample would give.
+  double last_clearance_m_ = 0.0, travel_m_ = 0.0, reach_m_ = 0.0, obstacle_speed_mps_ = 0.0;
 };
 
 }  // namespace adit
