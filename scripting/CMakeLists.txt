@@ -11,6 +11,7 @@ add_library(adit_scripting STATIC
   src/wrap_matrix.cpp
   src/wrap_modules.cpp
   src/distributions.cpp
+  src/proposal.cpp
   src/script.cpp
 )
 target_include_directories(adit_scripting PUBLIC include)

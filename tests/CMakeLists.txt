@@ -85,7 +85,7 @@ adit_test(render_tests
   SOURCES engine/renderer_test.cpp engine/sensors_test.cpp engine/video_writer_test.cpp engine/font_test.cpp
   LIBS adit_render PkgConfig::LIBAV)
 
-adit_test(scripting_tests SOURCES scripting/table_reader_test.cpp scripting/scenario_loader_test.cpp
+adit_test(scripting_tests SOURCES scripting/table_reader_test.cpp scripting/scenario_loader_test.cpp scripting/proposal_test.cpp
   LIBS adit_scripting lua54)
 
 adit_test(sim_tests SOURCES sim/mission_test.cpp sim/motion_profile_test.cpp sim/simulation_test.cpp sim/robustness_test.cpp sim/script_test.cpp sim/report_test.cpp e2e/scenarios_test.cpp

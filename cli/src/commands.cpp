@@ -58,10 +58,10 @@ std::string refusedSettings(const std::string& program) {
 
 const char* const kUsage =
     "usage:\n"
-    "  adit run SCENARIO.lua [--seed N] [--set key=value]... [--out DIR] [--quiet]\n"
+    "  adit run SCENARIO.lua [--seed N] [--set key=value]... [--proposal FILE] [--out DIR] [--quiet]\n"
     "                        [--video FILE.mp4] [--video-size WxH] [--plot] [--bag FILE.bag]\n"
     "                        [--onboard-process | --connect | --ros] [--ground-truth]\n"
-    "  adit check SCENARIO.lua [--seed N] [--set key=value]...\n"
+    "  adit check SCENARIO.lua [--seed N] [--set key=value]... [--proposal FILE]\n"
     "  adit matrix SCENARIO.lua... [--jobs N] [--out DIR] [--junit FILE] [--seed N] [--timeout S]\n"
     "                              [--set key=value]... [--plot] [--onboard-process | --ros]\n"
     "  adit sweep SCENARIO.lua [--runs N] [--seed BASE] [--jobs N] [--out DIR] [--timeout S]\n"
@@ -78,6 +78,7 @@ struct Args {
   std::string scenario;
   std::uint64_t seed = 1;
   Overrides sets;
+  std::shared_ptr<const Proposal> proposal;  // --proposal: draw the parameters from it
   std::string out;
   bool quiet = false;
   bool plot = false;
@@ -101,12 +102,25 @@ void parseSize(const std::string& s, int& w, int& h) {
     throw InputError("--video-size " + s + ": width and height must be even, 64..3840 x 64..2160");
 }
 
+// A --proposal path that this draw of the scenario does not draw steers nothing: a typo, or
+// a value drawn only in some draws (a proposal fitted by a sweep may name those).
+void warnUndrawnProposalPaths(const ScenarioDef& def) {
+  if (!def.proposal) return;
+  for (const auto& [path, d] : def.proposal->draws) {
+    bool drawn = false;
+    for (const DrawRecord& r : def.draw_records) drawn = drawn || r.path == path;
+    if (!drawn)
+      std::fprintf(stderr, "adit: warning: --proposal names '%s', which this draw of %s does not draw\n", path.c_str(),
+                   def.file.c_str());
+  }
+}
+
 // One scenario file and the flags of `run` (or `check`: only --seed and --set).
 Args parseArgs(const std::vector<std::string>& a, bool allow_run_flags) {
   const Flags f = allow_run_flags
-                      ? Flags(a, {"--seed", "--set", "--out", "--video", "--video-size", "--bag"},
+                      ? Flags(a, {"--seed", "--set", "--proposal", "--out", "--video", "--video-size", "--bag"},
                               {"--quiet", "--plot", "--onboard-process", "--connect", "--ros", "--ground-truth"})
-                      : Flags(a, {"--seed", "--set"}, {});
+                      : Flags(a, {"--seed", "--set", "--proposal"}, {});
   if (f.positional().empty()) throw InputError("no scenario file given");
   if (f.positional().size() > 1)
     throw InputError("unexpected argument '" + f.positional()[1] + "' (one scenario per run)");
@@ -114,6 +128,7 @@ Args parseArgs(const std::vector<std::string>& a, bool allow_run_flags) {
   out.scenario = f.positional().front();
   out.seed = f.seed();
   out.sets = f.sets();
+  if (f.has("--proposal")) out.proposal = std::make_shared<const Proposal>(readProposal(f.text("--proposal")));
   out.out = f.text("--out");
   out.quiet = f.has("--quiet");
   out.plot = f.has("--plot");
@@ -197,7 +212,8 @@ void setCompanion(const Args& a, RunOptions& opt) {
 
 int runCommand(const std::vector<std::string>& argv) {
   const Args a = parseArgs(argv, true);
-  const ScenarioDef def = loadScenario(a.scenario, a.sets, a.seed);
+  const ScenarioDef def = loadScenario(a.scenario, a.sets, a.seed, LuaBudget{}, a.proposal);
+  warnUndrawnProposalPaths(def);
   checkTableMetrics(def);
   const std::string out = a.out.empty() ? "runs/" + def.name + "-" + std::to_string(a.seed) : a.out;
   RunOptions opt;
@@ -277,7 +293,8 @@ int runCommand(const std::vector<std::string>& argv) {
 
 int checkCommand(const std::vector<std::string>& argv) {
   const Args a = parseArgs(argv, false);
-  const ScenarioDef def = loadScenario(a.scenario, a.sets, a.seed);
+  const ScenarioDef def = loadScenario(a.scenario, a.sets, a.seed, LuaBudget{}, a.proposal);
+  warnUndrawnProposalPaths(def);
   checkTableMetrics(def);
   std::unique_ptr<World> world;
   try {  // the start, the paths of people and forklifts, props, fans, the meshes

@@ -66,9 +66,9 @@ int lMission(lua_State* L, Loader& ld);
 int lExpect(lua_State* L, Loader& ld);
 // wrap_matrix.cpp
 int lMatrix(lua_State* L, Loader& ld);
-// Called from the prelude: __adit_step, __adit_reject, __adit_module, __adit_did_you_mean.
+// Called from the prelude: __adit_step, __adit_require, __adit_module, __adit_did_you_mean.
 int lStep(lua_State* L);        // wrap_mission.cpp
-int lReject(lua_State* L);      // wrap_modules.cpp
+int lRequire(lua_State* L);     // wrap_modules.cpp
 int lModule(lua_State* L);      // wrap_modules.cpp
 int lDidYouMean(lua_State* L);  // wrap_modules.cpp
 

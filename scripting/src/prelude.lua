@@ -454,7 +454,7 @@ function require(cond, reason)
   end
   if type(cond) == "function" then cond = cond() end
   if type(cond) ~= "boolean" then error("require(condition, reason): the condition must be true or false", 2) end
-  if not cond then __adit_reject(reason) end
+  __adit_require(cond, reason)
 end
 
 -- a point sampled in a region: point_in { min = {x, y, z}, max = {x, y, z} } (z optional)

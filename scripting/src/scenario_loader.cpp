@@ -48,7 +48,7 @@ struct Draw {
 
 // A fresh sandboxed state with the prelude, the entry points bound to `st`, and the
 // sampler of draw `draw`; overrides go to ld.keys.
-void prepareState(ScriptState& st, Loader& ld, std::uint64_t seed, int draw) {
+void prepareState(ScriptState& st, Loader& ld, std::uint64_t seed, int draw, const Proposal* proposal) {
   lua_State* L = st.L.get();
   if (luaL_loadbufferx(L, kPrelude, std::strlen(kPrelude), "=adit", "t") != LUA_OK || lua_pcall(L, 0, 0, 0) != LUA_OK)
     throw std::logic_error(std::string("scenario prelude: ") + lua_tostring(L, -1));
@@ -71,7 +71,7 @@ void prepareState(ScriptState& st, Loader& ld, std::uint64_t seed, int draw) {
                                  {"mocap", bound<lMocap>},
                                  {"plot", bound<lPlot>},
                                  {"__adit_step", lStep},
-                                 {"__adit_reject", lReject},
+                                 {"__adit_require", lRequire},
                                  {"__adit_module", lModule},
                                  {"__adit_did_you_mean", lDidYouMean},
                                  {nullptr, nullptr}};
@@ -86,8 +86,8 @@ void prepareState(ScriptState& st, Loader& ld, std::uint64_t seed, int draw) {
   // math.random draws from a fixed seed so a scenario file always builds the same world;
   // distributions draw from the run's seed (and the draw), apart from the world's streams.
   luaL_dostring(L, "math.randomseed(0)");
-  st.sampler =
-      Sampler{childSeed(streamSeed(seed, Stream::Sampler), static_cast<std::uint64_t>(draw)), &ld.def.parameters};
+  st.sampler = Sampler{childSeed(streamSeed(seed, Stream::Sampler), static_cast<std::uint64_t>(draw)),
+                       &ld.def.parameters, &ld.def.draw_records, proposal};
   installSampler(L, &st.sampler);
   ld.keys.values = &ld.overrides;
   installOverrides(L, &ld.keys);
@@ -167,13 +167,14 @@ void sealForRun(ScriptState& st, const ScenarioDef& def) {
   lockGlobalWrites(L);
   st.loader = nullptr;
   st.sampler.record = nullptr;  // steps made during the run sample but are not parameters
+  st.sampler.draws = nullptr;
   installOverrides(L, nullptr);
 }
 
 // One load of the scenario file with the samples of draw `draw`. A failed require() leaves
 // st->rejected set and def empty.
 Draw loadOnce(const std::string& path, const Overrides& overrides, std::uint64_t seed, int draw,
-              const LuaBudget& budget, int* max_draws) {
+              const LuaBudget& budget, int* max_draws, const std::shared_ptr<const Proposal>& proposal) {
   Loader ld;
   ld.def.file = path;
   ld.def.name = fs::path(path).stem().string();
@@ -187,7 +188,8 @@ Draw loadOnce(const std::string& path, const Overrides& overrides, std::uint64_t
   ld.st = st.get();
   st->L = newSandboxedState(budget);
   setBudgetLabel(st->L.get(), path);
-  prepareState(*st, ld, seed, draw);
+  ld.def.proposal = proposal;
+  prepareState(*st, ld, seed, draw, proposal.get());
   lua_State* L = st->L.get();
   if (luaL_loadfilex(L, path.c_str(), "t") != LUA_OK) throw InputError(withSyntaxHint(lua_tostring(L, -1)));
   budgetEnter(L);
@@ -226,18 +228,18 @@ ScenarioDef loadScenario(const std::string& path, const Overrides& overrides, st
 }
 
 ScenarioDef loadScenario(const std::string& path, const Overrides& overrides, std::uint64_t seed,
-                         const LuaBudget& budget) {
+                         const LuaBudget& budget, std::shared_ptr<const Proposal> proposal) {
   if (!fs::is_regular_file(path)) throw InputError(path + ": no such scenario file");
   // require(condition, reason) rejects a draw of the sampled values; redraw within the budget.
   std::map<std::string, int> rejected;  // "where: reason" -> draws it rejected
   int max_draws = 1000;
   for (int draw = 0;; ++draw) {
-    Draw d = loadOnce(path, overrides, seed, draw, budget, &max_draws);
+    Draw d = loadOnce(path, overrides, seed, draw, budget, &max_draws, proposal);
     if (!d.st->rejected) {
       d.def.draws = draw + 1;
-      auto reload = [path, overrides, seed, draw, budget]() {
+      auto reload = [path, overrides, seed, draw, budget, proposal]() {
         int unused = 0;
-        return loadOnce(path, overrides, seed, draw, budget, &unused).st;
+        return loadOnce(path, overrides, seed, draw, budget, &unused, proposal).st;
       };
       d.def.script = std::make_shared<ScenarioScript>(std::move(d.st), reload);
       return std::move(d.def);

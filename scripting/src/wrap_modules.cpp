@@ -13,11 +13,15 @@
 
 namespace adit::load {
 namespace fs = std::filesystem;
-// __adit_reject(reason): a require(condition, reason) failed; the loader redraws.
-int lReject(lua_State* L) {
+// __adit_require(condition, reason): a require() was evaluated, which conditions the draw
+// (sampling methods need to know); when the condition is false the loader redraws.
+int lRequire(lua_State* L) {
   ScriptState& st = stateOf(L);
-  const char* reason = luaL_checkstring(L, 1);
+  const bool holds = lua_toboolean(L, 1) != 0;
+  const char* reason = luaL_checkstring(L, 2);
   if (st.loader == nullptr) return luaL_error(L, "require(condition, reason) is checked while the scenario loads");
+  st.loader->def.conditioned = true;
+  if (holds) return 0;
   st.rejected = true;
   st.reject_reason = reason;
   st.reject_where = whereNow(L);

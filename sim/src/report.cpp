@@ -186,6 +186,10 @@ RunReport makeReport(const ScenarioDef& def, std::uint64_t seed, const RunResult
     p.parameters[k] = (!v.empty() && *end == '\0') ? json(d) : json(v);
   }
   p.expectations = r.expectations;
+  p.sampling.conditioned = def.conditioned;
+  if (def.proposal) p.sampling.proposal = *def.proposal;
+  p.sampling.draws = def.draw_records;
+  for (const DrawRecord& d : def.draw_records) p.sampling.log_weight += d.log_p - d.log_q;
   p.metrics = r.metrics;
   p.contacts = r.contacts;
   p.diagnostics = diagnosticsOf(def, r);
@@ -237,6 +241,14 @@ void to_json(json& j, const RunReport& r) {
                                    {"crash", c.crash},
                                    {"collision", c.isCollision()}});
   j["metrics"] = metrics;
+  json sampling = {{"log_weight", r.sampling.log_weight},
+                   {"conditioned", r.sampling.conditioned},
+                   {"proposal", r.sampling.proposal ? proposalToJson(*r.sampling.proposal) : json(nullptr)},
+                   {"draws", json::array()}};
+  for (const DrawRecord& d : r.sampling.draws)
+    sampling["draws"].push_back(
+        {{"path", d.path}, {"dist", distKindName(d.kind)}, {"coord", d.coord}, {"log_p", d.log_p}, {"log_q", d.log_q}});
+  j["sampling"] = sampling;
   for (auto it = r.diagnostics.begin(); it != r.diagnostics.end(); ++it) j[it.key()] = it.value();
 }
 
@@ -299,6 +311,31 @@ void from_json(const json& j, RunReport& r) {
     e.peak_impulse_Ns = get<double>(c, "peak_impulse_Ns", wc);
     e.crash = get<bool>(c, "crash", wc);
     r.contacts.push_back(e);
+  }
+  const json& sj = at(j, "sampling", w);
+  const std::string ws = w + ".sampling";
+  r.sampling = RunSampling{};
+  r.sampling.log_weight = get<double>(sj, "log_weight", ws);
+  r.sampling.conditioned = get<bool>(sj, "conditioned", ws);
+  if (!at(sj, "proposal", ws).is_null()) {
+    try {
+      r.sampling.proposal = proposalFromJson(sj.at("proposal"), ws + ".proposal");
+    } catch (const InputError& e) {
+      throw ReportError(e.what());
+    }
+  }
+  for (const json& d : at(sj, "draws", ws)) {
+    const std::string wd = ws + ".draws[" + std::to_string(r.sampling.draws.size()) + "]";
+    DrawRecord rec;
+    rec.path = get<std::string>(d, "path", wd);
+    const std::string dist = get<std::string>(d, "dist", wd);
+    const std::optional<DistKind> kind = distKindFrom(dist);
+    if (!kind) throw ReportError(wd + ".dist: no distribution '" + dist + "'");
+    rec.kind = *kind;
+    rec.coord = get<double>(d, "coord", wd);
+    rec.log_p = get<double>(d, "log_p", wd);
+    rec.log_q = get<double>(d, "log_q", wd);
+    r.sampling.draws.push_back(rec);
   }
   r.diagnostics = json::object();
   for (const char* k : {"sensors", "estimator", "map", "planner", "video", "companion"})

@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "engine/rng.hpp"
+#include "scripting/proposal.hpp"
+
 
 struct lua_State;
 
@@ -17,6 +19,8 @@ namespace adit {
 struct Sampler {
   std::uint64_t seed = 1;
   std::vector<std::pair<std::string, std::string>>* record = nullptr;  // name, sampled value
+  std::vector<DrawRecord>* draws = nullptr;  // with record: each draw's coordinate and densities
+  const Proposal* proposal = nullptr;        // what the load's draws come from, if not their own
 };
 
 // Makes `s` the sampler of the state (it must outlive the state's use).

@@ -14,6 +14,7 @@
 #include "autonomy/planner_def.hpp"
 #include "engine/sensors_def.hpp"
 #include "engine/world_def.hpp"
+#include "scripting/proposal.hpp"
 
 namespace adit {
 
@@ -136,6 +137,13 @@ struct ScenarioDef {
   // errors found while building the world can name the line.
   std::map<std::string, std::string> where_of;
   int draws = 1;  // how many samplings it took to satisfy the scenario's require()s
+  // Each value the load drew, in order, with its densities (scripting/proposal.hpp), and
+  // what they were drawn from when not their own distributions (adit run --proposal).
+  std::vector<DrawRecord> draw_records;
+  std::shared_ptr<const Proposal> proposal;
+  // A require() was evaluated: the draw is conditioned on an event of unknown probability,
+  // so no likelihood ratio of it is exact.
+  bool conditioned = false;
   // The mission as the scenario wrote it (sequence, parallel, functions, events), run by the
   // scenario's own Lua state; shared so copies of the definition run the same script.
   std::shared_ptr<ScenarioScript> script;
@@ -149,7 +157,7 @@ using Overrides = std::vector<std::pair<std::string, std::string>>;
 struct LuaBudget;
 ScenarioDef loadScenario(const std::string& path, const Overrides& overrides = {}, std::uint64_t seed = 1);
 ScenarioDef loadScenario(const std::string& path, const Overrides& overrides, std::uint64_t seed,
-                         const LuaBudget& budget);
+                         const LuaBudget& budget, std::shared_ptr<const Proposal> proposal = nullptr);
 
 // msg prefixed with "file:line: " of the world item it starts with (or "file: ").
 std::string withLocation(const ScenarioDef& def, const std::string& msg);

@@ -19,6 +19,16 @@ namespace adit {
 // A parameter as report.json records it: a number when the text is one, else the text.
 using ParameterValue = nlohmann::json;
 
+// How the run's parameters were drawn: each value with its densities, and the log of the
+// likelihood ratio of the whole draw, the sum of log_p - log_q (0 when drawn from the
+// scenario's own distributions). An importance-sampling estimate weights the run by its exp.
+struct RunSampling {
+  double log_weight = 0.0;
+  bool conditioned = false;             // a require() was evaluated: the ratio is not exact
+  std::optional<Proposal> proposal;     // what the draws came from, if not their own
+  std::vector<DrawRecord> draws;
+};
+
 struct RunReport {
   std::string scenario, file;
   std::uint64_t seed = 0;
@@ -32,6 +42,7 @@ struct RunReport {
   std::vector<ExpectationResult> expectations;
   RunMetrics metrics;
   std::vector<ContactEvent> contacts;  // on disk inside metrics
+  RunSampling sampling;
   // What the report carries for people to read and nothing reads back: sensors, estimator,
   // map, planner and video sections, kept as they are through a round trip.
   nlohmann::json diagnostics = nlohmann::json::object();
