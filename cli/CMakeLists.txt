@@ -5,6 +5,8 @@ add_library(adit_cli STATIC
   src/flags.cpp
   src/matrix.cpp
   src/sweep.cpp
+  src/sweep_ce.cpp
+  src/cross_entropy.cpp
   src/sweep_record.cpp
   src/sweep_summary.cpp
   src/stats.cpp

@@ -20,6 +20,7 @@
 #include "cli/stats.hpp"
 #include "cli/sweep_record.hpp"
 #include "cli/sweep_summary.hpp"
+#include "sweep_stage.hpp"
 #include "cli/workers.hpp"
 #include "engine/errors.hpp"
 #include "engine/state_hash.hpp"
@@ -39,20 +40,7 @@ std::string fmt(double v, int digits = 3) {
   return b;
 }
 
-struct Options {
-  std::string scenario;
-  int runs = 100;
-  std::uint64_t seed = 1;
-  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::string out;
-  double timeout_s = 3600.0;
-  int shard = 0, shards = 1;
-  bool sprt = false;
-  Sprt test;
-  bool plots = true;
-  bool ros = false;  // --ros: a ROS stack flies every run (ADIT_ROS_LAUNCH starts one per run)
-  Overrides sets;
-};
+using Options = SweepOptions;
 
 // --ros with the ADIT_ROS_* settings every run inherits, sorted: part of the experiment.
 std::string rosFlownBy() {
@@ -87,11 +75,14 @@ Sprt parseSprt(const std::string& v) {
 }
 
 Options parseOptions(const std::vector<std::string>& a) {
-  const Flags f(a, {"--runs", "--seed", "--jobs", "--out", "--timeout", "--shard", "--sprt", "--set"},
+  const Flags f(a,
+                {"--runs", "--seed", "--jobs", "--out", "--timeout", "--shard", "--sprt", "--set", "--method", "--event",
+                 "--stages", "--final-runs", "--rho"},
                 {"--no-plots", "--ros"});
   if (f.positional().size() > 1)
     throw InputError("unexpected argument '" + f.positional()[1] + "' (one scenario per sweep)");
   Options o;
+  o.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (!f.positional().empty()) o.scenario = f.positional().front();
   o.runs = static_cast<int>(f.count("--runs", 100, 1, 10'000'000));
   o.seed = f.seed();
@@ -106,6 +97,29 @@ Options parseOptions(const std::vector<std::string>& a) {
   o.plots = !f.has("--no-plots");
   o.ros = f.has("--ros");
   if (o.scenario.empty()) throw InputError("sweep: no scenario file given");
+  o.method = f.has("--method") ? f.text("--method") : "plain";
+  if (o.method != "plain" && o.method != "ce")
+    throw InputError("--method " + o.method + ": expected plain (Monte Carlo) or ce (cross-entropy importance sampling)");
+  for (const char* k : {"--event", "--stages", "--final-runs", "--rho"})
+    if (f.has(k) && o.method != "ce") throw InputError(std::string(k) + " is for --method ce");
+  if (o.method == "ce") {
+    if (!f.has("--event"))
+      throw InputError("--method ce needs the rare event: --event \"separation < 0.5\" (or clearance < X, expect[N])");
+    o.event = f.text("--event");
+    o.stages = static_cast<int>(f.count("--stages", 8, 2, 100));
+    o.final_runs = static_cast<int>(f.count("--final-runs", static_cast<std::uint64_t>(o.runs), 1, 10'000'000));
+    if (f.has("--rho")) {
+      const std::string v = f.text("--rho");
+      char* end = nullptr;
+      o.rho = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !(o.rho > 0.0) || !(o.rho < 1.0))
+        throw InputError("--rho " + v + ": expected the elite share of a stage, 0 < rho < 1 (e.g. 0.1)");
+    }
+    if (o.sprt) throw InputError("--sprt tests a plain sweep's near-miss rate; it does not combine with --method ce");
+    if (shard_given)
+      throw InputError("--method ce: --shard is not supported yet (each stage needs every run of the one before); "
+                       "run it with --jobs on one machine");
+  }
   // A Slurm job array shards by itself.
   const char* task = std::getenv("SLURM_ARRAY_TASK_ID");
   const char* count = std::getenv("SLURM_ARRAY_TASK_COUNT");
@@ -117,6 +131,9 @@ Options parseOptions(const std::vector<std::string>& a) {
     o.shard = static_cast<int>(parseWhole("SLURM_ARRAY_TASK_ID", task, 100000)) - base;
     if (o.shards < 1 || o.shard < 0 || o.shard >= o.shards)
       throw InputError("SLURM_ARRAY_TASK_ID/COUNT: task " + std::string(task) + " of " + count + " is not a shard");
+    if (o.method == "ce")
+      throw InputError("--method ce in a Slurm array: sharding is not supported yet (each stage needs every run of "
+                       "the one before); run it as one job with --jobs");
   }
   return o;
 }
@@ -173,8 +190,11 @@ std::optional<SweepLine> runLine(int index, std::uint64_t seed, const std::strin
   const bool ran = (r.exit_code == 0 || r.exit_code == 1) && rep;
   line.status = ran ? (r.exit_code == 0 ? "pass" : "fail") : r.timed_out ? "timeout" : r.signal ? "crash" : "error";
   line.success = line.status == "pass";
-  if (rep)
+  if (rep) {
     for (const auto& [k, v] : rep->parameters) line.parameters[k] = v;
+    line.log_weight = rep->sampling.log_weight;
+    line.draws = rep->sampling.draws;
+  }
   if (ran) {
     const RunMetrics& m = rep->metrics;
     line.collision = m.collisions > 0;
@@ -200,6 +220,7 @@ std::string replayCommand(const SweepIdentity& id, const Options& o, int index) 
   std::string replay = "adit run " + shellQuote(id.file) + " --seed " + std::to_string(sweepRunSeed(o.seed, index));
   for (const auto& [k, v] : o.sets) replay += " --set " + shellQuote(k + "=" + v);
   if (o.ros) replay += " --ros";  // with the ADIT_ROS_* settings of sweep.json's flown_by
+  if (!o.proposal.empty()) replay += " --proposal " + shellQuote(o.proposal);
   return replay;
 }
 
@@ -236,6 +257,7 @@ void plan(const Options& o, const SweepIdentity& id, const std::string& out, con
     Job j;
     j.argv = {self, "run", id.file, "--seed", std::to_string(sweepRunSeed(o.seed, i)), "--quiet", "--out", dir};
     if (o.ros) j.argv.push_back("--ros");
+    if (!o.proposal.empty()) j.argv.insert(j.argv.end(), {"--proposal", o.proposal});
     for (const auto& [k, v] : o.sets) j.argv.insert(j.argv.end(), {"--set", k + "=" + v});
     j.log_path = dir + "/adit.log";
     j.timeout_s = o.timeout_s;
@@ -246,20 +268,17 @@ void plan(const Options& o, const SweepIdentity& id, const std::string& out, con
 
 }  // namespace
 
-int sweepCommand(const std::vector<std::string>& args) {
-  const Options o = parseOptions(args);
-  const ScenarioDef def = loadScenario(o.scenario, o.sets, o.seed);  // bad input stops here
-  checkTableMetrics(def);
-  const std::string out = !o.out.empty() ? o.out
-                          : o.shards > 1 ? "runs/sweep-" + def.name + "/shard-" + std::to_string(o.shard)
-                                         : "runs/sweep-" + def.name;
-  makeFolder(out + "/runs", "--out");
-  const FolderLock lock(out, "adit sweep");
+StageResult runSweepStage(const Options& o, const ScenarioDef& def, const std::string& out,
+                          const std::function<bool(const std::vector<SweepLine>&)>& stop) {
   SweepIdentity now = SweepIdentity::of(def, o.scenario, o.seed, o.runs, o.shard, o.shards, o.sets);
   if (o.ros) now.flown_by = rosFlownBy();
-  const SweepIdentity id = openSweepFolder(out, now);
+  if (!o.proposal.empty()) now.addInput(o.proposal);
+  StageResult st;
+  st.id = openSweepFolder(out, now);
+  const SweepIdentity& id = st.id;
   const std::string sweep_id = id.id(), lines_path = out + "/runs.jsonl";
-  std::vector<SweepLine> lines = recordedRuns(lines_path, id);
+  std::vector<SweepLine>& lines = st.lines;
+  lines = recordedRuns(lines_path, id);
   std::set<int> done;
   for (const SweepLine& l : lines) done.insert(l.index);
   std::vector<Job> jobs;
@@ -271,14 +290,8 @@ int sweepCommand(const std::vector<std::string>& args) {
               o.shards > 1 ? (" (shard " + std::to_string(o.shard) + "/" + std::to_string(o.shards) + ")").c_str() : "",
               jobs.size(), done.size(), o.jobs, out.c_str());
   std::fflush(stdout);
-  auto sprtNow = [&]() {
-    int k = 0, n = 0;
-    for (const SweepLine& l : lines)
-      if (l.near_miss) ++n, k += *l.near_miss;
-    return o.test.decide(k, n);
-  };
-  int recorded = 0, not_recorded = 0;
-  const bool complete = runJobs(
+  int recorded = 0;
+  st.complete = runJobs(
       jobs, o.jobs,
       [&](std::size_t j, const JobResult& r) {
         const int i = index_of[j];
@@ -287,7 +300,7 @@ int sweepCommand(const std::vector<std::string>& args) {
                                                       replayCommand(id, o, i), sweep_id, why);
         if (!line) {
           if (r.started || !r.spawn_error.empty()) {
-            ++not_recorded;
+            ++st.not_recorded;
             std::printf("run %-5d not recorded (%s): a resumed sweep redoes it\n", i, why.c_str());
           }
           return;
@@ -300,23 +313,49 @@ int sweepCommand(const std::vector<std::string>& args) {
                     line->success ? "" : line->reason.c_str());
         std::fflush(stdout);
       },
-      [&]() { return o.sprt && sprtNow() != "continue"; });
+      [&]() { return stop && stop(lines); });
   std::sort(lines.begin(), lines.end(), [](const SweepLine& a, const SweepLine& b) { return a.index < b.index; });
-  std::string sprt_decision;
-  if (o.sprt) sprt_decision = sprtNow() + " (p0 " + fmt(o.test.p0, 4) + ", p1 " + fmt(o.test.p1, 4) + ")";
-  writeSweepOutputs(out, id, lines, sprt_decision, o.plots);
-  if (!complete) {
-    std::printf("adit sweep: interrupted with %zu runs recorded; run the same command again to resume\n", lines.size());
+  return st;
+}
+
+int stageExit(const StageResult& st) {
+  if (!st.complete) {
+    std::printf("adit sweep: interrupted with %zu runs recorded; run the same command again to resume\n",
+                st.lines.size());
     return 130;
   }
-  if (not_recorded > 0) {
+  if (st.not_recorded > 0) {
     std::fprintf(stderr,
                  "adit: I/O error: %d runs could not be recorded (see above); free the cause and run the same command "
                  "again to redo them\n",
-                 not_recorded);
+                 st.not_recorded);
     return kExitIo;
   }
   return 0;
+}
+
+int sweepCommand(const std::vector<std::string>& args) {
+  const Options o = parseOptions(args);
+  const ScenarioDef def = loadScenario(o.scenario, o.sets, o.seed);  // bad input stops here
+  checkTableMetrics(def);
+  if (o.method == "ce") return crossEntropySweep(o, def);
+  const std::string out = !o.out.empty() ? o.out
+                          : o.shards > 1 ? "runs/sweep-" + def.name + "/shard-" + std::to_string(o.shard)
+                                         : "runs/sweep-" + def.name;
+  makeFolder(out + "/runs", "--out");
+  const FolderLock lock(out, "adit sweep");
+  auto sprtNow = [&](const std::vector<SweepLine>& lines) {
+    int k = 0, n = 0;
+    for (const SweepLine& l : lines)
+      if (l.near_miss) ++n, k += *l.near_miss;
+    return o.test.decide(k, n);
+  };
+  const StageResult st =
+      runSweepStage(o, def, out, [&](const std::vector<SweepLine>& lines) { return o.sprt && sprtNow(lines) != "continue"; });
+  std::string sprt_decision;
+  if (o.sprt) sprt_decision = sprtNow(st.lines) + " (p0 " + fmt(o.test.p0, 4) + ", p1 " + fmt(o.test.p1, 4) + ")";
+  writeSweepOutputs(out, st.id, st.lines, sprt_decision, o.plots);
+  return stageExit(st);
 }
 
 namespace {

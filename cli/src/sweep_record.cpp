@@ -56,6 +56,8 @@ SweepIdentity SweepIdentity::of(const ScenarioDef& def, const std::string& file,
   return s;
 }
 
+void SweepIdentity::addInput(const std::string& path) { inputs[normalised(path)] = digestOf(path); }
+
 std::string SweepIdentity::id() const {
   StateHasher h;
   json j = *this;
@@ -148,6 +150,9 @@ void to_json(json& j, const SweepLine& l) {
        {"replay", l.replay}};
   for (const SweepScore& e : l.expectations)
     j["expectations"].push_back({{"name", e.name}, {"pass", e.passed}, {"robustness", opt(e.robustness)}});
+  j["log_weight"] = l.log_weight;
+  j["draws"] = json::array();
+  for (const DrawRecord& d : l.draws) j["draws"].push_back(drawRecordToJson(d));
 }
 
 void from_json(const json& j, SweepLine& l) {
@@ -179,6 +184,9 @@ void from_json(const json& j, SweepLine& l) {
     if (!e.at("robustness").is_null()) s.robustness = e.at("robustness").get<double>();
     l.expectations.push_back(s);
   }
+  j.at("log_weight").get_to(l.log_weight);
+  l.draws.clear();
+  for (const json& d : j.at("draws")) l.draws.push_back(drawRecordFromJson(d, "draws"));
   j.at("near_miss_m").get_to(l.near_miss_m);
   j.at("state_hash").get_to(l.state_hash);
   j.at("reason").get_to(l.reason);

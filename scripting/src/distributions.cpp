@@ -2,6 +2,7 @@
 
 #include <lua.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/errors.hpp"
@@ -11,15 +12,6 @@ namespace adit {
 namespace {
 
 const char kSamplerKey = 0;
-
-// The index whose cumulative probability first exceeds u (the last one for rounding).
-std::size_t pickIndex(const std::vector<double>& p, double u) {
-  for (std::size_t i = 0; i + 1 < p.size(); ++i) {
-    if (u < p[i]) return i;
-    u -= p[i];
-  }
-  return p.size() - 1;
-}
 
 double field(lua_State* L, int index, const char* key) {
   lua_getfield(L, index, key);
@@ -59,109 +51,32 @@ bool sampleIfDistribution(lua_State* L, int index, const std::string& name, doub
       q = &it->second;
     }
   }
-  DrawRecord rec;
-  rec.path = name;
-  if (kind == "uniform") {
-    const double a = field(L, index, "a"), b = field(L, index, "b");
-    rec.kind = DistKind::Uniform;
-    if (q != nullptr && b > a) {
-      rec.coord = sampleBeta(r, q->alpha, q->beta);
-      rec.log_q = logBetaPdf(rec.coord, q->alpha, q->beta);
-      v = a + (b - a) * rec.coord;
-    } else {
-      v = r.uniform(a, b);
-      rec.coord = b > a ? (v - a) / (b - a) : 0.0;
-    }
-  } else if (kind == "integer") {
-    const double a = field(L, index, "a"), b = field(L, index, "b");
-    const double n = b - a + 1.0;
-    rec.kind = DistKind::Integer;
-    rec.log_p = -std::log(n);
-    if (q != nullptr && static_cast<double>(q->p.size()) == n) {
-      for (std::size_t i = 0; i < q->p.size(); ++i)
-        if (!(q->p[i] > 0.0))
-          throw InputError(name + ": the proposal gives " + formatNumber(a + static_cast<double>(i)) +
-                           " no probability: a proposal must keep every value integer(a, b) can take");
-      const std::size_t i = pickIndex(q->p, r.uniform());
-      rec.log_q = std::log(q->p[i]);
-      v = a + static_cast<double>(i);
-    } else {
-      v = std::floor(a + n * r.uniform());
-      rec.log_q = rec.log_p;
-    }
-    rec.coord = v - a;
-  } else if (kind == "normal") {
-    const double m = field(L, index, "mean"), sd = field(L, index, "sd");
-    rec.kind = DistKind::Normal;
-    if (q != nullptr && sd > 0.0) {
-      rec.coord = q->mean + q->sd * r.normal();
-      rec.log_q = logNormalPdf((rec.coord - q->mean) / q->sd) - std::log(q->sd);
-      v = m + sd * rec.coord;
-    } else {
-      v = m + sd * r.normal();
-      rec.coord = sd > 0.0 ? (v - m) / sd : 0.0;
-      rec.log_q = logNormalPdf(rec.coord);
-    }
-    rec.log_p = logNormalPdf(rec.coord);
-  } else if (kind == "truncnormal") {
-    const double m = field(L, index, "mean"), sd = field(L, index, "sd"), lo = field(L, index, "lo"),
-                 hi = field(L, index, "hi");
-    rec.kind = DistKind::TruncNormal;
-    const bool steered = q != nullptr && sd > 0.0;
-    const double mu = steered ? q->mean : 0.0, sigma = steered ? q->sd : 1.0;
-    int tries = 0;
-    do {
-      v = steered ? m + sd * (mu + sigma * r.normal()) : m + sd * r.normal();
-    } while ((v < lo || v > hi) && ++tries < 10000);
-    if (v < lo || v > hi)
-      throw InputError(name + (steered ? ": the proposal's truncnormal" : ": truncnormal") +
-                       " rejected 10000 samples; is [lo, hi] far from the mean?");
-    if (sd > 0.0) {
-      const double zlo = (lo - m) / sd, zhi = (hi - m) / sd;
-      rec.coord = (v - m) / sd;
-      rec.log_p = logNormalPdf(rec.coord) - logNormalMass(zlo, zhi);
-      rec.log_q = logNormalPdf((rec.coord - mu) / sigma) - std::log(sigma) -
-                  logNormalMass((zlo - mu) / sigma, (zhi - mu) / sigma);
-    }
-  } else if (kind == "choice") {
+  const std::optional<DistKind> k = distKindFrom(kind);
+  if (!k) throw InputError(name + ": unknown distribution '" + kind + "'");
+  DeclaredDist d;
+  d.kind = *k;
+  if (d.kind == DistKind::Uniform || d.kind == DistKind::Integer) {
+    d.a = field(L, index, "a");
+    d.b = field(L, index, "b");
+  } else if (d.kind == DistKind::Normal || d.kind == DistKind::TruncNormal) {
+    d.mean = field(L, index, "mean");
+    d.sd = field(L, index, "sd");
+    if (d.kind == DistKind::TruncNormal) d.lo = field(L, index, "lo"), d.hi = field(L, index, "hi");
+  } else {
     lua_getfield(L, index, "values");
     lua_getfield(L, index, "weights");
     const lua_Integer n = luaL_len(L, -2);
-    std::vector<double> w;
-    double total = 0.0;
     for (lua_Integer i = 1; i <= n; ++i) {
       lua_rawgeti(L, -1, i);
-      w.push_back(lua_tonumber(L, -1));
-      total += w.back();
+      d.weights.push_back(lua_tonumber(L, -1));
+      lua_pop(L, 1);
+      lua_rawgeti(L, -2, i);
+      d.values.push_back(lua_tonumber(L, -1));
       lua_pop(L, 1);
     }
-    rec.kind = DistKind::Choice;
-    std::size_t pick = 0;
-    if (q != nullptr && static_cast<lua_Integer>(q->p.size()) == n) {
-      for (std::size_t i = 0; i < w.size(); ++i)
-        if ((w[i] > 0.0) != (q->p[i] > 0.0))
-          throw InputError(name + ": the proposal gives choice " + std::to_string(i + 1) + " probability " +
-                           formatNumber(q->p[i]) + " where the scenario gives it weight " + formatNumber(w[i]) +
-                           ": a proposal must keep exactly the choices the scenario can make");
-      pick = pickIndex(q->p, r.uniform());
-      rec.log_q = std::log(q->p[pick]);
-    } else {
-      double u = r.uniform() * total;
-      for (std::size_t i = 0; i < w.size(); ++i) {
-        pick = i;
-        if (u < w[i]) break;
-        u -= w[i];
-      }
-      rec.log_q = std::log(w[pick] / total);
-    }
-    rec.log_p = std::log(w[pick] / total);
-    rec.coord = static_cast<double>(pick);
-    lua_rawgeti(L, -2, static_cast<lua_Integer>(pick) + 1);
-    v = lua_tonumber(L, -1);
-    lua_pop(L, 3);
-  } else {
-    throw InputError(name + ": unknown distribution '" + kind + "'");
+    lua_pop(L, 2);
   }
+  const DrawRecord rec = drawValue(r, d, q, name, v);
   if (s->record != nullptr && s->draws != nullptr) s->draws->push_back(rec);
   if (s->record != nullptr) s->record->emplace_back(name, formatNumber(v));
   return true;

@@ -2,8 +2,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <limits>
 
 #include "engine/errors.hpp"
 
@@ -42,6 +45,134 @@ double sampleGamma(Rng& r, double k) {
     if (u < 1.0 - 0.0331 * x * x * x * x) return d * v;
     if (u > 0.0 && std::log(u) < 0.5 * x * x + d * (1.0 - v + std::log(v))) return d * v;
   }
+}
+
+// The index whose cumulative probability first exceeds u (the last one for rounding).
+std::size_t pickIndex(const std::vector<double>& p, double u) {
+  for (std::size_t i = 0; i + 1 < p.size(); ++i) {
+    if (u < p[i]) return i;
+    u -= p[i];
+  }
+  return p.size() - 1;
+}
+
+std::string number(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+// log(exp(a) + exp(b)) without overflow.
+double logAdd(double a, double b) {
+  if (a < b) std::swap(a, b);
+  if (b == -std::numeric_limits<double>::infinity()) return a;
+  return a + std::log1p(std::exp(b - a));
+}
+
+// The scenario's own draw, as always: the same calls on r in the same order.
+double drawOwn(Rng& r, const DeclaredDist& d, const std::string& path, std::size_t& pick) {
+  switch (d.kind) {
+    case DistKind::Uniform: return r.uniform(d.a, d.b);
+    case DistKind::Integer: return std::floor(d.a + (d.b - d.a + 1.0) * r.uniform());
+    case DistKind::Normal: return d.mean + d.sd * r.normal();
+    case DistKind::TruncNormal: {
+      double v = 0.0;
+      int tries = 0;
+      do {
+        v = d.mean + d.sd * r.normal();
+      } while ((v < d.lo || v > d.hi) && ++tries < 10000);
+      if (v < d.lo || v > d.hi)
+        throw InputError(path + ": truncnormal rejected 10000 samples; is [lo, hi] far from the mean?");
+      return v;
+    }
+    case DistKind::Choice: {
+      double total = 0.0;
+      for (double w : d.weights) total += w;
+      double u = r.uniform() * total;
+      for (std::size_t i = 0; i < d.weights.size(); ++i) {
+        pick = i;
+        if (u < d.weights[i]) break;
+        u -= d.weights[i];
+      }
+      return d.values[pick];
+    }
+  }
+  return 0.0;
+}
+
+// The proposal's draw in the standard coordinate (the index for choice and integer).
+double drawProposed(Rng& r, const DeclaredDist& d, const ProposalDist& q, const std::string& path) {
+  switch (d.kind) {
+    case DistKind::Uniform: return sampleBeta(r, q.alpha, q.beta);
+    case DistKind::Integer:
+    case DistKind::Choice: return static_cast<double>(pickIndex(q.p, r.uniform()));
+    case DistKind::Normal: return q.mean + q.sd * r.normal();
+    case DistKind::TruncNormal: {
+      const double zlo = (d.lo - d.mean) / d.sd, zhi = (d.hi - d.mean) / d.sd;
+      double z = 0.0;
+      int tries = 0;
+      do {
+        z = q.mean + q.sd * r.normal();
+      } while ((z < zlo || z > zhi) && ++tries < 10000);
+      if (z < zlo || z > zhi)
+        throw InputError(path + ": the proposal's truncnormal rejected 10000 samples; is its mean far outside [lo, hi]?");
+      return z;
+    }
+  }
+  return 0.0;
+}
+
+// The log densities at coordinate c: of the scenario's distribution, and of the proposal alone.
+std::pair<double, double> logDensities(const DeclaredDist& d, const ProposalDist* q, double c) {
+  switch (d.kind) {
+    case DistKind::Uniform: return {0.0, q ? logBetaPdf(c, q->alpha, q->beta) : 0.0};
+    case DistKind::Integer: {
+      const double lp = -std::log(d.b - d.a + 1.0);
+      return {lp, q ? std::log(q->p[static_cast<std::size_t>(c)]) : lp};
+    }
+    case DistKind::Normal:
+      return {logNormalPdf(c), q ? logNormalPdf((c - q->mean) / q->sd) - std::log(q->sd) : logNormalPdf(c)};
+    case DistKind::TruncNormal: {
+      const double zlo = (d.lo - d.mean) / d.sd, zhi = (d.hi - d.mean) / d.sd;
+      const double lp = logNormalPdf(c) - logNormalMass(zlo, zhi);
+      if (!q) return {lp, lp};
+      return {lp, logNormalPdf((c - q->mean) / q->sd) - std::log(q->sd) -
+                      logNormalMass((zlo - q->mean) / q->sd, (zhi - q->mean) / q->sd)};
+    }
+    case DistKind::Choice: {
+      double total = 0.0;
+      for (double w : d.weights) total += w;
+      const double lp = std::log(d.weights[static_cast<std::size_t>(c)] / total);
+      return {lp, q ? std::log(q->p[static_cast<std::size_t>(c)]) : lp};
+    }
+  }
+  return {0.0, 0.0};
+}
+
+// Whether q can stand for d: a proposal that cannot is an InputError; one that does not apply
+// (a degenerate distribution, another number of choices) is not used.
+bool applies(const DeclaredDist& d, const ProposalDist& q, const std::string& path) {
+  switch (d.kind) {
+    case DistKind::Uniform: return d.b > d.a;
+    case DistKind::Normal:
+    case DistKind::TruncNormal: return d.sd > 0.0;
+    case DistKind::Integer:
+      if (static_cast<double>(q.p.size()) != d.b - d.a + 1.0) return false;
+      for (std::size_t i = 0; i < q.p.size(); ++i)
+        if (!(q.p[i] > 0.0))
+          throw InputError(path + ": the proposal gives " + number(d.a + static_cast<double>(i)) +
+                           " no probability: a proposal must keep every value integer(a, b) can take");
+      return true;
+    case DistKind::Choice:
+      if (q.p.size() != d.weights.size()) return false;
+      for (std::size_t i = 0; i < d.weights.size(); ++i)
+        if ((d.weights[i] > 0.0) != (q.p[i] > 0.0))
+          throw InputError(path + ": the proposal gives choice " + std::to_string(i + 1) + " probability " +
+                           number(q.p[i]) + " where the scenario gives it weight " + number(d.weights[i]) +
+                           ": a proposal must keep exactly the choices the scenario can make");
+      return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -93,6 +224,12 @@ Proposal proposalFromJson(const nlohmann::json& j, const std::string& where) {
                        "\" is none of uniform, integer, normal, truncnormal, choice");
     ProposalDist p;
     p.kind = *kind;
+    if (d.contains("defensive")) {
+      const nlohmann::json& x = d.at("defensive");
+      if (!x.is_number() || !(x.get<double>() >= 0.0) || !(x.get<double>() < 1.0))
+        throw InputError(w + ".defensive: expected the share of the scenario's own distribution, 0 <= x < 1");
+      p.defensive = x.get<double>();
+    }
     if (p.kind == DistKind::Uniform) {
       p.alpha = positive(d, "alpha", w);
       p.beta = positive(d, "beta", w);
@@ -124,6 +261,7 @@ nlohmann::json proposalToJson(const Proposal& p) {
   nlohmann::json draws = nlohmann::json::object();
   for (const auto& [path, d] : p.draws) {
     nlohmann::json x = {{"dist", distKindName(d.kind)}};
+    if (d.defensive > 0.0) x["defensive"] = d.defensive;
     if (d.kind == DistKind::Uniform) {
       x["alpha"] = d.alpha;
       x["beta"] = d.beta;
@@ -136,6 +274,87 @@ nlohmann::json proposalToJson(const Proposal& p) {
     draws[path] = x;
   }
   return {{"draws", draws}};
+}
+
+DrawRecord drawValue(Rng& r, const DeclaredDist& d, const ProposalDist* q, const std::string& path, double& v) {
+  DrawRecord rec;
+  rec.path = path;
+  rec.kind = d.kind;
+  if (d.kind == DistKind::Integer) rec.n = static_cast<int>(std::min(d.b - d.a + 1.0, 2e9));
+  if (d.kind == DistKind::Choice) {
+    double total = 0.0;
+    for (double w : d.weights) total += w;
+    rec.n = static_cast<int>(d.weights.size());
+    for (double w : d.weights) rec.nominal.push_back(w / total);
+  }
+  if (q != nullptr && !applies(d, *q, path)) q = nullptr;
+  // With a defensive share, one uniform picks the mixture's component first.
+  const bool own = q == nullptr || (q->defensive > 0.0 && r.uniform() < q->defensive);
+  std::size_t pick = 0;
+  if (own) {
+    v = drawOwn(r, d, path, pick);
+    switch (d.kind) {
+      case DistKind::Uniform: rec.coord = d.b > d.a ? (v - d.a) / (d.b - d.a) : 0.0; break;
+      case DistKind::Integer: rec.coord = v - d.a; break;
+      case DistKind::Normal:
+      case DistKind::TruncNormal: rec.coord = d.sd > 0.0 ? (v - d.mean) / d.sd : 0.0; break;
+      case DistKind::Choice: rec.coord = static_cast<double>(pick); break;
+    }
+  } else {
+    rec.coord = drawProposed(r, d, *q, path);
+    switch (d.kind) {
+      case DistKind::Uniform: v = d.a + (d.b - d.a) * rec.coord; break;
+      case DistKind::Integer: v = d.a + rec.coord; break;
+      case DistKind::Normal:
+      case DistKind::TruncNormal: v = d.mean + d.sd * rec.coord; break;
+      case DistKind::Choice: v = d.values[static_cast<std::size_t>(rec.coord)]; break;
+    }
+  }
+  const bool degenerate = (d.kind == DistKind::Uniform && !(d.b > d.a)) ||
+                          ((d.kind == DistKind::Normal || d.kind == DistKind::TruncNormal) && !(d.sd > 0.0));
+  if (!degenerate) {
+    const auto [lp, lq] = logDensities(d, q, rec.coord);
+    rec.log_p = lp;
+    rec.log_q = q == nullptr ? lp : q->defensive > 0.0 ? logAdd(std::log1p(-q->defensive) + lq, std::log(q->defensive) + lp) : lq;
+  }
+  return rec;
+}
+
+nlohmann::json drawRecordToJson(const DrawRecord& d) {
+  nlohmann::json j = {{"path", d.path}, {"dist", distKindName(d.kind)}, {"coord", d.coord}, {"log_p", d.log_p},
+                      {"log_q", d.log_q}};
+  if (d.kind == DistKind::Choice || d.kind == DistKind::Integer) j["n"] = d.n;
+  if (d.kind == DistKind::Choice) j["nominal"] = d.nominal;
+  return j;
+}
+
+DrawRecord drawRecordFromJson(const nlohmann::json& j, const std::string& where) {
+  auto number = [&](const char* key) {
+    if (!j.contains(key) || !j.at(key).is_number()) throw InputError(where + "." + key + ": expected a number");
+    return j.at(key).get<double>();
+  };
+  DrawRecord d;
+  if (!j.is_object() || !j.contains("path") || !j.at("path").is_string())
+    throw InputError(where + ".path: expected a key path");
+  d.path = j.at("path").get<std::string>();
+  const std::optional<DistKind> kind = j.contains("dist") && j.at("dist").is_string()
+                                           ? distKindFrom(j.at("dist").get<std::string>())
+                                           : std::nullopt;
+  if (!kind) throw InputError(where + ".dist: expected one of uniform, integer, normal, truncnormal, choice");
+  d.kind = *kind;
+  d.coord = number("coord");
+  d.log_p = number("log_p");
+  d.log_q = number("log_q");
+  if (d.kind == DistKind::Choice || d.kind == DistKind::Integer) d.n = static_cast<int>(number("n"));
+  if (d.kind == DistKind::Choice) {
+    if (!j.contains("nominal") || !j.at("nominal").is_array())
+      throw InputError(where + ".nominal: expected the choice's probabilities");
+    for (const nlohmann::json& x : j.at("nominal")) {
+      if (!x.is_number()) throw InputError(where + ".nominal: expected numbers");
+      d.nominal.push_back(x.get<double>());
+    }
+  }
+  return d;
 }
 
 Proposal readProposal(const std::string& path) {

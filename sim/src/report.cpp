@@ -245,9 +245,7 @@ void to_json(json& j, const RunReport& r) {
                    {"conditioned", r.sampling.conditioned},
                    {"proposal", r.sampling.proposal ? proposalToJson(*r.sampling.proposal) : json(nullptr)},
                    {"draws", json::array()}};
-  for (const DrawRecord& d : r.sampling.draws)
-    sampling["draws"].push_back(
-        {{"path", d.path}, {"dist", distKindName(d.kind)}, {"coord", d.coord}, {"log_p", d.log_p}, {"log_q", d.log_q}});
+  for (const DrawRecord& d : r.sampling.draws) sampling["draws"].push_back(drawRecordToJson(d));
   j["sampling"] = sampling;
   for (auto it = r.diagnostics.begin(); it != r.diagnostics.end(); ++it) j[it.key()] = it.value();
 }
@@ -325,17 +323,11 @@ void from_json(const json& j, RunReport& r) {
     }
   }
   for (const json& d : at(sj, "draws", ws)) {
-    const std::string wd = ws + ".draws[" + std::to_string(r.sampling.draws.size()) + "]";
-    DrawRecord rec;
-    rec.path = get<std::string>(d, "path", wd);
-    const std::string dist = get<std::string>(d, "dist", wd);
-    const std::optional<DistKind> kind = distKindFrom(dist);
-    if (!kind) throw ReportError(wd + ".dist: no distribution '" + dist + "'");
-    rec.kind = *kind;
-    rec.coord = get<double>(d, "coord", wd);
-    rec.log_p = get<double>(d, "log_p", wd);
-    rec.log_q = get<double>(d, "log_q", wd);
-    r.sampling.draws.push_back(rec);
+    try {
+      r.sampling.draws.push_back(drawRecordFromJson(d, ws + ".draws[" + std::to_string(r.sampling.draws.size()) + "]"));
+    } catch (const InputError& e) {
+      throw ReportError(e.what());
+    }
   }
   r.diagnostics = json::object();
   for (const char* k : {"sensors", "estimator", "map", "planner", "video", "companion"})

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "scripting/proposal.hpp"
 #include "scripting/scenario_def.hpp"
 
 namespace adit {
@@ -36,6 +37,8 @@ struct SweepIdentity {
   // The identity of a sweep of def (loaded from file) with these numbers.
   static SweepIdentity of(const ScenarioDef& def, const std::string& file, std::uint64_t base_seed, int runs, int shard,
                           int shards, const Overrides& sets);
+  // Adds a file the runs read besides the scenario's (a --proposal) to inputs, by digest.
+  void addInput(const std::string& path);
   // The experiment, without its sharding (every shard and the merge share it), as a short
   // hex id that each line carries.
   std::string id() const;
@@ -72,6 +75,10 @@ struct SweepLine {
   std::optional<double> min_separation_m;
   std::optional<double> min_clearance_m;  // with no_collision() among the expectations
   std::vector<SweepScore> expectations;   // known when the run completed, in the scenario's order
+  // report.json's sampling: log p/q of the run's draws (0 under the scenario's own
+  // distributions) and each draw, for the importance-sampling estimate and fit.
+  double log_weight = 0.0;
+  std::vector<DrawRecord> draws;
   double near_miss_m = 1.0;
   std::string state_hash;
   std::string reason;

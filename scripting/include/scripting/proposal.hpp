@@ -29,6 +29,9 @@ std::optional<DistKind> distKindFrom(const std::string& name);
 
 struct ProposalDist {
   DistKind kind = DistKind::Uniform;
+  // The share of the scenario's own distribution mixed in (defensive importance sampling,
+  // Hesterberg 1995): the draw's likelihood ratio is then at most 1 / defensive.
+  double defensive = 0.0;
   double alpha = 1.0, beta = 1.0;  // uniform
   double mean = 0.0, sd = 1.0;     // normal, truncnormal (in z)
   std::vector<double> p;           // choice, integer: sums to 1; > 0 where the scenario's is
@@ -51,7 +54,25 @@ struct DrawRecord {
   DistKind kind = DistKind::Uniform;
   double coord = 0.0;
   double log_p = 0.0, log_q = 0.0;
+  std::vector<double> nominal;  // choice: the scenario's probability of each index; integer: empty
+  int n = 0;                    // choice, integer: how many values it can take
 };
+nlohmann::json drawRecordToJson(const DrawRecord& d);
+// Throws InputError naming where and the key.
+DrawRecord drawRecordFromJson(const nlohmann::json& j, const std::string& where);
+
+// A distribution as the scenario declared it (its parameters as read at the draw).
+struct DeclaredDist {
+  DistKind kind = DistKind::Uniform;
+  double a = 0.0, b = 0.0;                 // uniform, integer
+  double mean = 0.0, sd = 0.0;             // normal, truncnormal
+  double lo = 0.0, hi = 0.0;               // truncnormal
+  std::vector<double> values, weights;     // choice
+};
+// One draw of d from r: from q when given (q->kind must be d.kind), else from d itself, the
+// way the scenario's own draws have always been made. Sets v to the value and returns the
+// record of path. InputError when q does not keep d's support.
+DrawRecord drawValue(Rng& r, const DeclaredDist& d, const ProposalDist* q, const std::string& path, double& v);
 
 // The pieces, exposed for tests and the cross-entropy fit.
 double normalCdf(double x);

@@ -1,0 +1,159 @@
+// The cross-entropy method on a score whose event probability is known exactly, without the
+// simulator: the offset of tests/../scenarios/rare/walker_offset.lua, normal(2.0, 0.4), with
+// separation |offset| - 0.25 and a walker speed that changes nothing.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "autonomy/seed_tree.hpp"
+#include "cli/cross_entropy.hpp"
+#include "engine/errors.hpp"
+
+using namespace adit;
+
+namespace {
+
+DeclaredDist normalDist(double mean, double sd) {
+  DeclaredDist d;
+  d.kind = DistKind::Normal;
+  d.mean = mean;
+  d.sd = sd;
+  return d;
+}
+
+DeclaredDist uniformDist(double a, double b) {
+  DeclaredDist d;
+  d.kind = DistKind::Uniform;
+  d.a = a;
+  d.b = b;
+  return d;
+}
+
+const ProposalDist* find(const Proposal& p, const std::string& path) {
+  const auto it = p.draws.find(path);
+  return it == p.draws.end() ? nullptr : &it->second;
+}
+
+// One stage of runs of the synthetic scenario, drawn from q.
+std::vector<SweepLine> stage(const Proposal& q, std::uint64_t seed, int n) {
+  std::vector<SweepLine> lines;
+  for (int i = 0; i < n; ++i) {
+    SweepLine l;
+    l.index = i;
+    Rng r1 = Rng::stream(childSeed(seed, static_cast<std::uint64_t>(i)), 1);
+    Rng r2 = Rng::stream(childSeed(seed, static_cast<std::uint64_t>(i)), 2);
+    double offset = 0, speed = 0;
+    l.draws.push_back(drawValue(r1, normalDist(2.0, 0.4), find(q, "offset"), "offset", offset));
+    l.draws.push_back(drawValue(r2, uniformDist(1.2, 1.6), find(q, "walker_speed"), "walker_speed", speed));
+    for (const DrawRecord& d : l.draws) l.log_weight += d.log_p - d.log_q;
+    l.collision = false;
+    l.min_separation_m = std::abs(offset) - 0.25;
+    lines.push_back(l);
+  }
+  return lines;
+}
+
+struct Outcome {
+  IsEstimate estimate;
+  int runs = 0;
+  bool reached = false;
+};
+
+Outcome crossEntropy(std::uint64_t seed, int per_stage, int final_runs) {
+  ScenarioDef def;
+  const RareEvent e = parseEvent("separation < 0.5", def);
+  CrossEntropy ce(e, CeSettings{}, 10);
+  Outcome out;
+  for (;;) {
+    const bool last = ce.finalStage();
+    const std::vector<SweepLine> lines = stage(ce.proposal(), childSeed(seed, 100 + ce.stage()), last ? final_runs : per_stage);
+    out.runs += static_cast<int>(lines.size());
+    ce.record(lines);
+    if (last) {
+      out.estimate = estimate(lines, e);
+      out.reached = ce.reachedEvent();
+      return out;
+    }
+  }
+}
+
+// P(|offset| < 0.75) for offset ~ normal(2.0, 0.4).
+const double kTrue = 0.5 * std::erfc(3.125 / std::sqrt(2.0)) - 0.5 * std::erfc(6.875 / std::sqrt(2.0));
+
+}  // namespace
+
+TEST(CrossEntropy, ItsIntervalsCoverTheKnownProbabilityWithTenTimesFewerRunsThanPlainMonteCarlo) {
+  int covered = 0, runs = 0;
+  double rel_err = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const Outcome o = crossEntropy(seed, 100, 400);
+    EXPECT_TRUE(o.reached) << seed;
+    EXPECT_TRUE(o.estimate.warning.empty()) << seed << ": " << o.estimate.warning;
+    covered += o.estimate.lo <= kTrue && kTrue <= o.estimate.hi;
+    runs += o.runs;
+    rel_err += o.estimate.se / o.estimate.p / 20;
+  }
+  EXPECT_GE(covered, 18);
+  // Plain Monte Carlo needs (1 - p) / (p rel^2) runs for a relative error rel.
+  const double plain = (1 - kTrue) / (kTrue * rel_err * rel_err);
+  EXPECT_GT(plain / (runs / 20.0), 10.0) << "relative error " << rel_err << " in " << runs / 20 << " runs";
+}
+
+TEST(CrossEntropy, FittedProposalsKeepTheSupportAndAreDefensive) {
+  ScenarioDef def;
+  const RareEvent e = parseEvent("separation < 0.5", def);
+  CrossEntropy ce(e, CeSettings{}, 10);
+  ce.record(stage(ce.proposal(), 3, 100));
+  const ProposalDist* o = find(ce.proposal(), "offset");
+  ASSERT_NE(o, nullptr);
+  EXPECT_LT(o->mean, -0.5);  // towards the event: small offsets are low z
+  EXPECT_GT(o->sd, 0.0);
+  EXPECT_DOUBLE_EQ(o->defensive, 0.1);
+  const ProposalDist* s = find(ce.proposal(), "walker_speed");
+  ASSERT_NE(s, nullptr);
+  EXPECT_GT(s->alpha, 0.0);
+  EXPECT_GT(s->beta, 0.0);
+  // A stage's lines with no score (runs that did not complete) leave the proposal as it was.
+  std::vector<SweepLine> none(5);
+  const Proposal before = ce.proposal();
+  ce.record(none);
+  EXPECT_EQ(proposalToJson(ce.proposal()), proposalToJson(before));
+}
+
+TEST(CrossEntropy, EventsAreParsedOrRefusedNamingWhatExists) {
+  ScenarioDef def;
+  def.file = "s.lua";
+  ExpectDef a;
+  a.kind = ExpectDef::Kind::NoCollision;
+  a.name = "no_collision()";
+  ExpectDef b;
+  b.kind = ExpectDef::Kind::MissionCompleted;
+  b.name = "mission_completed";
+  def.expects = {a, b};
+  EXPECT_EQ(parseEvent("separation < 0.5", def).threshold, 0.5);
+  EXPECT_TRUE(parseEvent("clearance <= 0.05", def).or_equal);
+  EXPECT_TRUE(parseEvent("expect[1]", def).fails);
+  EXPECT_EQ(parseEvent(" expect[1] < -0.1 ", def).threshold, -0.1);
+  for (const char* bad : {"speed < 3", "separation", "separation < x", "expect[3]", "expect[2]", "expect[0] < 1",
+                          "separation < inf", ""})
+    EXPECT_THROW(parseEvent(bad, def), InputError) << bad;
+  try {
+    parseEvent("speed < 3", def);
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("expect[1] (no_collision())"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CrossEntropy, TheEstimateWarnsWhenNoRunOrOneWeightCarriesIt) {
+  ScenarioDef def;
+  const RareEvent e = parseEvent("separation < 0.5", def);
+  std::vector<SweepLine> lines(50);
+  for (SweepLine& l : lines) l.collision = false, l.min_separation_m = 2.0;
+  EXPECT_NE(estimate(lines, e).warning.find("no run"), std::string::npos);
+  lines[0].min_separation_m = 0.1, lines[0].log_weight = std::log(5.0);
+  lines[1].min_separation_m = 0.2, lines[1].log_weight = std::log(0.01);
+  const IsEstimate r = estimate(lines, e);
+  EXPECT_DOUBLE_EQ(r.p, 5.01 / 50);
+  EXPECT_NE(r.warning.find("degenerate"), std::string::npos);
+  EXPECT_GT(r.max_share, 0.99);
+}
