@@ -66,6 +66,8 @@ const char* const kUsage =
     "                              [--set key=value]... [--plot] [--onboard-process | --ros]\n"
     "  adit sweep SCENARIO.lua [--runs N] [--seed BASE] [--jobs N] [--out DIR] [--timeout S]\n"
     "                          [--shard I/N] [--sprt p0,p1] [--set key=value]... [--no-plots] [--ros]\n"
+    "  adit sweep SCENARIO.lua --method ce --event \"separation < 0.5\" [--runs N] [--final-runs N]\n"
+    "                          [--stages N] [--rho R] [--seed BASE] [--jobs N] [--out DIR] [--set key=value]...\n"
     "  adit merge SHARD_DIR... --out DIR [--no-plots]\n"
     "\n"
     "  adit --version\n"

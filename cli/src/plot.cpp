@@ -1,9 +1,13 @@
 #include "cli/plot.hpp"
 
+#include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+
+#include "sim/durable.hpp"
 
 namespace adit {
 
@@ -98,6 +102,39 @@ std::vector<Eigen::Vector3d> readTrajectoryCsv(const std::string& file, int stri
     if (s >> v[0] >> comma >> v[1] >> comma >> v[2] >> comma >> v[3]) out.emplace_back(v[1], v[2], v[3]);
   }
   return out;
+}
+
+std::string base64(const std::string& in) {
+  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  std::size_t i = 0;
+  for (; i + 2 < in.size(); i += 3) {  // three bytes -> four characters
+    const std::uint32_t v = (static_cast<std::uint32_t>(static_cast<unsigned char>(in[i])) << 16) |
+                            (static_cast<std::uint32_t>(static_cast<unsigned char>(in[i + 1])) << 8) |
+                            static_cast<unsigned char>(in[i + 2]);
+    for (int k = 18; k >= 0; k -= 6) out.push_back(t[(v >> k) & 0x3F]);
+  }
+  if (i < in.size()) {  // one or two bytes left: pad
+    std::uint32_t v = static_cast<std::uint32_t>(static_cast<unsigned char>(in[i])) << 16;
+    if (i + 1 < in.size()) v |= static_cast<std::uint32_t>(static_cast<unsigned char>(in[i + 1])) << 8;
+    out.push_back(t[(v >> 18) & 0x3F]);
+    out.push_back(t[(v >> 12) & 0x3F]);
+    out.push_back(i + 1 < in.size() ? t[(v >> 6) & 0x3F] : '=');
+    out.push_back('=');
+  }
+  return out;
+}
+
+std::string htmlEscape(const std::string& x) {
+  std::string o;
+  for (char c : x) o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
+  return o;
+}
+
+std::string embeddedPng(const std::string& path, const std::string& alt) {
+  const std::optional<std::string> png = readWholeFile(path);
+  if (!png) return "";
+  return "<img alt='" + htmlEscape(alt) + "' src='data:image/png;base64," + base64(*png) + "'>";
 }
 
 }  // namespace adit

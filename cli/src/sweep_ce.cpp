@@ -6,11 +6,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "autonomy/seed_tree.hpp"
 #include "cli/cross_entropy.hpp"
+#include "cli/plot.hpp"
 #include "cli/workers.hpp"
 #include "engine/errors.hpp"
 #include "sim/durable.hpp"
@@ -107,6 +109,89 @@ json failuresJson(const std::vector<SweepLine>& lines, const RareEvent& e) {
   return out;
 }
 
+// The plots of report.html (gnuplot): the estimate and its interval against the final stage's
+// runs, its relative error next to plain Monte Carlo's at the same p, the event's weights.
+// Returns the PNG files made.
+std::vector<std::string> writePlots(const std::string& out, const json& s, const std::vector<SweepLine>& lines,
+                                    const RareEvent& e) {
+  std::vector<std::string> pngs;
+  {
+    std::ostringstream est, w;
+    double sum = 0.0, sum2 = 0.0;
+    const double p_final = s["estimate"]["p"].get<double>();
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      const double v = inEvent(e, lines[i]) ? std::exp(lines[i].log_weight) : 0.0;
+      if (v > 0) w << std::log10(v) << "\n";
+      sum += v, sum2 += v * v;
+      const double n = static_cast<double>(i + 1), p = sum / n;
+      const double se = i > 0 ? std::sqrt(std::max(0.0, (sum2 - n * p * p) / (n - 1) / n)) : 0.0;
+      const double plain = p_final > 0 ? std::sqrt((1 - p_final) / (p_final * n)) : 0.0;
+      est << n << " " << p << " " << std::max(0.0, p - 1.96 * se) << " " << p + 1.96 * se << " "
+          << (p > 0 ? se / p : 1.0) << " " << plain << "\n";
+    }
+    writeFileAtomic(out + "/ce_estimate.dat", est.str());
+    writeFileAtomic(out + "/ce_weights.dat", w.str());
+    std::ostringstream g;
+    g << "set terminal png size 800,450 noenhanced\nset grid\n"
+      << "set output '" << out << "/ce_estimate.png'\nset title 'Estimate and 95 % interval over the final stage'\n"
+      << "set xlabel 'runs of the final stage'\nset ylabel 'P(" << e.text << ")'\n"
+      << "plot '" << out << "/ce_estimate.dat' using 1:3:4 with filledcurves lc rgb '#c0d0f0' title '95 %', "
+      << "'' using 1:2 with lines lw 2 lc rgb '#3070b0' title 'estimate'\n"
+      << "set output '" << out << "/ce_error.png'\nset title 'Relative standard error against runs'\n"
+      << "set logscale xy\nset ylabel 'se / p'\n"
+      << "plot '" << out << "/ce_estimate.dat' using 1:5 with lines lw 2 title 'importance sampling (final stage)', "
+      << "'' using 1:6 with lines lw 2 dt 2 title 'plain Monte Carlo at the same p'\nunset logscale\n"
+      << "set output '" << out << "/ce_weights.png'\nset title 'Weights of the final runs in the event'\n"
+      << "set xlabel 'log10 weight'\nset ylabel 'runs'\nbinwidth = 0.1\nbin(x) = binwidth * floor(x / binwidth)\n"
+      << "set style fill solid 0.6\nplot '" << out << "/ce_weights.dat' using (bin($1) + binwidth / 2):(1.0) "
+      << "smooth frequency with boxes title 'runs' lc rgb '#3070b0'\n";
+    writeFileAtomic(out + "/ce_plots.gp", g.str());
+    if (runGnuplot(out + "/ce_plots.gp", out + "/ce_plots.log", "adit sweep --method ce"))
+      pngs = {"ce_estimate.png", "ce_error.png", "ce_weights.png"};
+  }
+  return pngs;
+}
+
+// report.html: the estimate, the stages, the runs in the event with their replays, the plots.
+void writeReport(const std::string& out, const json& s, const std::vector<SweepLine>& lines, const RareEvent& e,
+                 bool plots) {
+  const std::vector<std::string> pngs =
+      plots && haveGnuplot("adit sweep --method ce") ? writePlots(out, s, lines, e) : std::vector<std::string>{};
+  const json& r = s["estimate"];
+  std::ostringstream h;
+  h << "<!doctype html><html><head><meta charset='utf-8'><title>adit sweep --method ce: "
+    << htmlEscape(s["scenario"].get<std::string>())
+    << "</title><style>body{font-family:sans-serif;margin:2em;max-width:70em}td,th{padding:.2em .8em;text-align:left}"
+       "code{background:#eee}</style></head><body>";
+  h << "<h1>P(" << htmlEscape(e.text) << ") in " << htmlEscape(s["scenario"].get<std::string>()) << "</h1>";
+  h << "<p>Cross-entropy importance sampling: <b>" << sci(r["p"].get<double>()) << "</b> (95 % "
+    << sci(r["ci95"][0].get<double>()) << " .. " << sci(r["ci95"][1].get<double>()) << "), " << r["in_event"]
+    << " of " << r["runs"] << " final runs in the event, effective sample size " << sci(r["ess"].get<double>())
+    << "; " << s["total_runs"] << " runs in all. Plain Monte Carlo would need about "
+    << sci(r["plain_runs_for_same_error"].get<double>()) << " runs for the same standard error.</p>";
+  if (!r["warning"].is_null()) h << "<p><b>Warning:</b> " << htmlEscape(r["warning"].get<std::string>()) << "</p>";
+  h << "<h2>Stages</h2><table><tr><th>stage</th><th>runs</th><th>in the event</th><th>level</th>"
+       "<th>drawn from</th></tr>";
+  for (const json& st : s["stages"])
+    h << "<tr><td>" << st["stage"] << "</td><td>" << st["runs"] << "</td><td>" << st["in_event"] << "</td><td>"
+      << (st["level"].is_null() ? "-" : sci(st["level"].get<double>())) << "</td><td><code>"
+      << htmlEscape(st["proposal"]["draws"].empty() ? "the scenario's distributions" : st["proposal"]["draws"].dump())
+      << "</code></td></tr>";
+  h << "</table><h2>Runs in the event (nearest first)</h2><table><tr><th>run</th><th>score</th><th>log weight</th>"
+       "<th>replay</th></tr>";
+  int shown = 0;
+  for (const json& f : s["failures"]) {
+    if (++shown > 10) break;
+    h << "<tr><td>" << f["index"] << "</td><td>" << (f["score"].is_null() ? "-" : sci(f["score"].get<double>()))
+      << "</td><td>" << sci(f["log_weight"].get<double>()) << "</td><td><code>"
+      << htmlEscape(f["replay"].get<std::string>()) << "</code></td></tr>";
+  }
+  h << "</table>";
+  for (const std::string& p : pngs) h << "<h2>" << htmlEscape(p) << "</h2>" << embeddedPng(out + "/" + p, p);
+  h << "</body></html>\n";
+  writeFileAtomic(out + "/report.html", h.str());
+}
+
 }  // namespace
 
 int crossEntropySweep(const SweepOptions& o, const ScenarioDef& def) {
@@ -167,12 +252,13 @@ int crossEntropySweep(const SweepOptions& o, const ScenarioDef& def) {
                     {"estimate", estimateJson(r)},
                     {"failures", failuresJson(st.lines, event)}};
     writeFileAtomic(out + "/summary.json", summary.dump(2) + "\n");
+    writeReport(out, summary, st.lines, event, o.plots);
     std::printf("adit sweep --method ce: P(%s) = %s (95 %% %s .. %s), %d of %d final runs in the event, ESS %.1f; "
                 "%d runs in all; plain Monte Carlo would need about %s runs for the same error\n",
                 event.text.c_str(), sci(r.p).c_str(), sci(r.lo).c_str(), sci(r.hi).c_str(), r.hits, r.runs, r.ess,
                 total_runs, sci(r.plain_runs_for_same_error).c_str());
     if (!r.warning.empty()) std::printf("adit sweep --method ce: warning: %s\n", r.warning.c_str());
-    std::printf("  summary: %s/summary.json\n", out.c_str());
+    std::printf("  summary: %s/summary.json, report: %s/report.html\n", out.c_str(), out.c_str());
     return 0;
   }
 }

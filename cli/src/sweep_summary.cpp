@@ -173,34 +173,9 @@ std::vector<std::string> writePlots(const std::string& dir, const json& s, const
   return pngs;
 }
 
-std::string base64(const std::string& in) {
-  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  std::size_t i = 0;
-  for (; i + 2 < in.size(); i += 3) {  // three bytes -> four characters
-    const std::uint32_t v = (static_cast<std::uint32_t>(static_cast<unsigned char>(in[i])) << 16) |
-                            (static_cast<std::uint32_t>(static_cast<unsigned char>(in[i + 1])) << 8) |
-                            static_cast<unsigned char>(in[i + 2]);
-    for (int k = 18; k >= 0; k -= 6) out.push_back(t[(v >> k) & 0x3F]);
-  }
-  if (i < in.size()) {  // one or two bytes left: pad
-    std::uint32_t v = static_cast<std::uint32_t>(static_cast<unsigned char>(in[i])) << 16;
-    if (i + 1 < in.size()) v |= static_cast<std::uint32_t>(static_cast<unsigned char>(in[i + 1])) << 8;
-    out.push_back(t[(v >> 18) & 0x3F]);
-    out.push_back(t[(v >> 12) & 0x3F]);
-    out.push_back(i + 1 < in.size() ? t[(v >> 6) & 0x3F] : '=');
-    out.push_back('=');
-  }
-  return out;
-}
-
 void writeHtml(const std::string& dir, const json& s, const std::vector<std::string>& pngs) {
   std::ostringstream h;
-  auto esc = [](const std::string& x) {
-    std::string o;
-    for (char c : x) o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
-    return o;
-  };
+  const auto esc = htmlEscape;
   h << "<!doctype html><html><head><meta charset='utf-8'><title>adit sweep: " << esc(s["scenario"].get<std::string>())
     << "</title><style>body{font-family:sans-serif;margin:2em;max-width:70em}td,th{padding:.2em .8em;text-align:left}"
        "code{background:#eee}</style></head><body>";
@@ -222,12 +197,7 @@ void writeHtml(const std::string& dir, const json& s, const std::vector<std::str
       << esc(w["status"].get<std::string>()) << "</td><td><code>" << esc(w["replay"].get<std::string>())
       << "</code></td></tr>";
   h << "</table>";
-  for (const std::string& p : pngs) {
-    const std::optional<std::string> png = readWholeFile(dir + "/" + p);
-    if (!png) continue;
-    const std::string& bytes = *png;
-    h << "<h2>" << esc(p) << "</h2><img alt='" << esc(p) << "' src='data:image/png;base64," << base64(bytes) << "'>";
-  }
+  for (const std::string& p : pngs) h << "<h2>" << esc(p) << "</h2>" << embeddedPng(dir + "/" + p, p);
   h << "</body></html>\n";
   writeFileAtomic(dir + "/report.html", h.str());
 }

@@ -14,6 +14,12 @@ bool haveGnuplot(const char* who);
 // Runs gnuplot on script, its messages into log; false (with a message) when it fails.
 bool runGnuplot(const std::string& script, const std::string& log, const char* who);
 
+// For the self-contained HTML reports: base64 of bytes, text escaped for HTML, and a PNG file
+// as an <img> with its bytes inline ("" when it cannot be read).
+std::string base64(const std::string& bytes);
+std::string htmlEscape(const std::string& text);
+std::string embeddedPng(const std::string& path, const std::string& alt);
+
 struct PlotPanel {
   std::string title;
   std::vector<Eigen::Vector3d> path_W;  // ground truth, in time order

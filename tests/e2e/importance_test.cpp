@@ -1,0 +1,91 @@
+// adit sweep --method ce as a user runs it, CI-sized, on the rare event whose probability is
+// known (scenarios/rare/walker_offset.lua: P = 8.89e-4, docs/validation.md).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "../support/cli_shell.hpp"
+#include "../support/temp_file.hpp"
+
+namespace {
+
+using adit::test::jsonLines;
+using adit::test::Result;
+using adit::test::runAdit;
+using adit::test::shell;
+
+const std::string kRare = std::string(ADIT_SOURCE_DIR) + "/scenarios/rare/walker_offset.lua";
+const std::string kCe = "sweep " + kRare + " --method ce --event \"separation < 0.5\" --runs 40 --final-runs 80 " +
+                        "--rho 0.2 --seed 3 --jobs 2";
+const double kTrue = 8.89e-4;
+
+nlohmann::json read(const std::string& path) { return nlohmann::json::parse(std::ifstream(path)); }
+
+}  // namespace
+
+TEST(Importance, CrossEntropyEstimatesTheKnownRareEventAndItsFailuresReplay) {
+  const std::string dir = adit::test::tempDir("ce");
+  const Result r = runAdit(kCe + " --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json s = read(dir + "/summary.json");
+  EXPECT_TRUE(s["reached_event"].get<bool>()) << s.dump(2);
+  const nlohmann::json& e = s["estimate"];
+  EXPECT_LE(e["ci95"][0].get<double>(), kTrue) << e.dump();
+  EXPECT_GE(e["ci95"][1].get<double>(), kTrue) << e.dump();
+  EXPECT_GT(e["in_event"].get<int>(), 10);
+  EXPECT_TRUE(e["warning"].is_null()) << e.dump();
+  EXPECT_NE(r.out.find("P(separation < 0.5) = "), std::string::npos) << r.out;
+  // Far fewer runs than plain Monte Carlo would need for the same error.
+  EXPECT_GT(e["plain_runs_for_same_error"].get<double>(), 10.0 * s["total_runs"].get<double>());
+  // Each stage after the first drew from the proposal before it; the final stage's failures
+  // replay with their state_hash and weight.
+  ASSERT_GE(s["stages"].size(), 2u);
+  EXPECT_TRUE(s["stages"][1]["proposal"]["draws"].contains("offset"));
+  const nlohmann::json& f = s["failures"][0];
+  EXPECT_NE(f["replay"].get<std::string>().find("--proposal "), std::string::npos);
+  const std::string replay = adit::test::tempDir("ce_replay");
+  const Result rep =
+      shell(std::string(ADIT_BINARY) + f["replay"].get<std::string>().substr(4) + " --quiet --out " + replay);
+  EXPECT_EQ(rep.code, 1) << rep.out;  // the near miss fails the scenario's expectation
+  const nlohmann::json report = read(replay + "/report.json");
+  EXPECT_EQ(report["state_hash"], f["state_hash"]);
+  EXPECT_DOUBLE_EQ(report["sampling"]["log_weight"].get<double>(), f["log_weight"].get<double>());
+  EXPECT_LT(report["expectations"][0]["robustness"].get<double>(), 0.0);
+
+  // Resumed after losing the final stage's last runs and the summary: the same estimate.
+  const std::string final_dir = dir + "/stage-" + std::to_string(s["stages"].size() - 1);
+  auto lines = jsonLines(final_dir + "/runs.jsonl");
+  {
+    std::ofstream out(final_dir + "/runs.jsonl");
+    for (std::size_t i = 0; i + 15 < lines.size(); ++i) out << lines[i].dump() << "\n";
+  }
+  std::remove((dir + "/summary.json").c_str());
+  const Result again = runAdit(kCe + " --out " + dir);
+  ASSERT_EQ(again.code, 0) << again.out;
+  EXPECT_NE(again.out.find("15 to do (65 recorded)"), std::string::npos) << again.out;
+  EXPECT_EQ(read(dir + "/summary.json")["estimate"], e);
+  // Other settings in the same folder are refused, naming the one that differs.
+  const Result other = runAdit(kCe + " --rho 0.3 --out " + dir);
+  EXPECT_EQ(other.code, 2);
+  EXPECT_NE(other.out.find("with rho 0.2, now 0.3"), std::string::npos) << other.out;
+}
+
+TEST(Importance, BadCrossEntropyRequestsExitTwo) {
+  const std::string dir = adit::test::tempDir("ce_bad");
+  auto refused = [&](const std::string& args, const std::string& says) {
+    const Result r = runAdit(args + " --out " + dir);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.out;
+    EXPECT_NE(r.out.find(says), std::string::npos) << args << "\n" << r.out;
+  };
+  refused("sweep " + kRare + " --method ce", "needs the rare event");
+  refused("sweep " + kRare + " --method ce --event \"speed < 2\"", "expected one of separation < X");
+  refused("sweep " + kRare + " --method ce --event \"separation < 0.5\" --shard 0/2", "not supported yet");
+  refused("sweep " + kRare + " --method ce --event \"separation < 0.5\" --rho 1.5", "0 < rho < 1");
+  refused("sweep " + kRare + " --method mcmc --event \"separation < 0.5\"", "expected plain");
+  refused("sweep " + kRare + " --event \"separation < 0.5\"", "is for --method ce");
+  refused("sweep " + std::string(ADIT_SOURCE_DIR) + "/scenarios/examples/03_randomness.lua --method ce --event " +
+              "\"separation < 0.5\"",
+          "require() conditions the draw");
+}
