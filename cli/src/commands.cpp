@@ -69,6 +69,8 @@ const char* const kUsage =
     "  adit sweep SCENARIO.lua --method ce --event \"separation < 0.5\" [--runs N] [--final-runs N]\n"
     "                          [--stages N] [--rho R] [--seed BASE] [--jobs N] [--out DIR] [--set key=value]...\n"
     "  adit merge SHARD_DIR... --out DIR [--no-plots]\n"
+    "  adit falsify SCENARIO.lua --event \"separation < 0.5\" [--budget N] [--runs N] [--random]\n"
+    "                            [--seed BASE] [--jobs N] [--out DIR] [--set key=value]...\n"
     "\n"
     "  adit --version\n"
     "\n"
@@ -372,6 +374,7 @@ int mainEntry(int argc, char** argv) {
     if (cmd == "check") return checkCommand(args);
     if (cmd == "matrix") return matrixCommand(args);
     if (cmd == "sweep") return sweepCommand(args);
+    if (cmd == "falsify") return falsifyCommand(args);
     if (cmd == "merge") return mergeCommand(args);
     throw InputError("unknown command '" + cmd + "'" + didYouMean(cmd, {"run", "check", "matrix", "sweep", "merge"}) +
                      "\n" + kUsage);

@@ -358,6 +358,39 @@ int sweepCommand(const std::vector<std::string>& args) {
   return stageExit(st);
 }
 
+int falsifyCommand(const std::vector<std::string>& a) {
+  const Flags f(a, {"--event", "--budget", "--runs", "--seed", "--jobs", "--out", "--timeout", "--set", "--rho"},
+                {"--random"});
+  if (f.positional().empty()) throw InputError("falsify: no scenario file given");
+  if (f.positional().size() > 1)
+    throw InputError("unexpected argument '" + f.positional()[1] + "' (one scenario per falsification)");
+  Options o;
+  o.scenario = f.positional().front();
+  o.method = "falsify";
+  if (!f.has("--event"))
+    throw InputError("falsify needs what to look for: --event \"separation < 0.5\" (or clearance < X, expect[N])");
+  o.event = f.text("--event");
+  o.budget = static_cast<int>(f.count("--budget", 200, 1, 10'000'000));
+  o.runs = static_cast<int>(f.count("--runs", 20, 2, 10'000'000));
+  o.seed = f.seed();
+  o.jobs = static_cast<int>(f.count("--jobs", std::max(1u, std::thread::hardware_concurrency()), 1, 4096));
+  o.out = f.text("--out");
+  o.timeout_s = f.seconds("--timeout", o.timeout_s);
+  o.sets = f.sets();
+  o.rho = 0.2;
+  if (f.has("--rho")) {
+    const std::string v = f.text("--rho");
+    char* end = nullptr;
+    o.rho = std::strtod(v.c_str(), &end);
+    if (v.empty() || *end != '\0' || !(o.rho > 0.0) || !(o.rho < 1.0))
+      throw InputError("--rho " + v + ": expected the elite share of a stage, 0 < rho < 1 (e.g. 0.2)");
+  }
+  o.random = f.has("--random");
+  const ScenarioDef def = loadScenario(o.scenario, o.sets, o.seed);
+  checkTableMetrics(def);
+  return falsify(o, def);
+}
+
 namespace {
 
 // Refuses a merge --out that is one of the shards, or holds a sweep other than this merge.

@@ -3,6 +3,8 @@
 // stage before it fitted (its proposal.json). A stage is a synchronisation point; within one
 // the runs are a plain sweep's (jobs, resume, replay). See docs/sweeps.md.
 #include <cmath>
+#include <deque>
+#include <limits>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -45,10 +47,11 @@ std::string writeProposal(const std::string& dir, const Proposal& p) {
   return path;
 }
 
-// ce.json: the settings the stages were made with. A resume with others is refused, naming
-// the first that differs (the stage folders check the rest: scenario files, build, seeds).
-void checkPlan(const std::string& out, const json& now) {
-  const std::string path = out + "/ce.json";
+// OUT/NAME (ce.json, falsify.json): the settings the stages were made with. A resume with
+// others is refused, naming the first that differs (the stage folders check the rest:
+// scenario files, build, seeds).
+void checkPlan(const std::string& out, const char* name, const json& now) {
+  const std::string path = out + "/" + name;
   if (const std::optional<std::string> text = readWholeFile(path)) {
     json old;
     try {
@@ -58,12 +61,28 @@ void checkPlan(const std::string& out, const json& now) {
     }
     for (auto it = now.begin(); it != now.end(); ++it)
       if (!old.contains(it.key()) || old.at(it.key()) != it.value())
-        throw InputError(out + " holds a cross-entropy sweep with " + it.key() + " " +
+        throw InputError(out + " holds stages made with " + it.key() + " " +
                          (old.contains(it.key()) ? old.at(it.key()).dump() : "unset") + ", now " + it.value().dump() +
                          ": run it with the same settings to resume, or choose another --out");
     return;
   }
   writeFileAtomic(path, now.dump(2) + "\n");
+}
+
+// Stage k in OUT/stage-k: a plain sweep of `runs` runs with the stage's own seeds, drawn from q
+// (written as the stage's proposal.json; stage 0 draws from the scenario's distributions).
+StageResult runStage(const SweepOptions& o, const ScenarioDef& def, const std::string& out, int k, int runs,
+                     const Proposal& q, bool last) {
+  SweepOptions so = o;
+  so.seed = childSeed(o.seed, static_cast<std::uint64_t>(k));  // each stage its own draws
+  so.runs = runs;
+  const std::string dir = out + "/stage-" + std::to_string(k);
+  makeFolder(dir + "/runs", "--out");
+  const FolderLock stage_lock(dir, "adit: a stage");
+  so.proposal = q.draws.empty() ? "" : writeProposal(dir, q);
+  std::printf("stage %d%s: %d runs%s\n", k, last ? " (final)" : "", runs,
+              so.proposal.empty() ? " from the scenario's distributions" : (" from " + so.proposal).c_str());
+  return runSweepStage(so, def, dir, {});
 }
 
 json stageJson(int k, const StageResult& st, const RareEvent& e, double level, const Proposal& drawn_from) {
@@ -203,7 +222,7 @@ int crossEntropySweep(const SweepOptions& o, const ScenarioDef& def) {
   const std::string out = !o.out.empty() ? o.out : "runs/ce-" + def.name;
   makeFolder(out, "--out");
   const FolderLock lock(out, "adit sweep --method ce");
-  checkPlan(out, {{"scenario", fs::absolute(o.scenario).lexically_normal().string()},
+  checkPlan(out, "ce.json", {{"scenario", fs::absolute(o.scenario).lexically_normal().string()},
                   {"event", event.text},
                   {"seed", o.seed},
                   {"runs_per_stage", o.runs},
@@ -223,16 +242,7 @@ int crossEntropySweep(const SweepOptions& o, const ScenarioDef& def) {
     if (last && !ce.reachedEvent())
       std::printf("adit sweep --method ce: warning: no stage's level reached the event; the final stage samples "
                   "from the last proposal anyway (more --stages or runs per stage)\n");
-    SweepOptions so = o;
-    so.seed = childSeed(o.seed, static_cast<std::uint64_t>(k));  // each stage its own draws
-    so.runs = last ? o.final_runs : o.runs;
-    const std::string dir = out + "/stage-" + std::to_string(k);
-    makeFolder(dir + "/runs", "--out");
-    const FolderLock stage_lock(dir, "adit sweep --method ce");
-    so.proposal = k == 0 ? "" : writeProposal(dir, ce.proposal());
-    std::printf("stage %d%s: %d runs%s\n", k, last ? " (final)" : "", so.runs,
-                k == 0 ? " from the scenario's distributions" : (" from " + so.proposal).c_str());
-    const StageResult st = runSweepStage(so, def, dir, {});
+    const StageResult st = runStage(o, def, out, k, last ? o.final_runs : o.runs, ce.proposal(), last);
     total_runs += static_cast<int>(st.lines.size());
     if (const int rc = stageExit(st); rc != 0) return rc;
     const Proposal drawn_from = ce.proposal();
@@ -261,6 +271,91 @@ int crossEntropySweep(const SweepOptions& o, const ScenarioDef& def) {
     std::printf("  summary: %s/summary.json, report: %s/report.html\n", out.c_str(), out.c_str());
     return 0;
   }
+}
+
+namespace {
+
+// A run of a falsification, by when it was drawn: the stage, then the index.
+struct Found {
+  int stage = 0, runs_before = 0;  // runs_before: runs of the earlier stages and of this one before it
+  const SweepLine* line = nullptr;
+  double score = 0.0;
+};
+
+json foundJson(const Found& f) {
+  return {{"stage", f.stage},        {"index", f.line->index},           {"seed", f.line->seed},
+          {"score", f.score},        {"after_runs", f.runs_before + 1},  {"state_hash", f.line->state_hash},
+          {"replay", f.line->replay}};
+}
+
+}  // namespace
+
+// Cross-entropy as an optimiser (equal-weight elites, no defensive share, narrowing allowed):
+// stages until a run is in the event or the budget is spent. --random draws every stage from
+// the scenario's own distributions with the same seeds: random search at the same budget.
+int falsify(const SweepOptions& o, const ScenarioDef& def) {
+  if (def.conditioned && !o.random)
+    throw InputError(def.file + ": adit falsify steers the scenario's draws, and a require() conditions them on an " +
+                     "event adit cannot steer around; write the condition into the distributions (or use --random)");
+  RareEvent event = parseEvent(o.event, def);
+  if (event.fails) event.threshold = 0.0, event.or_equal = true;
+  const std::string out = !o.out.empty() ? o.out : "runs/falsify-" + def.name + (o.random ? "-random" : "");
+  makeFolder(out, "--out");
+  const FolderLock lock(out, "adit falsify");
+  checkPlan(out, "plan.json",
+            {{"scenario", fs::absolute(o.scenario).lexically_normal().string()},
+             {"event", event.text},
+             {"seed", o.seed},
+             {"runs_per_stage", o.runs},
+             {"budget", o.budget},
+             {"random", o.random},
+             {"rho", o.rho}});
+  CeSettings settings = CeSettings::optimiser();
+  settings.rho = o.rho;
+  CrossEntropy ce(event, settings, 1'000'000);
+  std::printf("adit falsify: %s, event %s, %d runs a stage, budget %d%s\n", def.name.c_str(), event.text.c_str(), o.runs,
+              o.budget, o.random ? ", random search" : "");
+  std::deque<StageResult> done;  // the lines stay where they are as stages are added
+  json best_by_runs = json::array(), stages = json::array();
+  std::optional<Found> worst, first;
+  int used = 0;
+  while (used < o.budget && !first) {
+    const int k = ce.stage();
+    const Proposal q = o.random ? Proposal{} : ce.proposal();
+    done.push_back(runStage(o, def, out, k, std::min(o.runs, o.budget - used), q, false));
+    const StageResult& st = done.back();
+    if (const int rc = stageExit(st); rc != 0) return rc;
+    for (const SweepLine& l : st.lines) {
+      const std::optional<double> sc = eventScore(event, l);
+      const Found f{k, used + l.index, &l, sc.value_or(std::numeric_limits<double>::infinity())};
+      if (sc && (!worst || *sc < worst->score)) worst = f;
+      if (inEvent(event, l) && (!first || f.runs_before < first->runs_before)) first = f;
+      if (worst) best_by_runs.push_back({f.runs_before + 1, worst->score});
+    }
+    used += static_cast<int>(st.lines.size());
+    const double level = ce.record(st.lines);
+    stages.push_back(stageJson(k, st, event, level, q));
+    std::printf("stage %d: best score %s after %d runs\n", k, worst ? sci(worst->score).c_str() : "-", used);
+  }
+  json summary = {{"method", o.random ? "random" : "cross-entropy"},
+                  {"scenario", def.name},
+                  {"event", event.text},
+                  {"budget", o.budget},
+                  {"runs", used},
+                  {"found", first.has_value()},
+                  {"first_in_event", first ? foundJson(*first) : json(nullptr)},
+                  {"worst", worst ? foundJson(*worst) : json(nullptr)},
+                  {"best_by_runs", best_by_runs},
+                  {"stages", stages}};
+  writeFileAtomic(out + "/summary.json", summary.dump(2) + "\n");
+  if (first)
+    std::printf("adit falsify: found %s after %d runs (score %s):\n  %s\n", event.text.c_str(),
+                first->runs_before + 1, sci(first->score).c_str(), first->line->replay.c_str());
+  else
+    std::printf("adit falsify: no run in the event within %d runs; the worst scored %s:\n  %s\n", used,
+                worst ? sci(worst->score).c_str() : "-", worst ? worst->line->replay.c_str() : "-");
+  std::printf("  summary: %s/summary.json\n", out.c_str());
+  return first ? 1 : 0;
 }
 
 }  // namespace adit

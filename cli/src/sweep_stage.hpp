@@ -33,6 +33,9 @@ struct SweepOptions {
   int final_runs = 0;    // 0: --runs
   double rho = 0.1;
   std::string proposal;  // the runs' --proposal (absolute), empty for the scenario's own
+  // adit falsify
+  int budget = 200;     // runs in all
+  bool random = false;  // --random: every stage from the scenario's own distributions
 };
 
 struct StageResult {
@@ -52,7 +55,8 @@ StageResult runSweepStage(const SweepOptions& o, const ScenarioDef& def, const s
 // be recorded; 0 otherwise.
 int stageExit(const StageResult& st);
 
-// --method ce (cli/src/sweep_ce.cpp).
+// --method ce and adit falsify (cli/src/sweep_ce.cpp).
 int crossEntropySweep(const SweepOptions& o, const ScenarioDef& def);
+int falsify(const SweepOptions& o, const ScenarioDef& def);
 
 }  // namespace adit

@@ -89,3 +89,40 @@ TEST(Importance, BadCrossEntropyRequestsExitTwo) {
               "\"separation < 0.5\"",
           "require() conditions the draw");
 }
+
+TEST(Importance, FalsifyFindsTheRareNearMissSoonerThanRandomSearchAndResumes) {
+  const std::string ce = adit::test::tempDir("falsify"), rnd = adit::test::tempDir("falsify_random");
+  const std::string cmd = "falsify " + kRare + " --event \"separation < 0.5\" --budget 120 --runs 20 --seed 2 --jobs 2";
+  const Result r = runAdit(cmd + " --out " + ce);
+  EXPECT_EQ(r.code, 1) << r.out;  // found: as a failed expectation
+  const nlohmann::json s = read(ce + "/summary.json");
+  ASSERT_TRUE(s["found"].get<bool>()) << s.dump(2);
+  const nlohmann::json& first = s["first_in_event"];
+  EXPECT_LT(first["score"].get<double>(), 0.5);
+  EXPECT_LE(first["after_runs"].get<int>(), 120);
+  EXPECT_NE(r.out.find(first["replay"].get<std::string>()), std::string::npos) << r.out;
+  const std::string replay = adit::test::tempDir("falsify_replay");
+  shell(std::string(ADIT_BINARY) + first["replay"].get<std::string>().substr(4) + " --quiet --out " + replay);
+  EXPECT_EQ(read(replay + "/report.json")["state_hash"], first["state_hash"]);
+  // Random search at the same budget and seeds does not come as close.
+  const Result rr = runAdit(cmd + " --random --out " + rnd);
+  ASSERT_TRUE(rr.code == 0 || rr.code == 1) << rr.out;
+  const nlohmann::json sr = read(rnd + "/summary.json");
+  EXPECT_EQ(sr["method"], "random");
+  EXPECT_LT(s["worst"]["score"].get<double>(), sr["worst"]["score"].get<double>());
+  // The best score so far only falls, one entry per run.
+  double last = 1e9;
+  for (const auto& b : s["best_by_runs"]) {
+    EXPECT_LE(b[1].get<double>(), last);
+    last = b[1].get<double>();
+  }
+  // Again: nothing to redo, the same answer.
+  const Result again = runAdit(cmd + " --out " + ce);
+  EXPECT_EQ(again.code, 1);
+  EXPECT_NE(again.out.find("0 to do (20 recorded)"), std::string::npos) << again.out;  // every stage was recorded
+  EXPECT_EQ(again.out.find(" 20 to do"), std::string::npos) << again.out;
+  EXPECT_EQ(read(ce + "/summary.json")["first_in_event"], first);
+  const Result bad = runAdit("falsify " + kRare + " --budget 10 --out " + adit::test::tempDir("falsify_bad"));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("needs what to look for"), std::string::npos) << bad.out;
+}

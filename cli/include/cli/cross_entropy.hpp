@@ -47,6 +47,20 @@ struct CeSettings {
   // Each fitted draw mixes in this share of the scenario's own distribution, so no weight
   // exceeds 1 / defensive per draw (defensive importance sampling).
   double defensive = 0.1;
+  // false: every elite run weighs the same (cross-entropy as an optimiser: falsification
+  // looks for the worst case, not for the event's distribution).
+  bool likelihood_weights = true;
+
+  // adit falsify's: a proposal that may narrow onto one worst case, but slowly.
+  static CeSettings optimiser() {
+    CeSettings s;
+    s.rho = 0.2;
+    s.min_sd = 0.05;
+    s.max_shrink = 0.8;  // a few elite runs would narrow it faster than the mean can move
+    s.defensive = 0.0;
+    s.likelihood_weights = false;
+    return s;
+  }
 };
 
 // The stage's level: the rho-quantile of its scores, or the threshold once that is below it.

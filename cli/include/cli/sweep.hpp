@@ -12,5 +12,7 @@ namespace adit {
 
 int sweepCommand(const std::vector<std::string>& args);
 int mergeCommand(const std::vector<std::string>& args);
+// `adit falsify`: the worst case of the scenario's draws for an event (cli/src/sweep_ce.cpp).
+int falsifyCommand(const std::vector<std::string>& args);
 
 }  // namespace adit
