@@ -71,7 +71,8 @@ ProposalDist fitOne(const DrawRecord& first, const std::vector<std::pair<double,
     // The mean moves by lambda, the concentration alpha + beta by mu, at most doubling.
     const double old_c = old.alpha + old.beta, old_m = old.alpha / old_c;
     const double new_m = lambda * m + (1 - lambda) * old_m;
-    const double new_c = std::clamp(mu * std::max(c, 0.6) + (1 - mu) * old_c, 0.6, std::min(500.0, old_c / (s.max_shrink * s.max_shrink)));
+    const double new_c = std::clamp(mu * std::max(c, 0.6) + (1 - mu) * old_c, 0.6,
+                                    std::min(500.0, old_c / (s.max_shrink * s.max_shrink)));
     p.alpha = std::max(new_m * new_c, 0.3);
     p.beta = std::max((1 - new_m) * new_c, 0.3);
   } else if (first.kind == DistKind::Normal || first.kind == DistKind::TruncNormal) {

@@ -74,6 +74,18 @@ Sprt parseSprt(const std::string& v) {
   return t;
 }
 
+// --rho: the elite share of a stage.
+double parseRho(const Flags& f, double fallback) {
+  if (!f.has("--rho")) return fallback;
+  const std::string v = f.text("--rho");
+  char* end = nullptr;
+  const double rho = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0' || !(rho > 0.0) || !(rho < 1.0))
+    throw InputError("--rho " + v + ": expected the elite share of a stage, 0 < rho < 1 (e.g. " + fmt(fallback, 1) +
+                     ")");
+  return rho;
+}
+
 Options parseOptions(const std::vector<std::string>& a) {
   const Flags f(a,
                 {"--runs", "--seed", "--jobs", "--out", "--timeout", "--shard", "--sprt", "--set", "--method", "--event",
@@ -108,13 +120,7 @@ Options parseOptions(const std::vector<std::string>& a) {
     o.event = f.text("--event");
     o.stages = static_cast<int>(f.count("--stages", 8, 2, 100));
     o.final_runs = static_cast<int>(f.count("--final-runs", static_cast<std::uint64_t>(o.runs), 1, 10'000'000));
-    if (f.has("--rho")) {
-      const std::string v = f.text("--rho");
-      char* end = nullptr;
-      o.rho = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || !(o.rho > 0.0) || !(o.rho < 1.0))
-        throw InputError("--rho " + v + ": expected the elite share of a stage, 0 < rho < 1 (e.g. 0.1)");
-    }
+    o.rho = parseRho(f, o.rho);
     if (o.sprt) throw InputError("--sprt tests a plain sweep's near-miss rate; it does not combine with --method ce");
     if (shard_given)
       throw InputError("--method ce: --shard is not supported yet (each stage needs every run of the one before); "
@@ -377,14 +383,7 @@ int falsifyCommand(const std::vector<std::string>& a) {
   o.out = f.text("--out");
   o.timeout_s = f.seconds("--timeout", o.timeout_s);
   o.sets = f.sets();
-  o.rho = 0.2;
-  if (f.has("--rho")) {
-    const std::string v = f.text("--rho");
-    char* end = nullptr;
-    o.rho = std::strtod(v.c_str(), &end);
-    if (v.empty() || *end != '\0' || !(o.rho > 0.0) || !(o.rho < 1.0))
-      throw InputError("--rho " + v + ": expected the elite share of a stage, 0 < rho < 1 (e.g. 0.2)");
-  }
+  o.rho = parseRho(f, 0.2);
   o.random = f.has("--random");
   const ScenarioDef def = loadScenario(o.scenario, o.sets, o.seed);
   checkTableMetrics(def);

@@ -29,8 +29,8 @@ struct SweepOptions {
   // --method ce
   std::string method = "plain";
   std::string event;
-  int stages = 8;        // at most, the final one included
-  int final_runs = 0;    // 0: --runs
+  int stages = 8;      // at most, the final one included
+  int final_runs = 0;  // 0: --runs
   double rho = 0.1;
   std::string proposal;  // the runs' --proposal (absolute), empty for the scenario's own
   // adit falsify

@@ -161,8 +161,8 @@ struct World::Impl {
       tunnel_mesh = buildTunnel(*def.tunnel);
       const TunnelMesh& tm = tunnel_mesh;
       for (const TriangleMesh& piece : tm.pieces) {
-        const bool floor = std::all_of(piece.surface.begin(), piece.surface.end(),
-                                       [](Surface f) { return f == Surface::Floor; });
+        const bool floor =
+            std::all_of(piece.surface.begin(), piece.surface.end(), [](Surface f) { return f == Surface::Floor; });
         tunnel_bodies.push_back(
             addBody(meshShape(piece), id, 0.0, {"tunnel", BodyKind::Tunnel, floor}, kStatic, kStaticMask));
       }

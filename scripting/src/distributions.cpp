@@ -46,8 +46,8 @@ bool sampleIfDistribution(lua_State* L, int index, const std::string& name, doub
     const auto it = s->proposal->draws.find(name);
     if (it != s->proposal->draws.end()) {
       if (distKindName(it->second.kind) != kind)
-        throw InputError(name + ": the proposal is for a " + distKindName(it->second.kind) + " distribution, the scenario draws " +
-                         kind + " here");
+        throw InputError(name + ": the proposal is for a " + distKindName(it->second.kind) +
+                         " distribution, the scenario draws " + kind + " here");
       q = &it->second;
     }
   }

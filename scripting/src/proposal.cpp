@@ -19,15 +19,6 @@ const std::pair<DistKind, const char*> kKinds[] = {{DistKind::Uniform, "uniform"
                                                    {DistKind::TruncNormal, "truncnormal"},
                                                    {DistKind::Choice, "choice"}};
 
-double positive(const nlohmann::json& j, const char* key, const std::string& where) {
-  if (!j.contains(key) || !j.at(key).is_number())
-    throw InputError(where + "." + key + ": expected a number");
-  const double v = j.at(key).get<double>();
-  if (!(v > 0.0) || !std::isfinite(v))
-    throw InputError(where + "." + key + ": " + j.at(key).dump() + " must be positive and finite");
-  return v;
-}
-
 // Gamma(k, 1) by Marsaglia and Tsang (2000), k < 1 boosted by U^(1/k).
 double sampleGamma(Rng& r, double k) {
   if (k < 1.0) {
@@ -60,6 +51,17 @@ std::string number(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.10g", v);
   return b;
+}
+
+// A proposal parameter in [lo, hi]: beyond those a density underflows or its normaliser
+// overflows, and the weights would not be numbers.
+double bounded(const nlohmann::json& j, const char* key, const std::string& where, double lo, double hi) {
+  if (!j.contains(key) || !j.at(key).is_number()) throw InputError(where + "." + key + ": expected a number");
+  const double v = j.at(key).get<double>();
+  if (!(v >= lo && v <= hi))
+    throw InputError(where + "." + key + ": " + j.at(key).dump() + " is outside [" + number(lo) + ", " + number(hi) +
+                     "]");
+  return v;
 }
 
 // log(exp(a) + exp(b)) without overflow.
@@ -115,7 +117,8 @@ double drawProposed(Rng& r, const DeclaredDist& d, const ProposalDist& q, const 
         z = q.mean + q.sd * r.normal();
       } while ((z < zlo || z > zhi) && ++tries < 10000);
       if (z < zlo || z > zhi)
-        throw InputError(path + ": the proposal's truncnormal rejected 10000 samples; is its mean far outside [lo, hi]?");
+        throw InputError(path +
+                         ": the proposal's truncnormal rejected 10000 samples; is its mean far outside [lo, hi]?");
       return z;
     }
   }
@@ -231,13 +234,11 @@ Proposal proposalFromJson(const nlohmann::json& j, const std::string& where) {
       p.defensive = x.get<double>();
     }
     if (p.kind == DistKind::Uniform) {
-      p.alpha = positive(d, "alpha", w);
-      p.beta = positive(d, "beta", w);
+      p.alpha = bounded(d, "alpha", w, 1e-3, 1e6);
+      p.beta = bounded(d, "beta", w, 1e-3, 1e6);
     } else if (p.kind == DistKind::Normal || p.kind == DistKind::TruncNormal) {
-      if (!d.contains("mean") || !d.at("mean").is_number() || !std::isfinite(d.at("mean").get<double>()))
-        throw InputError(w + ".mean: expected a finite number");
-      p.mean = d.at("mean").get<double>();
-      p.sd = positive(d, "sd", w);
+      p.mean = bounded(d, "mean", w, -1e3, 1e3);  // in sd of the scenario's distribution
+      p.sd = bounded(d, "sd", w, 1e-6, 1e3);
     } else {
       if (!d.contains("p") || !d.at("p").is_array() || d.at("p").empty())
         throw InputError(w + ".p: expected a list of probabilities, one per choice");
@@ -249,7 +250,8 @@ Proposal proposalFromJson(const nlohmann::json& j, const std::string& where) {
         p.p.push_back(x.get<double>());
         total += p.p.back();
       }
-      if (!(total > 0.0)) throw InputError(w + ".p: the probabilities add up to 0");
+      if (!(total > 0.0) || !std::isfinite(total))
+        throw InputError(w + ".p: the probabilities add up to " + number(total) + "; give shares that add up to 1");
       for (double& x : p.p) x /= total;
     }
     out.draws[it.key()] = p;
@@ -315,14 +317,16 @@ DrawRecord drawValue(Rng& r, const DeclaredDist& d, const ProposalDist* q, const
   if (!degenerate) {
     const auto [lp, lq] = logDensities(d, q, rec.coord);
     rec.log_p = lp;
-    rec.log_q = q == nullptr ? lp : q->defensive > 0.0 ? logAdd(std::log1p(-q->defensive) + lq, std::log(q->defensive) + lp) : lq;
+    rec.log_q = q == nullptr         ? lp
+                : q->defensive > 0.0 ? logAdd(std::log1p(-q->defensive) + lq, std::log(q->defensive) + lp)
+                                     : lq;
   }
   return rec;
 }
 
 nlohmann::json drawRecordToJson(const DrawRecord& d) {
-  nlohmann::json j = {{"path", d.path}, {"dist", distKindName(d.kind)}, {"coord", d.coord}, {"log_p", d.log_p},
-                      {"log_q", d.log_q}};
+  nlohmann::json j = {
+      {"path", d.path}, {"dist", distKindName(d.kind)}, {"coord", d.coord}, {"log_p", d.log_p}, {"log_q", d.log_q}};
   if (d.kind == DistKind::Choice || d.kind == DistKind::Integer) j["n"] = d.n;
   if (d.kind == DistKind::Choice) j["nominal"] = d.nominal;
   return j;
@@ -337,9 +341,8 @@ DrawRecord drawRecordFromJson(const nlohmann::json& j, const std::string& where)
   if (!j.is_object() || !j.contains("path") || !j.at("path").is_string())
     throw InputError(where + ".path: expected a key path");
   d.path = j.at("path").get<std::string>();
-  const std::optional<DistKind> kind = j.contains("dist") && j.at("dist").is_string()
-                                           ? distKindFrom(j.at("dist").get<std::string>())
-                                           : std::nullopt;
+  const std::optional<DistKind> kind =
+      j.contains("dist") && j.at("dist").is_string() ? distKindFrom(j.at("dist").get<std::string>()) : std::nullopt;
   if (!kind) throw InputError(where + ".dist: expected one of uniform, integer, normal, truncnormal, choice");
   d.kind = *kind;
   d.coord = number("coord");

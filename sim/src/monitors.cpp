@@ -162,7 +162,9 @@ void Monitors::update(const World& w, const MissionExecutor& mission) {
     if ((e.kind != ExpectDef::Kind::Predicate && !user) || e.temporal == Temporal::AtEnd) continue;
     // A decided comparison is still followed for its robustness over the whole run (within:
     // up to its time); a user check runs until it is decided.
-    if (state_[i] != 0 && (user || e.signal == Signal::State || (e.temporal == Temporal::Within && t > e.within_s + 1e-9))) continue;
+    if (state_[i] != 0 &&
+        (user || e.signal == Signal::State || (e.temporal == Temporal::Within && t > e.within_s + 1e-9)))
+      continue;
     if (user && !checks_due) continue;
     if (e.temporal == Temporal::Within && t > e.within_s + 1e-9) {  // too late
       state_[i] = -1;

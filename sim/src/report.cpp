@@ -250,6 +250,21 @@ void to_json(json& j, const RunReport& r) {
   for (auto it = r.diagnostics.begin(); it != r.diagnostics.end(); ++it) j[it.key()] = it.value();
 }
 
+// report.json's sampling section; ReportError naming the key.
+RunSampling samplingFrom(const json& sj, const std::string& ws) {
+  RunSampling out;
+  out.log_weight = get<double>(sj, "log_weight", ws);
+  out.conditioned = get<bool>(sj, "conditioned", ws);
+  try {
+    if (!at(sj, "proposal", ws).is_null()) out.proposal = proposalFromJson(sj.at("proposal"), ws + ".proposal");
+    for (const json& d : at(sj, "draws", ws))
+      out.draws.push_back(drawRecordFromJson(d, ws + ".draws[" + std::to_string(out.draws.size()) + "]"));
+  } catch (const InputError& e) {
+    throw ReportError(e.what());
+  }
+  return out;
+}
+
 void from_json(const json& j, RunReport& r) {
   const std::string w = "report";
   r.scenario = get<std::string>(j, "scenario", w);
@@ -310,25 +325,7 @@ void from_json(const json& j, RunReport& r) {
     e.crash = get<bool>(c, "crash", wc);
     r.contacts.push_back(e);
   }
-  const json& sj = at(j, "sampling", w);
-  const std::string ws = w + ".sampling";
-  r.sampling = RunSampling{};
-  r.sampling.log_weight = get<double>(sj, "log_weight", ws);
-  r.sampling.conditioned = get<bool>(sj, "conditioned", ws);
-  if (!at(sj, "proposal", ws).is_null()) {
-    try {
-      r.sampling.proposal = proposalFromJson(sj.at("proposal"), ws + ".proposal");
-    } catch (const InputError& e) {
-      throw ReportError(e.what());
-    }
-  }
-  for (const json& d : at(sj, "draws", ws)) {
-    try {
-      r.sampling.draws.push_back(drawRecordFromJson(d, ws + ".draws[" + std::to_string(r.sampling.draws.size()) + "]"));
-    } catch (const InputError& e) {
-      throw ReportError(e.what());
-    }
-  }
+  r.sampling = samplingFrom(at(j, "sampling", w), w + ".sampling");
   r.diagnostics = json::object();
   for (const char* k : {"sensors", "estimator", "map", "planner", "video", "companion"})
     if (j.contains(k)) r.diagnostics[k] = j.at(k);

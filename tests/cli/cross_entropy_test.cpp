@@ -66,7 +66,8 @@ Outcome crossEntropy(std::uint64_t seed, int per_stage, int final_runs) {
   Outcome out;
   for (;;) {
     const bool last = ce.finalStage();
-    const std::vector<SweepLine> lines = stage(ce.proposal(), childSeed(seed, 100 + ce.stage()), last ? final_runs : per_stage);
+    const std::vector<SweepLine> lines =
+        stage(ce.proposal(), childSeed(seed, 100 + ce.stage()), last ? final_runs : per_stage);
     out.runs += static_cast<int>(lines.size());
     ce.record(lines);
     if (last) {
@@ -134,8 +135,8 @@ TEST(CrossEntropy, EventsAreParsedOrRefusedNamingWhatExists) {
   EXPECT_TRUE(parseEvent("clearance <= 0.05", def).or_equal);
   EXPECT_TRUE(parseEvent("expect[1]", def).fails);
   EXPECT_EQ(parseEvent(" expect[1] < -0.1 ", def).threshold, -0.1);
-  for (const char* bad : {"speed < 3", "separation", "separation < x", "expect[3]", "expect[2]", "expect[0] < 1",
-                          "separation < inf", ""})
+  for (const char* bad :
+       {"speed < 3", "separation", "separation < x", "expect[3]", "expect[2]", "expect[0] < 1", "separation < inf", ""})
     EXPECT_THROW(parseEvent(bad, def), InputError) << bad;
   try {
     parseEvent("speed < 3", def);

@@ -109,9 +109,9 @@ TEST(Proposal, ImportanceWeightsRecoverTheScenariosProbabilities) {
     fast += weighted("speed", [](double u) { return u > 0.9; });
     fast_plain += record(d, "speed").coord > 0.9;
     fan3 += weighted("fan", [](double i) { return i == 2; });
-    gain_hi += weighted("gain", [](double z) { return z > 1.0; });        // P = 0.1587
-    height_hi += weighted("height", [](double z) { return z > 0.25; });   // of the truncated normal
-    count4 += weighted("count", [](double k) { return k == 3; });         // P = 0.25
+    gain_hi += weighted("gain", [](double z) { return z > 1.0; });       // P = 0.1587
+    height_hi += weighted("height", [](double z) { return z > 0.25; });  // of the truncated normal
+    count4 += weighted("count", [](double k) { return k == 3; });        // P = 0.25
   }
   const double trunc = (normalCdf(0.5) - normalCdf(0.25)) / (normalCdf(0.5) - normalCdf(-1.25));
   EXPECT_NEAR(w_sum / n, 1.0, 0.1);
@@ -139,6 +139,15 @@ TEST(Proposal, ABadProposalIsAClearInputError) {
   EXPECT_THROW(proposalFromJson(nlohmann::json::parse(R"({"draws": {"x": {"dist": "uniform", "alpha": 0}}})"), "t"),
                InputError);
   EXPECT_THROW(proposalFromJson(nlohmann::json::parse(R"({"draws": {"x": {"dist": "gamma"}}})"), "t"), InputError);
+  // Parameters whose densities would not be numbers.
+  for (const char* bad : {R"({"draws": {"x": {"dist": "normal", "mean": 1e9, "sd": 1}}})",
+                          R"({"draws": {"x": {"dist": "normal", "mean": 0, "sd": 1e-300}}})",
+                          R"({"draws": {"x": {"dist": "uniform", "alpha": 1e308, "beta": 1}}})",
+                          R"({"draws": {"x": {"dist": "choice", "p": [1e308, 1e308]}}})",
+                          R"({"draws": {"x": {"dist": "choice", "p": [0, 0]}}})",
+                          R"({"draws": {"x": {"dist": "normal", "mean": "0", "sd": 1}}})",
+                          R"({"draws": {"x": {"dist": "normal", "mean": 0, "sd": 1, "defensive": 1}}})"})
+    EXPECT_THROW(proposalFromJson(nlohmann::json::parse(bad), "t"), InputError) << bad;
   EXPECT_THROW(proposalFromJson(nlohmann::json::parse(R"([1, 2])"), "t"), InputError);
 }
 

@@ -94,9 +94,9 @@ class CrossEntropy {
 };
 
 struct IsEstimate {
-  int runs = 0, hits = 0;  // runs with an outcome; of them, in the event
-  double p = 0.0;          // mean of w * 1[event]
-  double se = 0.0;         // its standard error
+  int runs = 0, hits = 0;     // the final stage's runs; of them, in the event
+  double p = 0.0;             // mean of w * 1[event]
+  double se = 0.0;            // its standard error
   double lo = 0.0, hi = 0.0;  // 95 % interval (p +- 1.96 se, not below 0)
   double ess = 0.0;           // (sum w)^2 / sum w^2 over the event's runs
   double max_share = 0.0;     // the largest weight's share of the estimate

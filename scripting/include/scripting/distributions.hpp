@@ -11,7 +11,6 @@
 #include "engine/rng.hpp"
 #include "scripting/proposal.hpp"
 
-
 struct lua_State;
 
 namespace adit {

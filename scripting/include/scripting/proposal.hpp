@@ -64,10 +64,10 @@ DrawRecord drawRecordFromJson(const nlohmann::json& j, const std::string& where)
 // A distribution as the scenario declared it (its parameters as read at the draw).
 struct DeclaredDist {
   DistKind kind = DistKind::Uniform;
-  double a = 0.0, b = 0.0;                 // uniform, integer
-  double mean = 0.0, sd = 0.0;             // normal, truncnormal
-  double lo = 0.0, hi = 0.0;               // truncnormal
-  std::vector<double> values, weights;     // choice
+  double a = 0.0, b = 0.0;              // uniform, integer
+  double mean = 0.0, sd = 0.0;          // normal, truncnormal
+  double lo = 0.0, hi = 0.0;            // truncnormal
+  std::vector<double> values, weights;  // choice
 };
 // One draw of d from r: from q when given (q->kind must be d.kind), else from d itself, the
 // way the scenario's own draws have always been made. Sets v to the value and returns the

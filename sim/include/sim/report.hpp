@@ -24,8 +24,8 @@ using ParameterValue = nlohmann::json;
 // scenario's own distributions). An importance-sampling estimate weights the run by its exp.
 struct RunSampling {
   double log_weight = 0.0;
-  bool conditioned = false;             // a require() was evaluated: the ratio is not exact
-  std::optional<Proposal> proposal;     // what the draws came from, if not their own
+  bool conditioned = false;          // a require() was evaluated: the ratio is not exact
+  std::optional<Proposal> proposal;  // what the draws came from, if not their own
   std::vector<DrawRecord> draws;
 };
 
