@@ -88,8 +88,8 @@ double parseRho(const Flags& f, double fallback) {
 
 Options parseOptions(const std::vector<std::string>& a) {
   const Flags f(a,
-                {"--runs", "--seed", "--jobs", "--out", "--timeout", "--shard", "--sprt", "--set", "--method", "--event",
-                 "--stages", "--final-runs", "--rho"},
+                {"--runs", "--seed", "--jobs", "--out", "--timeout", "--shard", "--sprt", "--set", "--method",
+                 "--event", "--stages", "--final-runs", "--rho"},
                 {"--no-plots", "--ros"});
   if (f.positional().size() > 1)
     throw InputError("unexpected argument '" + f.positional()[1] + "' (one scenario per sweep)");
@@ -111,7 +111,8 @@ Options parseOptions(const std::vector<std::string>& a) {
   if (o.scenario.empty()) throw InputError("sweep: no scenario file given");
   o.method = f.has("--method") ? f.text("--method") : "plain";
   if (o.method != "plain" && o.method != "ce")
-    throw InputError("--method " + o.method + ": expected plain (Monte Carlo) or ce (cross-entropy importance sampling)");
+    throw InputError("--method " + o.method +
+                     ": expected plain (Monte Carlo) or ce (cross-entropy importance sampling)");
   for (const char* k : {"--event", "--stages", "--final-runs", "--rho"})
     if (f.has(k) && o.method != "ce") throw InputError(std::string(k) + " is for --method ce");
   if (o.method == "ce") {
@@ -122,9 +123,6 @@ Options parseOptions(const std::vector<std::string>& a) {
     o.final_runs = static_cast<int>(f.count("--final-runs", static_cast<std::uint64_t>(o.runs), 1, 10'000'000));
     o.rho = parseRho(f, o.rho);
     if (o.sprt) throw InputError("--sprt tests a plain sweep's near-miss rate; it does not combine with --method ce");
-    if (shard_given)
-      throw InputError("--method ce: --shard is not supported yet (each stage needs every run of the one before); "
-                       "run it with --jobs on one machine");
   }
   // A Slurm job array shards by itself.
   const char* task = std::getenv("SLURM_ARRAY_TASK_ID");
@@ -137,9 +135,6 @@ Options parseOptions(const std::vector<std::string>& a) {
     o.shard = static_cast<int>(parseWhole("SLURM_ARRAY_TASK_ID", task, 100000)) - base;
     if (o.shards < 1 || o.shard < 0 || o.shard >= o.shards)
       throw InputError("SLURM_ARRAY_TASK_ID/COUNT: task " + std::string(task) + " of " + count + " is not a shard");
-    if (o.method == "ce")
-      throw InputError("--method ce in a Slurm array: sharding is not supported yet (each stage needs every run of "
-                       "the one before); run it as one job with --jobs");
   }
   return o;
 }
@@ -356,8 +351,8 @@ int sweepCommand(const std::vector<std::string>& args) {
       if (l.near_miss) ++n, k += *l.near_miss;
     return o.test.decide(k, n);
   };
-  const StageResult st =
-      runSweepStage(o, def, out, [&](const std::vector<SweepLine>& lines) { return o.sprt && sprtNow(lines) != "continue"; });
+  const StageResult st = runSweepStage(
+      o, def, out, [&](const std::vector<SweepLine>& lines) { return o.sprt && sprtNow(lines) != "continue"; });
   std::string sprt_decision;
   if (o.sprt) sprt_decision = sprtNow(st.lines) + " (p0 " + fmt(o.test.p0, 4) + ", p1 " + fmt(o.test.p1, 4) + ")";
   writeSweepOutputs(out, st.id, st.lines, sprt_decision, o.plots);

@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <optional>
 #include <sstream>
+#include <thread>
+#include <chrono>
 
 #include <nlohmann/json.hpp>
 
@@ -69,20 +71,88 @@ void checkPlan(const std::string& out, const char* name, const json& now) {
   writeFileAtomic(path, now.dump(2) + "\n");
 }
 
+// The folder a shard's runs of a stage go to: the stage's own, or its shard-I when sharded.
+std::string shardDir(const std::string& stage_dir, const SweepOptions& o) {
+  return o.shards > 1 ? stage_dir + "/shard-" + std::to_string(o.shard) : stage_dir;
+}
+
+// Every shard's runs of the stage once each shard has recorded its share (a stage is a
+// synchronisation point): polls the shard folders of the others, which other processes (a
+// Slurm array's tasks) fill. nullopt when no shard recorded anything for `patience_s`: the
+// caller stops, and the same command resumes once the others ran.
+std::optional<std::vector<SweepLine>> gatherShards(const std::string& dir, const SweepIdentity& mine,
+                                                   double patience_s) {
+  std::size_t last_total = 0;
+  double idle_s = 0.0, quiet_s = 0.0;
+  const double poll_s = 1.0;
+  for (;;) {
+    std::vector<SweepLine> all;
+    std::string waiting;
+    for (int j = 0; j < mine.shards; ++j) {
+      const std::string sd = dir + "/shard-" + std::to_string(j);
+      SweepIdentity want = mine;
+      want.shard = j;
+      const std::optional<SweepIdentity> id = readIdentity(sd);
+      if (!id) {
+        waiting += " " + std::to_string(j) + " (not started)";
+        continue;
+      }
+      want.requireSame(*id, sd);
+      const RunsFile f = readRuns(sd + "/runs.jsonl", *id);  // read only: the shard owns its file
+      if (static_cast<int>(f.lines.size()) < id->planned())
+        waiting += " " + std::to_string(j) + " (" + std::to_string(f.lines.size()) + " of " +
+                   std::to_string(id->planned()) + ")";
+      all.insert(all.end(), f.lines.begin(), f.lines.end());
+    }
+    if (waiting.empty()) {
+      std::sort(all.begin(), all.end(), [](const SweepLine& a, const SweepLine& b) { return a.index < b.index; });
+      return all;
+    }
+    if (all.size() != last_total) last_total = all.size(), idle_s = 0.0;
+    if (idle_s >= patience_s) {
+      std::printf("adit sweep --method ce: shards%s recorded nothing for %.0f s; run them (they resume), then this "
+                  "command again\n",
+                  waiting.c_str(), patience_s);
+      return std::nullopt;
+    }
+    if (quiet_s <= 0.0) {
+      std::printf("%s: waiting for shards%s\n", dir.c_str(), waiting.c_str());
+      std::fflush(stdout);
+      quiet_s = 60.0;
+    }
+    std::this_thread::sleep_for(std::chrono::duration<double>(poll_s));
+    idle_s += poll_s, quiet_s -= poll_s;
+  }
+}
+
 // Stage k in OUT/stage-k: a plain sweep of `runs` runs with the stage's own seeds, drawn from q
 // (written as the stage's proposal.json; stage 0 draws from the scenario's distributions).
+// Sharded, this process runs its share in OUT/stage-k/shard-I and then gathers the others';
+// result.complete is false when they did not come.
 StageResult runStage(const SweepOptions& o, const ScenarioDef& def, const std::string& out, int k, int runs,
                      const Proposal& q, bool last) {
   SweepOptions so = o;
   so.seed = childSeed(o.seed, static_cast<std::uint64_t>(k));  // each stage its own draws
   so.runs = runs;
-  const std::string dir = out + "/stage-" + std::to_string(k);
-  makeFolder(dir + "/runs", "--out");
-  const FolderLock stage_lock(dir, "adit: a stage");
+  const std::string dir = out + "/stage-" + std::to_string(k), mine = shardDir(dir, o);
+  makeFolder(mine + "/runs", "--out");
   so.proposal = q.draws.empty() ? "" : writeProposal(dir, q);
-  std::printf("stage %d%s: %d runs%s\n", k, last ? " (final)" : "", runs,
-              so.proposal.empty() ? " from the scenario's distributions" : (" from " + so.proposal).c_str());
-  return runSweepStage(so, def, dir, {});
+  std::printf("stage %d%s: %d runs%s%s\n", k, last ? " (final)" : "", runs,
+              so.proposal.empty() ? " from the scenario's distributions" : (" from " + so.proposal).c_str(),
+              o.shards > 1 ? (", shard " + std::to_string(o.shard) + "/" + std::to_string(o.shards)).c_str() : "");
+  StageResult st;
+  {
+    const FolderLock stage_lock(mine, "adit: a stage");
+    st = runSweepStage(so, def, mine, {});
+  }
+  if (o.shards == 1 || !st.complete || st.not_recorded > 0) return st;
+  std::optional<std::vector<SweepLine>> all = gatherShards(dir, st.id, o.timeout_s);
+  if (!all) {
+    st.complete = false;
+    return st;
+  }
+  st.lines = std::move(*all);
+  return st;
 }
 
 json stageJson(int k, const StageResult& st, const RareEvent& e, double level, const Proposal& drawn_from) {
@@ -184,9 +254,9 @@ void writeReport(const std::string& out, const json& s, const std::vector<SweepL
        "code{background:#eee}</style></head><body>";
   h << "<h1>P(" << htmlEscape(e.text) << ") in " << htmlEscape(s["scenario"].get<std::string>()) << "</h1>";
   h << "<p>Cross-entropy importance sampling: <b>" << sci(r["p"].get<double>()) << "</b> (95 % "
-    << sci(r["ci95"][0].get<double>()) << " .. " << sci(r["ci95"][1].get<double>()) << "), " << r["in_event"]
-    << " of " << r["runs"] << " final runs in the event, effective sample size " << sci(r["ess"].get<double>())
-    << "; " << s["total_runs"] << " runs in all. Plain Monte Carlo would need about "
+    << sci(r["ci95"][0].get<double>()) << " .. " << sci(r["ci95"][1].get<double>()) << "), " << r["in_event"] << " of "
+    << r["runs"] << " final runs in the event, effective sample size " << sci(r["ess"].get<double>()) << "; "
+    << s["total_runs"] << " runs in all. Plain Monte Carlo would need about "
     << sci(r["plain_runs_for_same_error"].get<double>()) << " runs for the same standard error.</p>";
   if (!r["warning"].is_null()) h << "<p><b>Warning:</b> " << htmlEscape(r["warning"].get<std::string>()) << "</p>";
   h << "<h2>Stages</h2><table><tr><th>stage</th><th>runs</th><th>in the event</th><th>level</th>"
@@ -221,14 +291,17 @@ int crossEntropySweep(const SweepOptions& o, const ScenarioDef& def) {
   if (event.fails) event.threshold = 0.0, event.or_equal = true;  // the levels move the robustness to 0
   const std::string out = !o.out.empty() ? o.out : "runs/ce-" + def.name;
   makeFolder(out, "--out");
-  const FolderLock lock(out, "adit sweep --method ce");
-  checkPlan(out, "ce.json", {{"scenario", fs::absolute(o.scenario).lexically_normal().string()},
-                  {"event", event.text},
-                  {"seed", o.seed},
-                  {"runs_per_stage", o.runs},
-                  {"final_runs", o.final_runs},
-                  {"stages", o.stages},
-                  {"rho", o.rho}});
+  // One process per folder; the shards of a sharded one share it, each locking its own.
+  std::optional<FolderLock> lock;
+  if (o.shards == 1) lock.emplace(out, "adit sweep --method ce");
+  checkPlan(out, "ce.json",
+            {{"scenario", fs::absolute(o.scenario).lexically_normal().string()},
+             {"event", event.text},
+             {"seed", o.seed},
+             {"runs_per_stage", o.runs},
+             {"final_runs", o.final_runs},
+             {"stages", o.stages},
+             {"rho", o.rho}});
   CeSettings settings;
   settings.rho = o.rho;
   CrossEntropy ce(event, settings, o.stages);
@@ -240,8 +313,9 @@ int crossEntropySweep(const SweepOptions& o, const ScenarioDef& def) {
     const int k = ce.stage();
     const bool last = ce.finalStage();
     if (last && !ce.reachedEvent())
-      std::printf("adit sweep --method ce: warning: no stage's level reached the event; the final stage samples "
-                  "from the last proposal anyway (more --stages or runs per stage)\n");
+      std::printf(
+          "adit sweep --method ce: warning: no stage's level reached the event; the final stage samples "
+          "from the last proposal anyway (more --stages or runs per stage)\n");
     const StageResult st = runStage(o, def, out, k, last ? o.final_runs : o.runs, ce.proposal(), last);
     total_runs += static_cast<int>(st.lines.size());
     if (const int rc = stageExit(st); rc != 0) return rc;
@@ -261,12 +335,15 @@ int crossEntropySweep(const SweepOptions& o, const ScenarioDef& def) {
                     {"stages", stages},
                     {"estimate", estimateJson(r)},
                     {"failures", failuresJson(st.lines, event)}};
-    writeFileAtomic(out + "/summary.json", summary.dump(2) + "\n");
-    writeReport(out, summary, st.lines, event, o.plots);
-    std::printf("adit sweep --method ce: P(%s) = %s (95 %% %s .. %s), %d of %d final runs in the event, ESS %.1f; "
-                "%d runs in all; plain Monte Carlo would need about %s runs for the same error\n",
-                event.text.c_str(), sci(r.p).c_str(), sci(r.lo).c_str(), sci(r.hi).c_str(), r.hits, r.runs, r.ess,
-                total_runs, sci(r.plain_runs_for_same_error).c_str());
+    if (o.shard == 0) {  // every shard has the same answer; one writes it
+      writeFileAtomic(out + "/summary.json", summary.dump(2) + "\n");
+      writeReport(out, summary, st.lines, event, o.plots);
+    }
+    std::printf(
+        "adit sweep --method ce: P(%s) = %s (95 %% %s .. %s), %d of %d final runs in the event, ESS %.1f; "
+        "%d runs in all; plain Monte Carlo would need about %s runs for the same error\n",
+        event.text.c_str(), sci(r.p).c_str(), sci(r.lo).c_str(), sci(r.hi).c_str(), r.hits, r.runs, r.ess, total_runs,
+        sci(r.plain_runs_for_same_error).c_str());
     if (!r.warning.empty()) std::printf("adit sweep --method ce: warning: %s\n", r.warning.c_str());
     std::printf("  summary: %s/summary.json, report: %s/report.html\n", out.c_str(), out.c_str());
     return 0;
@@ -283,8 +360,8 @@ struct Found {
 };
 
 json foundJson(const Found& f) {
-  return {{"stage", f.stage},        {"index", f.line->index},           {"seed", f.line->seed},
-          {"score", f.score},        {"after_runs", f.runs_before + 1},  {"state_hash", f.line->state_hash},
+  return {{"stage", f.stage},        {"index", f.line->index},          {"seed", f.line->seed},
+          {"score", f.score},        {"after_runs", f.runs_before + 1}, {"state_hash", f.line->state_hash},
           {"replay", f.line->replay}};
 }
 
@@ -313,8 +390,8 @@ int falsify(const SweepOptions& o, const ScenarioDef& def) {
   CeSettings settings = CeSettings::optimiser();
   settings.rho = o.rho;
   CrossEntropy ce(event, settings, 1'000'000);
-  std::printf("adit falsify: %s, event %s, %d runs a stage, budget %d%s\n", def.name.c_str(), event.text.c_str(), o.runs,
-              o.budget, o.random ? ", random search" : "");
+  std::printf("adit falsify: %s, event %s, %d runs a stage, budget %d%s\n", def.name.c_str(), event.text.c_str(),
+              o.runs, o.budget, o.random ? ", random search" : "");
   std::deque<StageResult> done;  // the lines stay where they are as stages are added
   json best_by_runs = json::array(), stages = json::array();
   std::optional<Found> worst, first;
@@ -349,8 +426,8 @@ int falsify(const SweepOptions& o, const ScenarioDef& def) {
                   {"stages", stages}};
   writeFileAtomic(out + "/summary.json", summary.dump(2) + "\n");
   if (first)
-    std::printf("adit falsify: found %s after %d runs (score %s):\n  %s\n", event.text.c_str(),
-                first->runs_before + 1, sci(first->score).c_str(), first->line->replay.c_str());
+    std::printf("adit falsify: found %s after %d runs (score %s):\n  %s\n", event.text.c_str(), first->runs_before + 1,
+                sci(first->score).c_str(), first->line->replay.c_str());
   else
     std::printf("adit falsify: no run in the event within %d runs; the worst scored %s:\n  %s\n", used,
                 worst ? sci(worst->score).c_str() : "-", worst ? worst->line->replay.c_str() : "-");

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -72,6 +73,25 @@ TEST(Importance, CrossEntropyEstimatesTheKnownRareEventAndItsFailuresReplay) {
   EXPECT_NE(other.out.find("with rho 0.2, now 0.3"), std::string::npos) << other.out;
 }
 
+TEST(Importance, ShardsOfACrossEntropySweepMeetAtEachStageAndGiveTheUnshardedAnswer) {
+  const std::string one = adit::test::tempDir("ce_one"), shared = adit::test::tempDir("ce_shards");
+  const std::string cmd = "sweep " + kRare + " --method ce --event \"separation < 0.5\" --runs 20 --final-runs 20 " +
+                          "--stages 3 --rho 0.2 --seed 5 --no-plots";
+  const Result r = runAdit(cmd + " --jobs 2 --out " + one);
+  ASSERT_EQ(r.code, 0) << r.out;
+  // Two shards at once, as a Slurm array's tasks would run (one through Slurm's variables).
+  std::filesystem::create_directories(shared);
+  const std::string bin = ADIT_BINARY;
+  const Result both = shell("(" + bin + " " + cmd + " --jobs 1 --shard 0/2 --out " + shared + " > " + shared +
+                            "/0.log 2>&1 & SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_COUNT=2 " + bin + " " + cmd +
+                            " --jobs 1 --out " + shared + " > " + shared + "/1.log 2>&1 & wait)");
+  ASSERT_EQ(both.code, 0) << both.out;
+  const nlohmann::json a = read(one + "/summary.json"), b = read(shared + "/summary.json");
+  EXPECT_EQ(a["estimate"], b["estimate"]);
+  EXPECT_EQ(a["stages"], b["stages"]);
+  EXPECT_EQ(jsonLines(shared + "/stage-1/shard-1/runs.jsonl").size(), 10u);
+}
+
 TEST(Importance, BadCrossEntropyRequestsExitTwo) {
   const std::string dir = adit::test::tempDir("ce_bad");
   auto refused = [&](const std::string& args, const std::string& says) {
@@ -81,7 +101,6 @@ TEST(Importance, BadCrossEntropyRequestsExitTwo) {
   };
   refused("sweep " + kRare + " --method ce", "needs the rare event");
   refused("sweep " + kRare + " --method ce --event \"speed < 2\"", "expected one of separation < X");
-  refused("sweep " + kRare + " --method ce --event \"separation < 0.5\" --shard 0/2", "not supported yet");
   refused("sweep " + kRare + " --method ce --event \"separation < 0.5\" --rho 1.5", "0 < rho < 1");
   refused("sweep " + kRare + " --method mcmc --event \"separation < 0.5\"", "expected plain");
   refused("sweep " + kRare + " --event \"separation < 0.5\"", "is for --method ce");
