@@ -68,7 +68,8 @@ ProposalDist fitOne(const DrawRecord& first, const std::vector<std::pair<double,
     const double m = std::clamp(mean, 0.01, 0.99);
     const double v = std::clamp(var, 1e-5, m * (1 - m) * 0.9);
     const double c = m * (1 - m) / v - 1.0;
-    // The mean moves by lambda, the concentration alpha + beta by mu, at most doubling.
+    // The mean moves by lambda, the concentration alpha + beta by mu, and it grows at most as
+    // much as an sd shrinking by max_shrink would (the spread goes as 1 / sqrt(alpha + beta)).
     const double old_c = old.alpha + old.beta, old_m = old.alpha / old_c;
     const double new_m = lambda * m + (1 - lambda) * old_m;
     const double new_c = std::clamp(mu * std::max(c, 0.6) + (1 - mu) * old_c, 0.6,

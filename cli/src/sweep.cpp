@@ -74,6 +74,25 @@ Sprt parseSprt(const std::string& v) {
   return t;
 }
 
+// --shard I/N, or a Slurm job array's variables (an array shards by itself).
+void shardOf(const Flags& f, Options& o) {
+  o.shard_given = f.has("--shard");
+  if (o.shard_given) {
+    parseShard(f.text("--shard"), o.shard, o.shards);
+    return;
+  }
+  const char* task = std::getenv("SLURM_ARRAY_TASK_ID");
+  const char* count = std::getenv("SLURM_ARRAY_TASK_COUNT");
+  if (task == nullptr || count == nullptr || *task == '\0' || *count == '\0') return;
+  const char* min = std::getenv("SLURM_ARRAY_TASK_MIN");
+  const int base =
+      min != nullptr && *min != '\0' ? static_cast<int>(parseWhole("SLURM_ARRAY_TASK_MIN", min, 100000)) : 0;
+  o.shards = static_cast<int>(parseWhole("SLURM_ARRAY_TASK_COUNT", count, 100000));
+  o.shard = static_cast<int>(parseWhole("SLURM_ARRAY_TASK_ID", task, 100000)) - base;
+  if (o.shards < 1 || o.shard < 0 || o.shard >= o.shards)
+    throw InputError("SLURM_ARRAY_TASK_ID/COUNT: task " + std::string(task) + " of " + count + " is not a shard");
+}
+
 // --rho: the elite share of a stage.
 double parseRho(const Flags& f, double fallback) {
   if (!f.has("--rho")) return fallback;
@@ -101,8 +120,7 @@ Options parseOptions(const std::vector<std::string>& a) {
   o.jobs = static_cast<int>(f.count("--jobs", static_cast<std::uint64_t>(o.jobs), 1, 4096));
   o.out = f.text("--out");
   o.timeout_s = f.seconds("--timeout", o.timeout_s);
-  const bool shard_given = f.has("--shard");
-  if (shard_given) parseShard(f.text("--shard"), o.shard, o.shards);
+  shardOf(f, o);
   o.sprt = f.has("--sprt");
   if (o.sprt) o.test = parseSprt(f.text("--sprt"));
   o.sets = f.sets();
@@ -123,18 +141,6 @@ Options parseOptions(const std::vector<std::string>& a) {
     o.final_runs = static_cast<int>(f.count("--final-runs", static_cast<std::uint64_t>(o.runs), 1, 10'000'000));
     o.rho = parseRho(f, o.rho);
     if (o.sprt) throw InputError("--sprt tests a plain sweep's near-miss rate; it does not combine with --method ce");
-  }
-  // A Slurm job array shards by itself.
-  const char* task = std::getenv("SLURM_ARRAY_TASK_ID");
-  const char* count = std::getenv("SLURM_ARRAY_TASK_COUNT");
-  if (!shard_given && task != nullptr && count != nullptr && *task != '\0' && *count != '\0') {
-    const char* min = std::getenv("SLURM_ARRAY_TASK_MIN");
-    const int base =
-        min != nullptr && *min != '\0' ? static_cast<int>(parseWhole("SLURM_ARRAY_TASK_MIN", min, 100000)) : 0;
-    o.shards = static_cast<int>(parseWhole("SLURM_ARRAY_TASK_COUNT", count, 100000));
-    o.shard = static_cast<int>(parseWhole("SLURM_ARRAY_TASK_ID", task, 100000)) - base;
-    if (o.shards < 1 || o.shard < 0 || o.shard >= o.shards)
-      throw InputError("SLURM_ARRAY_TASK_ID/COUNT: task " + std::string(task) + " of " + count + " is not a shard");
   }
   return o;
 }
@@ -360,7 +366,8 @@ int sweepCommand(const std::vector<std::string>& args) {
 }
 
 int falsifyCommand(const std::vector<std::string>& a) {
-  const Flags f(a, {"--event", "--budget", "--runs", "--seed", "--jobs", "--out", "--timeout", "--set", "--rho"},
+  const Flags f(a,
+                {"--event", "--budget", "--runs", "--seed", "--jobs", "--out", "--timeout", "--set", "--rho", "--shard"},
                 {"--random"});
   if (f.positional().empty()) throw InputError("falsify: no scenario file given");
   if (f.positional().size() > 1)
@@ -380,6 +387,7 @@ int falsifyCommand(const std::vector<std::string>& a) {
   o.sets = f.sets();
   o.rho = parseRho(f, 0.2);
   o.random = f.has("--random");
+  shardOf(f, o);
   const ScenarioDef def = loadScenario(o.scenario, o.sets, o.seed);
   checkTableMetrics(def);
   return falsify(o, def);

@@ -49,7 +49,7 @@ std::string writeProposal(const std::string& dir, const Proposal& p) {
   return path;
 }
 
-// OUT/NAME (ce.json, falsify.json): the settings the stages were made with. A resume with
+// OUT/NAME (ce.json, plan.json for falsify): the settings the stages were made with. A resume with
 // others is refused, naming the first that differs (the stage folders check the rest:
 // scenario files, build, seeds).
 void checkPlan(const std::string& out, const char* name, const json& now) {
@@ -378,7 +378,8 @@ int falsify(const SweepOptions& o, const ScenarioDef& def) {
   if (event.fails) event.threshold = 0.0, event.or_equal = true;
   const std::string out = !o.out.empty() ? o.out : "runs/falsify-" + def.name + (o.random ? "-random" : "");
   makeFolder(out, "--out");
-  const FolderLock lock(out, "adit falsify");
+  std::optional<FolderLock> lock;  // sharded: each shard locks its own folders
+  if (o.shards == 1) lock.emplace(out, "adit falsify");
   checkPlan(out, "plan.json",
             {{"scenario", fs::absolute(o.scenario).lexically_normal().string()},
              {"event", event.text},
@@ -424,7 +425,7 @@ int falsify(const SweepOptions& o, const ScenarioDef& def) {
                   {"worst", worst ? foundJson(*worst) : json(nullptr)},
                   {"best_by_runs", best_by_runs},
                   {"stages", stages}};
-  writeFileAtomic(out + "/summary.json", summary.dump(2) + "\n");
+  if (o.shard == 0) writeFileAtomic(out + "/summary.json", summary.dump(2) + "\n");  // the shards agree
   if (first)
     std::printf("adit falsify: found %s after %d runs (score %s):\n  %s\n", event.text.c_str(), first->runs_before + 1,
                 sci(first->score).c_str(), first->line->replay.c_str());

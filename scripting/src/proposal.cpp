@@ -105,7 +105,9 @@ double drawOwn(Rng& r, const DeclaredDist& d, const std::string& path, std::size
 // The proposal's draw in the standard coordinate (the index for choice and integer).
 double drawProposed(Rng& r, const DeclaredDist& d, const ProposalDist& q, const std::string& path) {
   switch (d.kind) {
-    case DistKind::Uniform: return sampleBeta(r, q.alpha, q.beta);
+    case DistKind::Uniform:  // never exactly 0 or 1, where a Beta's density may be 0 or infinite
+      return std::clamp(sampleBeta(r, q.alpha, q.beta), std::numeric_limits<double>::min(),
+                        1.0 - std::numeric_limits<double>::epsilon() / 2);
     case DistKind::Integer:
     case DistKind::Choice: return static_cast<double>(pickIndex(q.p, r.uniform()));
     case DistKind::Normal: return q.mean + q.sd * r.normal();

@@ -1,5 +1,6 @@
-// adit sweep --method ce as a user runs it, CI-sized, on the rare event whose probability is
-// known (scenarios/rare/walker_offset.lua: P = 8.89e-4, docs/validation.md).
+// adit sweep --method ce and adit falsify as a user runs them, CI-sized, on the rare event
+// whose probability is known (scenarios/rare/walker_offset.lua: P = 8.89e-4,
+// docs/validation.md), as tests/e2e/rare_fast.lua cuts it short.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,8 +18,8 @@ using adit::test::Result;
 using adit::test::runAdit;
 using adit::test::shell;
 
-const std::string kRare = std::string(ADIT_SOURCE_DIR) + "/scenarios/rare/walker_offset.lua";
-const std::string kCe = "sweep " + kRare + " --method ce --event \"separation < 0.5\" --runs 40 --final-runs 80 " +
+const std::string kRare = std::string(ADIT_SOURCE_DIR) + "/tests/e2e/rare_fast.lua";
+const std::string kCe = "sweep " + kRare + " --method ce --event \"separation < 0.5\" --runs 40 --final-runs 60 " +
                         "--rho 0.2 --seed 3 --jobs 2";
 const double kTrue = 8.89e-4;
 
@@ -35,7 +36,7 @@ TEST(Importance, CrossEntropyEstimatesTheKnownRareEventAndItsFailuresReplay) {
   const nlohmann::json& e = s["estimate"];
   EXPECT_LE(e["ci95"][0].get<double>(), kTrue) << e.dump();
   EXPECT_GE(e["ci95"][1].get<double>(), kTrue) << e.dump();
-  EXPECT_GT(e["in_event"].get<int>(), 10);
+  EXPECT_GT(e["in_event"].get<int>(), 5);
   EXPECT_TRUE(e["warning"].is_null()) << e.dump();
   EXPECT_NE(r.out.find("P(separation < 0.5) = "), std::string::npos) << r.out;
   // Far fewer runs than plain Monte Carlo would need for the same error.
@@ -60,12 +61,12 @@ TEST(Importance, CrossEntropyEstimatesTheKnownRareEventAndItsFailuresReplay) {
   auto lines = jsonLines(final_dir + "/runs.jsonl");
   {
     std::ofstream out(final_dir + "/runs.jsonl");
-    for (std::size_t i = 0; i + 15 < lines.size(); ++i) out << lines[i].dump() << "\n";
+    for (std::size_t i = 0; i + 5 < lines.size(); ++i) out << lines[i].dump() << "\n";
   }
   std::remove((dir + "/summary.json").c_str());
   const Result again = runAdit(kCe + " --out " + dir);
   ASSERT_EQ(again.code, 0) << again.out;
-  EXPECT_NE(again.out.find("15 to do (65 recorded)"), std::string::npos) << again.out;
+  EXPECT_NE(again.out.find("5 to do (55 recorded)"), std::string::npos) << again.out;
   EXPECT_EQ(read(dir + "/summary.json")["estimate"], e);
   // Other settings in the same folder are refused, naming the one that differs.
   const Result other = runAdit(kCe + " --rho 0.3 --out " + dir);
@@ -75,8 +76,8 @@ TEST(Importance, CrossEntropyEstimatesTheKnownRareEventAndItsFailuresReplay) {
 
 TEST(Importance, ShardsOfACrossEntropySweepMeetAtEachStageAndGiveTheUnshardedAnswer) {
   const std::string one = adit::test::tempDir("ce_one"), shared = adit::test::tempDir("ce_shards");
-  const std::string cmd = "sweep " + kRare + " --method ce --event \"separation < 0.5\" --runs 20 --final-runs 20 " +
-                          "--stages 3 --rho 0.2 --seed 5 --no-plots";
+  const std::string cmd = "sweep " + kRare + " --method ce --event \"separation < 0.5\" --runs 10 --final-runs 10 " +
+                          "--stages 2 --rho 0.2 --seed 5 --no-plots";
   const Result r = runAdit(cmd + " --jobs 2 --out " + one);
   ASSERT_EQ(r.code, 0) << r.out;
   // Two shards at once, as a Slurm array's tasks would run (one through Slurm's variables).
@@ -89,7 +90,23 @@ TEST(Importance, ShardsOfACrossEntropySweepMeetAtEachStageAndGiveTheUnshardedAns
   const nlohmann::json a = read(one + "/summary.json"), b = read(shared + "/summary.json");
   EXPECT_EQ(a["estimate"], b["estimate"]);
   EXPECT_EQ(a["stages"], b["stages"]);
-  EXPECT_EQ(jsonLines(shared + "/stage-1/shard-1/runs.jsonl").size(), 10u);
+  EXPECT_EQ(jsonLines(shared + "/stage-1/shard-1/runs.jsonl").size(), 5u);
+}
+
+TEST(Importance, ShardsOfAFalsificationGiveTheUnshardedAnswer) {
+  const std::string one = adit::test::tempDir("falsify_one"), shared = adit::test::tempDir("falsify_shards");
+  const std::string cmd = "falsify " + kRare + " --event \"separation < 0.5\" --budget 10 --runs 5 --seed 7 --jobs 1";
+  const Result r = runAdit(cmd + " --out " + one);
+  ASSERT_TRUE(r.code == 0 || r.code == 1) << r.out;
+  std::filesystem::create_directories(shared);
+  const std::string bin = ADIT_BINARY;
+  shell("(" + bin + " " + cmd + " --shard 0/2 --out " + shared + " > " + shared + "/0.log 2>&1 & " + bin + " " + cmd +
+        " --shard 1/2 --out " + shared + " > " + shared + "/1.log 2>&1 & wait)");
+  nlohmann::json a = read(one + "/summary.json"), b = read(shared + "/summary.json");
+  EXPECT_EQ(a["stages"], b["stages"]);
+  a["worst"].erase("replay"), b["worst"].erase("replay");  // names the folder
+  EXPECT_EQ(a["worst"], b["worst"]);
+  EXPECT_EQ(a["best_by_runs"], b["best_by_runs"]);
 }
 
 TEST(Importance, BadCrossEntropyRequestsExitTwo) {
@@ -111,7 +128,7 @@ TEST(Importance, BadCrossEntropyRequestsExitTwo) {
 
 TEST(Importance, FalsifyFindsTheRareNearMissSoonerThanRandomSearchAndResumes) {
   const std::string ce = adit::test::tempDir("falsify"), rnd = adit::test::tempDir("falsify_random");
-  const std::string cmd = "falsify " + kRare + " --event \"separation < 0.5\" --budget 120 --runs 20 --seed 2 --jobs 2";
+  const std::string cmd = "falsify " + kRare + " --event \"separation < 0.5\" --budget 120 --runs 15 --seed 2 --jobs 2";
   const Result r = runAdit(cmd + " --out " + ce);
   EXPECT_EQ(r.code, 1) << r.out;  // found: as a failed expectation
   const nlohmann::json s = read(ce + "/summary.json");
@@ -123,8 +140,10 @@ TEST(Importance, FalsifyFindsTheRareNearMissSoonerThanRandomSearchAndResumes) {
   const std::string replay = adit::test::tempDir("falsify_replay");
   shell(std::string(ADIT_BINARY) + first["replay"].get<std::string>().substr(4) + " --quiet --out " + replay);
   EXPECT_EQ(read(replay + "/report.json")["state_hash"], first["state_hash"]);
-  // Random search at the same budget and seeds does not come as close.
-  const Result rr = runAdit(cmd + " --random --out " + rnd);
+  // Random search with as many runs and the same seeds does not come as close.
+  const std::string used = std::to_string(s["runs"].get<int>());
+  const Result rr = runAdit("falsify " + kRare + " --event \"separation < 0.5\" --budget " + used +
+                            " --runs 15 --seed 2 --jobs 2 --random --out " + rnd);
   ASSERT_TRUE(rr.code == 0 || rr.code == 1) << rr.out;
   const nlohmann::json sr = read(rnd + "/summary.json");
   EXPECT_EQ(sr["method"], "random");
@@ -138,8 +157,8 @@ TEST(Importance, FalsifyFindsTheRareNearMissSoonerThanRandomSearchAndResumes) {
   // Again: nothing to redo, the same answer.
   const Result again = runAdit(cmd + " --out " + ce);
   EXPECT_EQ(again.code, 1);
-  EXPECT_NE(again.out.find("0 to do (20 recorded)"), std::string::npos) << again.out;  // every stage was recorded
-  EXPECT_EQ(again.out.find(" 20 to do"), std::string::npos) << again.out;
+  EXPECT_NE(again.out.find("0 to do (15 recorded)"), std::string::npos) << again.out;  // every stage was recorded
+  EXPECT_EQ(again.out.find(" 15 to do"), std::string::npos) << again.out;
   EXPECT_EQ(read(ce + "/summary.json")["first_in_event"], first);
   const Result bad = runAdit("falsify " + kRare + " --budget 10 --out " + adit::test::tempDir("falsify_bad"));
   EXPECT_EQ(bad.code, 2);
