@@ -1,13 +1,20 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# TIMEOUT (default 600 s) and COST (ctest starts the costliest first) for each test.
 function(adit_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "TIMEOUT;COST" "SOURCES;LIBS" ${ARGN})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 600)
+  endif()
+  if(NOT T_COST)
+    set(T_COST 0)
+  endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main adit_warnings)
   target_compile_definitions(${name} PRIVATE ADIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              ADIT_BINARY="$<TARGET_FILE:adit>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${T_TIMEOUT} COST ${T_COST}
                        ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endfunction()
 
@@ -95,9 +102,14 @@ adit_test(sim_tests SOURCES sim/mission_test.cpp sim/motion_profile_test.cpp sim
 add_executable(adit_with_faults support/adit_with_faults.cpp)
 target_link_libraries(adit_with_faults PRIVATE adit_cli adit_warnings)
 
-adit_test(cli_tests SOURCES cli/stats_test.cpp cli/cross_entropy_test.cpp cli/flags_test.cpp e2e/cli_test.cpp e2e/hardening_test.cpp e2e/importance_test.cpp
+adit_test(cli_tests SOURCES cli/stats_test.cpp cli/cross_entropy_test.cpp cli/flags_test.cpp e2e/cli_test.cpp e2e/hardening_test.cpp
   LIBS adit_cli nlohmann_json::nlohmann_json PkgConfig::LIBAV)
 add_dependencies(cli_tests adit adit_with_faults)
+# The sampling methods end to end: hundreds of missions each, several minutes in the
+# sanitizer build, so they start first and have more time.
+adit_test(sampling_tests SOURCES e2e/importance_test.cpp LIBS adit_cli nlohmann_json::nlohmann_json
+  TIMEOUT 1500 COST 1000)
+add_dependencies(sampling_tests adit)
 target_compile_definitions(cli_tests PRIVATE ADIT_FAULTS_BINARY="$<TARGET_FILE:adit_with_faults>")
 
 # Layering: adit_autonomy must not link or include the engine, Bullet, Lua or OSMesa.
