@@ -18,12 +18,6 @@ std::string trim(const std::string& s) {
   return s.substr(a, s.find_last_not_of(" \t") - a + 1);
 }
 
-std::string fmt(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
-}
-
 // The expectations an event may name, for the error message.
 std::string offered(const ScenarioDef& def) {
   std::string s = "separation < X (to people, m), clearance < X (m)";
@@ -96,6 +90,12 @@ ProposalDist fitOne(const DrawRecord& first, const std::vector<std::pair<double,
 }
 
 }  // namespace
+
+std::string threeFigures(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
 
 RareEvent parseEvent(const std::string& text, const ScenarioDef& def) {
   RareEvent e;
@@ -246,8 +246,8 @@ IsEstimate estimate(const std::vector<SweepLine>& lines, const RareEvent& e) {
   if (r.hits == 0)
     r.warning = "no run of the final stage was in the event: the estimate 0 bounds nothing; add stages or runs";
   else if (r.ess < 10 || r.max_share > 0.5)
-    r.warning = "the weights degenerate: an effective sample size of " + fmt(r.ess) + " of " + std::to_string(r.hits) +
-                " runs in the event, the largest weight " + fmt(100 * r.max_share) +
+    r.warning = "the weights degenerate: an effective sample size of " + threeFigures(r.ess) + " of " +
+                std::to_string(r.hits) + " runs in the event, the largest weight " + threeFigures(100 * r.max_share) +
                 " % of the estimate; do not trust the interval (more runs per stage, or a smaller --rho)";
   return r;
 }

@@ -28,12 +28,6 @@ using nlohmann::json;
 
 namespace {
 
-std::string sci(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
-}
-
 // The stage's proposal file: written when new; when resuming, the refit must give the same
 // text, or the earlier stages are not what this folder holds.
 std::string writeProposal(const std::string& dir, const Proposal& p) {
@@ -253,17 +247,18 @@ void writeReport(const std::string& out, const json& s, const std::vector<SweepL
     << "</title><style>body{font-family:sans-serif;margin:2em;max-width:70em}td,th{padding:.2em .8em;text-align:left}"
        "code{background:#eee}</style></head><body>";
   h << "<h1>P(" << htmlEscape(e.text) << ") in " << htmlEscape(s["scenario"].get<std::string>()) << "</h1>";
-  h << "<p>Cross-entropy importance sampling: <b>" << sci(r["p"].get<double>()) << "</b> (95 % "
-    << sci(r["ci95"][0].get<double>()) << " .. " << sci(r["ci95"][1].get<double>()) << "), " << r["in_event"] << " of "
-    << r["runs"] << " final runs in the event, effective sample size " << sci(r["ess"].get<double>()) << "; "
-    << s["total_runs"] << " runs in all. Plain Monte Carlo would need about "
-    << sci(r["plain_runs_for_same_error"].get<double>()) << " runs for the same standard error.</p>";
+  h << "<p>Cross-entropy importance sampling: <b>" << threeFigures(r["p"].get<double>()) << "</b> (95 % "
+    << threeFigures(r["ci95"][0].get<double>()) << " .. " << threeFigures(r["ci95"][1].get<double>()) << "), "
+    << r["in_event"] << " of " << r["runs"] << " final runs in the event, effective sample size "
+    << threeFigures(r["ess"].get<double>()) << "; " << s["total_runs"]
+    << " runs in all. Plain Monte Carlo would need about " << threeFigures(r["plain_runs_for_same_error"].get<double>())
+    << " runs for the same standard error.</p>";
   if (!r["warning"].is_null()) h << "<p><b>Warning:</b> " << htmlEscape(r["warning"].get<std::string>()) << "</p>";
   h << "<h2>Stages</h2><table><tr><th>stage</th><th>runs</th><th>in the event</th><th>level</th>"
        "<th>drawn from</th></tr>";
   for (const json& st : s["stages"])
     h << "<tr><td>" << st["stage"] << "</td><td>" << st["runs"] << "</td><td>" << st["in_event"] << "</td><td>"
-      << (st["level"].is_null() ? "-" : sci(st["level"].get<double>())) << "</td><td><code>"
+      << (st["level"].is_null() ? "-" : threeFigures(st["level"].get<double>())) << "</td><td><code>"
       << htmlEscape(st["proposal"]["draws"].empty() ? "the scenario's distributions" : st["proposal"]["draws"].dump())
       << "</code></td></tr>";
   h << "</table><h2>Runs in the event (nearest first)</h2><table><tr><th>run</th><th>score</th><th>log weight</th>"
@@ -271,9 +266,10 @@ void writeReport(const std::string& out, const json& s, const std::vector<SweepL
   int shown = 0;
   for (const json& f : s["failures"]) {
     if (++shown > 10) break;
-    h << "<tr><td>" << f["index"] << "</td><td>" << (f["score"].is_null() ? "-" : sci(f["score"].get<double>()))
-      << "</td><td>" << sci(f["log_weight"].get<double>()) << "</td><td><code>"
-      << htmlEscape(f["replay"].get<std::string>()) << "</code></td></tr>";
+    h << "<tr><td>" << f["index"] << "</td><td>"
+      << (f["score"].is_null() ? "-" : threeFigures(f["score"].get<double>())) << "</td><td>"
+      << threeFigures(f["log_weight"].get<double>()) << "</td><td><code>" << htmlEscape(f["replay"].get<std::string>())
+      << "</code></td></tr>";
   }
   h << "</table>";
   for (const std::string& p : pngs) h << "<h2>" << htmlEscape(p) << "</h2>" << embeddedPng(out + "/" + p, p);
@@ -322,7 +318,8 @@ int crossEntropySweep(const SweepOptions& o, const ScenarioDef& def) {
     const Proposal drawn_from = ce.proposal();
     const double level = ce.record(st.lines);
     stages.push_back(stageJson(k, st, event, level, drawn_from));
-    std::printf("stage %d: level %s (event below %s)\n", k, sci(level).c_str(), sci(event.threshold).c_str());
+    std::printf("stage %d: level %s (event below %s)\n", k, threeFigures(level).c_str(),
+                threeFigures(event.threshold).c_str());
     if (!last) continue;
     const IsEstimate r = estimate(st.lines, event);
     json summary = {{"method", "ce"},
@@ -342,8 +339,8 @@ int crossEntropySweep(const SweepOptions& o, const ScenarioDef& def) {
     std::printf(
         "adit sweep --method ce: P(%s) = %s (95 %% %s .. %s), %d of %d final runs in the event, ESS %.1f; "
         "%d runs in all; plain Monte Carlo would need about %s runs for the same error\n",
-        event.text.c_str(), sci(r.p).c_str(), sci(r.lo).c_str(), sci(r.hi).c_str(), r.hits, r.runs, r.ess, total_runs,
-        sci(r.plain_runs_for_same_error).c_str());
+        event.text.c_str(), threeFigures(r.p).c_str(), threeFigures(r.lo).c_str(), threeFigures(r.hi).c_str(), r.hits,
+        r.runs, r.ess, total_runs, threeFigures(r.plain_runs_for_same_error).c_str());
     if (!r.warning.empty()) std::printf("adit sweep --method ce: warning: %s\n", r.warning.c_str());
     std::printf("  summary: %s/summary.json, report: %s/report.html\n", out.c_str(), out.c_str());
     return 0;
@@ -413,7 +410,7 @@ int falsify(const SweepOptions& o, const ScenarioDef& def) {
     used += static_cast<int>(st.lines.size());
     const double level = ce.record(st.lines);
     stages.push_back(stageJson(k, st, event, level, q));
-    std::printf("stage %d: best score %s after %d runs\n", k, worst ? sci(worst->score).c_str() : "-", used);
+    std::printf("stage %d: best score %s after %d runs\n", k, worst ? threeFigures(worst->score).c_str() : "-", used);
   }
   json summary = {{"method", o.random ? "random" : "cross-entropy"},
                   {"scenario", def.name},
@@ -428,10 +425,10 @@ int falsify(const SweepOptions& o, const ScenarioDef& def) {
   if (o.shard == 0) writeFileAtomic(out + "/summary.json", summary.dump(2) + "\n");  // the shards agree
   if (first)
     std::printf("adit falsify: found %s after %d runs (score %s):\n  %s\n", event.text.c_str(), first->runs_before + 1,
-                sci(first->score).c_str(), first->line->replay.c_str());
+                threeFigures(first->score).c_str(), first->line->replay.c_str());
   else
     std::printf("adit falsify: no run in the event within %d runs; the worst scored %s:\n  %s\n", used,
-                worst ? sci(worst->score).c_str() : "-", worst ? worst->line->replay.c_str() : "-");
+                worst ? threeFigures(worst->score).c_str() : "-", worst ? worst->line->replay.c_str() : "-");
   std::printf("  summary: %s/summary.json\n", out.c_str());
   return first ? 1 : 0;
 }

@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "engine/errors.hpp"
+#include "scripting/table_reader.hpp"
 
 namespace adit {
 namespace {
@@ -47,20 +48,14 @@ std::size_t pickIndex(const std::vector<double>& p, double u) {
   return p.size() - 1;
 }
 
-std::string number(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.10g", v);
-  return b;
-}
-
 // A proposal parameter in [lo, hi]: beyond those a density underflows or its normaliser
 // overflows, and the weights would not be numbers.
 double bounded(const nlohmann::json& j, const char* key, const std::string& where, double lo, double hi) {
   if (!j.contains(key) || !j.at(key).is_number()) throw InputError(where + "." + key + ": expected a number");
   const double v = j.at(key).get<double>();
   if (!(v >= lo && v <= hi))
-    throw InputError(where + "." + key + ": " + j.at(key).dump() + " is outside [" + number(lo) + ", " + number(hi) +
-                     "]");
+    throw InputError(where + "." + key + ": " + j.at(key).dump() + " is outside [" + formatNumber(lo) + ", " +
+                     formatNumber(hi) + "]");
   return v;
 }
 
@@ -165,7 +160,7 @@ bool applies(const DeclaredDist& d, const ProposalDist& q, const std::string& pa
       if (static_cast<double>(q.p.size()) != d.b - d.a + 1.0) return false;
       for (std::size_t i = 0; i < q.p.size(); ++i)
         if (!(q.p[i] > 0.0))
-          throw InputError(path + ": the proposal gives " + number(d.a + static_cast<double>(i)) +
+          throw InputError(path + ": the proposal gives " + formatNumber(d.a + static_cast<double>(i)) +
                            " no probability: a proposal must keep every value integer(a, b) can take");
       return true;
     case DistKind::Choice:
@@ -173,7 +168,7 @@ bool applies(const DeclaredDist& d, const ProposalDist& q, const std::string& pa
       for (std::size_t i = 0; i < d.weights.size(); ++i)
         if ((d.weights[i] > 0.0) != (q.p[i] > 0.0))
           throw InputError(path + ": the proposal gives choice " + std::to_string(i + 1) + " probability " +
-                           number(q.p[i]) + " where the scenario gives it weight " + number(d.weights[i]) +
+                           formatNumber(q.p[i]) + " where the scenario gives it weight " + formatNumber(d.weights[i]) +
                            ": a proposal must keep exactly the choices the scenario can make");
       return true;
   }
@@ -253,7 +248,8 @@ Proposal proposalFromJson(const nlohmann::json& j, const std::string& where) {
         total += p.p.back();
       }
       if (!(total > 0.0) || !std::isfinite(total))
-        throw InputError(w + ".p: the probabilities add up to " + number(total) + "; give shares that add up to 1");
+        throw InputError(w + ".p: the probabilities add up to " + formatNumber(total) +
+                         "; give shares that add up to 1");
       for (double& x : p.p) x /= total;
     }
     out.draws[it.key()] = p;

@@ -15,6 +15,9 @@
 
 namespace adit {
 
+// A probability, level or weight as the summaries print it ("%.3g").
+std::string threeFigures(double v);
+
 struct RareEvent {
   enum class Score { Separation, Clearance, Expectation };
   Score score = Score::Separation;
