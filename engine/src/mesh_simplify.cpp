@@ -83,4 +83,56 @@ std::vector<MeshLevel> detailLevels(const TriangleMesh& m) {
   return levels;
 }
 
+Closure closure(const TriangleMesh& m) {
+  if (m.triangles.empty()) return Closure::Open;
+  // Per undirected edge (low, high): how often it is run low -> high and high -> low, and a
+  // triangle on it; the triangles on an edge are one piece (union-find), which is wound one
+  // way throughout when every edge is run once each way.
+  struct Edge {
+    int runs[2] = {0, 0};
+    int triangle = -1;
+  };
+  std::unordered_map<std::uint64_t, Edge> edges;
+  edges.reserve(m.triangles.size() * 2);
+  std::vector<int> piece(m.triangles.size());
+  for (std::size_t t = 0; t < piece.size(); ++t) piece[t] = static_cast<int>(t);
+  auto root = [&](int t) {
+    while (piece[t] != t) t = piece[t] = piece[piece[t]];
+    return t;
+  };
+  for (std::size_t t = 0; t < m.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int a = m.triangles[t][k], b = m.triangles[t][(k + 1) % 3];
+      if (a == b) return Closure::Open;
+      const std::uint64_t key =
+          (static_cast<std::uint64_t>(std::min(a, b)) << 32) | static_cast<std::uint32_t>(std::max(a, b));
+      Edge& e = edges[key];
+      ++e.runs[a < b ? 0 : 1];
+      if (e.triangle < 0)
+        e.triangle = static_cast<int>(t);
+      else
+        piece[root(static_cast<int>(t))] = root(e.triangle);
+    }
+  for (const auto& [key, e] : edges)
+    if (e.runs[0] != 1 || e.runs[1] != 1) return Closure::Open;
+  // Six times each piece's signed volume, the sum of p0 . (p1 x p2): all must agree in sign
+  // (a cavity wound the other way, or a piece turned inside out, is not seen as a solid).
+  std::unordered_map<int, double> volume6;
+  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+    const auto& tri = m.triangles[t];
+    volume6[root(static_cast<int>(t))] += m.vertices[tri[0]].dot(m.vertices[tri[1]].cross(m.vertices[tri[2]]));
+  }
+  int outward = 0, inward = 0;
+  for (const auto& [r, v] : volume6) {
+    if (v > 0)
+      ++outward;
+    else if (v < 0)
+      ++inward;
+    else
+      return Closure::Open;  // flat: a sheet drawn on both sides
+  }
+  if (outward > 0 && inward > 0) return Closure::Open;
+  return outward > 0 ? Closure::Outward : Closure::Inward;
+}
+
 }  // namespace adit

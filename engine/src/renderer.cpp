@@ -26,6 +26,7 @@ struct GpuGeometry {
   GLuint indices = 0;    // and their indices (the same triangles in the same order)
   GLsizei vertices = 0;  // three per triangle
   double cell_m = 0;     // 0: the mesh as given; else a clustered copy with cubes this big
+  Closure closure = Closure::Open;  // closed solids seen from outside draw only their near side
 };
 
 struct GpuMesh {
@@ -186,6 +187,7 @@ GpuGeometry upload(const TriangleMesh& m, double cell_m) {
   }
   GpuGeometry g;
   g.cell_m = cell_m;
+  g.closure = closure(m);
   g.vertices = static_cast<GLsizei>(m.triangles.size() * 3);
   glGenBuffers(1, &g.vbo);
   glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
@@ -230,6 +232,11 @@ int Renderer::addMesh(const TriangleMesh& m, const Eigen::Vector3f& rgb, Label l
   for (const MeshLevel& l : detailLevels(m)) g.levels.push_back(upload(l.mesh, l.cell_m));
   impl_->meshes.push_back(std::move(g));
   return static_cast<int>(impl_->meshes.size()) - 1;
+}
+
+Facing visibleFacing(Closure solid, double box_distance_m, double near_reach_m, bool window_flipped) {
+  if (solid == Closure::Open || !(box_distance_m > near_reach_m)) return Facing::All;
+  return (solid == Closure::Outward) != window_flipped ? Facing::Ccw : Facing::Cw;
 }
 
 void Renderer::setPose(int handle, const Eigen::Isometry3d& T_WM) { impl_->meshes.at(handle).T_WM = T_WM.matrix(); }
@@ -332,17 +339,28 @@ void Renderer::Impl::draw(const Eigen::Isometry3d& T_WC, const CameraModel& cam,
   glEnableClientState(GL_VERTEX_ARRAY);
   if (lit) glEnableClientState(GL_NORMAL_ARRAY);
   // Screen detail: the coarsest copy whose cubes, at the nearest point of the mesh's box,
-  // are at most kScreenCellPixels wide in this camera.
+  // are at most kScreenCellPixels wide in this camera, and of a closed solid seen from
+  // outside only the triangles that face the camera (visibleFacing).
   const double px_per_m = std::max(cam.fx(), cam.fy());
+  const double near_reach_m = n * std::sqrt(1 + sx * sx + sy * sy);
+  const bool flipped = win.b > win.t;  // rows run top-down: the window's winding is mirrored
   for (const auto& [dist, index] : order) {
     const GpuMesh& mesh = meshes[index];
     const GpuGeometry* m = &mesh.levels[0];
-    if (detail == Detail::Screen && mesh.levels.size() > 1) {
+    Facing facing = Facing::All;
+    if (detail == Detail::Screen) {
       const Eigen::Matrix3d R_WM = mesh.T_WM.topLeftCorner<3, 3>();
       const Eigen::Vector3d p_M = R_WM.inverse() * (T_WC.translation() - mesh.T_WM.topRightCorner<3, 1>());
       const double box_m = (p_M - p_M.cwiseMax(mesh.lo_M).cwiseMin(mesh.hi_M)).norm();
       for (const GpuGeometry& g : mesh.levels)
         if (g.cell_m * px_per_m <= kScreenCellPixels * std::max(box_m, n)) m = &g;
+      facing = visibleFacing(mesh.levels[0].closure, box_m, near_reach_m, flipped);
+    }
+    if (facing == Facing::All) {
+      glDisable(GL_CULL_FACE);
+    } else {
+      glEnable(GL_CULL_FACE);  // culls the back: the winding glFrontFace does not name
+      glFrontFace(facing == Facing::Ccw ? GL_CCW : GL_CW);
     }
     const Eigen::Matrix4d mv = view * mesh.T_WM;
     glLoadMatrixd(mv.data());
@@ -366,6 +384,8 @@ void Renderer::Impl::draw(const Eigen::Isometry3d& T_WC, const CameraModel& cam,
   glDisableClientState(GL_NORMAL_ARRAY);
   glUseProgram(0);
   glDisable(GL_SCISSOR_TEST);
+  glDisable(GL_CULL_FACE);
+  glFrontFace(GL_CCW);
 }
 
 // Reads back the drawn rectangle (GL rows run bottom-up) and flips it to top-down; outside

@@ -64,3 +64,50 @@ TEST(MeshSimplify, LevelsOnlyForLargeMeshesEachCoarserAndSmaller) {
     last = l.mesh.triangles.size();
   }
 }
+
+namespace {
+TriangleMesh reversed(TriangleMesh m) {
+  for (auto& t : m.triangles) std::swap(t[1], t[2]);
+  return m;
+}
+TriangleMesh joined(const TriangleMesh& a, const TriangleMesh& b) {
+  TriangleMesh m = a;
+  const int n = static_cast<int>(a.vertices.size());
+  m.vertices.insert(m.vertices.end(), b.vertices.begin(), b.vertices.end());
+  for (auto t : b.triangles) m.triangles.push_back({t[0] + n, t[1] + n, t[2] + n});
+  return m;
+}
+}  // namespace
+
+TEST(MeshClosure, SolidsAreClosedAndFaceTheWayTheyAreWound) {
+  const TriangleMesh ball = sphereMesh(0.5, Eigen::Vector3d(3, -2, 1), 12, 16, 0.05);
+  const TriangleMesh box = boxMesh(Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(-5, 0, 0));
+  EXPECT_EQ(closure(ball), Closure::Outward);
+  EXPECT_EQ(closure(box), Closure::Outward);
+  EXPECT_EQ(closure(cylinderMesh(0.3, 1.0, Eigen::Vector3d(0, 0, 2))), Closure::Outward);
+  EXPECT_EQ(closure(reversed(ball)), Closure::Inward);
+  EXPECT_EQ(closure(joined(ball, box)), Closure::Outward);  // two solids
+  EXPECT_EQ(closure(joined(reversed(ball), reversed(box))), Closure::Inward);
+}
+
+TEST(MeshClosure, HolesSheetsNonManifoldEdgesAndMixedPiecesAreOpen) {
+  const TriangleMesh ball = sphereMesh(0.5, Eigen::Vector3d::Zero(), 12, 16);
+  TriangleMesh holed = ball;
+  holed.triangles.pop_back();
+  EXPECT_EQ(closure(holed), Closure::Open);
+  TriangleMesh doubled = ball;  // one triangle twice: three runs of its edges
+  doubled.triangles.push_back(ball.triangles[5]);
+  EXPECT_EQ(closure(doubled), Closure::Open);
+  TriangleMesh flipped = ball;  // one triangle wound against its neighbours
+  std::swap(flipped.triangles[7][1], flipped.triangles[7][2]);
+  EXPECT_EQ(closure(flipped), Closure::Open);
+  TriangleMesh sheet;  // a triangle drawn from both sides: closed, but encloses nothing
+  sheet.vertices = {{0, 0, 1}, {1, 0, 1}, {1, 1, 1}};
+  sheet.triangles = {{0, 1, 2}, {0, 2, 1}};
+  EXPECT_EQ(closure(sheet), Closure::Open);
+  // A hollow ball (the cavity wound inward) and an inside-out piece beside a solid.
+  EXPECT_EQ(closure(joined(ball, reversed(sphereMesh(0.3, Eigen::Vector3d::Zero(), 12, 16)))), Closure::Open);
+  EXPECT_EQ(closure(joined(ball, reversed(boxMesh(Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(4, 0, 0))))),
+            Closure::Open);
+  EXPECT_EQ(closure(TriangleMesh{}), Closure::Open);
+}

@@ -232,3 +232,65 @@ TEST(Renderer, ScreenDetailUsesCoarserCopiesOnlyWhereTheyAreSmallOnScreen) {
   EXPECT_EQ(s.rgb(Renderer::Pass::Labels, Detail::Screen), s.rgb(Renderer::Pass::Labels, Detail::Exact));
   EXPECT_EQ(s.rgb(Renderer::Pass::Lit, Detail::Screen), s.rgb(Renderer::Pass::Lit, Detail::Exact));
 }
+
+TEST(Renderer, VisibleFacingCullsOnlyClosedSolidsSeenFromOutsideTheNearPlane) {
+  EXPECT_EQ(visibleFacing(Closure::Open, 5.0, 0.1, false), Facing::All);
+  EXPECT_EQ(visibleFacing(Closure::Outward, 5.0, 0.1, false), Facing::Ccw);
+  EXPECT_EQ(visibleFacing(Closure::Outward, 5.0, 0.1, true), Facing::Cw);
+  EXPECT_EQ(visibleFacing(Closure::Inward, 5.0, 0.1, false), Facing::Cw);
+  EXPECT_EQ(visibleFacing(Closure::Inward, 5.0, 0.1, true), Facing::Ccw);
+  EXPECT_EQ(visibleFacing(Closure::Outward, 0.0, 0.1, false), Facing::All);   // camera in its box
+  EXPECT_EQ(visibleFacing(Closure::Outward, 0.08, 0.1, false), Facing::All);  // the near plane may cut it
+}
+
+namespace {
+// Solids wound either way in front of a wall, and a closed room around them: what Screen
+// detail draws of them with their back faces culled against every triangle drawn.
+struct SolidsScene {
+  Renderer r;
+  CameraModel cam;
+  explicit SolidsScene(bool room) {
+    r.addMesh(boxMesh(Eigen::Vector3d(0.2, 100, 100), Eigen::Vector3d(12, 0, 0)), {1, 1, 1},
+              {SemanticClass::Wall, 0, 0});
+    r.addMesh(sphereMesh(0.6, Eigen::Vector3d(3, 0.8, 0.1), 24, 32, 0.05), {0.7f, 0.7f, 0.7f},
+              {SemanticClass::Prop, 3, 0});
+    TriangleMesh inward = sphereMesh(0.5, Eigen::Vector3d(2.5, -0.7, -0.2), 24, 32, 0.05);
+    for (auto& t : inward.triangles) std::swap(t[1], t[2]);
+    r.addMesh(inward, {0.4f, 0.8f, 0.4f}, {SemanticClass::Prop, 4, 1});
+    r.addMesh(boxMesh(Eigen::Vector3d(0.5, 0.4, 0.3), Eigen::Vector3d(1.5, 0, -0.4)), {0.9f, 0.5f, 0.2f},
+              {SemanticClass::Prop, 5, 2});
+    if (room)  // the camera inside a closed box: its walls are seen from within
+      r.addMesh(boxMesh(Eigen::Vector3d(8, 6, 5), Eigen::Vector3d(2, 0, 0)), {0.5f, 0.5f, 0.6f},
+                {SemanticClass::Wall, 1, 0});
+    cam.width = 424;
+  }
+  std::vector<std::uint8_t> rgb(Renderer::Pass pass, Detail detail) {
+    std::vector<std::uint8_t> img(static_cast<std::size_t>(cam.width) * cam.height * 3, 77);
+    r.renderRgb(lookingForward(), cam, pass, img.data(), 3 * static_cast<std::size_t>(cam.width), detail);
+    return img;
+  }
+};
+}  // namespace
+
+// Culling the far side of closed solids leaves the picture as it was: spheres wound either
+// way, a box, and the walls of a closed room the camera stands in (not culled: the camera is
+// inside their box).
+TEST(Renderer, ScreenDetailCullsTheHiddenSideOfSolidsWithoutChangingThePicture) {
+  for (const bool room : {false, true}) {
+    SolidsScene s(room);
+    for (const auto pass : {Renderer::Pass::Lit, Renderer::Pass::Labels}) {
+      const std::vector<std::uint8_t> exact = s.rgb(pass, Detail::Exact);
+      const std::vector<std::uint8_t> screen = s.rgb(pass, Detail::Screen);
+      std::size_t differ = 0;
+      for (std::size_t i = 0; i < exact.size(); i += 3) differ += std::memcmp(&screen[i], &exact[i], 3) != 0;
+      // Labels: the same. Lit: a pixel or two where a front and a back triangle meet at the
+      // same depth (culling the wrong side changes 20,000).
+      EXPECT_LE(differ, pass == Renderer::Pass::Lit ? 10u : 0u) << "room " << room;
+      if (pass == Renderer::Pass::Labels) {
+        const auto c = classes(exact);
+        EXPECT_GT(std::count(c.begin(), c.end(), static_cast<std::uint8_t>(SemanticClass::Prop)), 3000);
+        EXPECT_EQ(std::count(c.begin(), c.end(), static_cast<std::uint8_t>(SemanticClass::None)), 0);  // walls behind
+      }
+    }
+  }
+}

@@ -26,4 +26,13 @@ struct MeshLevel {
 inline constexpr std::size_t kDetailMinTriangles = 20000;
 std::vector<MeshLevel> detailLevels(const TriangleMesh& m);
 
+// Whether a mesh bounds solids, and which way its triangles face: Outward when every edge
+// is shared by exactly two triangles that run it in opposite directions (closed surfaces,
+// each piece wound one way throughout) and every piece encloses a positive volume taken
+// counter-clockwise seen from outside; Inward when every one is negative; else Open (holes,
+// edges of three triangles, a flat sheet, pieces wound opposite ways as around a cavity).
+// From outside a solid only the triangles facing the viewer can be seen.
+enum class Closure { Open, Outward, Inward };
+Closure closure(const TriangleMesh& m);
+
 }  // namespace adit

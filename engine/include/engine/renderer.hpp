@@ -10,6 +10,7 @@
 
 #include "engine/camera_model.hpp"
 #include "engine/materials.hpp"
+#include "engine/mesh_simplify.hpp"
 #include "engine/triangle_mesh.hpp"
 
 namespace adit {
@@ -41,6 +42,15 @@ struct PixelRect {
 // camera, span at most kScreenCellPixels pixels (pictures for people: the video).
 enum class Detail { Exact, Screen };
 inline constexpr double kScreenCellPixels = 6.0;
+
+// Which of a mesh's triangles Screen detail draws: all of them, or only those wound
+// counter-clockwise (Ccw) or clockwise (Cw) in the window. A closed solid (mesh_simplify's
+// closure) whose bounding box is farther from the camera than the near plane's corners
+// (near_reach_m) shows only the triangles that face the camera, which every ray from outside
+// meets first; its coarser copies are drawn the same way. The outward side of an Outward
+// solid is counter-clockwise unless the window's rows are flipped (renderRgb's are).
+enum class Facing { All, Ccw, Cw };
+Facing visibleFacing(Closure solid, double box_distance_m, double near_reach_m, bool window_flipped);
 
 class Renderer {
  public:
