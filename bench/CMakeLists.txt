@@ -3,7 +3,7 @@ target_link_libraries(bench_hover PRIVATE adit_sim adit_warnings)
 target_compile_definitions(bench_hover PRIVATE ADIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(bench_render bench_render.cpp)
-target_link_libraries(bench_render PRIVATE adit_sim adit_warnings)
+target_link_libraries(bench_render PRIVATE adit_sim PkgConfig::LIBAV adit_warnings)
 target_compile_definitions(bench_render PRIVATE ADIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(bench_mission bench_mission.cpp)

@@ -2,11 +2,12 @@
 // forklift, fan) seen from the drone 8 m in, 1.2 m up. Prints median milliseconds per frame
 // for depth 320 x 240 (whole, and the mapper's grid of one pixel in 8 x 8) and 640 x 480
 // (render + L515 noise model), RGB + segmentation at the RGB camera, and a 1280 x 720 video
-// frame (compose alone, and compose + H.264 encode sustained over 150 frames); each of the
-// depth and video figures again with a 120,000-triangle mesh 3 m ahead. Then the real-time
-// factor of scenarios/hover.lua with the default sensors (depth 30 Hz, detector 10 Hz), with
-// --video 1280 x 720, and both again with the mesh 3 m ahead of the drone.
-// --frame-ppm writes the last video frame composed, to look at.
+// frame (compose alone, the encoder's colour conversion against libswscale's, and compose +
+// H.264 encode sustained over 150 frames); each of the depth and video figures again with a
+// 120,000-triangle mesh 3 m ahead. Then the real-time factor of scenarios/hover.lua with the
+// default sensors (depth 30 Hz, detector 10 Hz), with --video 1280 x 720, and both again with
+// the mesh 3 m ahead of the drone. --video-only prints only the video frame figures;
+// --frame-ppm and --mesh-frame-ppm write the last video frame composed, to look at.
 #include <unistd.h>
 
 #include <algorithm>
@@ -22,6 +23,11 @@
 #include "engine/triangle_mesh.hpp"
 #include "engine/video_frame.hpp"
 #include "engine/video_writer.hpp"
+#include "engine/yuv420.hpp"
+
+extern "C" {
+#include <libswscale/swscale.h>
+}
 
 using Clock = std::chrono::steady_clock;
 
@@ -107,6 +113,25 @@ double hoverRtf(const char* video, const std::string& heavy_obj = {}) {
   return r.sim_time_s / r.wall_time_s;
 }
 
+// The encoder's colour conversion of one composed 1280 x 720 frame: ours and libswscale's
+// (which the encoder used before), median milliseconds.
+void conversionFigures(const adit::Image& frame, int frames) {
+  const int w = frame.width, h = frame.height;
+  std::vector<std::uint8_t> y(static_cast<std::size_t>(w) * h), u(y.size() / 4), v(y.size() / 4);
+  const double ours = medianMs(frames, [&] {
+    adit::rgb24ToYuv420(frame.rgb.data(), w, h, {y.data(), u.data(), v.data(), w, w / 2, w / 2});
+  });
+  SwsContext* sws =
+      sws_getContext(w, h, AV_PIX_FMT_RGB24, w, h, AV_PIX_FMT_YUV420P, SWS_BILINEAR, nullptr, nullptr, nullptr);
+  const std::uint8_t* src[1] = {frame.rgb.data()};
+  const int src_stride[1] = {3 * w};
+  std::uint8_t* dst[3] = {y.data(), u.data(), v.data()};
+  const int dst_stride[3] = {w, w / 2, w / 2};
+  const double theirs = medianMs(frames, [&] { sws_scale(sws, src, src_stride, 0, h, dst, dst_stride); });
+  sws_freeContext(sws);
+  std::printf("RGB24 to YUV 4:2:0 %dx%d: %.2f ms median (libswscale %.2f ms)\n", w, h, ours, theirs);
+}
+
 struct VideoFigures {
   double compose_ms = 0, sustained_ms = 0, encode_ms = 0;
 };
@@ -114,7 +139,9 @@ struct VideoFigures {
 // Median compose time over `frames`, and the wall time per frame of composing and encoding
 // kFilmed frames (5 s of video), the file closed (so the encoder thread has caught up).
 constexpr int kFilmed = 150;
-VideoFigures videoFrame(const adit::ScenarioDef& def, int frames, const std::string& path, const char* frame_ppm) {
+// With `conversion`, also times the encoder's colour conversion of the composed frame.
+VideoFigures videoFrame(const adit::ScenarioDef& def, int frames, const std::string& path, const char* frame_ppm,
+                        bool conversion) {
   adit::World world(def.world, 1);
   adit::Scene scene(def.world);
   adit::SensorsDef sd;
@@ -124,6 +151,7 @@ VideoFigures videoFrame(const adit::ScenarioDef& def, int frames, const std::str
   adit::OverlayInfo info{"reference_tunnel", "Hold", 3.0};
   VideoFigures f;
   f.compose_ms = medianMs(frames, [&] { composer.compose(scene, world, sensors, info); });
+  if (conversion) conversionFigures(composer.compose(scene, world, sensors, info), frames);
   const auto a = Clock::now();
   {
     adit::VideoWriter writer(path, 1280, 720, 30);
@@ -150,37 +178,14 @@ VideoFigures videoFrame(const adit::ScenarioDef& def, int frames, const std::str
   return f;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  int frames = 60, repeat = 3;
-  const char* frame_ppm = nullptr;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--frames") && i + 1 < argc)
-      frames = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--frame-ppm") && i + 1 < argc)
-      frame_ppm = argv[++i];
-    else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc)
-      repeat = std::atoi(argv[++i]);
-    else {
-      std::fprintf(stderr, "usage: bench_render [--frames N] [--repeat N] [--frame-ppm FILE]\n"
-                         "  --frame-ppm: also write the last video frame composed, as a binary PPM\n");
-      return 2;
-    }
-  }
-  const adit::ScenarioDef def = benchScenario();
+// Depth at the two resolutions and the mapper's grid, with and without the mesh; RGB and
+// segmentation at the RGB camera.
+void cameraFigures(const adit::ScenarioDef& def, const adit::ScenarioDef& heavy_def, int frames) {
   std::printf("depth 320x240 (render + noise): %.2f ms median\n", depthMs(def, 320, 240, frames));
   std::printf("depth 320x240, the mapper's grid of 1 in 8x8: %.2f ms median\n", depthMs(def, 320, 240, frames, 8));
   std::printf("depth 640x480 (render + noise): %.2f ms median\n", depthMs(def, 640, 480, frames));
-  const std::string heavy = writeHeavyMesh();
-  if (heavy.empty()) {
-    std::fprintf(stderr, "bench_render: cannot write the 120k-triangle mesh under /tmp\n");
-    return 1;
-  }
-  const adit::ScenarioDef heavy_def = withHeavyMesh(def, heavy);
   std::printf("  with a 120k-triangle mesh in view: depth 320x240 %.2f ms, the mapper's grid %.2f ms\n",
               depthMs(heavy_def, 320, 240, frames), depthMs(heavy_def, 320, 240, frames, 8));
-
   adit::World world(def.world, 1);
   adit::Scene scene(def.world);
   adit::SensorsDef sd;
@@ -194,15 +199,58 @@ int main(int argc, char** argv) {
     scene.renderer().render(T_WC, sd.rgb.camera, adit::Renderer::Pass::Labels, out);
   });
   std::printf("RGB + segmentation %dx%d: %.2f ms median\n", sd.rgb.camera.width, sd.rgb.camera.height, rgbseg);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int frames = 60, repeat = 3;
+  bool video_only = false;
+  const char* frame_ppm = nullptr;
+  const char* mesh_frame_ppm = nullptr;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--frames") && i + 1 < argc)
+      frames = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--frame-ppm") && i + 1 < argc)
+      frame_ppm = argv[++i];
+    else if (!std::strcmp(argv[i], "--mesh-frame-ppm") && i + 1 < argc)
+      mesh_frame_ppm = argv[++i];
+    else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc)
+      repeat = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--video-only"))
+      video_only = true;
+    else {
+      std::fprintf(stderr,
+                   "usage: bench_render [--frames N] [--repeat N] [--video-only] [--frame-ppm FILE]\n"
+                   "                    [--mesh-frame-ppm FILE]\n"
+                   "  --video-only: only the video frame figures (plain and with the mesh)\n"
+                   "  --frame-ppm: also write the last video frame composed, as a binary PPM\n"
+                   "  --mesh-frame-ppm: the same for the frame with the 120k-triangle mesh\n");
+      return 2;
+    }
+  }
+  const adit::ScenarioDef def = benchScenario();
+  const std::string heavy = writeHeavyMesh();
+  if (heavy.empty()) {
+    std::fprintf(stderr, "bench_render: cannot write the 120k-triangle mesh under /tmp\n");
+    return 1;
+  }
+  const adit::ScenarioDef heavy_def = withHeavyMesh(def, heavy);
+  if (!video_only) cameraFigures(def, heavy_def, frames);
 
   const std::string path = "/tmp/adit_bench_render_" + std::to_string(::getpid()) + ".mp4";
-  const VideoFigures v = videoFrame(def, frames, path, frame_ppm);
-  const VideoFigures vh = videoFrame(heavy_def, frames, path, nullptr);
+  const VideoFigures v = videoFrame(def, frames, path, frame_ppm, true);
+  const VideoFigures vh = videoFrame(heavy_def, frames, path, mesh_frame_ppm, false);
   std::printf("video frame 1280x720: compose %.2f ms median; compose + encode %.2f ms a frame sustained over %d "
               "(the encoder runs beside the next compose; alone it takes %.2f ms a frame)\n",
               v.compose_ms, v.sustained_ms, kFilmed, v.encode_ms);
   std::printf("  with a 120k-triangle mesh in view: compose %.2f ms, sustained %.2f ms (%.2fx the plain tunnel's)\n",
               vh.compose_ms, vh.sustained_ms, vh.sustained_ms / v.sustained_ms);
+  if (video_only) {
+    std::remove(path.c_str());
+    std::remove(heavy.c_str());
+    return 0;
+  }
 
   std::vector<double> plain, filmed, heavy_plain, heavy_filmed;
   for (int i = 0; i < repeat; ++i) {

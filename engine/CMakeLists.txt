@@ -28,6 +28,7 @@ add_library(adit_render STATIC
   src/scene.cpp
   src/sensors.cpp
   src/video_writer.cpp
+  src/yuv420.cpp
   src/video_frame.cpp
   src/font.cpp
 )

@@ -90,6 +90,7 @@ adit_test(engine_tests
 
 adit_test(render_tests
   SOURCES engine/renderer_test.cpp engine/sensors_test.cpp engine/video_writer_test.cpp engine/font_test.cpp
+          engine/yuv420_test.cpp
   LIBS adit_render PkgConfig::LIBAV)
 
 adit_test(scripting_tests SOURCES scripting/table_reader_test.cpp scripting/scenario_loader_test.cpp scripting/proposal_test.cpp

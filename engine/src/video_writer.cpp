@@ -5,7 +5,6 @@ extern "C" {
 #include <libavformat/avformat.h>
 #include <libavutil/log.h>
 #include <libavutil/opt.h>
-#include <libswscale/swscale.h>
 }
 
 #include <cerrno>
@@ -18,6 +17,7 @@ extern "C" {
 #include <vector>
 
 #include "engine/errors.hpp"
+#include "engine/yuv420.hpp"
 
 namespace adit {
 namespace {
@@ -34,7 +34,6 @@ struct VideoWriter::Impl {
   AVStream* stream = nullptr;
   AVFrame* frame = nullptr;
   AVPacket* packet = nullptr;
-  SwsContext* sws = nullptr;
   int width = 0, height = 0, count = 0;
   bool open = false, complete = false;
   std::string path, part;  // the file, and the name it is written under until complete
@@ -77,9 +76,9 @@ struct VideoWriter::Impl {
 
   void encode(const std::uint8_t* rgb24, long pts) {
     av_frame_make_writable(frame);
-    const std::uint8_t* src[1] = {rgb24};
-    const int stride[1] = {3 * width};
-    sws_scale(sws, src, stride, 0, height, frame->data, frame->linesize);
+    rgb24ToYuv420(
+        rgb24, width, height,
+        {frame->data[0], frame->data[1], frame->data[2], frame->linesize[0], frame->linesize[1], frame->linesize[2]});
     frame->pts = pts;
     const int r = avcodec_send_frame(enc, frame);
     if (r < 0) throw std::runtime_error("video encoding failed: " + avError(r));
@@ -132,7 +131,6 @@ struct VideoWriter::Impl {
     try {
       finishWorker();
     } catch (...) {}
-    sws_freeContext(sws);
     av_packet_free(&packet);
     av_frame_free(&frame);
     avcodec_free_context(&enc);
@@ -185,8 +183,6 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, int fps
   v.frame->height = height;
   av_frame_get_buffer(v.frame, 0);
   v.packet = av_packet_alloc();
-  v.sws = sws_getContext(width, height, AV_PIX_FMT_RGB24, width, height, AV_PIX_FMT_YUV420P, SWS_BILINEAR, nullptr,
-                         nullptr, nullptr);
   for (auto& slot : v.slots) slot.resize(static_cast<std::size_t>(width) * height * 3);
   v.worker = std::thread([&v] { v.encodeLoop(); });
 }
