@@ -24,6 +24,7 @@ struct GpuGeometry {
   GLuint vbo = 0;        // lit pass: three vertices per triangle, each with the face normal
   GLuint positions = 0;  // labels pass: the mesh's own vertices, shared by its triangles,
   GLuint indices = 0;    // and their indices (the same triangles in the same order)
+  bool smooth = false;   // a coarser copy: no vbo; positions carry vertex normals for the lit pass
   GLsizei vertices = 0;  // three per triangle
   double cell_m = 0;     // 0: the mesh as given; else a clustered copy with cubes this big
   Closure closure = Closure::Open;  // closed solids seen from outside draw only their near side
@@ -173,31 +174,60 @@ Renderer::~Renderer() {
 }
 
 namespace {
-GpuGeometry upload(const TriangleMesh& m, double cell_m) {
-  std::vector<float> data;
-  data.reserve(m.triangles.size() * 18);
+// Interleaved position and normal of each of the mesh's own vertices: the mean of its
+// triangles' normals weighted by their areas.
+std::vector<float> smoothVertices(const TriangleMesh& m) {
+  std::vector<Eigen::Vector3d> normal(m.vertices.size(), Eigen::Vector3d::Zero());
   for (const auto& t : m.triangles) {
-    const Eigen::Vector3d n =
-        (m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]).normalized();
-    for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector3d& p = m.vertices[t[k]];
-      data.insert(data.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()),
-                               static_cast<float>(n.x()), static_cast<float>(n.y()), static_cast<float>(n.z())});
-    }
+    const Eigen::Vector3d n = (m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]);
+    for (int k = 0; k < 3; ++k) normal[t[k]] += n;
   }
+  std::vector<float> data;
+  data.reserve(m.vertices.size() * 6);
+  for (std::size_t i = 0; i < m.vertices.size(); ++i) {
+    const Eigen::Vector3d& p = m.vertices[i];
+    const Eigen::Vector3d n = normal[i].norm() > 0 ? Eigen::Vector3d(normal[i].normalized()) : Eigen::Vector3d::UnitZ();
+    data.insert(data.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()),
+                             static_cast<float>(n.x()), static_cast<float>(n.y()), static_cast<float>(n.z())});
+  }
+  return data;
+}
+
+// The mesh as given (cell_m 0) keeps flat faces: three vertices per triangle for the lit
+// pass. A coarser copy is drawn in both passes from its shared vertices with their normals:
+// a third of the vertices to transform, and smooth shading hides where clusters merged.
+GpuGeometry upload(const TriangleMesh& m, double cell_m) {
   GpuGeometry g;
   g.cell_m = cell_m;
   g.closure = closure(m);
+  g.smooth = cell_m > 0;
   g.vertices = static_cast<GLsizei>(m.triangles.size() * 3);
-  glGenBuffers(1, &g.vbo);
-  glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
+  if (!g.smooth) {
+    std::vector<float> data;
+    data.reserve(m.triangles.size() * 18);
+    for (const auto& t : m.triangles) {
+      const Eigen::Vector3d n =
+          (m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]).normalized();
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3d& p = m.vertices[t[k]];
+        data.insert(data.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()),
+                                 static_cast<float>(n.x()), static_cast<float>(n.y()), static_cast<float>(n.z())});
+      }
+    }
+    glGenBuffers(1, &g.vbo);
+    glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
+  }
   // The labels pass needs no normals: each vertex is transformed once however many triangles
   // share it. The same float positions give the same pixels as the lit buffer's.
   std::vector<float> xyz;
-  xyz.reserve(m.vertices.size() * 3);
-  for (const auto& p : m.vertices)
-    xyz.insert(xyz.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});
+  if (g.smooth) {
+    xyz = smoothVertices(m);
+  } else {
+    xyz.reserve(m.vertices.size() * 3);
+    for (const auto& p : m.vertices)
+      xyz.insert(xyz.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});
+  }
   std::vector<GLuint> index;
   index.reserve(m.triangles.size() * 3);
   for (const auto& t : m.triangles)
@@ -364,17 +394,21 @@ void Renderer::Impl::draw(const Eigen::Isometry3d& T_WC, const CameraModel& cam,
     }
     const Eigen::Matrix4d mv = view * mesh.T_WM;
     glLoadMatrixd(mv.data());
-    if (lit) {
+    if (lit)
       glUniform3f(colour_loc, mesh.rgb.x(), mesh.rgb.y(), mesh.rgb.z());
+    else
+      glColor3ub(static_cast<GLubyte>(mesh.label.cls), mesh.label.material, mesh.label.instance);
+    if (lit && !m->smooth) {
       glBindBuffer(GL_ARRAY_BUFFER, m->vbo);
       glVertexPointer(3, GL_FLOAT, 6 * sizeof(float), nullptr);
       glNormalPointer(GL_FLOAT, 6 * sizeof(float), reinterpret_cast<const void*>(3 * sizeof(float)));
       glDrawArrays(GL_TRIANGLES, 0, m->vertices);
     } else {
-      glColor3ub(static_cast<GLubyte>(mesh.label.cls), mesh.label.material, mesh.label.instance);
+      const GLsizei stride = (m->smooth ? 6 : 3) * sizeof(float);
       glBindBuffer(GL_ARRAY_BUFFER, m->positions);
       glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m->indices);
-      glVertexPointer(3, GL_FLOAT, 3 * sizeof(float), nullptr);
+      glVertexPointer(3, GL_FLOAT, stride, nullptr);
+      if (lit) glNormalPointer(GL_FLOAT, stride, reinterpret_cast<const void*>(3 * sizeof(float)));
       glDrawElements(GL_TRIANGLES, m->vertices, GL_UNSIGNED_INT, nullptr);
     }
   }

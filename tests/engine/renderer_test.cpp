@@ -227,6 +227,20 @@ TEST(Renderer, ScreenDetailUsesCoarserCopiesOnlyWhereTheyAreSmallOnScreen) {
   EXPECT_GT(changed, 0u);            // a copy was drawn
   EXPECT_LT(changed, prop * 5 / 100) << changed << " of " << prop;
   EXPECT_EQ(s.rgb(Renderer::Pass::Lit, Detail::Exact), s.rgb(Renderer::Pass::Lit, Detail::Exact));  // repeatable
+  // The copy is shaded from its vertex normals: where both pictures show the mesh, the
+  // brightness is the exact picture's to about 13 levels of 255 on average (flat-shaded
+  // copies: about 12; the ripples' fine shading is what the copy loses).
+  const std::vector<std::uint8_t> lit_exact = s.rgb(Renderer::Pass::Lit, Detail::Exact);
+  const std::vector<std::uint8_t> lit_screen = s.rgb(Renderer::Pass::Lit, Detail::Screen);
+  double sum = 0;
+  std::size_t both = 0;
+  for (std::size_t i = 0; i < exact.size(); ++i)
+    if (exact[i] == static_cast<std::uint8_t>(SemanticClass::Prop) && screen[i] == exact[i]) {
+      sum += std::abs(lit_exact[3 * i] - lit_screen[3 * i]);
+      ++both;
+    }
+  ASSERT_GT(both, prop / 2);
+  EXPECT_LT(sum / both, 16.0);
 
   s.place(1.2);  // 0.35 m from the camera: a cube of the finest copy would span ~20 pixels
   EXPECT_EQ(s.rgb(Renderer::Pass::Labels, Detail::Screen), s.rgb(Renderer::Pass::Labels, Detail::Exact));

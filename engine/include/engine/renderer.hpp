@@ -41,7 +41,7 @@ struct PixelRect {
 // may be drawn from a coarser copy whose merged vertices, where the mesh comes nearest the
 // camera, span at most kScreenCellPixels pixels (pictures for people: the video).
 enum class Detail { Exact, Screen };
-inline constexpr double kScreenCellPixels = 6.0;
+inline constexpr double kScreenCellPixels = 8.0;
 
 // Which of a mesh's triangles Screen detail draws: all of them, or only those wound
 // counter-clockwise (Ccw) or clockwise (Cw) in the window. A closed solid (mesh_simplify's
