@@ -131,6 +131,7 @@ struct Renderer::Impl {
     return {-tx, tx, -ty, ty};
   }
   PixelRect begin(int w, int h, const PixelRect* only);
+  void sortVisible(const Eigen::Isometry3d& T_WC, double n, double sx, double sy);
   void draw(const Eigen::Isometry3d& T_WC, const CameraModel& cam, const Window& win, bool lit,
             Detail detail = Detail::Exact);
   void readColour(const PixelRect& rect, RenderOutput& out);
@@ -330,6 +331,45 @@ PixelRect Renderer::Impl::begin(int w, int h, const PixelRect* only) {
   return rect;
 }
 
+// This frame's meshes in `order`, nearest first: the visible ones whose bounding spheres
+// reach into the frustum (near plane n, half-angle tangents sx, sy).
+void Renderer::Impl::sortVisible(const Eigen::Isometry3d& T_WC, double n, double sx, double sy) {
+  const Eigen::Isometry3d T_CW = T_WC.inverse();
+  const double nx = 1.0 / std::sqrt(1 + sx * sx), ny = 1.0 / std::sqrt(1 + sy * sy);
+  order.clear();
+  for (std::size_t i = 0; i < meshes.size(); ++i) {
+    const GpuMesh& m = meshes[i];
+    if (!m.visible) continue;
+    const Eigen::Vector3d c = T_CW * (m.T_WM.topLeftCorner<3, 3>() * m.centre_M + m.T_WM.topRightCorner<3, 1>());
+    const double r = m.radius;
+    // Signed distances to the four side planes (inside positive) and the near plane.
+    if (c.z() + r < n || (c.z() * sx - c.x()) * nx < -r || (c.z() * sx + c.x()) * nx < -r ||
+        (c.z() * sy - c.y()) * ny < -r || (c.z() * sy + c.y()) * ny < -r)
+      continue;
+    order.emplace_back(std::max(0.0, c.norm() - r), i);
+  }
+  std::sort(order.begin(), order.end());
+}
+
+namespace {
+// One mesh's triangles from its buffers, with normals for the lit pass.
+void drawGeometry(const GpuGeometry& g, bool lit) {
+  if (lit && !g.smooth) {
+    glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+    glVertexPointer(3, GL_FLOAT, 6 * sizeof(float), nullptr);
+    glNormalPointer(GL_FLOAT, 6 * sizeof(float), reinterpret_cast<const void*>(3 * sizeof(float)));
+    glDrawArrays(GL_TRIANGLES, 0, g.vertices);
+    return;
+  }
+  const GLsizei stride = (g.smooth ? 6 : 3) * sizeof(float);
+  glBindBuffer(GL_ARRAY_BUFFER, g.positions);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.indices);
+  glVertexPointer(3, GL_FLOAT, stride, nullptr);
+  if (lit) glNormalPointer(GL_FLOAT, stride, reinterpret_cast<const void*>(3 * sizeof(float)));
+  glDrawElements(GL_TRIANGLES, g.vertices, GL_UNSIGNED_INT, nullptr);
+}
+}  // namespace
+
 // Culls meshes outside the frustum and draws the rest front to back, so the depth test
 // rejects hidden fragments early (llvmpipe's cost is mostly fill).
 void Renderer::Impl::draw(const Eigen::Isometry3d& T_WC, const CameraModel& cam, const Window& win, bool lit,
@@ -350,22 +390,8 @@ void Renderer::Impl::draw(const Eigen::Isometry3d& T_WC, const CameraModel& cam,
   gl_from_optical(2, 2) = -1;
   const Eigen::Matrix4d view = gl_from_optical * T_WC.inverse().matrix();
 
-  const Eigen::Isometry3d T_CW = T_WC.inverse();
   const double sx = std::tan(radians(0.5 * cam.hfov_deg)), sy = std::tan(radians(0.5 * cam.vfov_deg));
-  const double nx = 1.0 / std::sqrt(1 + sx * sx), ny = 1.0 / std::sqrt(1 + sy * sy);
-  order.clear();
-  for (std::size_t i = 0; i < meshes.size(); ++i) {
-    const GpuMesh& m = meshes[i];
-    if (!m.visible) continue;
-    const Eigen::Vector3d c = T_CW * (m.T_WM.topLeftCorner<3, 3>() * m.centre_M + m.T_WM.topRightCorner<3, 1>());
-    const double r = m.radius;
-    // Signed distances to the four side planes (inside positive) and the near plane.
-    if (c.z() + r < n || (c.z() * sx - c.x()) * nx < -r || (c.z() * sx + c.x()) * nx < -r ||
-        (c.z() * sy - c.y()) * ny < -r || (c.z() * sy + c.y()) * ny < -r)
-      continue;
-    order.emplace_back(std::max(0.0, c.norm() - r), i);
-  }
-  std::sort(order.begin(), order.end());
+  sortVisible(T_WC, n, sx, sy);
   glEnableClientState(GL_VERTEX_ARRAY);
   if (lit) glEnableClientState(GL_NORMAL_ARRAY);
   // Screen detail: the coarsest copy whose cubes, at the nearest point of the mesh's box,
@@ -398,19 +424,7 @@ void Renderer::Impl::draw(const Eigen::Isometry3d& T_WC, const CameraModel& cam,
       glUniform3f(colour_loc, mesh.rgb.x(), mesh.rgb.y(), mesh.rgb.z());
     else
       glColor3ub(static_cast<GLubyte>(mesh.label.cls), mesh.label.material, mesh.label.instance);
-    if (lit && !m->smooth) {
-      glBindBuffer(GL_ARRAY_BUFFER, m->vbo);
-      glVertexPointer(3, GL_FLOAT, 6 * sizeof(float), nullptr);
-      glNormalPointer(GL_FLOAT, 6 * sizeof(float), reinterpret_cast<const void*>(3 * sizeof(float)));
-      glDrawArrays(GL_TRIANGLES, 0, m->vertices);
-    } else {
-      const GLsizei stride = (m->smooth ? 6 : 3) * sizeof(float);
-      glBindBuffer(GL_ARRAY_BUFFER, m->positions);
-      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m->indices);
-      glVertexPointer(3, GL_FLOAT, stride, nullptr);
-      if (lit) glNormalPointer(GL_FLOAT, stride, reinterpret_cast<const void*>(3 * sizeof(float)));
-      glDrawElements(GL_TRIANGLES, m->vertices, GL_UNSIGNED_INT, nullptr);
-    }
+    drawGeometry(*m, lit);
   }
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
