@@ -164,6 +164,11 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, int fps
   v.enc->pix_fmt = AV_PIX_FMT_YUV420P;
   v.enc->gop_size = 2 * fps;
   if (v.fmt->oformat->flags & AVFMT_GLOBALHEADER) v.enc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+  // One x264 thread, this writer's own: with its default frame threads (1.5 per core) the
+  // encoder took turns with the composer on two cores (bench_render, 3 runs alternating:
+  // compose + encode sustained 7.1 ms a frame against 7.7; x264 alone 4.6 ms, under the
+  // 6.4 of composing).
+  v.enc->thread_count = 1;
   av_opt_set(v.enc->priv_data, "preset", "veryfast", 0);
   av_opt_set(v.enc->priv_data, "crf", "23", 0);
   int r = avcodec_open2(v.enc, codec, nullptr);
