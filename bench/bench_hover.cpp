@@ -34,6 +34,10 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  if (repeat < 1 || !(sim_s > 0) || sim_s > 1e6) {
+    std::fprintf(stderr, "bench_hover: --repeat takes a whole number of at least 1, --seconds a positive time\n");
+    return 2;
+  }
   adit::ScenarioDef def = adit::loadScenario(ADIT_SOURCE_DIR "/scenarios/hover.lua");
   if (tunnel) {
     adit::TunnelDef t;

@@ -229,6 +229,10 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  if (frames < 1 || repeat < 1) {
+    std::fprintf(stderr, "bench_render: --frames and --repeat take a whole number of at least 1\n");
+    return 2;
+  }
   const adit::ScenarioDef def = benchScenario();
   const std::string heavy = writeHeavyMesh();
   if (heavy.empty()) {
