@@ -220,7 +220,8 @@ GpuGeometry upload(const TriangleMesh& m, double cell_m) {
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
   }
   // The labels pass needs no normals: each vertex is transformed once however many triangles
-  // share it. The same float positions give the same pixels as the lit buffer's.
+  // share it. The same float positions give the same pixels as the lit buffer's. (A coarser
+  // copy's vertices carry their normals too: both its passes draw from this buffer.)
   std::vector<float> xyz;
   if (g.smooth) {
     xyz = smoothVertices(m);
