@@ -63,6 +63,21 @@ void main() {
   float lamp = min(1.0, lambert / (0.6 + 0.05 * d + 0.01 * d2));
   gl_FragColor = vec4(min(colour * (0.18 + lamp), vec3(1.0)), 1.0);
 })";
+// Both passes at once (Shade::Both): the lit colour into the first colour buffer, the labels
+// into the second, as the fixed-function labels pass writes them (k / 255 stores k).
+const char* const kPairFragmentShader = R"(#version 120
+varying vec3 n_eye;
+varying vec3 p_eye;
+uniform vec3 colour;
+uniform vec3 label;
+void main() {
+  float d2 = dot(p_eye, p_eye);
+  float lambert = abs(dot(n_eye, p_eye)) * inversesqrt(max(dot(n_eye, n_eye) * d2, 1e-24));
+  float d = sqrt(d2);
+  float lamp = min(1.0, lambert / (0.6 + 0.05 * d + 0.01 * d2));
+  gl_FragData[0] = vec4(min(colour * (0.18 + lamp), vec3(1.0)), 1.0);
+  gl_FragData[1] = vec4(label / 255.0, 1.0);
+})";
 
 GLuint compile(GLenum type, const char* src) {
   const GLuint s = glCreateShader(type);
@@ -80,17 +95,32 @@ GLuint compile(GLenum type, const char* src) {
 
 struct Fbo {
   GLuint fb = 0, colour = 0, depth = 0;
+  GLuint labels = 0;  // a second colour buffer, for Shade::Both
 };
+
+// What a draw writes: the lit colour, the labels, or both at once into two colour buffers.
+enum class Shade { Lit, Labels, Both };
+
+GLuint link(const char* fragment_src) {
+  const GLuint program = glCreateProgram();
+  glAttachShader(program, compile(GL_VERTEX_SHADER, kVertexShader));
+  glAttachShader(program, compile(GL_FRAGMENT_SHADER, fragment_src));
+  glLinkProgram(program);
+  GLint ok = 0;
+  glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  if (!ok) throw std::runtime_error("renderer: shader program does not link");
+  return program;
+}
 
 struct Renderer::Impl {
   OSMesaContext ctx = nullptr;
-  GLuint program = 0;
-  GLint colour_loc = -1;
+  GLuint program = 0, pair_program = 0;
+  GLint colour_loc = -1, pair_colour_loc = -1, pair_label_loc = -1;
   // OSMesa's own buffer stays 1 x 1: cameras render into a framebuffer object of their size,
   // kept for reuse. (Resizing OSMesa's buffer reallocates it, and OSMesa copies the whole of
   // it to user memory on every glFinish.)
   std::vector<std::uint8_t> window = std::vector<std::uint8_t>(4);
-  std::map<std::pair<int, int>, Fbo> fbos;
+  std::map<std::tuple<int, int, bool>, Fbo> fbos;  // by width, height and a labels buffer
   std::vector<std::uint8_t> rgba_raw;
   std::vector<float> depth_raw;
   std::vector<GpuMesh> meshes;
@@ -102,8 +132,8 @@ struct Renderer::Impl {
       throw std::runtime_error("OSMesaMakeCurrent failed");
   }
 
-  const Fbo& fbo(int w, int h) {
-    auto it = fbos.find({w, h});
+  const Fbo& fbo(int w, int h, bool pair) {
+    auto it = fbos.find({w, h, pair});
     if (it != fbos.end()) return it->second;
     Fbo f;
     glGenFramebuffers(1, &f.fb);
@@ -112,13 +142,19 @@ struct Renderer::Impl {
     glBindRenderbuffer(GL_RENDERBUFFER, f.colour);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, f.colour);
+    if (pair) {
+      glGenRenderbuffers(1, &f.labels);
+      glBindRenderbuffer(GL_RENDERBUFFER, f.labels);
+      glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_RENDERBUFFER, f.labels);
+    }
     glGenRenderbuffers(1, &f.depth);
     glBindRenderbuffer(GL_RENDERBUFFER, f.depth);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, f.depth);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
       throw std::runtime_error("renderer: incomplete framebuffer " + std::to_string(w) + "x" + std::to_string(h));
-    return fbos.emplace(std::make_pair(w, h), f).first->second;
+    return fbos.emplace(std::make_tuple(w, h, pair), f).first->second;
   }
 
   // The near-plane window of a frustum: left, right, bottom, top at distance near.
@@ -130,9 +166,9 @@ struct Renderer::Impl {
     const double ty = cam.near_m * std::tan(radians(0.5 * cam.vfov_deg));
     return {-tx, tx, -ty, ty};
   }
-  PixelRect begin(int w, int h, const PixelRect* only);
+  PixelRect begin(int w, int h, const PixelRect* only, bool pair = false);
   void sortVisible(const Eigen::Isometry3d& T_WC, double n, double sx, double sy);
-  void draw(const Eigen::Isometry3d& T_WC, const CameraModel& cam, const Window& win, bool lit,
+  void draw(const Eigen::Isometry3d& T_WC, const CameraModel& cam, const Window& win, Shade shade,
             Detail detail = Detail::Exact);
   void readColour(const PixelRect& rect, RenderOutput& out);
   void readDepth(const PixelRect& rect, const CameraModel& cam, RenderOutput& out);
@@ -145,14 +181,11 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
   impl_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
   if (impl_->ctx == nullptr) throw std::runtime_error("cannot create an OSMesa context");
   impl_->makeCurrent();
-  impl_->program = glCreateProgram();
-  glAttachShader(impl_->program, compile(GL_VERTEX_SHADER, kVertexShader));
-  glAttachShader(impl_->program, compile(GL_FRAGMENT_SHADER, kFragmentShader));
-  glLinkProgram(impl_->program);
-  GLint ok = 0;
-  glGetProgramiv(impl_->program, GL_LINK_STATUS, &ok);
-  if (!ok) throw std::runtime_error("renderer: shader program does not link");
+  impl_->program = link(kFragmentShader);
   impl_->colour_loc = glGetUniformLocation(impl_->program, "colour");
+  impl_->pair_program = link(kPairFragmentShader);
+  impl_->pair_colour_loc = glGetUniformLocation(impl_->pair_program, "colour");
+  impl_->pair_label_loc = glGetUniformLocation(impl_->pair_program, "label");
 }
 
 Renderer::~Renderer() {
@@ -167,8 +200,10 @@ Renderer::~Renderer() {
       glDeleteFramebuffers(1, &f.fb);
       glDeleteRenderbuffers(1, &f.colour);
       glDeleteRenderbuffers(1, &f.depth);
+      if (f.labels != 0) glDeleteRenderbuffers(1, &f.labels);
     }
     glDeleteProgram(impl_->program);
+    glDeleteProgram(impl_->pair_program);
     OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
     OSMesaDestroyContext(impl_->ctx);
   }
@@ -312,9 +347,13 @@ PixelRect Renderer::footprint(const Eigen::Isometry3d& T_WC, const CameraModel& 
 
 // Binds a w x h framebuffer, clears it and limits drawing to `only` (when given); returns the
 // rectangle that will be drawn.
-PixelRect Renderer::Impl::begin(int w, int h, const PixelRect* only) {
+PixelRect Renderer::Impl::begin(int w, int h, const PixelRect* only, bool pair) {
   makeCurrent();
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo(w, h).fb);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo(w, h, pair).fb);
+  if (pair) {
+    const GLenum both[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+    glDrawBuffers(2, both);
+  }
   glViewport(0, 0, w, h);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
@@ -373,8 +412,9 @@ void drawGeometry(const GpuGeometry& g, bool lit) {
 
 // Culls meshes outside the frustum and draws the rest front to back, so the depth test
 // rejects hidden fragments early (llvmpipe's cost is mostly fill).
-void Renderer::Impl::draw(const Eigen::Isometry3d& T_WC, const CameraModel& cam, const Window& win, bool lit,
+void Renderer::Impl::draw(const Eigen::Isometry3d& T_WC, const CameraModel& cam, const Window& win, Shade shade,
                           Detail detail) {
+  const bool lit = shade != Shade::Labels;
   const double n = cam.near_m, f = cam.far_m;
   glMatrixMode(GL_PROJECTION);
   glLoadIdentity();
@@ -384,7 +424,8 @@ void Renderer::Impl::draw(const Eigen::Isometry3d& T_WC, const CameraModel& cam,
   glLoadIdentity();
   glDisable(GL_LIGHTING);
   glShadeModel(GL_FLAT);
-  glUseProgram(lit ? program : 0);  // labels: fixed function, exact flat colours
+  // Labels alone: fixed function, exact flat colours.
+  glUseProgram(shade == Shade::Lit ? program : shade == Shade::Both ? pair_program : 0);
   // GL eye frame from the optical frame: y and z flip.
   Eigen::Matrix4d gl_from_optical = Eigen::Matrix4d::Identity();
   gl_from_optical(1, 1) = -1;
@@ -421,10 +462,14 @@ void Renderer::Impl::draw(const Eigen::Isometry3d& T_WC, const CameraModel& cam,
     }
     const Eigen::Matrix4d mv = view * mesh.T_WM;
     glLoadMatrixd(mv.data());
-    if (lit)
+    if (shade == Shade::Lit) {
       glUniform3f(colour_loc, mesh.rgb.x(), mesh.rgb.y(), mesh.rgb.z());
-    else
+    } else if (shade == Shade::Both) {
+      glUniform3f(pair_colour_loc, mesh.rgb.x(), mesh.rgb.y(), mesh.rgb.z());
+      glUniform3f(pair_label_loc, static_cast<GLfloat>(mesh.label.cls), mesh.label.material, mesh.label.instance);
+    } else {
       glColor3ub(static_cast<GLubyte>(mesh.label.cls), mesh.label.material, mesh.label.instance);
+    }
     drawGeometry(*m, lit);
   }
   glBindBuffer(GL_ARRAY_BUFFER, 0);
@@ -484,7 +529,7 @@ void Renderer::render(const Eigen::Isometry3d& T_WC, const CameraModel& cam, Pas
   out.height = cam.height;
   out.rgba.resize(static_cast<std::size_t>(cam.width) * cam.height * 4);
   const PixelRect rect = impl_->begin(cam.width, cam.height, only);
-  impl_->draw(T_WC, cam, Impl::whole(cam), pass == Pass::Lit);
+  impl_->draw(T_WC, cam, Impl::whole(cam), pass == Pass::Lit ? Shade::Lit : Shade::Labels);
   impl_->readColour(rect, out);
   if (want_depth)
     impl_->readDepth(rect, cam, out);
@@ -498,10 +543,27 @@ void Renderer::renderRgb(const Eigen::Isometry3d& T_WC, const CameraModel& cam, 
   impl_->begin(cam.width, cam.height, nullptr);
   Impl::Window win = Impl::whole(cam);
   std::swap(win.b, win.t);  // GL row 0 is the image's top row
-  impl_->draw(T_WC, cam, win, pass == Pass::Lit, detail);
+  impl_->draw(T_WC, cam, win, pass == Pass::Lit ? Shade::Lit : Shade::Labels, detail);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glPixelStorei(GL_PACK_ROW_LENGTH, static_cast<GLint>(row_bytes / 3));
   glReadPixels(0, 0, cam.width, cam.height, GL_RGB, GL_UNSIGNED_BYTE, rgb24);
+  glPixelStorei(GL_PACK_ROW_LENGTH, 0);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+void Renderer::renderRgbPair(const Eigen::Isometry3d& T_WC, const CameraModel& cam, std::uint8_t* lit_rgb24,
+                             std::uint8_t* labels_rgb24, std::size_t row_bytes, Detail detail) {
+  impl_->begin(cam.width, cam.height, nullptr, true);
+  Impl::Window win = Impl::whole(cam);
+  std::swap(win.b, win.t);  // GL row 0 is the image's top row
+  impl_->draw(T_WC, cam, win, Shade::Both, detail);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glPixelStorei(GL_PACK_ROW_LENGTH, static_cast<GLint>(row_bytes / 3));
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glReadPixels(0, 0, cam.width, cam.height, GL_RGB, GL_UNSIGNED_BYTE, lit_rgb24);
+  glReadBuffer(GL_COLOR_ATTACHMENT1);
+  glReadPixels(0, 0, cam.width, cam.height, GL_RGB, GL_UNSIGNED_BYTE, labels_rgb24);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
   glPixelStorei(GL_PACK_ROW_LENGTH, 0);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
@@ -524,7 +586,7 @@ void Renderer::renderGrid(const Eigen::Isometry3d& T_WC, const CameraModel& cam,
   out.height = h;
   out.rgba.resize(static_cast<std::size_t>(w) * h * 4);
   const PixelRect rect = impl_->begin(w, h, nullptr);
-  impl_->draw(T_WC, cam, win, pass == Pass::Lit);
+  impl_->draw(T_WC, cam, win, pass == Pass::Lit ? Shade::Lit : Shade::Labels);
   impl_->readColour(rect, out);
   impl_->readDepth(rect, cam, out);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);

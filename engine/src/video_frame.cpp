@@ -110,10 +110,10 @@ const Image& VideoComposer::compose(Scene& scene, const World& w, const SensorSu
 
   const Eigen::Isometry3d T_WRgb = d.T_WB() * forwardCamera(rgb_mount_, 0.0);
   scene.setDroneVisible(false);
-  scene.renderer().renderRgb(T_WRgb, rgb_, Renderer::Pass::Lit, frame_.at(main_w_, 0), row, Detail::Screen);
+  // The onboard view and its segmentation: one draw, two panels.
+  scene.renderer().renderRgbPair(T_WRgb, rgb_, frame_.at(main_w_, 0), frame_.at(main_w_, 2 * side_h_), row,
+                                 Detail::Screen);
   blitDepth(s.lastDepth(), main_w_, side_h_, side_w_, side_h_);
-  scene.renderer().renderRgb(T_WRgb, rgb_, Renderer::Pass::Labels, frame_.at(main_w_, 2 * side_h_), row,
-                             Detail::Screen);
   paintLabels(main_w_, 2 * side_h_, rgb_.width, rgb_.height);
   scene.setDroneVisible(true);
 

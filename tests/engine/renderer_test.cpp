@@ -247,6 +247,33 @@ TEST(Renderer, ScreenDetailUsesCoarserCopiesOnlyWhereTheyAreSmallOnScreen) {
   EXPECT_EQ(s.rgb(Renderer::Pass::Lit, Detail::Screen), s.rgb(Renderer::Pass::Lit, Detail::Exact));
 }
 
+// One draw into two colour buffers gives the two passes' pictures byte for byte: the mesh
+// itself and its coarser copies, near and far, culled or not, in a wider image.
+TEST(Renderer, RenderRgbPairIsTheLitAndTheLabelsPictureInOneDraw) {
+  HeavyScene s;
+  const int row = s.cam.width + 6;
+  const std::size_t bytes = static_cast<std::size_t>(row) * s.cam.height * 3;
+  for (const double x : {1.2, 3.0, 6.0})
+    for (const Detail detail : {Detail::Exact, Detail::Screen}) {
+      s.place(x);
+      std::vector<std::uint8_t> lit(bytes, 77), labels(bytes, 77);
+      s.r.renderRgbPair(lookingForward(), s.cam, lit.data(), labels.data(), 3 * static_cast<std::size_t>(row), detail);
+      EXPECT_EQ(lit, s.rgb(Renderer::Pass::Lit, detail, row)) << x;
+      EXPECT_EQ(labels, s.rgb(Renderer::Pass::Labels, detail, row)) << x;
+      const auto c = classes(labels);
+      EXPECT_GT(std::count(c.begin(), c.end(), static_cast<std::uint8_t>(SemanticClass::Prop)), 2000) << x;
+    }
+  // The single-pass renders after a pair are as before it.
+  RenderOutput before, after;
+  s.r.render(lookingForward(), s.cam, Renderer::Pass::Labels, before);
+  std::vector<std::uint8_t> lit(bytes), labels(bytes);
+  s.r.renderRgbPair(lookingForward(), s.cam, lit.data(), labels.data(), 3 * static_cast<std::size_t>(row),
+                    Detail::Screen);
+  s.r.render(lookingForward(), s.cam, Renderer::Pass::Labels, after);
+  EXPECT_EQ(before.rgba, after.rgba);
+  EXPECT_EQ(before.depth_m, after.depth_m);
+}
+
 TEST(Renderer, VisibleFacingCullsOnlyClosedSolidsSeenFromOutsideTheNearPlane) {
   EXPECT_EQ(visibleFacing(Closure::Open, 5.0, 0.1, false), Facing::All);
   EXPECT_EQ(visibleFacing(Closure::Outward, 5.0, 0.1, false), Facing::Ccw);

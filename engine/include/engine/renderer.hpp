@@ -76,6 +76,11 @@ class Renderer {
   // a triangle edge may differ from render()'s by the rasteriser's fill rule.
   void renderRgb(const Eigen::Isometry3d& T_WC, const CameraModel& cam, Pass pass, std::uint8_t* rgb24,
                  std::size_t row_bytes, Detail detail);
+  // Both passes of one view in one draw (each mesh transformed and rasterised once, two
+  // colour buffers written): the same bytes as renderRgb's Lit into lit_rgb24 and Labels into
+  // labels_rgb24, both images row_bytes a row.
+  void renderRgbPair(const Eigen::Isometry3d& T_WC, const CameraModel& cam, std::uint8_t* lit_rgb24,
+                     std::uint8_t* labels_rgb24, std::size_t row_bytes, Detail detail);
   // Only the pixels (ox + stride i, oy + stride j) of the camera's image, each exactly where it
   // is in the whole image (the frustum is cut so that this small image's pixel centres fall on
   // them): out is (width - ox + stride - 1) / stride wide, likewise high, labels and depth.
