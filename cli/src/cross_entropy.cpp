@@ -89,7 +89,47 @@ ProposalDist fitOne(const DrawRecord& first, const std::vector<std::pair<double,
   return p;
 }
 
+// P(S <= span) for the span S (largest rank - smallest + 1) of n of N ranks drawn at random:
+// subsets spanning exactly j ranks number (N - j + 1) C(j - 2, n - 2) of C(N, n).
+double spanCdf(int span, int n, int N) {
+  auto logChoose = [](int a, int b) { return std::lgamma(a + 1.0) - std::lgamma(b + 1.0) - std::lgamma(a - b + 1.0); };
+  double p = 0.0;
+  for (int j = n; j <= std::min(span, N); ++j) p += (N - j + 1) * std::exp(logChoose(j - 2, n - 2) - logChoose(N, n));
+  return p;
+}
+
 }  // namespace
+
+bool eliteDiffers(const std::vector<double>& all, const std::vector<double>& elite, bool indices) {
+  const int N = static_cast<int>(all.size()), n = static_cast<int>(elite.size());
+  if (n == 0 || n >= N) return false;  // every run is elite: nothing to compare with
+  constexpr double kZ = 3.0, kSpanP = 1e-3;
+  const double fpc = static_cast<double>(N - n) / (N - 1);  // drawing without replacement
+  if (indices) {
+    std::map<double, int> runs, elites;
+    for (double x : all) ++runs[x];
+    for (double x : elite) ++elites[x];
+    for (const auto& [value, a] : runs) {
+      const double f = static_cast<double>(a) / N, var = n * f * (1 - f) * fpc;
+      const auto it = elites.find(value);
+      const double c = it == elites.end() ? 0.0 : it->second;
+      if (var > 0 && std::abs(c - n * f) > kZ * std::sqrt(var)) return true;
+    }
+    return false;
+  }
+  std::vector<double> sorted = all;
+  std::sort(sorted.begin(), sorted.end());
+  auto rank = [&](double x) {  // 1-based; ties share their mean rank
+    const auto lo = std::lower_bound(sorted.begin(), sorted.end(), x) - sorted.begin();
+    const auto hi = std::upper_bound(sorted.begin(), sorted.end(), x) - sorted.begin();
+    return 0.5 * static_cast<double>(lo + 1 + hi);
+  };
+  double sum = 0.0, lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (double x : elite) sum += rank(x), lo = std::min(lo, rank(x)), hi = std::max(hi, rank(x));
+  const double z = (sum / n - 0.5 * (N + 1)) / std::sqrt((N + 1.0) * (N - n) / (12.0 * n));
+  if (std::abs(z) > kZ) return true;
+  return n >= 3 && spanCdf(static_cast<int>(std::lround(hi - lo)) + 1, n, N) < kSpanP;
+}
 
 std::string threeFigures(double v) {
   char b[32];
@@ -184,6 +224,15 @@ Proposal fitProposal(const std::vector<SweepLine>& lines, const RareEvent& e, do
   for (double x : w) total += x;
   std::map<std::string, std::vector<std::pair<double, double>>> at;  // path -> (coord, weight)
   std::map<std::string, DrawRecord> first;
+  std::map<std::string, std::pair<std::vector<double>, std::vector<double>>> values;  // path -> (all, elite)
+  if (s.screen)
+    for (const SweepLine& l : lines)
+      if (const auto x = eventScore(e, l))
+        for (const DrawRecord& d : l.draws) {
+          auto& v = values[d.path];
+          v.first.push_back(d.coord);
+          if (*x <= level) v.second.push_back(d.coord);
+        }
   for (std::size_t i = 0; i < elite.size(); ++i)
     for (const DrawRecord& d : elite[i]->draws) {
       // An integer of more than 1,000 values keeps its own distribution.
@@ -197,6 +246,11 @@ Proposal fitProposal(const std::vector<SweepLine>& lines, const RareEvent& e, do
     for (const auto& x : xs) sum += x.second;
     for (auto& x : xs) x.second /= sum;  // runs that did not draw this path do not count
     const DrawRecord& d = first.at(path);
+    if (s.screen) {
+      const auto& [all, elite_values] = values.at(path);
+      const bool indices = d.kind == DistKind::Choice || d.kind == DistKind::Integer;
+      if (!eliteDiffers(all, elite_values, indices)) continue;  // keeps what it was drawn from
+    }
     const auto old = previous.draws.find(path);
     const bool same = old != previous.draws.end() && old->second.kind == d.kind &&
                       ((d.kind != DistKind::Choice && d.kind != DistKind::Integer) ||

@@ -3,6 +3,7 @@
 // separation |offset| - 0.25 and a walker speed that changes nothing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "autonomy/seed_tree.hpp"
@@ -59,10 +60,10 @@ struct Outcome {
   bool reached = false;
 };
 
-Outcome crossEntropy(std::uint64_t seed, int per_stage, int final_runs) {
+Outcome crossEntropy(std::uint64_t seed, int per_stage, int final_runs, const CeSettings& settings = CeSettings{}) {
   ScenarioDef def;
   const RareEvent e = parseEvent("separation < 0.5", def);
-  CrossEntropy ce(e, CeSettings{}, 10);
+  CrossEntropy ce(e, settings, 10);
   Outcome out;
   for (;;) {
     const bool last = ce.finalStage();
@@ -110,7 +111,14 @@ TEST(CrossEntropy, FittedProposalsKeepTheSupportAndAreDefensive) {
   EXPECT_LT(o->mean, -0.5);  // towards the event: small offsets are low z
   EXPECT_GT(o->sd, 0.0);
   EXPECT_DOUBLE_EQ(o->defensive, 0.1);
-  const ProposalDist* s = find(ce.proposal(), "walker_speed");
+  // The walker's speed changes nothing: screened out, it keeps the scenario's own
+  // distribution; refitted anyway (screen off), it stays a Beta on its support.
+  EXPECT_EQ(find(ce.proposal(), "walker_speed"), nullptr);
+  CeSettings unscreened;
+  unscreened.screen = false;
+  CrossEntropy all(e, unscreened, 10);
+  all.record(stage(all.proposal(), 3, 100));
+  const ProposalDist* s = find(all.proposal(), "walker_speed");
   ASSERT_NE(s, nullptr);
   EXPECT_GT(s->alpha, 0.0);
   EXPECT_GT(s->beta, 0.0);
@@ -119,6 +127,34 @@ TEST(CrossEntropy, FittedProposalsKeepTheSupportAndAreDefensive) {
   const Proposal before = ce.proposal();
   ce.record(none);
   EXPECT_EQ(proposalToJson(ce.proposal()), proposalToJson(before));
+}
+
+// Screening: elites that are a random subset of the stage's runs show no difference (one
+// test in a few hundred errs), the lowest values or a narrow window anywhere do, and so does
+// a choice the elites all made.
+TEST(CrossEntropy, ScreeningTellsADrawTheEventDependsOnFromOneItDoesNot) {
+  Rng r = Rng::stream(7, 1);
+  int false_alarms = 0;
+  for (int trial = 0; trial < 1000; ++trial) {
+    std::vector<double> all(60), elite;
+    for (double& x : all) x = r.uniform();
+    for (int i = 0; i < 6; ++i) elite.push_back(all[static_cast<std::size_t>(10 * i + trial % 10)]);
+    false_alarms += eliteDiffers(all, elite, false);
+  }
+  EXPECT_LT(false_alarms, 20);
+  std::vector<double> all(60);
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<double>(i * 37 % 60) / 60.0;
+  std::vector<double> sorted = all;
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_TRUE(eliteDiffers(all, {sorted.begin(), sorted.begin() + 6}, false));        // the lowest
+  EXPECT_TRUE(eliteDiffers(all, {sorted.begin() + 27, sorted.begin() + 33}, false));  // a window mid-range
+  EXPECT_FALSE(eliteDiffers(all, {sorted[3], sorted[13], sorted[25], sorted[38], sorted[47], sorted[58]}, false));
+  EXPECT_FALSE(eliteDiffers(all, all, false));  // every run is elite
+  EXPECT_FALSE(eliteDiffers(all, {}, false));
+  std::vector<double> index(60);
+  for (std::size_t i = 0; i < index.size(); ++i) index[i] = static_cast<double>(i % 4);
+  EXPECT_TRUE(eliteDiffers(index, {2, 2, 2, 2, 2, 2}, true));
+  EXPECT_FALSE(eliteDiffers(index, {0, 1, 2, 3, 2, 1}, true));
 }
 
 TEST(CrossEntropy, EventsAreParsedOrRefusedNamingWhatExists) {
@@ -186,4 +222,24 @@ TEST(CrossEntropy, AsAnOptimiserItFindsTheRareEventInFarFewerRunsThanRandomSearc
   EXPECT_EQ(found, 20);
   // Random search needs 1 / p = 1,125 runs on average.
   EXPECT_LT(total / 20, 1.0 / kTrue / 5) << total / 20;
+}
+
+// At the setting the twin's estimates use (60 runs a stage, 200 in the final one), 500
+// estimates with different base seeds: screening out the speed, which the event does not
+// depend on, brings the intervals' cover to 95 % (473 of 500; without it 460, most of the
+// misses below the true value as the twin's were).
+TEST(CrossEntropy, ScreeningKeepsTheIntervalsHonestWithFewRunsAStage) {
+  auto cover = [](bool screen) {
+    CeSettings settings;
+    settings.screen = screen;
+    int covered = 0;
+    for (std::uint64_t seed = 1; seed <= 500; ++seed) {
+      const IsEstimate e = crossEntropy(seed, 60, 200, settings).estimate;
+      covered += e.lo <= kTrue && kTrue <= e.hi;
+    }
+    return covered;
+  };
+  const int screened = cover(true), unscreened = cover(false);
+  EXPECT_GE(screened, 470);
+  EXPECT_GT(screened, unscreened + 5);
 }

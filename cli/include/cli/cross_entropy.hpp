@@ -53,6 +53,11 @@ struct CeSettings {
   // false: every elite run weighs the same (cross-entropy as an optimiser: falsification
   // looks for the worst case, not for the event's distribution).
   bool likelihood_weights = true;
+  // Refit only the draws whose elite values differ from the stage's (eliteDiffers): one the
+  // event does not depend on keeps its distribution, instead of drifting with a few elite
+  // runs' chance values and loading the weights with its ratios (cross-entropy with
+  // screening, Rubinstein 2009).
+  bool screen = true;
 
   // adit falsify's: a proposal that may narrow onto one worst case, but slowly.
   static CeSettings optimiser() {
@@ -62,9 +67,18 @@ struct CeSettings {
     s.max_shrink = 0.8;  // a few elite runs would narrow it faster than the mean can move
     s.defensive = 0.0;
     s.likelihood_weights = false;
+    s.screen = false;  // three elite runs a stage can never show a difference
     return s;
   }
 };
+
+// Whether the elite runs' values of one draw (coordinates; indices for choice and integer)
+// differ from those of all the stage's runs, which were drawn from the same proposal: were
+// the event independent of the draw, the elites would be a random subset of the runs. Any of
+// three distribution-free tests: the elites' mean rank (Mann-Whitney, |z| > 3), the number
+// of runs within the elites' range (exactly, p < 0.001: a narrow window anywhere), or for
+// indices, the elites' count of one value (hypergeometric, |z| > 3).
+bool eliteDiffers(const std::vector<double>& all, const std::vector<double>& elite, bool indices);
 
 // The stage's level: the rho-quantile of its scores, or the threshold once that is below it.
 double stageLevel(const std::vector<SweepLine>& lines, const RareEvent& e, double rho);
