@@ -62,7 +62,7 @@ const char* const kUsage =
     "                        [--video FILE.mp4] [--video-size WxH] [--plot] [--bag FILE.bag]\n"
     "                        [--onboard-process | --connect | --ros] [--ground-truth]\n"
     "  adit check SCENARIO.lua [--seed N] [--set key=value]... [--proposal FILE]\n"
-    "  adit matrix SCENARIO.lua... [--jobs N] [--out DIR] [--junit FILE] [--seed N] [--timeout S]\n"
+    "  adit matrix SCENARIO.lua... [--jobs N] [--out DIR] [--junit FILE] [--seed N | --seeds A..B] [--timeout S]\n"
     "                              [--set key=value]... [--plot] [--onboard-process | --ros]\n"
     "  adit sweep SCENARIO.lua [--runs N] [--seed BASE] [--jobs N] [--out DIR] [--timeout S]\n"
     "                          [--shard I/N] [--sprt p0,p1] [--set key=value]... [--no-plots] [--ros]\n"

@@ -53,6 +53,31 @@ std::uint64_t Flags::seed(const std::string& flag, std::uint64_t fallback) const
   return has(flag) ? parseWhole(flag, text(flag), UINT64_MAX) : fallback;
 }
 
+std::vector<std::uint64_t> Flags::seedRange(const std::string& flag, std::uint64_t fallback,
+                                            std::uint64_t max_count) const {
+  if (!has(flag)) return {fallback};
+  const std::string v = text(flag);
+  const auto dots = v.find("..");
+  const std::string example = flag + " 1..10";
+  auto whole = [&](const std::string& part) {
+    if (part.empty() || part.find_first_not_of("0123456789") != std::string::npos)
+      throw InputError(flag + " " + v + ": expected seeds as A..B or one seed, e.g. " + example);
+    return parseWhole(flag, part, UINT64_MAX);
+  };
+  const std::uint64_t a = whole(v.substr(0, dots));
+  const std::uint64_t b = dots == std::string::npos ? a : whole(v.substr(dots + 2));
+  if (b < a) throw InputError(flag + " " + v + ": the first seed is above the last; e.g. " + example);
+  if (b - a >= max_count)
+    throw InputError(flag + " " + v + ": more than " + std::to_string(max_count) + " seeds; at most " +
+                     std::to_string(max_count) + " (adit sweep runs more)");
+  std::vector<std::uint64_t> seeds;
+  for (std::uint64_t s = a;; ++s) {
+    seeds.push_back(s);
+    if (s == b) break;
+  }
+  return seeds;
+}
+
 std::uint64_t Flags::count(const std::string& flag, std::uint64_t fallback, std::uint64_t min,
                            std::uint64_t max) const {
   if (!has(flag)) return fallback;

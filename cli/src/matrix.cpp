@@ -51,6 +51,7 @@ std::string folderName(const std::string& label) {
 struct Case {
   std::string scenario_file, scenario_name, label, out_dir;
   Combination combo;
+  std::uint64_t seed = 1;
   // filled when it finishes
   std::string status = "not run";  // pass, fail, error, timeout, crash, interrupted
   std::string message, details;
@@ -151,10 +152,11 @@ struct ScenarioInfo {              // what the summary of one scenario's combina
 // The table of matrix { table = {...} }: printed, and written as table.csv and table.md
 // beside the combinations' folders.
 void writeTable(const std::string& dir, const std::string& name, const ScenarioInfo& info,
-                const std::vector<const Case*>& list) {
+                const std::vector<const Case*>& list, bool seed_column) {
   std::vector<std::string> axes;
   for (const auto& [k, v] : list.front()->combo) axes.push_back(k);
   std::vector<std::string> head = axes;
+  if (seed_column) head.push_back("seed");
   head.push_back("verdict");
   for (const std::string& m : info.table) head.push_back(m);
   std::vector<std::vector<std::string>> rows;
@@ -166,6 +168,7 @@ void writeTable(const std::string& dir, const std::string& name, const ScenarioI
     }
     std::vector<std::string> row;
     for (const std::string& a : axes) row.push_back(c->combo.at(a));
+    if (seed_column) row.push_back(std::to_string(c->seed));
     row.push_back(c->status);
     for (const std::string& m : info.table) row.push_back(rep ? tableMetricText(*rep, m) : "-");
     rows.push_back(row);
@@ -198,13 +201,14 @@ void writeTable(const std::string& dir, const std::string& name, const ScenarioI
   std::printf("  (table: %s/table.csv, table.md)\n", dir.c_str());
 }
 
-// Every combination of every scenario, each checked to load; infos gets what each
-// scenario's summary needs.
-std::vector<Case> expandCases(const std::vector<std::string>& files, const Overrides& sets, const std::string& seed,
-                              const std::string& out, std::map<std::string, ScenarioInfo>& infos) {
+// Every combination of every scenario at every seed, each checked to load; infos gets what
+// each scenario's summary needs. With more than one seed, each label ends in seed=N.
+std::vector<Case> expandCases(const std::vector<std::string>& files, const Overrides& sets,
+                              const std::vector<std::uint64_t>& seeds, const std::string& out,
+                              std::map<std::string, ScenarioInfo>& infos) {
   std::vector<Case> cases;
   for (const std::string& file : files) {
-    const ScenarioDef def = loadScenario(file, sets, std::stoull(seed));
+    const ScenarioDef def = loadScenario(file, sets, seeds.front());
     checkTableMetrics(def);
     for (const auto& [k, v] : sets)
       if (def.matrix.count(k))
@@ -215,34 +219,45 @@ std::vector<Case> expandCases(const std::vector<std::string>& files, const Overr
     for (const Combination& c : expandMatrix(def)) {
       Overrides o = sets;
       for (const auto& [k, v] : c) o.emplace_back(k, v);
-      loadScenario(file, o, std::stoull(seed));  // every combination must load
-      Case k;
-      k.scenario_file = file;
-      k.scenario_name = def.name;
-      k.combo = c;
-      k.label = combinationLabel(c);
-      k.out_dir = (fs::path(out) / def.name / folderName(k.label)).string();
-      cases.push_back(k);
+      for (const std::uint64_t seed : seeds) {
+        loadScenario(file, o, seed);  // every combination must load
+        Case k;
+        k.scenario_file = file;
+        k.scenario_name = def.name;
+        k.combo = c;
+        k.seed = seed;
+        k.label = combinationLabel(c);
+        if (seeds.size() > 1) k.label += (k.label.empty() ? "" : ",") + std::string("seed=") + std::to_string(seed);
+        k.out_dir = (fs::path(out) / def.name / folderName(k.label)).string();
+        cases.push_back(k);
+      }
     }
   }
   return cases;
 }
 
-// Per scenario, the table of its metrics and, with a seed to name (--plot), the figure.
+// Per scenario, the table of its metrics and, with the seeds to name (--plot), the figure;
+// over several seeds, how many passed.
 void writeSummaries(const std::vector<Case>& cases, const std::map<std::string, ScenarioInfo>& infos,
-                    const std::string& out, const std::string& plot_seed) {
+                    const std::string& out, const std::string& plot_seed, bool several_seeds) {
   std::map<std::string, std::vector<const Case*>> by_scenario;
   for (const Case& c : cases) by_scenario[c.scenario_name].push_back(&c);
   for (const auto& [name, list] : by_scenario) {
     const std::string dir = (fs::path(out) / name).string();
     const ScenarioInfo& info = infos.at(name);
-    if (!info.table.empty()) writeTable(dir, name, info, list);
+    if (!info.table.empty()) writeTable(dir, name, info, list, several_seeds);
+    if (several_seeds) {
+      int pass = 0;
+      for (const Case* c : list) pass += c->status == "pass";
+      std::printf("%s: %d of %zu runs passed\n", name.c_str(), pass, list.size());
+    }
     if (!plot_seed.empty()) {
       std::vector<PlotPanel> panels;
       for (const Case* c : list)
         panels.push_back({c->label.empty() ? name : c->label, readTrajectoryCsv(c->out_dir + "/trajectory.csv")});
       if (plotTrajectories(dir + "/trajectories.png",
-                           name + ", seed " + plot_seed + ", " + (info.view == "side" ? "side view" : "top view"),
+                           name + (several_seeds ? ", seeds " : ", seed ") + plot_seed + ", " +
+                               (info.view == "side" ? "side view" : "top view"),
                            info.view, panels, dir, "adit matrix"))
         std::printf("plot: %s/trajectories.png\n", dir.c_str());
     }
@@ -283,13 +298,18 @@ std::string combinationLabel(const Combination& c) {
 }
 
 int matrixCommand(const std::vector<std::string>& a) {
-  const Flags flags(a, {"--jobs", "--out", "--junit", "--seed", "--timeout", "--set"},
+  const Flags flags(a, {"--jobs", "--out", "--junit", "--seed", "--seeds", "--timeout", "--set"},
                     {"--plot", "--onboard-process", "--ros"});
   const std::vector<std::string>& files = flags.positional();
   const std::string out = flags.text("--out", "runs/matrix");
   std::string junit = flags.text("--junit");
   const int jobs = static_cast<int>(flags.count("--jobs", std::max(1u, std::thread::hardware_concurrency()), 1, 4096));
-  const std::string seed = std::to_string(flags.seed());
+  if (flags.has("--seed") && flags.has("--seeds"))
+    throw InputError("--seed and --seeds both say which seeds to run: give one (--seeds 1..10 runs ten)");
+  const std::vector<std::uint64_t> seeds =
+      flags.has("--seeds") ? flags.seedRange("--seeds", 1, 1000) : std::vector<std::uint64_t>{flags.seed()};
+  const std::string seed_text = seeds.size() == 1 ? std::to_string(seeds.front())
+                                                  : std::to_string(seeds.front()) + ".." + std::to_string(seeds.back());
   const double timeout_s = flags.seconds("--timeout", 3600.0);
   const Overrides& sets = flags.sets();
   const bool plot = flags.has("--plot");
@@ -305,7 +325,7 @@ int matrixCommand(const std::vector<std::string>& a) {
 
   // Expand every scenario first: a bad scenario or combination stops before anything runs.
   std::map<std::string, ScenarioInfo> infos;
-  std::vector<Case> cases = expandCases(files, sets, seed, out, infos);
+  std::vector<Case> cases = expandCases(files, sets, seeds, out, infos);
   makeFolder(out, "--out");
   const FolderLock lock(out, "adit matrix");
   const std::string self = selfExecutable();
@@ -314,7 +334,7 @@ int matrixCommand(const std::vector<std::string>& a) {
     makeFolder(c.out_dir, "--out");
     clearRunFiles(c.out_dir);  // a table never shows an earlier matrix's metrics
     Job j;
-    j.argv = {self, "run", c.scenario_file, "--seed", seed, "--quiet", "--out", c.out_dir};
+    j.argv = {self, "run", c.scenario_file, "--seed", std::to_string(c.seed), "--quiet", "--out", c.out_dir};
     if (onboard_process) j.argv.push_back("--onboard-process");
     if (ros) j.argv.push_back("--ros");
     for (const auto& [k, v] : sets) j.argv.insert(j.argv.end(), {"--set", k + "=" + v});
@@ -352,7 +372,7 @@ int matrixCommand(const std::vector<std::string>& a) {
   }
   std::printf("adit matrix: %d passed, %d failed, %d errors%s; JUnit: %s\n", pass, fail, error,
               skipped ? (", " + std::to_string(skipped) + " not run (interrupted)").c_str() : "", junit.c_str());
-  writeSummaries(cases, infos, out, plot ? seed : "");
+  writeSummaries(cases, infos, out, plot ? seed_text : "", seeds.size() > 1);
   if (!complete) return 130;
   return pass == static_cast<int>(cases.size()) ? 0 : 1;
 }

@@ -163,6 +163,35 @@ TEST(Cli, MatrixRunsEveryCombinationInWorkersAndWritesJUnit) {
   EXPECT_NE(bad.out.find("--jobs 0: expected a whole number >= 1"), std::string::npos) << bad.out;
 }
 
+// --seeds runs every combination at every seed: labels, folders, JUnit names and the table
+// name the seed, each report is that seed's run, and each scenario's line counts its passes.
+TEST(Cli, MatrixOverSeedsRunsEveryCombinationAtEverySeed) {
+  const std::string out = adit::test::tempDir("matrix_seeds");
+  const std::string demo = std::string(ADIT_SOURCE_DIR) + "/tests/e2e/matrix_demo.lua";
+  const Result r = runAdit("matrix " + demo + " --seeds 3..4 --jobs 2 --out " + out);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("6 combinations"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("PASS  matrix_demo height=1,mode=fine,seed=4"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("matrix_demo: 2 of 6 runs passed"), std::string::npos) << r.out;
+  std::ifstream in(out + "/junit.xml");
+  const std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(xml.find("name=\"matrix_demo[height=2,mode=fine,seed=3]\""), std::string::npos) << xml;
+  for (const int seed : {3, 4}) {
+    const auto rep = report(out + "/matrix_demo/height=1_mode=fine_seed=" + std::to_string(seed));
+    EXPECT_EQ(rep["seed"], seed);
+    EXPECT_EQ(rep["verdict"], "pass");
+  }
+  std::ifstream table(out + "/matrix_demo/table.csv");
+  std::string head;
+  std::getline(table, head);
+  EXPECT_EQ(head, "height,mode,seed,verdict,max_drift_m.z");
+  for (const char* bad : {"--seeds 4..3", "--seeds 1..2 --seed 1", "--seeds 1..1001", "--seeds a..b", "--seeds 1.."}) {
+    const Result b = runAdit("matrix " + demo + " " + bad + " --out " + out);
+    EXPECT_EQ(b.code, 2) << bad << ": " << b.out;
+    EXPECT_NE(b.out.find("--seed"), std::string::npos) << bad << ": " << b.out;
+  }
+}
+
 namespace {
 // The summary without what legitimately differs between equal sweeps (where it ran).
 nlohmann::json comparable(nlohmann::json s) {

@@ -13,4 +13,5 @@ mission {
 }
 expect { max_drift("z"):below(0.05), check("stayed low", function(s) return true end) }
 expect { always(altitude():below(1.5)) }
-matrix { height = { 1.0, 2.0 }, mode = { "fine", "broken" }, exclude = { { height = 2.0, mode = "broken" } } }
+matrix { height = { 1.0, 2.0 }, mode = { "fine", "broken" }, exclude = { { height = 2.0, mode = "broken" } },
+         table = { "max_drift_m.z" } }

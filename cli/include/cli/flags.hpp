@@ -20,6 +20,8 @@ class Flags {
   std::string text(const std::string& flag, const std::string& fallback = "") const;
   // A seed: any whole number that fits 64 bits.
   std::uint64_t seed(const std::string& flag = "--seed", std::uint64_t fallback = 1) const;
+  // Seeds "A..B" (A <= B, at most max_count of them) or one seed "A"; fallback when absent.
+  std::vector<std::uint64_t> seedRange(const std::string& flag, std::uint64_t fallback, std::uint64_t max_count) const;
   // A whole number in [min, max].
   std::uint64_t count(const std::string& flag, std::uint64_t fallback, std::uint64_t min, std::uint64_t max) const;
   double seconds(const std::string& flag, double fallback) const;  // > 0
