@@ -2,6 +2,7 @@
 #include "autonomy/geometry.hpp"
 #include "autonomy/inspection_planner.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <octomap/OcTree.h>
 
 #include <algorithm>
@@ -12,13 +13,19 @@
 
 namespace adit::autonomy {
 
-// The first occupied voxel along a ray, probed 0.5 m across: far walls are mapped by sparse
-// rays, with holes between them. -1 when none within max_m.
-double InspectionPlanner::firstHitWide(const Eigen::Vector3d& from, const Eigen::Vector3d& dir, double max_m) const {
-  const double res = map_->getResolution();
+// Probed in steps of half a voxel, on a 5 x 5 grid of voxels across the ray.
+double firstHitWide(const octomap::OcTree& map, const Eigen::Vector3d& from, const Eigen::Vector3d& dir, double max_m,
+                    Eigen::Vector3d* hit_W) {
+  const double res = map.getResolution();
   auto occupied = [&](const Eigen::Vector3d& q) {
-    const octomap::OcTreeNode* n = map_->search(q.x(), q.y(), q.z());
-    return n != nullptr && map_->isNodeOccupied(n);
+    const octomap::OcTreeKey key = map.coordToKey(q.x(), q.y(), q.z());
+    const octomap::OcTreeNode* n = map.search(key);
+    if (n == nullptr || !map.isNodeOccupied(n)) return false;
+    if (hit_W != nullptr) {
+      const octomap::point3d c = map.keyToCoord(key);
+      *hit_W = Eigen::Vector3d(c.x(), c.y(), c.z());
+    }
+    return true;
   };
   Eigen::Vector3d e1 = dir.cross(Eigen::Vector3d::UnitZ());
   if (e1.norm() < 1e-6) e1 = Eigen::Vector3d::UnitX();
@@ -31,16 +38,60 @@ double InspectionPlanner::firstHitWide(const Eigen::Vector3d& from, const Eigen:
   return -1.0;
 }
 
+// The way into the face, square to it. A fan of rays ahead of p0 (every 2 degrees within
+// 60 of the guess) hits the face and, where it is wide or near, the side walls; the face is
+// the surface the ray along the guess meets, so the line through that hit with the most
+// other hits within 5 cm of it is the face's, refitted to those hits (total least squares).
+// The guess when the ray ahead meets nothing, fewer than 8 hits lie on the line, or they
+// scatter over 5 cm rms.
+double faceNormal(const octomap::OcTree& map, const Eigen::Vector3d& p0, double guess) {
+  std::vector<Eigen::Vector2d> hits;
+  Eigen::Vector2d ahead = Eigen::Vector2d::Zero();
+  bool have_ahead = false;
+  for (int k = -30; k <= 30; ++k) {
+    Eigen::Vector3d h;
+    if (firstHitWide(map, p0, horizontal(guess + radians(2.0 * k)), 6.0, &h) < 0) continue;
+    hits.push_back(h.head<2>());
+    if (k == 0) ahead = h.head<2>(), have_ahead = true;
+  }
+  if (!have_ahead) return guess;
+  auto onLine = [&](const Eigen::Vector2d& n) {  // the hits within 5 cm of the line through ahead, normal n
+    std::vector<Eigen::Vector2d> in;
+    for (const auto& h : hits)
+      if (std::abs((h - ahead).dot(n)) <= 0.05) in.push_back(h);
+    return in;
+  };
+  std::vector<Eigen::Vector2d> best;
+  for (const auto& q : hits) {
+    const Eigen::Vector2d d = q - ahead;
+    if (d.norm() < 0.3) continue;
+    std::vector<Eigen::Vector2d> in = onLine(Eigen::Vector2d(-d.y(), d.x()).normalized());
+    if (in.size() > best.size()) best = std::move(in);
+  }
+  if (best.size() < 8) return guess;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& h : best) mean += h / static_cast<double>(best.size());
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const auto& h : best) cov += (h - mean) * (h - mean).transpose() / static_cast<double>(best.size());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);  // eigenvalues ascending
+  if (std::sqrt(std::max(0.0, eig.eigenvalues()(0))) > 0.05) return guess;
+  Eigen::Vector2d n = eig.eigenvectors().col(0);
+  if (n.dot(horizontal(guess).head<2>()) < 0) n = -n;
+  return std::atan2(n.y(), n.x());
+}
+
 // The face ahead of p0 and its extent; false (with face_failure_) when the map does not show it.
 bool InspectionPlanner::measureFace(const Eigen::Vector3d& p0, FaceExtent& e) {
-  // The face is square to the tunnel: face along the way the last Forward paths went.
+  // The face is square to the tunnel: the first guess is the way the last Forward paths went
+  // (in a hall they may have crossed at an angle), then the face's own normal in the map.
   if (trail_.size() >= 2) {
     const Eigen::Vector3d along = trail_.back() - trail_[trail_.size() - std::min<std::size_t>(trail_.size(), 5)];
     if (along.head<2>().norm() > 0.5) heading_ = std::atan2(along.y(), along.x());
   }
+  heading_ = faceNormal(*map_, p0, heading_);
   const Eigen::Vector3d dir = horizontal(heading_), left = leftOf(heading_);
   // The face: the first occupied voxel straight ahead.
-  const double D = firstHitWide(p0, dir, 10.0);
+  const double D = firstHitWide(*map_, p0, dir, 10.0);
   if (D < 0) {
     face_failure_ = "nothing occupied within 10 m ahead";
     return false;
@@ -49,23 +100,27 @@ bool InspectionPlanner::measureFace(const Eigen::Vector3d& p0, FaceExtent& e) {
   face_point_W_ = p0 + dir * D;
   // Its extent: the tunnel's cross-section just before it, from the first occupied voxels
   // to either side, below and above (the walls there were seen while looking around).
-  // Sparse rays leave holes, so each direction is probed at a few places before the face;
-  // an unseen floor is taken to be at the start's height.
+  // Sparse rays leave holes, so each direction is probed at a few places before the face (as
+  // far back as the standoff and more, behind p0 when it came close); an unseen floor is
+  // taken to be at the start's height.
   const double d = std::min(def_.standoff_m, 3.0);
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   auto across = [&](const Eigen::Vector3d& dir_W, double max_m) {
     for (double back : {0.5, 0.25, 0.75, 1.0, 1.5}) {
-      const double h = firstHitWide(p0 + dir * std::max(0.0, D - back * d), dir_W, max_m);
+      const double h = firstHitWide(*map_, p0 + dir * (D - back * d), dir_W, max_m);
       if (h >= 0) return h;
     }
     return -1.0;
   };
-  const double l_left = across(left, 6.0), l_right = across(-left, 6.0), h_up = across(up, 8.0);
+  // Side walls as far as the depth camera sees (9 m) and a little more: a hall's may be
+  // far off to one side of where the legs ended.
+  constexpr double kSideSearchM = 10.0;
+  const double l_left = across(left, kSideSearchM), l_right = across(-left, kSideSearchM), h_up = across(up, 8.0);
   double h_down = across(-up, 4.0);
   if (h_down < 0) h_down = p0.z() - start_W_.z();
   if (l_left < 0 || l_right < 0 || h_up < 0) {
-    face_failure_ = std::string("no wall seen before the face within ") + (l_left < 0    ? "6 m to the left"
-                                                                           : l_right < 0 ? "6 m to the right"
+    face_failure_ = std::string("no wall seen before the face within ") + (l_left < 0    ? "10 m to the left"
+                                                                           : l_right < 0 ? "10 m to the right"
                                                                                          : "8 m above");
     return false;
   }

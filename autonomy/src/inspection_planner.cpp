@@ -63,12 +63,9 @@ void InspectionPlanner::enter(PlannerState s, const StateEstimate& x) {
       break;
     case PlannerState::AfterInfoGatherForward:
     case PlannerState::AfterInfoGatherBackward: lookAround(x); break;
-    case PlannerState::Inspection: {
-      std::vector<Eigen::Vector3d> pts{follower_.target()};
-      pts.insert(pts.end(), zigzag_.begin(), zigzag_.end());
-      follower_.followPath(pts, false, heading_);  // facing the face all along
+    case PlannerState::Inspection:  // square to the face before the first row (step() flies the rows)
+      follower_.turn(follower_.target(), follower_.yaw(), {wrapPi(heading_ - follower_.yaw())});
       break;
-    }
     case PlannerState::Stop:
       follower_.hover(follower_.target(), follower_.yaw(), 0.5);  // settle first
       break;
@@ -325,7 +322,16 @@ void InspectionPlanner::step(const StateEstimate& x, int map_version) {
       break;
     case PlannerState::AfterInfoGatherForward: afterGatherForward(x); break;
     case PlannerState::PreInspection: enter(PlannerState::Inspection, x); break;
-    case PlannerState::Inspection: headHome(x); break;
+    case PlannerState::Inspection:
+      if (phase_ == 0) {
+        std::vector<Eigen::Vector3d> pts{follower_.target()};
+        pts.insert(pts.end(), zigzag_.begin(), zigzag_.end());
+        follower_.followPath(pts, false, heading_);  // facing the face all along
+        phase_ = 1;
+      } else {
+        headHome(x);
+      }
+      break;
     case PlannerState::Backward:
       if (leg_reaches_home_ && (x.p_WB - home_W_).norm() < 2 * def_.home_tolerance_m)
         enter(PlannerState::Stop, x);

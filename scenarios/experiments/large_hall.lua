@@ -1,9 +1,9 @@
 -- The study's large-hall runs: an open hall (here 20 m long, 8 m wide, 4 m high, closed
 -- at the far end) with people walking through it, across and along the drone's way. The
 -- inspection planner flies to the far wall, scans it, and comes back.
--- It does not pass yet (docs/validation.md): the planner, made for tunnels, underestimates
--- the width of a face this wide and scans only part of it, and people crossing the open
--- hall come within 1 m.
+-- It passes on 4 of seeds 1..10 (docs/validation.md): the face is measured and scanned
+-- across its width now, but people walking through the open hall come within 1 m on the
+-- others, and two seeds' last legs turn along the far wall, which is then taken for a side wall.
 scenario { name = "large_hall", duration = 700,
            description = "20 x 8 x 4 m hall, three people walking through, inspection of the far wall" }
 

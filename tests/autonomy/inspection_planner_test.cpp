@@ -1,6 +1,7 @@
 // The planner's state machine on small synthetic maps, flown by a perfect controller (the
 // vehicle is where the setpoint says), so every transition of DESIGN.md section 1 is seen.
 #include "autonomy/inspection_planner.hpp"
+#include "autonomy/geometry.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,6 +12,7 @@
 #include "synthetic_map.hpp"
 
 using namespace adit::autonomy;
+using adit::radians;
 using adit::test::Corridor;
 using adit::test::makeCorridor;
 using adit::test::setBox;
@@ -253,4 +255,30 @@ TEST(InspectionPlanner, KeepsAwayFromWhereAPersonWasSeenWalking) {
   low.walkway_pass_m = 0.5;
   EXPECT_GT(rightmostPassingTheWalkway(low), -0.3);
   EXPECT_GT(rightmostPassingTheWalkway(PlannerDef{}), -0.3);
+}
+
+// The way into the face comes from the face itself, not from the way the last legs went: in
+// a hall 8 m wide, from 2 m before its far wall and 1.4 m off its centre line, a guess 36
+// degrees off (legs crossing the hall) or 20 off gives the wall's normal; a side wall nearer
+// than the face to one side of the fan does not count. Nothing ahead: the guess.
+TEST(InspectionPlanner, FaceNormalIsSquareToTheFaceWhateverTheWayThere) {
+  Corridor hall;
+  hall.length_m = 20.0;
+  hall.width_m = 8.0;
+  const auto map = makeCorridor(hall);
+  const Eigen::Vector3d p0(17.0, 1.4, 1.0);  // the face at x = 19
+  for (const double guess_deg : {36.0, -20.0, 0.0, 5.0})
+    EXPECT_NEAR(faceNormal(*map, p0, radians(guess_deg)), 0.0, radians(2.0)) << guess_deg;
+  Corridor tunnel;  // 3.4 m wide: the side walls fill much of the fan
+  tunnel.length_m = 12.0;
+  tunnel.width_m = 3.4;
+  const auto narrow = makeCorridor(tunnel);
+  EXPECT_NEAR(faceNormal(*narrow, Eigen::Vector3d(8.7, 0.3, 1.0), radians(12.0)), 0.0, radians(2.0));
+  hall.dead_end = false;
+  const auto open = makeCorridor(hall);
+  EXPECT_DOUBLE_EQ(faceNormal(*open, Eigen::Vector3d(15.0, 0.0, 1.0), 0.3), 0.3);
+  Eigen::Vector3d hit;
+  EXPECT_NEAR(firstHitWide(*map, p0, Eigen::Vector3d::UnitX(), 10.0, &hit), 2.0, 0.06);
+  EXPECT_NEAR(hit.x(), 19.05, 1e-9);
+  EXPECT_LT(firstHitWide(*open, Eigen::Vector3d(15.0, 0.0, 1.0), Eigen::Vector3d::UnitX(), 3.0), 0.0);
 }

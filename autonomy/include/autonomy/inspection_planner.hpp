@@ -54,6 +54,16 @@ struct PlannerStats {
   std::string stop_reason;
 };
 
+// The planner's probes of the map (inspection_face.cpp), pure, exposed for tests.
+// The first occupied voxel along a ray from `from`, probed 0.5 m across (far walls are mapped
+// by sparse rays, with holes between them): its distance, -1 when none within max_m; hit_W,
+// when given, is set to the voxel's centre.
+double firstHitWide(const octomap::OcTree& map, const Eigen::Vector3d& from, const Eigen::Vector3d& dir, double max_m,
+                    Eigen::Vector3d* hit_W = nullptr);
+// The yaw of the way into the surface ahead of p0, square to it (a face the last legs may
+// have crossed at an angle); `guess` where the map does not show a straight surface there.
+double faceNormal(const octomap::OcTree& map, const Eigen::Vector3d& p0, double guess);
+
 class InspectionPlanner {
  public:
   // seed: the run's Stream::Planner seed; RRT call n plans with its child n.
@@ -94,7 +104,6 @@ class InspectionPlanner {
     double lmin = 0, lmax = 0;  // across the tunnel, left positive, from the face's centre line
     double zmin = 0, zmax = 0;  // world heights
   };
-  double firstHitWide(const Eigen::Vector3d& from, const Eigen::Vector3d& dir, double max_m) const;
   bool measureFace(const Eigen::Vector3d& p0, FaceExtent& e);
   void layZigzag(const FaceExtent& e);
   bool planHomeLeg(const StateEstimate& x);
