@@ -194,6 +194,17 @@ foreach(row IN LISTS pinned_rows)
                        ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp;PATH=/usr/bin:$ENV{PATH}")
 endforeach()
 
+# Issue 18's matrix over seeds, cut down for CI: the experiments that pass on seeds 1..10
+# (docs/validation.md) pass as written on seeds 2 and 3 too (seed 1 is pinned above).
+add_test(NAME experiments.pass_on_seeds_2_and_3
+         COMMAND adit matrix scenarios/experiments/tunnel_inspection.lua scenarios/experiments/forklift_tunnel.lua
+                 scenarios/experiments/mockup_tunnel.lua scenarios/experiments/reflective_mapping.lua
+                 scenarios/experiments/position_mode.lua --seeds 2..3 --jobs 2
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/experiments_seeds
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(experiments.pass_on_seeds_2_and_3 PROPERTIES TIMEOUT 1500 PROCESSORS 2
+                     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+
 # The companion boundary is the real one: the reference mission with the onboard stack in
 # its own process (adit-onboard, over the protocol's socket) is the pinned run, bit for bit,
 # and its map.bt is the in-process run's.
