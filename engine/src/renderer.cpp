@@ -52,36 +52,36 @@ void main() {
   n_eye = gl_NormalMatrix * gl_Normal;
   gl_Position = ftransform();
 })";
-const char* const kFragmentShader = R"(#version 120
+// The lit colour, shared by the fragment shaders below (each compiled after it).
+const char* const kLampShader = R"(#version 120
 varying vec3 n_eye;
 varying vec3 p_eye;
 uniform vec3 colour;
-void main() {
+vec4 lampLit() {
   float d2 = dot(p_eye, p_eye);
   float lambert = abs(dot(n_eye, p_eye)) * inversesqrt(max(dot(n_eye, n_eye) * d2, 1e-24));
   float d = sqrt(d2);
   float lamp = min(1.0, lambert / (0.6 + 0.05 * d + 0.01 * d2));
-  gl_FragColor = vec4(min(colour * (0.18 + lamp), vec3(1.0)), 1.0);
-})";
+  return vec4(min(colour * (0.18 + lamp), vec3(1.0)), 1.0);
+}
+)";
+const char* const kFragmentShader = R"(
+void main() { gl_FragColor = lampLit(); }
+)";
 // Both passes at once (Shade::Both): the lit colour into the first colour buffer, the labels
 // into the second, as the fixed-function labels pass writes them (k / 255 stores k).
-const char* const kPairFragmentShader = R"(#version 120
-varying vec3 n_eye;
-varying vec3 p_eye;
-uniform vec3 colour;
+const char* const kPairFragmentShader = R"(
 uniform vec3 label;
 void main() {
-  float d2 = dot(p_eye, p_eye);
-  float lambert = abs(dot(n_eye, p_eye)) * inversesqrt(max(dot(n_eye, n_eye) * d2, 1e-24));
-  float d = sqrt(d2);
-  float lamp = min(1.0, lambert / (0.6 + 0.05 * d + 0.01 * d2));
-  gl_FragData[0] = vec4(min(colour * (0.18 + lamp), vec3(1.0)), 1.0);
+  gl_FragData[0] = lampLit();
   gl_FragData[1] = vec4(label / 255.0, 1.0);
-})";
+}
+)";
 
-GLuint compile(GLenum type, const char* src) {
+// A shader from its source strings, in order.
+GLuint compile(GLenum type, std::vector<const char*> src) {
   const GLuint s = glCreateShader(type);
-  glShaderSource(s, 1, &src, nullptr);
+  glShaderSource(s, static_cast<GLsizei>(src.size()), src.data(), nullptr);
   glCompileShader(s);
   GLint ok = 0;
   glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
@@ -103,8 +103,8 @@ enum class Shade { Lit, Labels, Both };
 
 GLuint link(const char* fragment_src) {
   const GLuint program = glCreateProgram();
-  glAttachShader(program, compile(GL_VERTEX_SHADER, kVertexShader));
-  glAttachShader(program, compile(GL_FRAGMENT_SHADER, fragment_src));
+  glAttachShader(program, compile(GL_VERTEX_SHADER, {kVertexShader}));
+  glAttachShader(program, compile(GL_FRAGMENT_SHADER, {kLampShader, fragment_src}));
   glLinkProgram(program);
   GLint ok = 0;
   glGetProgramiv(program, GL_LINK_STATUS, &ok);
