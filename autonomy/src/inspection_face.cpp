@@ -21,10 +21,9 @@ double firstHitWide(const octomap::OcTree& map, const Eigen::Vector3d& from, con
     const octomap::OcTreeKey key = map.coordToKey(q.x(), q.y(), q.z());
     const octomap::OcTreeNode* n = map.search(key);
     if (n == nullptr || !map.isNodeOccupied(n)) return false;
-    if (hit_W != nullptr) {
-      const octomap::point3d c = map.keyToCoord(key);
-      *hit_W = Eigen::Vector3d(c.x(), c.y(), c.z());
-    }
+    // The centre in double: through point3d's floats, GCC's -O3 and -O1 round differently.
+    if (hit_W != nullptr)
+      *hit_W = Eigen::Vector3d(map.keyToCoord(key[0]), map.keyToCoord(key[1]), map.keyToCoord(key[2]));
     return true;
   };
   Eigen::Vector3d e1 = dir.cross(Eigen::Vector3d::UnitZ());

@@ -279,6 +279,6 @@ TEST(InspectionPlanner, FaceNormalIsSquareToTheFaceWhateverTheWayThere) {
   EXPECT_DOUBLE_EQ(faceNormal(*open, Eigen::Vector3d(15.0, 0.0, 1.0), 0.3), 0.3);
   Eigen::Vector3d hit;
   EXPECT_NEAR(firstHitWide(*map, p0, Eigen::Vector3d::UnitX(), 10.0, &hit), 2.0, 0.06);
-  EXPECT_NEAR(hit.x(), 19.05, 1e-9);
+  EXPECT_EQ(hit.x(), 19.05);  // the voxel centre in double, in every build
   EXPECT_LT(firstHitWide(*open, Eigen::Vector3d(15.0, 0.0, 1.0), Eigen::Vector3d::UnitX(), 3.0), 0.0);
 }
