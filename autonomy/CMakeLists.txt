@@ -19,6 +19,7 @@ add_library(adit_autonomy STATIC
   src/inspection_planner.cpp
   src/inspection_people.cpp
   src/inspection_face.cpp
+  src/map_align.cpp
   src/onboard_stack.cpp
 )
 target_include_directories(adit_autonomy PUBLIC include)

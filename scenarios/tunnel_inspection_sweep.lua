@@ -28,5 +28,5 @@ expect   {
   no_collision(),
   always(separation_to_people():above(1.0)),
   face_coverage():at_least(0.9),
-  returned_to_start(1.0),
+  returned_to_start(0.5),
 }

@@ -24,7 +24,7 @@ adit_test(autonomy_tests
           autonomy/map_checker_test.cpp autonomy/rrt_planner_test.cpp autonomy/people_tracker_test.cpp
           autonomy/path_follower_test.cpp autonomy/inspection_planner_test.cpp
           autonomy/geometry_test.cpp autonomy/seed_tree_test.cpp autonomy/def_validation_test.cpp
-          autonomy/land_detector_test.cpp
+          autonomy/land_detector_test.cpp autonomy/map_align_test.cpp
   LIBS adit_autonomy octomap)
 
 # The companion protocol links the autonomy's interface and protobuf, not the world.

@@ -1,11 +1,13 @@
 #include "autonomy/inspection_planner.hpp"
 #include "autonomy/geometry.hpp"
+#include "autonomy/map_align.hpp"
 #include "autonomy/seed_tree.hpp"
 
 #include <octomap/OcTree.h>
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <limits>
 
@@ -57,6 +59,7 @@ void InspectionPlanner::enter(PlannerState s, const StateEstimate& x) {
   if (entered_.empty() || s != state_) entered_.push_back(s);
   state_ = s;
   phase_ = 0;
+  survey_view_ = survey_phase_ = 0;
   switch (s) {
     case PlannerState::Init:
       follower_.followPath({x.p_WB, home_W_}, false, heading_);  // settle at the hover point
@@ -276,29 +279,115 @@ void InspectionPlanner::afterGatherForward(const StateEstimate& x) {
   headHome(x);
 }
 
-// Back home: face into the tunnel as at the start, localise against the start map (a depth
-// frame matched to it), fly the correction, hover, done.
+// Turns to each of `yaws` (from the start heading) in turn, settles 1 s (the vehicle's yaw
+// lags the turn), takes one depth frame and hands it to use(view); true once all are done.
+bool InspectionPlanner::survey(const std::vector<double>& yaws, const std::function<void(int)>& use) {
+  const int n = static_cast<int>(yaws.size());
+  if (survey_view_ >= n) return true;
+  if (survey_phase_ == 0) {
+    follower_.turn(follower_.target(), follower_.yaw(),
+                   {wrapPi(start_heading_ + yaws[survey_view_] - follower_.yaw())});
+    survey_phase_ = 1;
+  } else if (survey_phase_ == 1) {
+    follower_.hover(follower_.target(), follower_.yaw(), 1.0);
+    survey_phase_ = 2;
+  } else if (survey_phase_ == 2) {
+    reloc_pts_W_.clear();
+    reloc_edge_pts_W_.clear();
+    reloc_border_.clear();
+    want_depth_ = true;
+    want_depth_since_ = t_s_;
+    survey_phase_ = 3;
+  } else {
+    if (want_depth_ && t_s_ - want_depth_since_ < 2.0) return false;  // waiting for a frame
+    want_depth_ = false;
+    use(survey_view_);
+    ++survey_view_;
+    survey_phase_ = 0;
+  }
+  return survey_view_ >= n;
+}
+
+// Where the wall on `side` begins, from the frame the Init survey just took (the reference).
+void InspectionPlanner::recordWallStart(int side) {
+  const WallStarts w = wallStarts(reloc_edge_pts_W_, reloc_border_, home_W_, start_W_.z(), alongHome());
+  if (side > 0) {
+    reloc_then_.left_m = w.left_m;
+    reloc_then_.left_across_m = w.left_across_m;
+  } else {
+    reloc_then_.right_m = w.right_m;
+    reloc_then_.right_across_m = w.right_across_m;
+  }
+}
+
+// Back home: the Init survey's views again, the left one then the right one, two fixes each
+// (relocalise()); after the last the mission lands at once. A wall whose start the Init
+// survey did not see is taken from the start map.
 void InspectionPlanner::stopAtHome() {
   if (phase_ == 0) {
+    reloc_fixes_.clear();
     if (leg_reaches_home_ && start_map_) {
-      follower_.turn(follower_.target(), follower_.yaw(), {wrapPi(start_heading_ - follower_.yaw())});
+      const WallStarts map =
+          wallStarts(occupiedNear(*start_map_, home_W_, 5.0), {}, home_W_, start_W_.z(), alongHome());
+      if (std::isnan(reloc_then_.left_m)) reloc_then_.left_m = map.left_m;
+      if (std::isnan(reloc_then_.right_m)) reloc_then_.right_m = map.right_m;
       phase_ = 1;
     } else {
       follower_.hover(follower_.target(), follower_.yaw(), def_.stop_hover_s);
-      phase_ = 3;
+      phase_ = 2;
     }
   } else if (phase_ == 1) {
-    want_depth_ = true;
-    want_depth_since_ = t_s_;
-    phase_ = 2;
-  } else if (phase_ == 2) {
-    if (want_depth_ && t_s_ - want_depth_since_ < 2.0) return;  // waiting for a frame
-    want_depth_ = false;
-    follower_.hover(follower_.target(), follower_.yaw(), def_.stop_hover_s);
-    phase_ = 3;
+    const double l = 2 * kPi / 3;
+    if (survey({l, l, -l, -l}, [&](int view) { relocalise(view < 2 ? 1 : -1); })) phase_ = 2;
   } else {
     finished_ = true;
   }
+}
+
+// One fix: the points seen from home sit at +t from where the start map has them, so the
+// vehicle is at its estimate + t in the start map's frame. Across and in height t comes from
+// the fit, along the tunnel from where the wall on `side` begins, against the start map. The
+// hover point goes to home less the fixes' mean: across and in height over all fixes, along
+// the mean of each side's mean (a compass off by dpsi moves a wall w to the side by w dpsi
+// along, with opposite signs left and right). Each fix is absolute: the error is the
+// estimate's, whatever the vehicle does, and VIO wanders by a tenth of a metre in seconds.
+void InspectionPlanner::relocalise(int side) {
+  if (reloc_pts_W_.size() < 100) return;
+  MapAlignDef fit;
+  const Eigen::Vector3d along = alongHome();
+  fit.hold_W = along;
+  const MapAlignment a = alignToMap(*start_map_, reloc_pts_W_, fit);
+  stats_.relocalisation_points = a.points;
+  stats_.relocalisation_rms_before_m = a.rms_before_m;
+  stats_.relocalisation_rms_after_m = a.rms_after_m;
+  // A fit that does not explain most points better is no fix (a changed scene, a person).
+  if (a.inliers < a.points / 2 || a.rms_after_m > a.rms_before_m + 0.01) return;
+  std::vector<Eigen::Vector3d> seen = reloc_edge_pts_W_;  // moved by the fit, at voxel centres as the map's
+  for (Eigen::Vector3d& p : seen) {
+    const octomap::OcTreeKey k = start_map_->coordToKey(p.x() + a.t_W.x(), p.y() + a.t_W.y(), p.z() + a.t_W.z());
+    p = Eigen::Vector3d(start_map_->keyToCoord(k[0]), start_map_->keyToCoord(k[1]), start_map_->keyToCoord(k[2]));
+  }
+  const WallStarts now = wallStarts(seen, reloc_border_, home_W_, start_W_.z(), along);
+  const double d = side > 0 ? reloc_then_.left_m - now.left_m : reloc_then_.right_m - now.right_m;
+  ++stats_.relocalisation_fixes;
+  reloc_fixes_.push_back({a.t_W, std::abs(d) <= fit.max_shift_m ? d : WallStarts::kNone, side});
+  stats_.relocalisation_portal_m = reloc_fixes_.back().along_m;
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  double sum[2] = {0, 0};
+  int n[2] = {0, 0};
+  for (const HomeFix& f : reloc_fixes_) {
+    t += f.fit_W / static_cast<double>(reloc_fixes_.size());
+    if (std::isnan(f.along_m)) continue;
+    sum[f.side > 0] += f.along_m;
+    ++n[f.side > 0];
+  }
+  if (n[0] + n[1] > 0)
+    t += along * (n[0] && n[1] ? 0.5 * (sum[0] / n[0] + sum[1] / n[1]) : (sum[0] + sum[1]) / (n[0] + n[1]));
+  const Eigen::Vector3d target = home_W_ - t;
+  if ((target - follower_.target()).norm() < 0.03 || !checker_->segmentFree(follower_.target(), target)) return;
+  stats_.relocalised = true;
+  stats_.relocalisation_m = -t;
+  follower_.followPath({follower_.target(), target}, false, follower_.yaw());
 }
 
 void InspectionPlanner::step(const StateEstimate& x, int map_version) {
@@ -306,8 +395,11 @@ void InspectionPlanner::step(const StateEstimate& x, int map_version) {
   if (person_hold_ || !follower_.done()) return;
   switch (state_) {
     case PlannerState::Init:
+      // The first map, built while turning to look at where each side wall begins (the
+      // portal, behind the start) and back: where the walls begin is measured again at home.
       if (phase_ == 0) {
-        lookAround(x);  // build the first map
+        if (!survey({-2 * kPi / 3, 2 * kPi / 3}, [&](int view) { recordWallStart(view == 0 ? -1 : 1); })) break;
+        follower_.turn(follower_.target(), follower_.yaw(), {wrapPi(start_heading_ - follower_.yaw())});
         phase_ = 1;
       } else {
         start_map_ = std::make_unique<octomap::OcTree>(*map_);  // for localising back home
@@ -344,52 +436,25 @@ void InspectionPlanner::step(const StateEstimate& x, int map_version) {
 }
 
 void InspectionPlanner::observeDepth(const DepthImage& d, const StateEstimate& x) {
-  if (!want_depth_ || !start_map_) return;
+  if (!want_depth_) return;
   want_depth_ = false;
   const Eigen::Isometry3d T_WC = T_WB(x) * d.T_BC;
-  std::vector<Eigen::Vector3d> pts;
+  const double person_r = def_.person_radius_m + 0.3;
+  // Every second column of every eighth row: the fit takes the 8 x 8 grid, the wall's start
+  // all of them (four times finer along the wall than the grid's columns).
   for (int v = 4; v < d.height; v += 8)
-    for (int u = 4; u < d.width; u += 8) {
+    for (int u = 0; u < d.width; u += 2) {
+      if (!d.measured(u, v)) continue;
       const float z = d.depth_m[static_cast<std::size_t>(v) * d.width + u];
       if (std::isnan(z) || z > 6.0f) continue;
-      pts.push_back(T_WC * Eigen::Vector3d((u + 0.5 - d.cx) / d.fx * z, (v + 0.5 - d.cy) / d.fy * z, z));
+      const Eigen::Vector3d p = T_WC * Eigen::Vector3d((u + 0.5 - d.cx) / d.fx * z, (v + 0.5 - d.cy) / d.fy * z, z);
+      const bool on_person = std::any_of(people_.begin(), people_.end(),
+                                         [&](const PersonTrack& t) { return (t.p_W - p).head<2>().norm() < person_r; });
+      if (on_person) continue;
+      if (u % 8 == 4) reloc_pts_W_.push_back(p);
+      reloc_edge_pts_W_.push_back(p);
+      reloc_border_.push_back(u < 16 || u >= d.width - 16);  // the view ends here, maybe not the wall
     }
-  if (pts.size() < 50) return;
-  auto score = [&](const Eigen::Vector3d& o) {
-    int n = 0;
-    for (const Eigen::Vector3d& p : pts) {
-      const Eigen::Vector3d q = p + o;
-      const octomap::OcTreeNode* node = start_map_->search(q.x(), q.y(), q.z());
-      n += node != nullptr && start_map_->isNodeOccupied(node);
-    }
-    return n;
-  };
-  // A translation across the tunnel and in height (the compass holds the heading; along the
-  // tunnel, uniform walls pin nothing down and the start map's extent would bias it):
-  // coarse, then fine; among near-ties the smallest correction wins.
-  const Eigen::Vector3d across = leftOf(start_heading_);
-  Eigen::Vector3d best = Eigen::Vector3d::Zero();
-  const int s0 = score(best);
-  for (const auto& [step, span] : {std::pair{0.2, 1.0}, std::pair{0.05, 0.2}}) {
-    const Eigen::Vector3d c = best;
-    std::vector<std::pair<Eigen::Vector3d, int>> scored;
-    int top = 0;
-    for (double dl = -span; dl <= span + 1e-9; dl += step)
-      for (double dz = -span; dz <= span + 1e-9; dz += step) {
-        const Eigen::Vector3d o = c + across * dl + Eigen::Vector3d(0, 0, dz);
-        scored.emplace_back(o, score(o));
-        top = std::max(top, scored.back().second);
-      }
-    for (const auto& [o, sc] : scored)
-      if (sc >= 0.97 * top && (o.norm() < best.norm() || score(best) < 0.97 * top)) best = o;
-  }
-  if (score(best) < 1.15 * s0 + 5 || best.norm() < 0.03) return;  // no clear improvement
-  // The points sit at +drift from where the start map has them: the true start is at home + drift.
-  stats_.relocalised = true;
-  stats_.relocalisation_m = -best;
-  Eigen::Vector3d target = follower_.target() - best;
-  if (checker_->segmentFree(follower_.target(), target))
-    follower_.followPath({follower_.target(), target}, false, follower_.yaw());
 }
 
 Setpoint InspectionPlanner::update(std::uint64_t t_us, const StateEstimate& x, const PeopleTracker& people,

@@ -1,9 +1,9 @@
 -- The study's large-hall runs: an open hall (here 20 m long, 8 m wide, 4 m high, closed
 -- at the far end) with people walking through it, across and along the drone's way. The
 -- inspection planner flies to the far wall, scans it, and comes back.
--- It passes on 4 of seeds 1..10 (docs/validation.md): the face is measured and scanned
--- across its width now, but people walking through the open hall come within 1 m on the
--- others, and two seeds' last legs turn along the far wall, which is then taken for a side wall.
+-- It passes on 4 of seeds 1..10 (docs/validation.md; seed 1 is not one of them): the face
+-- is measured and scanned across its width and it lands within 0.4 m of the start on every
+-- seed, but people walking through the open hall come within 1 m on the others.
 scenario { name = "large_hall", duration = 700,
            description = "20 x 8 x 4 m hall, three people walking through, inspection of the far wall" }
 
@@ -23,5 +23,5 @@ expect   {
   always(separation_to_people():above(1.0)),
   states_in_order { "Init", "PreInspection", "Inspection", "Backward", "Stop" },
   face_coverage():at_least(0.9),
-  returned_to_start(1.0),
+  returned_to_start(0.5),
 }

@@ -27,7 +27,8 @@ expect   {
                     "Backward", "Stop" },
   face_coverage():at_least(0.9),
   -- The drone lands where its estimate says the start is. VIO drifts ~1 % of the ~90 m flown;
-  -- back home the planner corrects the drift across the tunnel and in height against the map
-  -- it built at the start, but along a straight tunnel nothing pins the drift down.
-  returned_to_start(1.0),
+  -- back home the planner fixes its position against the map it built at the start: across
+  -- and in height from the walls and the floor, along the tunnel from where the walls begin
+  -- at the portal.
+  returned_to_start(0.5),
 }

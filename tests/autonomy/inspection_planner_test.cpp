@@ -85,20 +85,22 @@ bool inOrder(const std::vector<std::string>& seen, const std::vector<std::string
 
 }  // namespace
 
+// Init climbs and builds the first map looking all around: it turns to see where each side
+// wall begins (120 deg right, then through the back to 120 deg left, the views it takes
+// again at home) and back to the way in, so every heading is seen once.
 TEST(InspectionPlanner, InitClimbsLooksAroundThenGoesForward) {
   Flight f(makeCorridor({}));
   EXPECT_EQ(f.planner->state(), PlannerState::Init);
-  double yaw_min = 0, yaw_max = 0;
+  std::vector<bool> seen(36, false);  // 10 deg bins
   while (f.planner->state() == PlannerState::Init && f.t_us < 60000000) {
     f.step();
     const Eigen::Vector3d fwd = f.x.q_WB * Eigen::Vector3d::UnitX();
     const double yaw = std::atan2(fwd.y(), fwd.x());
-    yaw_min = std::min(yaw_min, yaw), yaw_max = std::max(yaw_max, yaw);
+    seen[std::min(35, static_cast<int>((yaw + M_PI) / (2 * M_PI) * 36))] = true;
   }
   EXPECT_EQ(f.planner->state(), PlannerState::Forward);
   EXPECT_NEAR(f.x.p_WB.z(), 1.0, 1e-6);
-  EXPECT_NEAR(yaw_min, -M_PI / 2, 1e-6);  // 90 deg clockwise
-  EXPECT_NEAR(yaw_max, M_PI / 2, 1e-6);   // then 180 anticlockwise
+  EXPECT_EQ(std::count(seen.begin(), seen.end(), true), 36);
   EXPECT_GT(f.t_us * 1e-6, 2 * M_PI / 0.3);
 }
 

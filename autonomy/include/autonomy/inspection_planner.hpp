@@ -7,10 +7,13 @@
 // with iteration budgets only, so a run is reproducible.
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "autonomy/map_align.hpp"
 #include "autonomy/map_checker.hpp"
 #include "autonomy/path_follower.hpp"
 #include "autonomy/people_tracker.hpp"
@@ -50,7 +53,13 @@ struct PlannerStats {
   double face_width_m = 0.0, face_bottom_m = 0.0, face_top_m = 0.0;  // extent found in the map
   int zigzag_rows = 0;
   bool relocalised = false;
-  Eigen::Vector3d relocalisation_m = Eigen::Vector3d::Zero();  // correction applied at home
+  Eigen::Vector3d relocalisation_m = Eigen::Vector3d::Zero();  // corrections applied at home, summed
+  int relocalisation_fixes = 0;                                // depth frames aligned at home
+  // The last fix: points seen, their rms distance to the start map's surfaces before and after
+  // the fit, and the along error from where its side's wall begins (NaN: not seen).
+  int relocalisation_points = 0;
+  double relocalisation_rms_before_m = 0.0, relocalisation_rms_after_m = 0.0;
+  double relocalisation_portal_m = std::numeric_limits<double>::quiet_NaN();
   std::string stop_reason;
 };
 
@@ -79,8 +88,8 @@ class InspectionPlanner {
   // One entry per visit: entering the state it is already in (a replan) adds none.
   const std::vector<PlannerState>& statesEntered() const { return entered_; }
   // The latest depth frame at the estimate it was taken with. Back home, the planner aligns
-  // one with the map it built at the start (before VIO drift grew) and corrects where it
-  // lands: the "localization" of their Formula 3.
+  // frames that see the portal with the map it built at the start (before VIO drift grew)
+  // and corrects where it lands: the "localization" of their Formula 3.
   void observeDepth(const DepthImage& depth, const StateEstimate& x);
   // Whether observeDepth() will use the next frame (only while it relocalises, back home).
   bool wantsDepth() const { return want_depth_; }
@@ -98,6 +107,11 @@ class InspectionPlanner {
   bool replanIfBlocked(const StateEstimate& x, int map_version);
   void afterGatherForward(const StateEstimate& x);
   void stopAtHome();
+  void relocalise(int side);
+  bool survey(const std::vector<double>& yaws, const std::function<void(int)>& use);
+  void recordWallStart(int side);
+  // The way into the tunnel at the start, horizontal.
+  Eigen::Vector3d alongHome() const { return {std::cos(start_heading_), std::sin(start_heading_), 0.0}; }
   bool planForward(const StateEstimate& x, double search_deg);
   bool planFace(const StateEstimate& x);
   struct FaceExtent {
@@ -154,6 +168,17 @@ class InspectionPlanner {
   std::vector<WalkwayPoint> walkway_;
   std::unique_ptr<octomap::OcTree> start_map_;  // the map as it was when Init ended
   bool want_depth_ = false;
+  std::vector<Eigen::Vector3d> reloc_pts_W_;       // seen from home, in the estimate's frame
+  std::vector<Eigen::Vector3d> reloc_edge_pts_W_;  // denser, for where the walls begin
+  std::vector<bool> reloc_border_;                 // each of those at the image's side border
+  struct HomeFix {
+    Eigen::Vector3d fit_W;  // across and in height
+    double along_m;         // from the wall's start on `side` (NaN: not seen)
+    int side;               // 1 left, -1 right
+  };
+  std::vector<HomeFix> reloc_fixes_;
+  WallStarts reloc_then_;  // where the walls begin, seen by the Init survey
+  int survey_view_ = 0, survey_phase_ = 0;
   double want_depth_since_ = 0.0;
   int last_map_version_ = -1;
   // people
