@@ -311,13 +311,7 @@ bool InspectionPlanner::survey(const std::vector<double>& yaws, const std::funct
 // Where the wall on `side` begins, from the frame the Init survey just took (the reference).
 void InspectionPlanner::recordWallStart(int side) {
   const WallStarts w = wallStarts(reloc_edge_pts_W_, reloc_border_, home_W_, start_W_.z(), alongHome());
-  if (side > 0) {
-    reloc_then_.left_m = w.left_m;
-    reloc_then_.left_across_m = w.left_across_m;
-  } else {
-    reloc_then_.right_m = w.right_m;
-    reloc_then_.right_across_m = w.right_across_m;
-  }
+  (side > 0 ? reloc_then_.left_m : reloc_then_.right_m) = side > 0 ? w.left_m : w.right_m;
 }
 
 // Back home: the Init survey's views again, the left one then the right one, two fixes each
@@ -346,7 +340,8 @@ void InspectionPlanner::stopAtHome() {
 
 // One fix: the points seen from home sit at +t from where the start map has them, so the
 // vehicle is at its estimate + t in the start map's frame. Across and in height t comes from
-// the fit, along the tunnel from where the wall on `side` begins, against the start map. The
+// the fit, along the tunnel from where the wall on `side` begins, against where the Init
+// survey saw it begin. The
 // hover point goes to home less the fixes' mean: across and in height over all fixes, along
 // the mean of each side's mean (a compass off by dpsi moves a wall w to the side by w dpsi
 // along, with opposite signs left and right). Each fix is absolute: the error is the

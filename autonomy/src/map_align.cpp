@@ -37,7 +37,7 @@ void distanceLine(std::vector<double>& f, std::vector<int>& v, std::vector<doubl
   f.swap(out);
 }
 
-// The truncated distance to the nearest occupied voxel, at the centres of the map's own
+// The truncated distance to the nearest surface voxel, at the centres of the map's own
 // voxels in a box (the grid is the map's key grid, so a whole-voxel shift is exact).
 class DistanceField {
  public:
@@ -186,18 +186,11 @@ WallStarts wallStarts(const std::vector<Eigen::Vector3d>& pts_W, const std::vect
   WallStarts out;
   for (const int side : {1, -1}) {
     std::vector<std::pair<double, bool>> s;  // along, at the view's border
-    std::vector<double> across;
     for (std::size_t i = 0; i < pts_W.size(); ++i) {
       const Eigen::Vector3d d = pts_W[i] - p_W;
       const double h = pts_W[i].z() - floor_z;
-      if (h > 0.3 && h < 2.5 && side * d.dot(left) > 0.8) {
+      if (h > 0.3 && h < 2.5 && side * d.dot(left) > 0.8)
         s.emplace_back(d.dot(along_W), !at_border.empty() && at_border[i]);
-        across.push_back(side * d.dot(left));
-      }
-    }
-    if (!across.empty()) {
-      std::nth_element(across.begin(), across.begin() + static_cast<std::ptrdiff_t>(across.size() / 2), across.end());
-      (side > 0 ? out.left_across_m : out.right_across_m) = across[across.size() / 2];
     }
     std::sort(s.begin(), s.end());
     double& start = side > 0 ? out.left_m : out.right_m;

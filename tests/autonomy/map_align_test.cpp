@@ -81,8 +81,6 @@ TEST(MapAlign, TheSideWallsBeginAtThePortal) {
   const WallStarts then = wallStarts(occupiedNear(*map, home, 5.0), {}, home, 0.0, along);
   EXPECT_NEAR(then.left_m, -0.95, 1e-9);  // the first wall voxel's centre, x = 0.05
   EXPECT_NEAR(then.right_m, -0.95, 1e-9);
-  EXPECT_NEAR(then.left_across_m, 2.1, 0.051);  // the wall's two layers of voxels, 2.0 to 2.2 m
-  EXPECT_NEAR(then.right_across_m, 2.1, 0.051);
   for (const double d : {-0.4, 0.0, 0.25}) {
     View v;
     for (const double yaw : {2 * kPi / 3, -2 * kPi / 3}) look(*map, home, yaw, 1.2, Eigen::Vector3d(d, 0, 0), v);

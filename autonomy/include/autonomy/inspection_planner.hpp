@@ -53,7 +53,7 @@ struct PlannerStats {
   double face_width_m = 0.0, face_bottom_m = 0.0, face_top_m = 0.0;  // extent found in the map
   int zigzag_rows = 0;
   bool relocalised = false;
-  Eigen::Vector3d relocalisation_m = Eigen::Vector3d::Zero();  // corrections applied at home, summed
+  Eigen::Vector3d relocalisation_m = Eigen::Vector3d::Zero();  // the last hover point's offset from home
   int relocalisation_fixes = 0;                                // depth frames aligned at home
   // The last fix: points seen, their rms distance to the start map's surfaces before and after
   // the fit, and the along error from where its side's wall begins (NaN: not seen).
@@ -91,7 +91,8 @@ class InspectionPlanner {
   // frames that see the portal with the map it built at the start (before VIO drift grew)
   // and corrects where it lands: the "localization" of their Formula 3.
   void observeDepth(const DepthImage& depth, const StateEstimate& x);
-  // Whether observeDepth() will use the next frame (only while it relocalises, back home).
+  // Whether observeDepth() will use the next frame (only while it looks at the walls' start:
+  // in Init and back home).
   bool wantsDepth() const { return want_depth_; }
   const PlannerStats& stats() const { return stats_; }
   const MapChecker& checker() const { return *checker_; }

@@ -3,8 +3,9 @@
 // now (in the drifted estimate's frame) onto the occupied surfaces of an earlier map (the
 // start map, built before VIO drift grew). A truncated least-squares fit on the map's
 // distance field, with a weak prior towards no correction: the surfaces that pin a direction
-// fix it (the walls across, the floor in height, the portal's edges along the tunnel); a
-// direction nothing pins (along a uniform tube) stays uncorrected, whatever the map's extent.
+// fix it (the walls across, the floor in height). Along a uniform tube nothing does, and the
+// start map's extent and sparse rays bias it: the caller holds that direction (hold_W) and
+// takes it from where the side walls begin (wallStarts).
 // Pure and deterministic: a grid search, then Gauss-Newton, in double throughout.
 #include <Eigen/Core>
 #include <limits>
@@ -45,12 +46,10 @@ MapAlignment alignToMap(const octomap::OcTree& map, const std::vector<Eigen::Vec
 // above p_W's floor height floor_z and more than 0.8 m to the side; a wall's start is the
 // least along coordinate, from p_W, that has 5 of them within the next 0.3 m. NaN where a
 // side has none, or where that start is a point flagged `at_border` (the view ended there,
-// not the wall). `at_border` may be empty (nothing is). Also each wall's median distance to
-// the side of p_W.
+// not the wall). `at_border` may be empty (nothing is).
 struct WallStarts {
   static constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
   double left_m = kNone, right_m = kNone;
-  double left_across_m = kNone, right_across_m = kNone;
 };
 WallStarts wallStarts(const std::vector<Eigen::Vector3d>& pts_W, const std::vector<bool>& at_border,
                       const Eigen::Vector3d& p_W, double floor_z, const Eigen::Vector3d& along_W);
