@@ -1,6 +1,7 @@
 // The planner at the dead end: measuring the face from the map and laying the zigzag over it.
 #include "autonomy/geometry.hpp"
 #include "autonomy/inspection_planner.hpp"
+#include "autonomy/map_align.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <octomap/OcTree.h>
@@ -21,9 +22,7 @@ double firstHitWide(const octomap::OcTree& map, const Eigen::Vector3d& from, con
     const octomap::OcTreeKey key = map.coordToKey(q.x(), q.y(), q.z());
     const octomap::OcTreeNode* n = map.search(key);
     if (n == nullptr || !map.isNodeOccupied(n)) return false;
-    // The centre in double: through point3d's floats, GCC's -O3 and -O1 round differently.
-    if (hit_W != nullptr)
-      *hit_W = Eigen::Vector3d(map.keyToCoord(key[0]), map.keyToCoord(key[1]), map.keyToCoord(key[2]));
+    if (hit_W != nullptr) *hit_W = voxelCentre(map, key);
     return true;
   };
   Eigen::Vector3d e1 = dir.cross(Eigen::Vector3d::UnitZ());

@@ -359,8 +359,7 @@ void InspectionPlanner::relocalise(int side) {
   if (a.inliers < a.points / 2 || a.rms_after_m > a.rms_before_m + 0.01) return;
   std::vector<Eigen::Vector3d> seen = reloc_edge_pts_W_;  // moved by the fit, at voxel centres as the map's
   for (Eigen::Vector3d& p : seen) {
-    const octomap::OcTreeKey k = start_map_->coordToKey(p.x() + a.t_W.x(), p.y() + a.t_W.y(), p.z() + a.t_W.z());
-    p = Eigen::Vector3d(start_map_->keyToCoord(k[0]), start_map_->keyToCoord(k[1]), start_map_->keyToCoord(k[2]));
+    p = voxelCentre(*start_map_, start_map_->coordToKey(p.x() + a.t_W.x(), p.y() + a.t_W.y(), p.z() + a.t_W.z()));
   }
   const WallStarts now = wallStarts(seen, reloc_border_, home_W_, start_W_.z(), along);
   const double d = side > 0 ? reloc_then_.left_m - now.left_m : reloc_then_.right_m - now.right_m;

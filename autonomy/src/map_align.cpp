@@ -163,50 +163,6 @@ double DistanceField::at(const Eigen::Vector3d& p, Eigen::Vector3d* grad) const 
   return lerp(cz[0], cz[1], w[2]);
 }
 
-}  // namespace
-
-std::vector<Eigen::Vector3d> occupiedNear(const octomap::OcTree& map, const Eigen::Vector3d& p_W, double half_m) {
-  std::vector<Eigen::Vector3d> out;
-  const Eigen::Vector3d lo = p_W.array() - half_m, hi = p_W.array() + half_m;
-  const octomap::OcTreeKey k0 = map.coordToKey(lo.x(), lo.y(), lo.z()), k1 = map.coordToKey(hi.x(), hi.y(), hi.z());
-  octomap::OcTreeKey k;
-  for (k[2] = k0[2]; k[2] <= k1[2]; ++k[2])
-    for (k[1] = k0[1]; k[1] <= k1[1]; ++k[1])
-      for (k[0] = k0[0]; k[0] <= k1[0]; ++k[0]) {
-        const octomap::OcTreeNode* node = map.search(k);
-        if (node != nullptr && map.isNodeOccupied(node))
-          out.emplace_back(map.keyToCoord(k[0]), map.keyToCoord(k[1]), map.keyToCoord(k[2]));
-      }
-  return out;
-}
-
-WallStarts wallStarts(const std::vector<Eigen::Vector3d>& pts_W, const std::vector<bool>& at_border,
-                      const Eigen::Vector3d& p_W, double floor_z, const Eigen::Vector3d& along_W) {
-  const Eigen::Vector3d left = Eigen::Vector3d::UnitZ().cross(along_W).normalized();
-  WallStarts out;
-  for (const int side : {1, -1}) {
-    std::vector<std::pair<double, bool>> s;  // along, at the view's border
-    for (std::size_t i = 0; i < pts_W.size(); ++i) {
-      const Eigen::Vector3d d = pts_W[i] - p_W;
-      const double h = pts_W[i].z() - floor_z;
-      if (h > 0.3 && h < 2.5 && side * d.dot(left) > 0.8)
-        s.emplace_back(d.dot(along_W), !at_border.empty() && at_border[i]);
-    }
-    std::sort(s.begin(), s.end());
-    double& start = side > 0 ? out.left_m : out.right_m;
-    for (std::size_t i = 0; i + 4 < s.size(); ++i)
-      if (s[i + 4].first - s[i].first <= 0.3) {
-        bool border = false;
-        for (std::size_t j = i; j <= i + 4; ++j) border = border || s[j].second;
-        if (!border) start = s[i].first;
-        break;
-      }
-  }
-  return out;
-}
-
-namespace {
-
 // Fits a translation in the directions B's first `dims` columns span.
 class Fit {
  public:
@@ -287,6 +243,49 @@ class Fit {
 };
 
 }  // namespace
+
+Eigen::Vector3d voxelCentre(const octomap::OcTree& map, const octomap::OcTreeKey& key) {
+  return {map.keyToCoord(key[0]), map.keyToCoord(key[1]), map.keyToCoord(key[2])};
+}
+
+std::vector<Eigen::Vector3d> occupiedNear(const octomap::OcTree& map, const Eigen::Vector3d& p_W, double half_m) {
+  std::vector<Eigen::Vector3d> out;
+  const Eigen::Vector3d lo = p_W.array() - half_m, hi = p_W.array() + half_m;
+  const octomap::OcTreeKey k0 = map.coordToKey(lo.x(), lo.y(), lo.z()), k1 = map.coordToKey(hi.x(), hi.y(), hi.z());
+  octomap::OcTreeKey k;
+  for (k[2] = k0[2]; k[2] <= k1[2]; ++k[2])
+    for (k[1] = k0[1]; k[1] <= k1[1]; ++k[1])
+      for (k[0] = k0[0]; k[0] <= k1[0]; ++k[0]) {
+        const octomap::OcTreeNode* node = map.search(k);
+        if (node != nullptr && map.isNodeOccupied(node)) out.push_back(voxelCentre(map, k));
+      }
+  return out;
+}
+
+WallStarts wallStarts(const std::vector<Eigen::Vector3d>& pts_W, const std::vector<bool>& at_border,
+                      const Eigen::Vector3d& p_W, double floor_z, const Eigen::Vector3d& along_W) {
+  const Eigen::Vector3d left = Eigen::Vector3d::UnitZ().cross(along_W).normalized();
+  WallStarts out;
+  for (const int side : {1, -1}) {
+    std::vector<std::pair<double, bool>> s;  // along, at the view's border
+    for (std::size_t i = 0; i < pts_W.size(); ++i) {
+      const Eigen::Vector3d d = pts_W[i] - p_W;
+      const double h = pts_W[i].z() - floor_z;
+      if (h > 0.3 && h < 2.5 && side * d.dot(left) > 0.8)
+        s.emplace_back(d.dot(along_W), !at_border.empty() && at_border[i]);
+    }
+    std::sort(s.begin(), s.end());
+    double& start = side > 0 ? out.left_m : out.right_m;
+    for (std::size_t i = 0; i + 4 < s.size(); ++i)
+      if (s[i + 4].first - s[i].first <= 0.3) {
+        bool border = false;
+        for (std::size_t j = i; j <= i + 4; ++j) border = border || s[j].second;
+        if (!border) start = s[i].first;
+        break;
+      }
+  }
+  return out;
+}
 
 MapAlignment alignToMap(const octomap::OcTree& map, const std::vector<Eigen::Vector3d>& pts_W, const MapAlignDef& def) {
   MapAlignment out;

@@ -8,8 +8,11 @@
 // takes it from where the side walls begin (wallStarts).
 // Pure and deterministic: a grid search, then Gauss-Newton, in double throughout.
 #include <Eigen/Core>
+#include <cstdint>  // before OcTreeKey.h, which uses uint16_t without including it
 #include <limits>
 #include <vector>
+
+#include <octomap/OcTreeKey.h>
 
 namespace octomap {
 class OcTree;
@@ -53,6 +56,10 @@ struct WallStarts {
 };
 WallStarts wallStarts(const std::vector<Eigen::Vector3d>& pts_W, const std::vector<bool>& at_border,
                       const Eigen::Vector3d& p_W, double floor_z, const Eigen::Vector3d& along_W);
+
+// The centre of the voxel `key` names, in double (through octomap's float point3d, GCC's -O3
+// and -O1 round differently, and a run would not be the same in every build).
+Eigen::Vector3d voxelCentre(const octomap::OcTree& map, const octomap::OcTreeKey& key);
 
 // The occupied voxel centres of `map` within half_m of p_W (each axis), in double.
 std::vector<Eigen::Vector3d> occupiedNear(const octomap::OcTree& map, const Eigen::Vector3d& p_W, double half_m);
