@@ -37,8 +37,15 @@ nav_msgs::Odometry odometryOf(const geometry_msgs::PoseStamped& pose, const Eige
 // Each sensor topic's configured rate as a parameter, /adit/rates/TOPIC (Hz), for nodes
 // and tests that check what they receive (`rostopic hz`). Not /clock: measured in its own
 // time, by a node whose clock is that topic, its rate says more of the node than of it.
-void declareRate(const std::string& topic, double hz) {
-  if (hz > 0.0) ros::param::set("/adit/rates" + topic, hz);
+// Collected into one tree and set in one call, so a node that reads /adit/rates as soon as
+// it exists never sees half of them.
+void declareRate(XmlRpc::XmlRpcValue& rates, const std::string& topic, double hz) {
+  if (hz <= 0.0) return;
+  XmlRpc::XmlRpcValue* node = &rates;
+  std::size_t from = 1;  // topics start with '/'
+  for (std::size_t slash; (slash = topic.find('/', from)) != std::string::npos; from = slash + 1)
+    node = &(*node)[topic.substr(from, slash - from)];
+  (*node)[topic.substr(from)] = hz;
 }
 
 }  // namespace
@@ -72,25 +79,28 @@ Publisher::Publisher(ros::NodeHandle& nh, const autonomy::CompanionConfig& confi
     detections_frame_ = config.rgb.enabled ? frames::kColorOptical : frames::kDepthOptical;
     T_B_detections_ = config.rgb.enabled ? config.rgb.T_BC : config.depth.T_BC;
   }
-  declareRate("/mavros/imu/data", config.imu_rate_hz);
-  declareRate("/mavros/battery", config.battery_rate_hz);
+  XmlRpc::XmlRpcValue rates;
+  declareRate(rates, "/mavros/imu/data", config.imu_rate_hz);
+  declareRate(rates, "/mavros/battery", config.battery_rate_hz);
   for (const char* t :
        {"/mavros/local_position/pose", "/mavros/local_position/velocity_local", "/mavros/local_position/odom"})
-    declareRate(t, 1e6 / kLocalPositionPeriodUs);
-  declareRate("/camera/odom/sample", config.vio_rate_hz);
+    declareRate(rates, t, 1e6 / kLocalPositionPeriodUs);
+  declareRate(rates, "/camera/odom/sample", config.vio_rate_hz);
   if (config.depth.enabled)
     for (const char* t : {"/camera/depth/image_rect_raw", "/camera/depth/camera_info"})
-      declareRate(t, config.depth.rate_hz);
-  if (config.depth.enabled && options.points) declareRate("/camera/depth/color/points", config.depth.rate_hz);
+      declareRate(rates, t, config.depth.rate_hz);
+  if (config.depth.enabled && options.points) declareRate(rates, "/camera/depth/color/points", config.depth.rate_hz);
   if (config.rgb.enabled)
-    for (const char* t : {"/camera/color/image_raw", "/camera/color/camera_info"}) declareRate(t, config.rgb.rate_hz);
-  declareRate("/adit/person_detections", config.detector_rate_hz);
+    for (const char* t : {"/camera/color/image_raw", "/camera/color/camera_info"})
+      declareRate(rates, t, config.rgb.rate_hz);
+  declareRate(rates, "/adit/person_detections", config.detector_rate_hz);
   if (config.ground_truth) {
-    declareRate("/adit/ground_truth/pose", 1e6 / kLocalPositionPeriodUs);
-    declareRate("/adit/ground_truth/odom", 1e6 / kLocalPositionPeriodUs);
+    declareRate(rates, "/adit/ground_truth/pose", 1e6 / kLocalPositionPeriodUs);
+    declareRate(rates, "/adit/ground_truth/odom", 1e6 / kLocalPositionPeriodUs);
     truth_pose_ = nh.advertise<geometry_msgs::PoseStamped>("/adit/ground_truth/pose", 30);
     truth_odom_ = nh.advertise<nav_msgs::Odometry>("/adit/ground_truth/odom", 30);
   }
+  ros::param::set("/adit/rates", rates);
   tf2_msgs::TFMessage s;
   s.transforms = staticTransforms(config);
   tf_static_.publish(s);
