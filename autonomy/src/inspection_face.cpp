@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,7 +43,7 @@ double firstHitWide(const octomap::OcTree& map, const Eigen::Vector3d& from, con
 // other hits within 5 cm of it is the face's, refitted to those hits (total least squares).
 // The guess when the ray ahead meets nothing, fewer than 8 hits lie on the line, or they
 // scatter over 5 cm rms.
-double faceNormal(const octomap::OcTree& map, const Eigen::Vector3d& p0, double guess) {
+std::optional<double> surfaceNormal(const octomap::OcTree& map, const Eigen::Vector3d& p0, double guess) {
   std::vector<Eigen::Vector2d> hits;
   Eigen::Vector2d ahead = Eigen::Vector2d::Zero();
   bool have_ahead = false;
@@ -52,7 +53,7 @@ double faceNormal(const octomap::OcTree& map, const Eigen::Vector3d& p0, double 
     hits.push_back(h.head<2>());
     if (k == 0) ahead = h.head<2>(), have_ahead = true;
   }
-  if (!have_ahead) return guess;
+  if (!have_ahead) return std::nullopt;
   auto onLine = [&](const Eigen::Vector2d& n) {  // the hits within 5 cm of the line through ahead, normal n
     std::vector<Eigen::Vector2d> in;
     for (const auto& h : hits)
@@ -66,16 +67,34 @@ double faceNormal(const octomap::OcTree& map, const Eigen::Vector3d& p0, double 
     std::vector<Eigen::Vector2d> in = onLine(Eigen::Vector2d(-d.y(), d.x()).normalized());
     if (in.size() > best.size()) best = std::move(in);
   }
-  if (best.size() < 8) return guess;
+  if (best.size() < 8) return std::nullopt;
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   for (const auto& h : best) mean += h / static_cast<double>(best.size());
   Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
   for (const auto& h : best) cov += (h - mean) * (h - mean).transpose() / static_cast<double>(best.size());
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);  // eigenvalues ascending
-  if (std::sqrt(std::max(0.0, eig.eigenvalues()(0))) > 0.05) return guess;
+  if (std::sqrt(std::max(0.0, eig.eigenvalues()(0))) > 0.05) return std::nullopt;
   Eigen::Vector2d n = eig.eigenvectors().col(0);
   if (n.dot(horizontal(guess).head<2>()) < 0) n = -n;
   return std::atan2(n.y(), n.x());
+}
+
+double faceNormal(const octomap::OcTree& map, const Eigen::Vector3d& p0, double guess) {
+  return surfaceNormal(map, p0, guess).value_or(guess);
+}
+
+// The side walls' normals, each turned a quarter back: the tunnel's direction, from both
+// walls where both are straight enough, from one where only one is.
+std::optional<double> tunnelAxis(const octomap::OcTree& map, const Eigen::Vector3d& p0, double guess) {
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  for (double side : {1.0, -1.0}) {
+    const std::optional<double> n = surfaceNormal(map, p0, guess + side * kPi / 2);
+    if (!n) continue;
+    const double axis = wrapPi(*n - side * kPi / 2);
+    if (std::abs(wrapPi(axis - guess)) <= radians(30.0)) sum += horizontal(axis).head<2>();
+  }
+  if (sum.norm() < 0.5) return std::nullopt;
+  return std::atan2(sum.y(), sum.x());
 }
 
 // The face ahead of p0 and its extent; false (with face_failure_) when the map does not show it.

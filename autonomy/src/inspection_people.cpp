@@ -38,28 +38,19 @@ bool InspectionPlanner::avoidPeople(const Eigen::Vector3d& from, Eigen::Vector3d
     return false;
   }
   // What shifting the leg's end sideways by s costs: how far it leaves the end inside the
-  // passing distance of the tracked people ahead (weighted most) and of the places near it
-  // where people were seen walking, plus a little for the shift itself.
-  std::vector<double> tracks, walks;  // lateral offsets (to the left) from the end
+  // passing distance of the tracked people ahead, plus a little for the shift itself. (The
+  // walkways are weighed against the walls in planForward's choice of heading.)
+  std::vector<double> tracks;  // lateral offsets (to the left) from the end
   for (const PersonTrack& p : people_) {
     const Eigen::Vector3d rel = p.p_W - end;
     const double ahead = rel.dot(fwd), side = rel.dot(left);
     if (ahead >= -1.5 && ahead <= 4.0 && std::abs(side) < def_.person_pass_m) tracks.push_back(side);
   }
-  // Only walkways along the leg count: stepping aside does not help against someone who
-  // crosses the tunnel.
-  for (const WalkwayPoint& w : walkway_) {
-    if (std::abs(w.dir_W.dot(fwd)) < 0.85 && w.dir_W.squaredNorm() > 0.25) continue;
-    const Eigen::Vector3d rel = w.p_W - end;
-    const double ahead = rel.dot(fwd), side = rel.dot(left);
-    if (std::abs(ahead) <= 3.0 && std::abs(side) < def_.walkway_pass_m) walks.push_back(side);
-  }
-  if (tracks.empty() && walks.empty()) return false;
+  if (tracks.empty()) return false;
   auto cost = [&](double s) {
-    double t = 0.0, w = 0.0;
+    double t = 0.0;
     for (double side : tracks) t = std::max(t, def_.person_pass_m - std::abs(side - s));
-    for (double side : walks) w = std::max(w, def_.walkway_pass_m - std::abs(side - s));
-    return 4.0 * t + w + 0.02 * std::abs(s);
+    return 4.0 * t + 0.02 * std::abs(s);
   };
   // Shifts of up to 0.8 m either way, cheapest first; the first the map allows, with a
   // metre to the wall on that side, wins if it is better than staying.
@@ -111,6 +102,17 @@ double InspectionPlanner::walkwayDistance(const Eigen::Vector3d& a, const Eigen:
   return best;
 }
 
+double InspectionPlanner::walkwayCost(const Eigen::Vector3d& p, double heading) const {
+  if (def_.walkway_pass_m <= 0 || walkway_.empty()) return 0.0;
+  const Eigen::Vector3d fwd = horizontal(heading);
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const WalkwayPoint& w : walkway_) {
+    if (std::abs(w.dir_W.dot(fwd)) < 0.85 && w.dir_W.squaredNorm() > 0.25) continue;  // crossing the way
+    nearest = std::min(nearest, (w.p_W - p).head<2>().norm());
+  }
+  return std::max(0.0, def_.walkway_pass_m - nearest);
+}
+
 // The person predicted to come closest, inside the keep-out distance, while the vehicle goes
 // on as planned; null when none does.
 const PersonTrack* InspectionPlanner::closestComing(const StateEstimate& x, const std::vector<PersonTrack>& people,
@@ -151,21 +153,25 @@ void InspectionPlanner::resumeWhenClear(const StateEstimate& x) {
 
 // Gets out of the way across the tunnel: to the side away from the person (the side with
 // more room when it is dead ahead) until passing distance, and back off along the way when
-// it is closer than the retreat distance. Never steps toward anyone else.
+// it is closer than the retreat distance. Never steps toward anyone else, or where people
+// were seen.
 void InspectionPlanner::stepAside(const StateEstimate& x, const PersonTrack& worst,
-                                  const std::vector<PersonTrack>& people, const std::vector<Eigen::Vector3d>& rest) {
-  double along = follower_.yaw();
-  if (rest.size() >= 2 && (rest[1] - rest[0]).head<2>().norm() > 1e-3)
-    along = std::atan2(rest[1].y() - rest[0].y(), rest[1].x() - rest[0].x());
-  const Eigen::Vector3d fwd = horizontal(along), side = leftOf(along);
+                                  const std::vector<PersonTrack>& people) {
+  const Eigen::Vector3d fwd = horizontal(hold_along_), side = leftOf(hold_along_);
   Eigen::Vector3d rel = x.p_WB - worst.p_W;
   rel.z() = 0.0;
   const double lateral = rel.dot(side), ahead = -rel.dot(fwd);  // person ahead: > 0
   Eigen::Vector3d step = Eigen::Vector3d::Zero();
   if (std::abs(lateral) < def_.person_pass_m) {
     double dir = lateral >= 0 ? 1.0 : -1.0;
-    if (std::abs(lateral) < 0.2)
-      dir = checker_->rayClearance(x.p_WB, side, 3.0) >= checker_->rayClearance(x.p_WB, -side, 3.0) ? 1.0 : -1.0;
+    if (std::abs(lateral) < 0.2) {  // dead ahead: away from where people walked, else to more room
+      const double walk_l = walkwayCost(x.p_WB + side * 0.6, hold_along_);
+      const double walk_r = walkwayCost(x.p_WB - side * 0.6, hold_along_);
+      if (walk_l != walk_r)
+        dir = walk_l < walk_r ? 1.0 : -1.0;
+      else
+        dir = checker_->rayClearance(x.p_WB, side, 3.0) >= checker_->rayClearance(x.p_WB, -side, 3.0) ? 1.0 : -1.0;
+    }
     step += side * (dir * std::min(0.6, def_.person_pass_m - std::abs(lateral)));
   }
   Eigen::Vector3d back = Eigen::Vector3d::Zero();
@@ -175,29 +181,53 @@ void InspectionPlanner::stepAside(const StateEstimate& x, const PersonTrack& wor
   step += back;
   if (step.norm() < 1e-6) return;
   // No one may end up nearer than they are now, or nearer than the passing distance.
-  auto clearOfOthers = [&](const Eigen::Vector3d& target) {
-    for (const PersonTrack& p : people) {
-      const double now = (x.p_WB - p.p_W).head<2>().norm(), then = (target - p.p_W).head<2>().norm();
-      if (then < std::min(now, def_.person_pass_m) - 1e-6) return false;
-    }
+  // Nor, first, nearer where people were seen (walking or standing), who may be there unseen;
+  // then, with the person still coming, anywhere else.
+  auto clearOfOthers = [&](const Eigen::Vector3d& target, bool walkways) {
+    auto closer = [&](const Eigen::Vector3d& p_W) {
+      const double now = (x.p_WB - p_W).head<2>().norm(), then = (target - p_W).head<2>().norm();
+      return then < std::min(now, def_.person_pass_m) - 1e-6;
+    };
+    for (const PersonTrack& p : people)
+      if (closer(p.p_W)) return false;
+    if (walkways)
+      for (const WalkwayPoint& w : walkway_)
+        if (closer(w.p_W)) return false;
+    return true;
+  };
+  // Nor may it end nearer a wall it moves toward than a metre, or than it is when nearer
+  // already (rays capped at 1 m), across the tunnel and the way it moves: pressed against a
+  // wall, it has no way on and may touch it turning.
+  auto clearOfWalls = [&](const Eigen::Vector3d& target) {
+    Eigen::Vector3d d = target - x.p_WB;
+    d.z() = 0.0;
+    if (d.norm() < 1e-6) return true;
+    auto wall = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& dir) {  // occupied only, as walls are
+      const double h = firstHitWide(*map_, p, dir, 1.0);
+      return h < 0 ? 1.0 : h;
+    };
+    for (const Eigen::Vector3d& dir :
+         {Eigen::Vector3d(d.normalized()), Eigen::Vector3d(side * (d.dot(side) >= 0 ? 1.0 : -1.0))})
+      if (wall(target, dir) < wall(x.p_WB, dir) - 1e-6) return false;
     return true;
   };
   // Both at once; else backing off alone, or stepping aside alone (against a wall, one of
   // them is blocked); else straight away from the person.
   const Eigen::Vector3d away =
       rel.norm() > 1e-6 ? Eigen::Vector3d(rel.normalized() * 0.6) : Eigen::Vector3d(-fwd * 0.6);
-  for (const Eigen::Vector3d& move : {step, back, across, away}) {
-    if (move.norm() < 1e-6) continue;
-    for (double f : {1.0, 0.5, 0.25}) {
-      Eigen::Vector3d target = x.p_WB + move * f;
-      target.z() = follower_.target().z();
-      if (clearOfOthers(target) && checker_->segmentFree(x.p_WB, target)) {
-        follower_.pause(target);
-        ++stats_.person_retreats;
-        return;
+  for (const bool walkways : {true, false})
+    for (const Eigen::Vector3d& move : {step, back, across, away}) {
+      if (move.norm() < 1e-6) continue;
+      for (double f : {1.0, 0.5, 0.25}) {
+        Eigen::Vector3d target = x.p_WB + move * f;
+        target.z() = follower_.target().z();
+        if (clearOfOthers(target, walkways) && clearOfWalls(target) && checker_->segmentFree(x.p_WB, target)) {
+          follower_.pause(target);
+          ++stats_.person_retreats;
+          return;
+        }
       }
     }
-  }
 }
 
 void InspectionPlanner::handlePeople(const StateEstimate& x, const std::vector<PersonTrack>& people) {
@@ -210,11 +240,17 @@ void InspectionPlanner::handlePeople(const StateEstimate& x, const std::vector<P
   if (!person_hold_) {
     person_hold_ = true;
     ++stats_.person_holds;
+    // The way the vehicle was going, fixed for the hold: its steps aside replace the path, and
+    // sides taken from those would flip from one tick to the next. Along the tunnel (forward
+    // or back, as the path went), not along a leg that crosses it.
+    hold_along_ = heading_;
+    if (rest.size() >= 2 && (rest[1] - rest[0]).head<2>().dot(horizontal(heading_).head<2>()) < 0)
+      hold_along_ = wrapPi(heading_ + kPi);
     follower_.pause(x.p_WB);
   }
   clear_since_ = -1.0;
   if (state_ == PlannerState::Stop) return;  // at home, about to land: hold, do not wander off
-  stepAside(x, *worst, people, rest);
+  stepAside(x, *worst, people);
 }
 
 }  // namespace adit::autonomy

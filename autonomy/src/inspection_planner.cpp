@@ -29,11 +29,22 @@ const char* plannerStateName(PlannerState s) {
   return "?";
 }
 
+namespace {
+// The collision box with 0.25 m more on each side, for legs that keep away from walkways:
+// those shift the vehicle toward the obstacles on the other side, where VIO drift (tenths of
+// a metre by mid-mission) would otherwise leave no margin.
+PlannerDef roomier(PlannerDef def) {
+  def.collision_box_m += Eigen::Vector3d(0.5, 0.5, 0.0);
+  return def;
+}
+}  // namespace
+
 InspectionPlanner::InspectionPlanner(const PlannerDef& def, std::shared_ptr<const octomap::OcTree> map,
                                      std::uint64_t seed)
     : def_(validated(def, "planner", validatePlanner)),
       map_(std::move(map)),
       checker_(std::make_unique<MapChecker>(def, map_)),
+      roomy_checker_(std::make_unique<MapChecker>(roomier(def), map_)),
       follower_(def.cruise_speed_mps, def.yaw_rate_radps),
       seed_(seed) {
   tick_period_us_ = static_cast<std::uint64_t>(std::llround(1e6 / std::max(1.0, def.tick_hz)));
@@ -47,6 +58,7 @@ void InspectionPlanner::begin(std::uint64_t t_us, const StateEstimate& x, const 
   cruise_z_ = home_W_.z();
   heading_ = start_heading_ = yawOf(x.q_WB);
   checker_->setStartBox(home_W_);
+  roomy_checker_->setStartBox(home_W_);
   follower_.setYaw(heading_);
   next_tick_us_ = t_us;
   t_s_ = t_us * 1e-6;
@@ -84,6 +96,11 @@ void InspectionPlanner::lookAround(const StateEstimate& x) {
 bool InspectionPlanner::planForward(const StateEstimate& x, double search_deg) {
   Eigen::Vector3d p0 = follower_.target();
   p0.z() = cruise_z_;
+  // Pressed against a wall (a step aside), no leg from where it is would be free.
+  const std::optional<Eigen::Vector3d> free = nearestFree(p0);
+  if (!free) return false;
+  std::vector<Eigen::Vector3d> path{p0};
+  if ((*free - p0).norm() > 1e-9) path.push_back(p0 = *free);
   const double reach = def_.new_path_m + def_.front_safe_m;
   // From where it is, then (after looking around) from points to either side of it, as an
   // obstacle such as a parked forklift may leave the way free beside it.
@@ -95,7 +112,12 @@ bool InspectionPlanner::planForward(const StateEstimate& x, double search_deg) {
         if (checker_->segmentFree(p0, q)) starts.push_back(q);
       }
   for (const Eigen::Vector3d& from : starts) {
-    double best_score = -1e9, best_psi = heading_;
+    // Headings count from the tunnel's own direction where its walls show it, not from the
+    // last leg's: legs that step aside would otherwise add up to a drift across the tunnel,
+    // into a walker's lane or a wall. In a hall, from the last leg's.
+    const std::optional<double> axis = tunnelAxis(*map_, from, heading_);
+    const double ref = axis.value_or(heading_);
+    double best_score = -1e9, best_psi = ref;
     Eigen::Vector3d best_end = from;
     bool found = false;
     // Beside the vehicle, only headings that make headway along the tunnel count.
@@ -104,7 +126,7 @@ bool InspectionPlanner::planForward(const StateEstimate& x, double search_deg) {
       for (int sign : {1, -1}) {
         if (k == 0 && sign < 0) continue;
         const double dpsi = radians(sign * k * 5.0);
-        const double psi = heading_ + dpsi;
+        const double psi = ref + dpsi;
         const Eigen::Vector3d dir = horizontal(psi);
         if (!checker_->segmentFree(from, from + dir * reach)) continue;
         Eigen::Vector3d end = from + dir * def_.new_path_m;
@@ -113,23 +135,29 @@ bool InspectionPlanner::planForward(const StateEstimate& x, double search_deg) {
         if ((end - home_W_).head<2>().norm() < (from - home_W_).head<2>().norm() + 0.25 * def_.new_path_m) continue;
         const double l = checker_->rayClearance(end, leftOf(psi), 3.0);
         const double r = checker_->rayClearance(end, -leftOf(psi), 3.0);
-        const double score = std::min({l, r, def_.side_safe_m}) - 0.01 * std::abs(degrees(dpsi));
+        // Room to the walls, a straight way, and out of where people were seen walking.
+        const double walkway = walkwayCost(end, psi);
+        const double score = std::min({l, r, def_.side_safe_m}) - 0.01 * std::abs(degrees(dpsi)) - walkway;
         if (score <= best_score) continue;
-        // Drift toward the middle when a wall is closer than the side safe distance.
+        // Drift toward the middle when a wall is closer than the side safe distance, unless
+        // that is toward a walkway.
         if (std::min(l, r) < def_.side_safe_m) {
           const Eigen::Vector3d shifted = end + leftOf(psi) * std::clamp(0.5 * (l - r), -0.25, 0.25);
-          if (checker_->segmentFree(from, shifted)) end = shifted;
+          if (walkwayCost(shifted, psi) <= walkway && checker_->segmentFree(from, shifted)) end = shifted;
         }
         best_score = score, best_psi = psi, best_end = end, found = true;
       }
     if (!found) continue;
-    // With walkways on, the heading follows the tunnel, not the steps aside for people: those
-    // would otherwise add up, leg by leg, to a turn into the wall.
+    // The heading is the tunnel's where its walls show it. In a hall, with walkways on, it is
+    // the leg's before the step aside for people (those would otherwise add up, leg by leg,
+    // to a turn into a wall), else the leg's after it.
     const bool follow_tunnel = def_.walkway_pass_m > 0;
-    if (follow_tunnel) heading_ = std::atan2(best_end.y() - from.y(), best_end.x() - from.x());
+    if (axis)
+      heading_ = *axis;
+    else if (follow_tunnel)
+      heading_ = std::atan2(best_end.y() - from.y(), best_end.x() - from.x());
     avoidPeople(from, best_end, best_psi);
-    if (!follow_tunnel) heading_ = std::atan2(best_end.y() - from.y(), best_end.x() - from.x());
-    std::vector<Eigen::Vector3d> path{p0};
+    if (!axis && !follow_tunnel) heading_ = std::atan2(best_end.y() - from.y(), best_end.x() - from.x());
     if ((from - p0).norm() > 1e-6) path.push_back(from);
     path.push_back(best_end);
     follower_.followPath(path, true, heading_);
@@ -139,21 +167,26 @@ bool InspectionPlanner::planForward(const StateEstimate& x, double search_deg) {
   return false;
 }
 
+// A vehicle that stepped aside for someone may sit where its box touches a wall or unknown
+// space: the nearest point within 0.6 m at the same height where the box has 0.25 m of room
+// around it (the look-arounds turn it there), else where it is free, to plan from.
+std::optional<Eigen::Vector3d> InspectionPlanner::nearestFree(const Eigen::Vector3d& p_W) const {
+  if (checker_->poseFree(p_W)) return p_W;
+  for (const MapChecker* c : {roomy_checker_.get(), checker_.get()})
+    for (double r = 0.1; r <= 0.6 + 1e-9; r += 0.1)
+      for (int k = 0; k < 16; ++k) {
+        const double a = k * kPi / 8;
+        const Eigen::Vector3d q = p_W + Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0);
+        if (c->poseFree(q)) return q;
+      }
+  return std::nullopt;
+}
+
 bool InspectionPlanner::rrtTo(const Eigen::Vector3d& from_W, const Eigen::Vector3d& goal,
                               std::vector<Eigen::Vector3d>& path) {
-  // A vehicle that stepped aside for someone may sit where its box touches unknown space:
-  // plan from the nearest free point within 0.6 m at the same height.
-  Eigen::Vector3d from = from_W;
-  if (!checker_->poseFree(from)) {
-    bool found = false;
-    for (double r = 0.1; r <= 0.6 + 1e-9 && !found; r += 0.1)
-      for (int k = 0; k < 16 && !found; ++k) {
-        const double a = k * kPi / 8;
-        const Eigen::Vector3d q = from_W + Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0);
-        if (checker_->poseFree(q)) from = q, found = true;
-      }
-    if (!found) return false;
-  }
+  const std::optional<Eigen::Vector3d> free = nearestFree(from_W);
+  if (!free) return false;
+  const Eigen::Vector3d from = *free;
   const Eigen::Vector3d margin(6.0, 6.0, 0.0);
   Eigen::Vector3d lo = from.cwiseMin(goal) - margin, hi = from.cwiseMax(goal) + margin;
   lo.z() = start_W_.z() + 0.4;
@@ -186,11 +219,13 @@ bool InspectionPlanner::planHomeLeg(const StateEstimate& x) {
   // of the way in (the Forward paths' ends, mid-tunnel at cruise height) nearest the start
   // that a straight, free leg of at most backward_max_m reaches. First only legs that keep
   // away from where people were seen walking (as far as the vehicle is now, up to the
-  // walkway passing distance), then any.
+  // walkway passing distance), then any; in both first those with 0.25 m more room around
+  // them than the box, for the VIO drift of the way back.
   const double keep = std::min(def_.walkway_pass_m, walkwayDistance(p0, p0)) - 0.1;
-  for (int pass = 0; pass < 2; ++pass) {
+  for (int pass = 0; pass < 4; ++pass) {
     auto clear = [&](const Eigen::Vector3d& b) {
-      return pass == 1 || walkway_.empty() || walkwayDistance(p0, b) >= keep;
+      const bool walkways = pass >= 2 || walkway_.empty() || walkwayDistance(p0, b) >= keep;
+      return walkways && (pass % 2 == 1 || roomy_checker_->segmentFree(p0, b));
     };
     if (dist <= def_.backward_max_m && clear(home_W_) && checker_->segmentFree(p0, home_W_)) {
       follower_.followPath({p0, home_W_}, true, 0.0);

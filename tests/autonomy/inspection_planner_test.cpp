@@ -248,15 +248,56 @@ double rightmostPassingTheWalkway(PlannerDef def) {
 
 TEST(InspectionPlanner, KeepsAwayFromWhereAPersonWasSeenWalking) {
   // The walker (y = 1.3) may come back, from behind; passing there the vehicle keeps the
-  // walkway distance (2 m, so y <= -0.7) where the 4 m corridor allows. With it off (the
-  // default) or set low it flies the middle.
-  PlannerDef on;
-  on.walkway_pass_m = 2.0;
-  EXPECT_LT(rightmostPassingTheWalkway(on), -0.55);
+  // walkway distance (2 m by default, so y <= -0.7) as far as the side safe distance to the
+  // right wall (1.5 m, y >= -0.5) allows: the two are weighed equally. With it off or set
+  // low it flies the middle.
+  EXPECT_LT(rightmostPassingTheWalkway(PlannerDef{}), -0.45);
+  EXPECT_GT(rightmostPassingTheWalkway(PlannerDef{}), -0.8);  // not pressed against the wall
   PlannerDef low;
   low.walkway_pass_m = 0.5;
   EXPECT_GT(rightmostPassingTheWalkway(low), -0.3);
-  EXPECT_GT(rightmostPassingTheWalkway(PlannerDef{}), -0.3);
+  PlannerDef off;
+  off.walkway_pass_m = 0.0;
+  EXPECT_GT(rightmostPassingTheWalkway(off), -0.3);
+}
+
+// Someone standing just left of the way ahead: the vehicle steps right, but not to within a
+// metre of the right wall (y = -2): pressed against it, it would have no way on. It backs
+// off instead, and passes once the person is gone.
+TEST(InspectionPlanner, StepsAsideNoNearerAWallThanAMetre) {
+  Flight f(makeCorridor({20.0}));
+  ASSERT_TRUE(f.until(PlannerState::Forward));
+  while (f.x.p_WB.x() < 4.0) f.step();
+  const Eigen::Vector3d person = f.x.p_WB + Eigen::Vector3d(1.6, 0.3, -0.1);
+  double min_y = 1e9, min_d = 1e9;
+  const std::uint64_t t_gone = f.t_us + 6000000;
+  while (f.t_us < t_gone) {
+    if (f.t_us % 100000 == 0) f.see(person);
+    f.step();
+    min_y = std::min(min_y, f.x.p_WB.y());
+    min_d = std::min(min_d, (f.x.p_WB - person).head<2>().norm());
+  }
+  EXPECT_GE(f.planner->stats().person_retreats, 1);
+  EXPECT_LT(min_y, -0.3);   // it did step right
+  EXPECT_GT(min_y, -1.05);  // a metre from the wall, less half a voxel
+  EXPECT_GT(min_d, 1.25);
+  ASSERT_TRUE(f.until(PlannerState::AfterInfoGatherForward, 200));
+  EXPECT_GT(f.x.p_WB.x(), 14.0) << ::testing::PrintToString(f.names());
+}
+
+// The tunnel's direction comes from its side walls, whatever the guess (the last leg may
+// have crossed at an angle); in a hall, where no wall is within reach, there is none.
+TEST(InspectionPlanner, TunnelAxisIsAlongTheWallsWhateverTheGuess) {
+  const auto tunnel = makeCorridor({20.0});
+  for (const double guess_deg : {0.0, 25.0, -20.0, 12.0})
+    for (const double y : {0.0, -0.9, 1.2}) {
+      const std::optional<double> a = tunnelAxis(*tunnel, Eigen::Vector3d(6.0, y, 1.0), radians(guess_deg));
+      ASSERT_TRUE(a.has_value()) << guess_deg << " " << y;
+      EXPECT_NEAR(*a, 0.0, radians(1.5)) << guess_deg << " " << y;
+    }
+  Corridor hall;
+  hall.width_m = 20.0;
+  EXPECT_FALSE(tunnelAxis(*makeCorridor(hall), Eigen::Vector3d(6.0, 0.0, 1.0), 0.2).has_value());
 }
 
 // The way into the face comes from the face itself, not from the way the last legs went: in

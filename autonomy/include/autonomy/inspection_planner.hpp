@@ -10,6 +10,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,11 @@ double firstHitWide(const octomap::OcTree& map, const Eigen::Vector3d& from, con
 // The yaw of the way into the surface ahead of p0, square to it (a face the last legs may
 // have crossed at an angle); `guess` where the map does not show a straight surface there.
 double faceNormal(const octomap::OcTree& map, const Eigen::Vector3d& p0, double guess);
+// The same fit, empty where the map does not show a straight surface there.
+std::optional<double> surfaceNormal(const octomap::OcTree& map, const Eigen::Vector3d& p0, double guess);
+// The way along the tunnel at p0, from the side walls' lines (each fitted as the face is,
+// looking across); empty where neither wall is straight within 30 degrees of `guess` (a hall).
+std::optional<double> tunnelAxis(const octomap::OcTree& map, const Eigen::Vector3d& p0, double guess);
 
 class InspectionPlanner {
  public:
@@ -132,20 +138,24 @@ class InspectionPlanner {
   void recordWalkways(const std::vector<PersonTrack>& people);
   // Distance from segment ab to the walkways along it (those crossing it do not count).
   double walkwayDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+  // What ending a Forward leg at p, going the way `heading`, costs for being inside the
+  // walkway passing distance of the walkways along that way (0 without walkways).
+  double walkwayCost(const Eigen::Vector3d& p, double heading) const;
+  std::optional<Eigen::Vector3d> nearestFree(const Eigen::Vector3d& p_W) const;
   bool rrtTo(const Eigen::Vector3d& from, const Eigen::Vector3d& goal, std::vector<Eigen::Vector3d>& path);
   void lookAround(const StateEstimate& x);
   void handlePeople(const StateEstimate& x, const std::vector<PersonTrack>& people);
   const PersonTrack* closestComing(const StateEstimate& x, const std::vector<PersonTrack>& people,
                                    const std::vector<Eigen::Vector3d>& rest) const;
   void resumeWhenClear(const StateEstimate& x);
-  void stepAside(const StateEstimate& x, const PersonTrack& worst, const std::vector<PersonTrack>& people,
-                 const std::vector<Eigen::Vector3d>& rest);
+  void stepAside(const StateEstimate& x, const PersonTrack& worst, const std::vector<PersonTrack>& people);
   bool pathStillFree() const;
   double heightAboveStart(const Eigen::Vector3d& p) const { return p.z() - start_W_.z(); }
 
   PlannerDef def_;
   std::shared_ptr<const octomap::OcTree> map_;
   std::unique_ptr<MapChecker> checker_;
+  std::unique_ptr<MapChecker> roomy_checker_;  // the box with a margin (planHomeLeg)
   PathFollower follower_;
   std::uint64_t seed_;
   PlannerState state_ = PlannerState::Init;
@@ -185,6 +195,7 @@ class InspectionPlanner {
   // people
   std::string face_failure_;  // why planFace found no face, for stop_reason
   bool person_hold_ = false;
+  double hold_along_ = 0.0;  // the way it was going when the hold began
   double clear_since_ = -1.0;
   PlannerStats stats_;
 };

@@ -46,10 +46,10 @@ struct PlannerDef {
   double person_keepout_m = 1.45;  // hold when a tracked person is predicted this close
   double person_retreat_m = 1.25;  // back away when one is closer than this
   double person_pass_m = 1.7;      // new paths keep this far to the side of people ahead
-  // New paths keep this far, where the tunnel allows, from where people were seen walking:
-  // they come back, and from behind, where the cameras do not look. 0 = off, the default
-  // (it costs face coverage in narrow tunnels; its sweep is in docs/validation.md).
-  double walkway_pass_m = 0.0;
+  // New paths keep this far, where the walls allow, from where people were seen walking:
+  // they come back, and from behind, where the cameras do not look. 0 = off. Forward weighs
+  // it against the side safe distance (docs/validation.md has the sweeps with and without).
+  double walkway_pass_m = 2.0;
   double person_lookahead_s = 2.0;
   double person_clear_s = 1.5;    // resume after the way has been clear this long
   double person_radius_m = 0.45;  // depth points this close to a track are the person's
