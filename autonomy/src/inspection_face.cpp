@@ -37,12 +37,12 @@ double firstHitWide(const octomap::OcTree& map, const Eigen::Vector3d& from, con
   return -1.0;
 }
 
-// The way into the face, square to it. A fan of rays ahead of p0 (every 2 degrees within
-// 60 of the guess) hits the face and, where it is wide or near, the side walls; the face is
-// the surface the ray along the guess meets, so the line through that hit with the most
-// other hits within 5 cm of it is the face's, refitted to those hits (total least squares).
-// The guess when the ray ahead meets nothing, fewer than 8 hits lie on the line, or they
-// scatter over 5 cm rms.
+// The way into the surface ahead, square to it. A fan of rays ahead of p0 (every 2 degrees
+// within 60 of the guess) hits the surface and, where it is wide or near, the walls beside
+// it; the surface is the one the ray along the guess meets, so the line through that hit
+// with the most other hits within 5 cm of it is the surface's, refitted to those hits (total
+// least squares). None when the ray ahead meets nothing, fewer than 8 hits lie on the line,
+// or they scatter over 5 cm rms (faceNormal gives the guess then).
 std::optional<double> surfaceNormal(const octomap::OcTree& map, const Eigen::Vector3d& p0, double guess) {
   std::vector<Eigen::Vector2d> hits;
   Eigen::Vector2d ahead = Eigen::Vector2d::Zero();

@@ -151,10 +151,10 @@ void InspectionPlanner::resumeWhenClear(const StateEstimate& x) {
   }
 }
 
-// Gets out of the way across the tunnel: to the side away from the person (the side with
-// more room when it is dead ahead) until passing distance, and back off along the way when
-// it is closer than the retreat distance. Never steps toward anyone else, or where people
-// were seen.
+// Gets out of the way across the tunnel: to the side away from the person (when it is dead
+// ahead, the side away from the walkways, else the side with more room) until passing
+// distance, and back off along the way when it is closer than the retreat distance. Never
+// steps toward anyone else, nor (unless nothing else gets away) where people were seen.
 void InspectionPlanner::stepAside(const StateEstimate& x, const PersonTrack& worst,
                                   const std::vector<PersonTrack>& people) {
   const Eigen::Vector3d fwd = horizontal(hold_along_), side = leftOf(hold_along_);

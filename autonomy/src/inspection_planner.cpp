@@ -30,9 +30,9 @@ const char* plannerStateName(PlannerState s) {
 }
 
 namespace {
-// The collision box with 0.25 m more on each side, for legs that keep away from walkways:
-// those shift the vehicle toward the obstacles on the other side, where VIO drift (tenths of
-// a metre by mid-mission) would otherwise leave no margin.
+// The collision box with 0.25 m more on each side, for the legs home and the points legs
+// start from: by the way back VIO has drifted tenths of a metre, and legs that keep off a
+// walkway pass nearer what is on the other side.
 PlannerDef roomier(PlannerDef def) {
   def.collision_box_m += Eigen::Vector3d(0.5, 0.5, 0.0);
   return def;

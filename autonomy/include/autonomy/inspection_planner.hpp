@@ -141,6 +141,7 @@ class InspectionPlanner {
   // What ending a Forward leg at p, going the way `heading`, costs for being inside the
   // walkway passing distance of the walkways along that way (0 without walkways).
   double walkwayCost(const Eigen::Vector3d& p, double heading) const;
+  // p_W if the box is free there, else the nearest point within 0.6 m where it is.
   std::optional<Eigen::Vector3d> nearestFree(const Eigen::Vector3d& p_W) const;
   bool rrtTo(const Eigen::Vector3d& from, const Eigen::Vector3d& goal, std::vector<Eigen::Vector3d>& path);
   void lookAround(const StateEstimate& x);
@@ -155,7 +156,7 @@ class InspectionPlanner {
   PlannerDef def_;
   std::shared_ptr<const octomap::OcTree> map_;
   std::unique_ptr<MapChecker> checker_;
-  std::unique_ptr<MapChecker> roomy_checker_;  // the box with a margin (planHomeLeg)
+  std::unique_ptr<MapChecker> roomy_checker_;  // the box with 0.25 m more room (planHomeLeg, nearestFree)
   PathFollower follower_;
   std::uint64_t seed_;
   PlannerState state_ = PlannerState::Init;
