@@ -99,9 +99,13 @@ std::optional<double> tunnelAxis(const octomap::OcTree& map, const Eigen::Vector
 
 // The face ahead of p0 and its extent; false (with face_failure_) when the map does not show it.
 bool InspectionPlanner::measureFace(const Eigen::Vector3d& p0, FaceExtent& e) {
-  // The face is square to the tunnel: the first guess is the way the last Forward paths went
-  // (in a hall they may have crossed at an angle), then the face's own normal in the map.
-  if (trail_.size() >= 2) {
+  // The face is square to the tunnel: the first guess is the tunnel's direction from its side
+  // walls, or where they do not show it (a hall) the way the last Forward paths went (they
+  // may have crossed at an angle, and steps aside for people bend them), then the face's own
+  // normal in the map.
+  if (const std::optional<double> axis = tunnelAxis(*map_, p0, heading_)) {
+    heading_ = *axis;
+  } else if (trail_.size() >= 2) {
     const Eigen::Vector3d along = trail_.back() - trail_[trail_.size() - std::min<std::size_t>(trail_.size(), 5)];
     if (along.head<2>().norm() > 0.5) heading_ = std::atan2(along.y(), along.x());
   }

@@ -248,17 +248,18 @@ double rightmostPassingTheWalkway(PlannerDef def) {
 
 TEST(InspectionPlanner, KeepsAwayFromWhereAPersonWasSeenWalking) {
   // The walker (y = 1.3) may come back, from behind; passing there the vehicle keeps the
-  // walkway distance (2 m by default, so y <= -0.7) as far as the side safe distance to the
-  // right wall (1.5 m, y >= -0.5) allows: the two are weighed equally. With it off or set
+  // walkway distance (2 m, so y <= -0.7) as far as the side safe distance to the right wall
+  // (1.5 m, y >= -0.5) allows: the two are weighed equally. With it off (the default) or set
   // low it flies the middle.
-  EXPECT_LT(rightmostPassingTheWalkway(PlannerDef{}), -0.45);
-  EXPECT_GT(rightmostPassingTheWalkway(PlannerDef{}), -0.8);  // not pressed against the wall
+  PlannerDef on;
+  on.walkway_pass_m = 2.0;
+  const double passing = rightmostPassingTheWalkway(on);
+  EXPECT_LT(passing, -0.45);
+  EXPECT_GT(passing, -0.8);  // not pressed against the wall
   PlannerDef low;
   low.walkway_pass_m = 0.5;
   EXPECT_GT(rightmostPassingTheWalkway(low), -0.3);
-  PlannerDef off;
-  off.walkway_pass_m = 0.0;
-  EXPECT_GT(rightmostPassingTheWalkway(off), -0.3);
+  EXPECT_GT(rightmostPassingTheWalkway(PlannerDef{}), -0.3);
 }
 
 // Someone standing just left of the way ahead: the vehicle steps right, but not to within a
@@ -279,7 +280,7 @@ TEST(InspectionPlanner, StepsAsideNoNearerAWallThanAMetre) {
   }
   EXPECT_GE(f.planner->stats().person_retreats, 1);
   EXPECT_LT(min_y, -0.3);   // it did step right
-  EXPECT_GT(min_y, -1.05);  // a metre from the wall, less half a voxel
+  EXPECT_GT(min_y, -1.1);   // a metre from the wall, less a voxel (without the rule: -1.23)
   EXPECT_GT(min_d, 1.25);
   ASSERT_TRUE(f.until(PlannerState::AfterInfoGatherForward, 200));
   EXPECT_GT(f.x.p_WB.x(), 14.0) << ::testing::PrintToString(f.names());

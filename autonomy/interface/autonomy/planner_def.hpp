@@ -47,9 +47,11 @@ struct PlannerDef {
   double person_retreat_m = 1.25;  // back away when one is closer than this
   double person_pass_m = 1.7;      // new paths keep this far to the side of people ahead
   // New paths keep this far, where the walls allow, from where people were seen walking:
-  // they come back, and from behind, where the cameras do not look. 0 = off. Forward weighs
-  // it against the side safe distance (docs/validation.md has the sweeps with and without).
-  double walkway_pass_m = 2.0;
+  // they come back, and from behind, where the cameras do not look. Forward weighs it
+  // against the side safe distance. 0 = off, the default: on, forklift_tunnel.lua seed 3
+  // passes the forklift on the side away from the walker, and with the VIO 0.5 m off by then
+  // touches it on the way back (docs/validation.md).
+  double walkway_pass_m = 0.0;
   double person_lookahead_s = 2.0;
   double person_clear_s = 1.5;    // resume after the way has been clear this long
   double person_radius_m = 0.45;  // depth points this close to a track are the person's
