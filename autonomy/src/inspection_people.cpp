@@ -87,6 +87,15 @@ void InspectionPlanner::recordWalkways(const std::vector<PersonTrack>& people) {
   }
 }
 
+namespace {
+// Someone walked there across the way `along` (more than ~30 deg off it); stepping aside does
+// not help against them. Where they stood, no direction: it counts either way.
+template <typename WalkwayPoint>
+bool crosses(const WalkwayPoint& w, const Eigen::Vector3d& along) {
+  return std::abs(w.dir_W.dot(along)) < 0.85 && w.dir_W.squaredNorm() > 0.25;
+}
+}  // namespace
+
 double InspectionPlanner::walkwayDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
   const Eigen::Vector2d a2 = a.head<2>(), ab = (b - a).head<2>();
   const double len2 = ab.squaredNorm();
@@ -94,7 +103,7 @@ double InspectionPlanner::walkwayDistance(const Eigen::Vector3d& a, const Eigen:
   const Eigen::Vector3d along =
       len2 > 0 ? Eigen::Vector3d(Eigen::Vector3d(ab.x(), ab.y(), 0.0) / std::sqrt(len2)) : Eigen::Vector3d::Zero();
   for (const WalkwayPoint& w : walkway_) {
-    if (len2 > 0 && std::abs(w.dir_W.dot(along)) < 0.85 && w.dir_W.squaredNorm() > 0.25) continue;  // crossing it
+    if (len2 > 0 && crosses(w, along)) continue;
     const Eigen::Vector2d aw = w.p_W.head<2>() - a2;
     const double t = len2 > 0 ? std::clamp(aw.dot(ab) / len2, 0.0, 1.0) : 0.0;
     best = std::min(best, (aw - ab * t).norm());
@@ -107,7 +116,7 @@ double InspectionPlanner::walkwayCost(const Eigen::Vector3d& p, double heading) 
   const Eigen::Vector3d fwd = horizontal(heading);
   double nearest = std::numeric_limits<double>::infinity();
   for (const WalkwayPoint& w : walkway_) {
-    if (std::abs(w.dir_W.dot(fwd)) < 0.85 && w.dir_W.squaredNorm() > 0.25) continue;  // crossing the way
+    if (crosses(w, fwd)) continue;
     nearest = std::min(nearest, (w.p_W - p).head<2>().norm());
   }
   return std::max(0.0, def_.walkway_pass_m - nearest);
