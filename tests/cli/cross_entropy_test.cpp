@@ -1,6 +1,6 @@
 // The cross-entropy method on a score whose event probability is known exactly, without the
-// simulator: the offset of tests/../scenarios/rare/walker_offset.lua, normal(2.0, 0.4), with
-// separation |offset| - 0.25 and a walker speed that changes nothing.
+// simulator: scenarios/rare/walker_offset.lua's draws and separation (tests/support/
+// rare_offset_model.hpp).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,78 +9,22 @@
 #include "autonomy/seed_tree.hpp"
 #include "cli/cross_entropy.hpp"
 #include "engine/errors.hpp"
+#include "../support/rare_offset_model.hpp"
 
 using namespace adit;
 
 namespace {
 
-DeclaredDist normalDist(double mean, double sd) {
-  DeclaredDist d;
-  d.kind = DistKind::Normal;
-  d.mean = mean;
-  d.sd = sd;
-  return d;
+using adit::test::findDraw;
+using adit::test::kTrue;
+using adit::test::modelStage;
+
+adit::test::ModelOutcome crossEntropy(std::uint64_t seed, int per_stage, int final_runs,
+                                      const CeSettings& settings = CeSettings{}) {
+  adit::test::ModelCe m;
+  m.per_stage = per_stage, m.final_runs = final_runs, m.settings = settings;
+  return adit::test::modelCrossEntropy(seed, m);
 }
-
-DeclaredDist uniformDist(double a, double b) {
-  DeclaredDist d;
-  d.kind = DistKind::Uniform;
-  d.a = a;
-  d.b = b;
-  return d;
-}
-
-const ProposalDist* find(const Proposal& p, const std::string& path) {
-  const auto it = p.draws.find(path);
-  return it == p.draws.end() ? nullptr : &it->second;
-}
-
-// One stage of runs of the synthetic scenario, drawn from q.
-std::vector<SweepLine> stage(const Proposal& q, std::uint64_t seed, int n) {
-  std::vector<SweepLine> lines;
-  for (int i = 0; i < n; ++i) {
-    SweepLine l;
-    l.index = i;
-    Rng r1 = Rng::stream(childSeed(seed, static_cast<std::uint64_t>(i)), 1);
-    Rng r2 = Rng::stream(childSeed(seed, static_cast<std::uint64_t>(i)), 2);
-    double offset = 0, speed = 0;
-    l.draws.push_back(drawValue(r1, normalDist(2.0, 0.4), find(q, "offset"), "offset", offset));
-    l.draws.push_back(drawValue(r2, uniformDist(1.2, 1.6), find(q, "walker_speed"), "walker_speed", speed));
-    for (const DrawRecord& d : l.draws) l.log_weight += d.log_p - d.log_q;
-    l.collision = false;
-    l.min_separation_m = std::abs(offset) - 0.25;
-    lines.push_back(l);
-  }
-  return lines;
-}
-
-struct Outcome {
-  IsEstimate estimate;
-  int runs = 0;
-  bool reached = false;
-};
-
-Outcome crossEntropy(std::uint64_t seed, int per_stage, int final_runs, const CeSettings& settings = CeSettings{}) {
-  ScenarioDef def;
-  const RareEvent e = parseEvent("separation < 0.5", def);
-  CrossEntropy ce(e, settings, 10);
-  Outcome out;
-  for (;;) {
-    const bool last = ce.finalStage();
-    const std::vector<SweepLine> lines =
-        stage(ce.proposal(), childSeed(seed, 100 + ce.stage()), last ? final_runs : per_stage);
-    out.runs += static_cast<int>(lines.size());
-    ce.record(lines);
-    if (last) {
-      out.estimate = estimate(lines, e);
-      out.reached = ce.reachedEvent();
-      return out;
-    }
-  }
-}
-
-// P(|offset| < 0.75) for offset ~ normal(2.0, 0.4).
-const double kTrue = 0.5 * std::erfc(3.125 / std::sqrt(2.0)) - 0.5 * std::erfc(6.875 / std::sqrt(2.0));
 
 }  // namespace
 
@@ -88,7 +32,7 @@ TEST(CrossEntropy, ItsIntervalsCoverTheKnownProbabilityWithTenTimesFewerRunsThan
   int covered = 0, runs = 0;
   double rel_err = 0;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
-    const Outcome o = crossEntropy(seed, 100, 400);
+    const adit::test::ModelOutcome o = crossEntropy(seed, 100, 400);
     EXPECT_TRUE(o.reached) << seed;
     EXPECT_TRUE(o.estimate.warning.empty()) << seed << ": " << o.estimate.warning;
     covered += o.estimate.lo <= kTrue && kTrue <= o.estimate.hi;
@@ -105,20 +49,20 @@ TEST(CrossEntropy, FittedProposalsKeepTheSupportAndAreDefensive) {
   ScenarioDef def;
   const RareEvent e = parseEvent("separation < 0.5", def);
   CrossEntropy ce(e, CeSettings{}, 10);
-  ce.record(stage(ce.proposal(), 3, 100));
-  const ProposalDist* o = find(ce.proposal(), "offset");
+  ce.record(modelStage(ce.proposal(), 3, 100));
+  const ProposalDist* o = findDraw(ce.proposal(), "offset");
   ASSERT_NE(o, nullptr);
   EXPECT_LT(o->mean, -0.5);  // towards the event: small offsets are low z
   EXPECT_GT(o->sd, 0.0);
   EXPECT_DOUBLE_EQ(o->defensive, 0.1);
   // The walker's speed changes nothing: screened out, it keeps the scenario's own
   // distribution; refitted anyway (screen off), it stays a Beta on its support.
-  EXPECT_EQ(find(ce.proposal(), "walker_speed"), nullptr);
+  EXPECT_EQ(findDraw(ce.proposal(), "walker_speed"), nullptr);
   CeSettings unscreened;
   unscreened.screen = false;
   CrossEntropy all(e, unscreened, 10);
-  all.record(stage(all.proposal(), 3, 100));
-  const ProposalDist* s = find(all.proposal(), "walker_speed");
+  all.record(modelStage(all.proposal(), 3, 100));
+  const ProposalDist* s = findDraw(all.proposal(), "walker_speed");
   ASSERT_NE(s, nullptr);
   EXPECT_GT(s->alpha, 0.0);
   EXPECT_GT(s->beta, 0.0);
@@ -206,7 +150,7 @@ TEST(CrossEntropy, AsAnOptimiserItFindsTheRareEventInFarFewerRunsThanRandomSearc
     int runs = 0;
     bool hit = false;
     while (!hit && runs < 400) {
-      const std::vector<SweepLine> lines = stage(ce.proposal(), childSeed(seed, 200 + ce.stage()), 20);
+      const std::vector<SweepLine> lines = modelStage(ce.proposal(), childSeed(seed, 200 + ce.stage()), 20);
       for (const SweepLine& l : lines) {
         ++runs;
         if (inEvent(e, l)) {
@@ -242,4 +186,30 @@ TEST(CrossEntropy, ScreeningKeepsTheIntervalsHonestWithFewRunsAStage) {
   const int screened = cover(true), unscreened = cover(false);
   EXPECT_GE(screened, 470);
   EXPECT_GT(screened, unscreened + 5);
+}
+
+// With the sweep's own seeds the model gives the twin's estimates: the twenty of
+// docs/validation.md (adit sweep scenarios/rare/walker_offset.lua --method ce --event
+// "separation < 0.5" --runs 60 --final-runs 200 --rho 0.1 --seed 11 .. 30), of which 16 cover,
+// come out again to the printed digits, so the twin adds no scatter of its own. Over 2,000
+// base seeds these intervals cover 94.8 %: 16 of 20 was an unlucky set of seeds (at 94.8 %,
+// one in fifty sets of twenty covers 16 times or fewer).
+TEST(CrossEntropy, WithTheSweepsSeedsTheModelGivesTheTwinsEstimatesAndTheirCover) {
+  adit::test::ModelCe m;
+  m.per_stage = 60, m.final_runs = 200, m.max_stages = 8, m.sweep_seeds = true;
+  const std::pair<std::uint64_t, double> twin[] = {
+      {11, 0.0008905071182004434}, {19, 0.00063263202461245}, {23, 0.000661272289373387}, {26, 0.001161907132875648}};
+  for (const auto& [seed, p] : twin) EXPECT_NEAR(adit::test::modelCrossEntropy(seed, m).estimate.p, p, 1e-12) << seed;
+  int covered = 0;
+  for (std::uint64_t seed = 11; seed <= 30; ++seed) {
+    const IsEstimate e = adit::test::modelCrossEntropy(seed, m).estimate;
+    covered += e.lo <= kTrue && kTrue <= e.hi;
+  }
+  EXPECT_EQ(covered, 16);
+  covered = 0;
+  for (std::uint64_t seed = 1; seed <= 2000; ++seed) {
+    const IsEstimate e = adit::test::modelCrossEntropy(seed, m).estimate;
+    covered += e.lo <= kTrue && kTrue <= e.hi;
+  }
+  EXPECT_GE(covered, 1880) << "of 2000";  // 1,896
 }

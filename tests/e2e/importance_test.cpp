@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../support/cli_shell.hpp"
+#include "../support/rare_offset_model.hpp"
 #include "../support/temp_file.hpp"
 
 namespace {
@@ -21,7 +22,7 @@ using adit::test::shell;
 const std::string kRare = std::string(ADIT_SOURCE_DIR) + "/tests/e2e/rare_fast.lua";
 const std::string kCe = "sweep " + kRare + " --method ce --event \"separation < 0.5\" --runs 40 --final-runs 60 " +
                         "--rho 0.2 --seed 3 --jobs 2";
-const double kTrue = 8.89e-4;
+using adit::test::kTrue;  // 8.89e-4
 
 nlohmann::json read(const std::string& path) { return nlohmann::json::parse(std::ifstream(path)); }
 
@@ -41,6 +42,15 @@ TEST(Importance, CrossEntropyEstimatesTheKnownRareEventAndItsFailuresReplay) {
   EXPECT_NE(r.out.find("P(separation < 0.5) = "), std::string::npos) << r.out;
   // Far fewer runs than plain Monte Carlo would need for the same error.
   EXPECT_GT(e["plain_runs_for_same_error"].get<double>(), 10.0 * s["total_runs"].get<double>());
+  // The twin's estimate is the model's with the same seeds (tests/support/rare_offset_model.hpp):
+  // the simulated separation is |offset| - 0.25 and nothing else of the run moves the estimate,
+  // so the model's cover over thousands of base seeds is the twin's.
+  adit::test::ModelCe m;
+  m.per_stage = 40, m.final_runs = 60, m.settings.rho = 0.2, m.max_stages = 8, m.sweep_seeds = true;
+  const adit::test::ModelOutcome model = adit::test::modelCrossEntropy(3, m);
+  EXPECT_NEAR(e["p"].get<double>(), model.estimate.p, 1e-12 * model.estimate.p);
+  EXPECT_EQ(e["in_event"].get<int>(), model.estimate.hits);
+  EXPECT_EQ(s["total_runs"].get<int>(), model.runs);
   // Each stage after the first drew from the proposal before it; the final stage's failures
   // replay with their state_hash and weight.
   ASSERT_GE(s["stages"].size(), 2u);
