@@ -167,12 +167,18 @@ void InspectionPlanner::layZigzag(const FaceExtent& e) {
   stats_.zigzag_rows = static_cast<int>(rows.size());
   double a = e.lmin + def_.side_safe_m, b = e.lmax - def_.side_safe_m;
   if (a > b) a = b = 0.5 * (e.lmin + e.lmax);
-  const Eigen::Vector3d c = face_point_W_ - dir * d;
+  const double mid = 0.5 * (a + b);
+  // Only rows 2 m long or more move off walkways: in a narrower tunnel there is no room
+  // across to keep off one, coming nearer the face leaves gaps between the rows, and the
+  // holds keep people clear.
+  const bool room = b - a >= kRowRoomM;
+  const RowEnd ends[2] = {placeRowEnd(b, mid, d, e.lmax, room), placeRowEnd(a, mid, d, e.lmin, room)};
+  stats_.zigzag_walkway_clip_m = (b - ends[0].l) + (ends[1].l - a) + (2 * d - ends[0].standoff_m - ends[1].standoff_m);
   zigzag_.clear();
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const double first = i % 2 == 0 ? b : a, second = i % 2 == 0 ? a : b;
-    for (double l : {first, second}) {
-      Eigen::Vector3d w = c + left * l;
+  zigzag_look_.clear();
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    for (const RowEnd& end : {ends[i % 2], ends[1 - i % 2]}) {
+      Eigen::Vector3d w = face_point_W_ - dir * end.standoff_m + left * end.l;
       w.z() = rows[i];
       if (!zigzag_.empty() && (w - zigzag_.back()).norm() < 0.05) continue;
       ++stats_.zigzag_waypoints;
@@ -181,9 +187,56 @@ void InspectionPlanner::layZigzag(const FaceExtent& e) {
         continue;
       }
       zigzag_.push_back(w);
+      zigzag_look_.push_back(end.look_rad);
     }
-  }
   if (zigzag_.empty()) face_failure_ = "every zigzag waypoint is blocked";
+}
+
+// A row's end at l0 (across, from the face's centre line) and the standoff d, unless that is
+// nearer a walkway than row_walkway_clear_m: then nearer the face (by quarters of a metre,
+// to 1.5 m from it: a walkway that ends short of the face falls behind), else moved in by
+// tenths toward the row's middle `mid`, 1.5 m from the face. An end
+// whose footprint no longer reaches the face's edge (at `edge`) looks toward it, as far as
+// the coverage range (3 m) reaches, by turning there.
+InspectionPlanner::RowEnd InspectionPlanner::placeRowEnd(double l0, double mid, double d, double edge,
+                                                         bool may_move) const {
+  const Eigen::Vector3d dir = horizontal(heading_), left = leftOf(heading_);
+  // Someone seen walking toward the face walks on (the tracks end where the cameras stopped
+  // seeing them, not where the walk ends): within kWalkwayRunM of such a point, ahead along
+  // the face's normal, only the distance across counts.
+  constexpr double kWalkwayRunM = 6.0;
+  auto clear = [&](double l, double standoff) {
+    const Eigen::Vector3d p = face_point_W_ - dir * standoff + left * l;
+    for (const WalkwayPoint& w : walkway_) {
+      Eigen::Vector3d rel = p - w.p_W;
+      rel.z() = 0.0;
+      const double along = rel.dot(dir);
+      const bool toward = w.dir_W.dot(dir) > 0.85 && along > 0.0 && along < kWalkwayRunM;
+      if ((toward ? std::abs(rel.dot(left)) : rel.norm()) < def_.row_walkway_clear_m) return false;
+    }
+    return true;
+  };
+  RowEnd end{l0, d, 0.0};
+  const double nearest = std::min(d, kNearestRowEndM);
+  if (may_move && def_.row_walkway_clear_m > 0 && !clear(l0, d)) {
+    end = {mid, nearest, 0.0};
+    bool found = false;
+    for (double standoff = d - 0.25; !found && standoff >= nearest - 1e-9; standoff -= 0.25)
+      if (clear(l0, standoff)) end = {l0, standoff, 0.0}, found = true;
+    // Moved in, it comes as near the face as it may, so that a look from there reaches the
+    // edge within the coverage range.
+    const double toward = mid >= l0 ? 1.0 : -1.0;
+    for (int k = 1; !found && (mid - (l0 + 0.1 * k * toward)) * toward >= -1e-9; ++k)
+      if (clear(l0 + 0.1 * k * toward, nearest)) end = {l0 + 0.1 * k * toward, nearest, 0.0}, found = true;
+  }
+  // How far across the footprint reaches from here, and what is left to the edge (the
+  // coverage samples keep 0.1 m inside it).
+  const double half = radians(0.5 * def_.camera_hfov_deg), side = edge >= end.l ? 1.0 : -1.0;
+  const double need = std::abs(edge - end.l) - 0.1, reach = std::sqrt(std::max(0.0, 9.0 - end.standoff_m * end.standoff_m));
+  if (need > end.standoff_m * std::tan(half) + 0.05)
+    end.look_rad = side * std::clamp(std::atan(std::min(need, reach) / end.standoff_m) - half + radians(5.0), 0.0,
+                                     radians(50.0));
+  return end;
 }
 
 bool InspectionPlanner::planFace(const StateEstimate&) {

@@ -71,11 +71,22 @@ bool InspectionPlanner::avoidPeople(const Eigen::Vector3d& from, Eigen::Vector3d
   return false;
 }
 
-void InspectionPlanner::recordWalkways(const std::vector<PersonTrack>& people) {
-  if (def_.walkway_pass_m <= 0) return;
+// Where steady tracks were when a detection updated them: not where the tracker predicts
+// them between detections, nor while it coasts a track it no longer sees (a few seconds on
+// a velocity that may be wrong: a standing person's track drifting off across the hall).
+void InspectionPlanner::recordWalkways(const std::vector<PersonTrack>& people, std::uint64_t t_us) {
+  if (def_.walkway_pass_m <= 0 && def_.row_walkway_clear_m <= 0) return;
   for (const PersonTrack& p : people) {
     if (p.hits < PersonTrack::kVelocityHits || walkway_.size() >= 5000) continue;  // steady tracks only
-    Eigen::Vector3d q = p.p_W, v = p.v_W;
+    auto seen = std::find_if(walkway_updates_.begin(), walkway_updates_.end(),
+                             [&](const std::pair<int, std::uint64_t>& u) { return u.first == p.id; });
+    if (seen == walkway_updates_.end()) seen = walkway_updates_.insert(seen, {p.id, 0});
+    if (p.t_us <= seen->second) continue;
+    seen->second = p.t_us;
+    Eigen::Vector3d v = p.v_W;
+    // people() extrapolates a track from its last update (at most a second): undo that.
+    const double since_s = (static_cast<double>(t_us) - static_cast<double>(p.t_us)) * 1e-6;
+    Eigen::Vector3d q = p.p_W - v * std::clamp(since_s, 0.0, 1.0);
     q.z() = 0.0, v.z() = 0.0;
     bool known = false;
     for (const WalkwayPoint& w : walkway_)
@@ -199,7 +210,7 @@ void InspectionPlanner::stepAside(const StateEstimate& x, const PersonTrack& wor
     };
     for (const PersonTrack& p : people)
       if (closer(p.p_W)) return false;
-    if (walkways)
+    if (walkways && def_.walkway_pass_m > 0)
       for (const WalkwayPoint& w : walkway_)
         if (closer(w.p_W)) return false;
     return true;
@@ -237,6 +248,30 @@ void InspectionPlanner::stepAside(const StateEstimate& x, const PersonTrack& wor
         }
       }
     }
+}
+
+// Tracks gone since the last tick are remembered where a detection last placed them, standing,
+// for person_memory_s, or until a track is again within a metre of them.
+void InspectionPlanner::rememberLost(std::uint64_t t_us) {
+  if (def_.person_memory_s <= 0) return;
+  const auto memory_us = static_cast<std::uint64_t>(def_.person_memory_s * 1e6);
+  for (const PersonTrack& before : tracked_before_) {
+    const bool gone = std::none_of(people_.begin(), people_.end(), [&](const PersonTrack& p) { return p.id == before.id; });
+    if (!gone) continue;
+    PersonTrack ghost = before;
+    ghost.v_W.setZero();
+    ghost.t_us = t_us;  // when it was lost
+    lost_.push_back(ghost);
+  }
+  tracked_before_ = people_;
+  lost_.erase(std::remove_if(lost_.begin(), lost_.end(),
+                             [&](const PersonTrack& g) {
+                               return t_us > g.t_us + memory_us ||
+                                      std::any_of(people_.begin(), people_.end(), [&](const PersonTrack& p) {
+                                        return (p.p_W - g.p_W).head<2>().norm() < 1.0;
+                                      });
+                             }),
+              lost_.end());
 }
 
 void InspectionPlanner::handlePeople(const StateEstimate& x, const std::vector<PersonTrack>& people) {

@@ -419,6 +419,32 @@ void InspectionPlanner::relocalise(int side) {
   follower_.followPath({follower_.target(), target}, false, follower_.yaw());
 }
 
+// The rows facing the face all along: in one path, or, where an end looks toward the face's
+// edge, waypoint by waypoint (phase 2k flies to waypoint k, 2k + 1 looks there); then home.
+void InspectionPlanner::flyZigzag(const StateEstimate& x) {
+  const bool looks = std::any_of(zigzag_look_.begin(), zigzag_look_.end(), [](double a) { return a != 0.0; });
+  if (!looks) {
+    if (phase_++ > 0) return headHome(x);
+    std::vector<Eigen::Vector3d> pts{follower_.target()};
+    pts.insert(pts.end(), zigzag_.begin(), zigzag_.end());
+    follower_.followPath(pts, false, heading_);
+    return;
+  }
+  for (; phase_ < 2 * static_cast<int>(zigzag_.size()); ++phase_) {
+    const auto k = static_cast<std::size_t>(phase_ / 2);
+    if (phase_ % 2 == 0) {
+      follower_.followPath({follower_.target(), zigzag_[k]}, false, heading_);
+    } else {
+      if (zigzag_look_[k] == 0.0) continue;
+      follower_.turn(zigzag_[k], heading_, {zigzag_look_[k], -zigzag_look_[k]});
+      ++stats_.zigzag_looks;
+    }
+    ++phase_;
+    return;
+  }
+  headHome(x);
+}
+
 void InspectionPlanner::step(const StateEstimate& x, int map_version) {
   if (replanIfBlocked(x, map_version)) return;
   if (person_hold_ || !follower_.done()) return;
@@ -443,16 +469,7 @@ void InspectionPlanner::step(const StateEstimate& x, int map_version) {
       break;
     case PlannerState::AfterInfoGatherForward: afterGatherForward(x); break;
     case PlannerState::PreInspection: enter(PlannerState::Inspection, x); break;
-    case PlannerState::Inspection:
-      if (phase_ == 0) {
-        std::vector<Eigen::Vector3d> pts{follower_.target()};
-        pts.insert(pts.end(), zigzag_.begin(), zigzag_.end());
-        follower_.followPath(pts, false, heading_);  // facing the face all along
-        phase_ = 1;
-      } else {
-        headHome(x);
-      }
-      break;
+    case PlannerState::Inspection: flyZigzag(x); break;
     case PlannerState::Backward:
       if (leg_reaches_home_ && (x.p_WB - home_W_).norm() < 2 * def_.home_tolerance_m)
         enter(PlannerState::Stop, x);
@@ -493,8 +510,11 @@ Setpoint InspectionPlanner::update(std::uint64_t t_us, const StateEstimate& x, c
     next_tick_us_ += tick_period_us_;
     const auto w0 = std::chrono::steady_clock::now();
     people_ = people.people(t_us);
-    recordWalkways(people_);
-    handlePeople(x, people_);
+    recordWalkways(people_, t_us);
+    rememberLost(t_us);
+    std::vector<PersonTrack> near = people_;
+    near.insert(near.end(), lost_.begin(), lost_.end());
+    handlePeople(x, near);
     step(x, map_version);
     ++stats_.ticks;
     stats_.tick_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count());

@@ -89,6 +89,8 @@ const std::vector<Param>& params() {
       real("planner.person_retreat_m", pl, &P::person_retreat_m),
       real("planner.person_pass_m", pl, &P::person_pass_m),
       real("planner.walkway_pass_m", pl, &P::walkway_pass_m),
+      real("planner.row_walkway_clear_m", pl, &P::row_walkway_clear_m),
+      real("planner.person_memory_s", pl, &P::person_memory_s),
       real("planner.person_lookahead_s", pl, &P::person_lookahead_s),
       real("planner.person_clear_s", pl, &P::person_clear_s),
       real("planner.person_radius_m", pl, &P::person_radius_m),
@@ -103,7 +105,7 @@ const std::vector<Param>& params() {
       whole("tracker.confirm_hits", tr, &T::confirm_hits),
       real("tracker.forget_s", tr, &T::forget_s),
       real("tracker.alpha", tr, &T::alpha),
-      real("tracker.beta", tr, &T::beta),
+      real("tracker.velocity_window_s", tr, &T::velocity_window_s),
       real("tracker.body_depth_m", tr, &T::body_depth_m),
   };
   return table;

@@ -158,6 +158,8 @@ int lPlanner(lua_State* L, Loader& ld) {
   p.person_keepout_m = t.number("person_keepout", p.person_keepout_m);
   p.person_retreat_m = t.number("person_retreat", p.person_retreat_m);
   p.walkway_pass_m = t.number("walkway_pass", p.walkway_pass_m);
+  p.row_walkway_clear_m = t.number("row_walkway_clear", p.row_walkway_clear_m);
+  p.person_memory_s = t.number("person_memory", p.person_memory_s);
   t.finish();
   autonomy::validatePlanner(p);
   return 0;

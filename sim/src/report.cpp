@@ -114,6 +114,8 @@ json diagnosticsOf(const ScenarioDef& def, const RunResult& r) {
         {"person_retreats", p.person_retreats},
         {"zigzag_waypoints", p.zigzag_waypoints},
         {"zigzag_skipped", p.zigzag_skipped},
+        {"zigzag_walkway_clip_m", p.zigzag_walkway_clip_m},
+        {"zigzag_looks", p.zigzag_looks},
         {"zigzag_rows", p.zigzag_rows},
         {"relocalisation_m", p.relocalised ? xyz(p.relocalisation_m) : json(nullptr)},
         {"relocalisation_fit",

@@ -326,3 +326,84 @@ TEST(InspectionPlanner, FaceNormalIsSquareToTheFaceWhateverTheWayThere) {
   EXPECT_EQ(hit.x(), 19.05);  // the voxel centre in double, in every build
   EXPECT_LT(firstHitWide(*open, Eigen::Vector3d(15.0, 0.0, 1.0), Eigen::Vector3d::UnitX(), 3.0), 0.0);
 }
+
+namespace {
+// A hall's far end: an 8 m wide dead end (face at x = 15), a person seen walking along the
+// left wall (y = 3.2) toward the face up to x = 12 (0.7 m short of the rows at the standoff)
+// while the vehicle flies in; returns the zigzag's nearest approach to that walkway, on the
+// floor plane.
+double zigzagNearestTheWalkway(PlannerDef def, double* moved = nullptr, int* looks = nullptr) {
+  Flight f(makeCorridor({16.0, 8.0, 4.0}), def);
+  if (!f.until(PlannerState::Forward)) return -1;
+  while (f.x.p_WB.x() < 2.0) f.step();
+  std::vector<Eigen::Vector3d> walked;
+  const std::uint64_t t0 = f.t_us;
+  while (f.t_us < t0 + 5000000) {
+    if (f.t_us % 100000 == 0) {
+      walked.emplace_back(7.0 + 1.0 * (f.t_us - t0) * 1e-6, 3.2, 0.9);
+      f.see(walked.back());
+    }
+    f.step();
+  }
+  if (!f.until(PlannerState::Inspection)) return -1;
+  double nearest = 1e9;
+  for (const Eigen::Vector3d& w : f.planner->zigzag())
+    for (const Eigen::Vector3d& p : walked) nearest = std::min(nearest, (w - p).head<2>().norm());
+  if (moved) *moved = f.planner->stats().zigzag_walkway_clip_m;
+  if (looks) {
+    f.until(PlannerState::Backward);
+    *looks = f.planner->stats().zigzag_looks;
+  }
+  return nearest;
+}
+}  // namespace
+
+// The row ends keep row_walkway_clear_m (1.6 m) from where the tracker placed the person
+// (which lags the true walk by a few tenths), coming nearer the face first; off, the left
+// row end comes within about a metre of the walkway's end, where a walker turning there
+// would be behind the cameras. The end that moved looks toward the face's edge.
+TEST(InspectionPlanner, ZigzagRowEndsKeepOffWhereAPersonWasSeenWalking) {
+  double moved = 0, moved_off = 0;
+  int looks = 0, looks_off = 0;
+  const double on = zigzagNearestTheWalkway(PlannerDef{}, &moved, &looks);
+  EXPECT_GE(on, 1.4);
+  EXPECT_GT(moved, 0.3);
+  EXPECT_GE(looks, 1);
+  PlannerDef off;
+  off.row_walkway_clear_m = 0.0;
+  const double without = zigzagNearestTheWalkway(off, &moved_off, &looks_off);
+  EXPECT_GT(without, 0.0);
+  EXPECT_LT(without, 1.1);
+  EXPECT_EQ(moved_off, 0.0);
+  EXPECT_EQ(looks_off, 0);
+}
+
+namespace {
+// A person stands at x = 8, 1 m left of the middle, seen only while the vehicle goes from
+// x = 1.2 to 1.6, too far off for new paths to pass them (then hidden, say, behind a
+// forklift); the tracker forgets them 3 s later, some 20 s before the vehicle gets there.
+// Returns the vehicle's closest approach to them.
+double closestPassingSomeoneSeenOnlyFromAfar(PlannerDef def) {
+  Flight f(makeCorridor({20.0}), def);
+  if (!f.until(PlannerState::Forward)) return -1;
+  const Eigen::Vector3d person(8.0, 1.0, 0.9);
+  double closest = 1e9;
+  while (f.x.p_WB.x() < 11.0 && !f.planner->finished() && f.t_us < 400000000) {
+    if (f.x.p_WB.x() > 1.2 && f.x.p_WB.x() < 1.6 && f.t_us % 100000 == 0) f.see(person);
+    f.step();
+    closest = std::min(closest, (f.x.p_WB - person).head<2>().norm());
+  }
+  return closest;
+}
+}  // namespace
+
+// Remembered where last seen (person_memory 20 s), the person is held off and stepped aside
+// from, beyond the keep-out distance (1.45 m); forgotten with the track, passed at 1 m.
+TEST(InspectionPlanner, KeepsClearOfAPersonNoLongerTracked) {
+  const double remembered = closestPassingSomeoneSeenOnlyFromAfar(PlannerDef{});
+  PlannerDef off;
+  off.person_memory_s = 0.0;
+  const double forgotten = closestPassingSomeoneSeenOnlyFromAfar(off);
+  EXPECT_GT(remembered, 1.45);
+  EXPECT_LT(forgotten, 1.1);
+}

@@ -76,3 +76,35 @@ TEST(PeopleTracker, KeepsTwoPeopleApartAndForgetsOnesNoLongerSeen) {
   t.update(later, x);
   EXPECT_TRUE(t.people(later.t_us).empty());
 }
+
+// A person standing 8 m ahead, seen at 10 Hz with the detector's 5 % range noise: the track
+// stands. (The alpha-beta filter it replaced gave such tracks up to 3 m/s toward the
+// vehicle, which then stepped aside onto a forklift.)
+TEST(PeopleTracker, APersonStandingFarAheadWithNoisyRangesStands) {
+  TrackerDef def;
+  double worst = 0.0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    PeopleTracker t(def);
+    StateEstimate x;
+    std::uint64_t state = seed * 0x9e3779b97f4a7c15ull;
+    auto uniform = [&]() {  // splitmix64, portable
+      std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+      z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+      z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+      return ((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+    };
+    for (int k = 0; k < 60; ++k) {
+      DetectionSample s;
+      s.t_us = static_cast<std::uint64_t>(k) * 100000;
+      s.T_BC = opticalFrame();
+      Detection d = seen({8.0, 0.5, 0.0}, def.body_depth_m);
+      const double gauss = std::sqrt(-2 * std::log(1 - uniform())) * std::cos(2 * M_PI * uniform());
+      d.range_m *= 1.0 + 0.05 * gauss;
+      s.detections.push_back(d);
+      t.update(s, x);
+      for (const PersonTrack& p : t.people(s.t_us))
+        if (p.hits >= PersonTrack::kVelocityHits) worst = std::max(worst, p.v_W.norm());
+    }
+  }
+  EXPECT_LT(worst, 0.8);
+}

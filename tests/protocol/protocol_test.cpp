@@ -94,7 +94,7 @@ TEST(Protocol, TheOnboardSettingsRoundTripThroughTheHello) {
   d.planner.cruise_speed_mps = 0.4123456789;
   d.planner.collision_box_m = {0.8, 0.7, 0.35};
   d.mapping.every_nth_frame = 3;
-  d.tracker.beta = 0.25;
+  d.tracker.velocity_window_s = 2.5;
   autonomy::CompanionConfig c;
   c.parameters = autonomy::onboardParameters(d);
   pb::ToClient m;

@@ -50,6 +50,8 @@ struct PlannerStats {
   int replans_after_hold = 0;  // a new leg from where a person hold ended (same state)
   int person_holds = 0, person_retreats = 0;
   int zigzag_waypoints = 0, zigzag_skipped = 0;
+  double zigzag_walkway_clip_m = 0.0;  // how far row ends moved, in and toward the face, to keep off walkways
+  int zigzag_looks = 0;                // turns at row ends toward the face's edge
   double face_distance_m = 0.0;                                      // from where PreInspection started
   double face_width_m = 0.0, face_bottom_m = 0.0, face_top_m = 0.0;  // extent found in the map
   int zigzag_rows = 0;
@@ -126,7 +128,14 @@ class InspectionPlanner {
     double zmin = 0, zmax = 0;  // world heights
   };
   bool measureFace(const Eigen::Vector3d& p0, FaceExtent& e);
+  struct RowEnd {
+    double l, standoff_m, look_rad;  // across from the face's centre line; from the face; a look
+  };
+  static constexpr double kNearestRowEndM = 1.5;  // from the face, where a row end keeps off a walkway
+  static constexpr double kRowRoomM = 2.0;        // rows shorter than this keep their ends
+  RowEnd placeRowEnd(double l0, double mid, double standoff_m, double edge, bool may_move) const;
   void layZigzag(const FaceExtent& e);
+  void flyZigzag(const StateEstimate& x);
   bool planHomeLeg(const StateEstimate& x);
   // Backward on the next leg home, else Stop (with "no path to the start" unless a reason
   // was given already).
@@ -135,7 +144,7 @@ class InspectionPlanner {
   bool avoidPeople(const Eigen::Vector3d& from, Eigen::Vector3d& end, double heading) const;
   // Where people have been seen walking: points on the floor plane, 0.4 m apart, each with
   // the direction walked there (zero where the person stood).
-  void recordWalkways(const std::vector<PersonTrack>& people);
+  void recordWalkways(const std::vector<PersonTrack>& people, std::uint64_t t_us);
   // Distance from segment ab to the walkways along it (those crossing it do not count).
   double walkwayDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
   // What ending a Forward leg at p, going the way `heading`, costs for being inside the
@@ -146,6 +155,7 @@ class InspectionPlanner {
   bool rrtTo(const Eigen::Vector3d& from, const Eigen::Vector3d& goal, std::vector<Eigen::Vector3d>& path);
   void lookAround(const StateEstimate& x);
   void handlePeople(const StateEstimate& x, const std::vector<PersonTrack>& people);
+  void rememberLost(std::uint64_t t_us);
   const PersonTrack* closestComing(const StateEstimate& x, const std::vector<PersonTrack>& people,
                                    const std::vector<Eigen::Vector3d>& rest) const;
   void resumeWhenClear(const StateEstimate& x);
@@ -171,13 +181,17 @@ class InspectionPlanner {
   double cruise_z_ = 1.0;
   Eigen::Vector3d face_point_W_ = Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector3d> zigzag_;
+  std::vector<double> zigzag_look_;  // at each waypoint, a turn toward the face's edge and back (0: none)
   bool leg_reaches_home_ = false;
   std::vector<Eigen::Vector3d> trail_;  // ends of the Forward paths: known free, mid-tunnel
   std::vector<PersonTrack> people_;     // confirmed tracks at the last tick
+  std::vector<PersonTrack> lost_;       // tracks lost within person_memory_s: where last seen, standing
+  std::vector<PersonTrack> tracked_before_;  // people_ at the tick before
   struct WalkwayPoint {
     Eigen::Vector3d p_W, dir_W;
   };
   std::vector<WalkwayPoint> walkway_;
+  std::vector<std::pair<int, std::uint64_t>> walkway_updates_;  // track id, its last update recorded
   std::unique_ptr<octomap::OcTree> start_map_;  // the map as it was when Init ended
   bool want_depth_ = false;
   std::vector<Eigen::Vector3d> reloc_pts_W_;       // seen from home, in the estimate's frame

@@ -1,11 +1,13 @@
 #pragma once
 // Tracks the people the onboard detector reports: each detection becomes a world point (from
 // its bearing, range and the estimated camera pose), is associated with the nearest
-// predicted track within a gate, and updates it with an alpha-beta filter (position and
-// velocity on the floor plane). Tracks that are not seen again are forgotten.
+// predicted track within a gate, and updates it: the position by an alpha filter, the
+// velocity (on the floor plane) by the least-squares slope of its recent detections.
+// Tracks that are not seen again are forgotten.
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "autonomy/planner_def.hpp"
@@ -37,7 +39,11 @@ class PeopleTracker {
 
  private:
   TrackerDef def_;
-  std::vector<PersonTrack> tracks_;
+  struct Track {
+    PersonTrack p;
+    std::vector<std::pair<std::uint64_t, Eigen::Vector3d>> seen;  // detections in the velocity window
+  };
+  std::vector<Track> tracks_;
   int next_id_ = 1;
   std::array<StateEstimate, 64> poses_{};  // ring buffer, one every 20 ms
   std::size_t pose_count_ = 0;

@@ -52,6 +52,17 @@ struct PlannerDef {
   // passes the forklift on the side away from the walker, and with the VIO 0.5 m off by then
   // touches it on the way back (docs/validation.md).
   double walkway_pass_m = 0.0;
+  // Zigzag row ends keep this far from where people were seen walking or standing (each end
+  // moving in no further than the row's middle): a walker's turn at the far end of a hall is
+  // behind the cameras while the rows are flown, and large_hall.lua's walker turns 0.7 m
+  // behind the rows and 0.5 m across from their ends. The footprint and the run's earlier
+  // views still reach the face's edge. 0 = off.
+  double row_walkway_clear_m = 1.6;
+  // A person no longer tracked is kept this long where last seen, standing: they may still be
+  // there, beside or behind, where the cameras do not look (the tracker forgets a track
+  // after 3 s unseen; at the cruise speed 20 s is 6 m). Holds and steps aside count them as
+  // the tracked. 0 = off.
+  double person_memory_s = 20.0;
   double person_lookahead_s = 2.0;
   double person_clear_s = 1.5;    // resume after the way has been clear this long
   double person_radius_m = 0.45;  // depth points this close to a track are the person's
@@ -59,9 +70,18 @@ struct PlannerDef {
 
 struct TrackerDef {
   double gate_m = 1.0;             // a detection this close to a track's prediction updates it
-  int confirm_hits = 2;            // detections before a track counts
+  // Detections before a track counts: with 2, two of the detector's false positives (0.02
+  // a frame, anywhere in the view) within a metre made a "person" the vehicle stepped aside
+  // from, toward a real one (tunnel_inspection.lua seed 2).
+  int confirm_hits = 3;
   double forget_s = 3.0;           // a track not seen for this long is dropped
-  double alpha = 0.5, beta = 0.2;  // alpha-beta filter gains
+  double alpha = 0.5;              // position gain: new = prediction + alpha * (detection - prediction)
+  // Velocity is the least-squares slope of the track's detections over this window, once
+  // they span three quarters of it (before, the track counts as standing). An alpha-beta
+  // filter's velocity at the detector's 10 Hz, from ranges with 5 % noise, made a person
+  // standing 10 m ahead "walk" at 3 m/s (forklift_tunnel.lua seed 6: a step aside onto the
+  // forklift); over 2 s the slope's noise is ~0.15 m/s at 8 m.
+  double velocity_window_s = 2.0;
   double body_depth_m = 0.15;      // the detector's range is to the surface; centre is behind it
 };
 
@@ -88,6 +108,8 @@ inline void validatePlanner(const PlannerDef& p, const std::string& path = "plan
   c.positive("person_keepout", p.person_keepout_m);
   c.positive("person_retreat", p.person_retreat_m);
   c.atLeastZero("walkway_pass", p.walkway_pass_m, "must be >= 0 (0 = off)");
+  c.atLeastZero("row_walkway_clear", p.row_walkway_clear_m, "must be >= 0 (0 = off)");
+  c.atLeastZero("person_memory", p.person_memory_s, "must be >= 0 (0 = off)");
 }
 
 }  // namespace adit::autonomy
