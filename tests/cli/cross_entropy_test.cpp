@@ -188,25 +188,31 @@ TEST(CrossEntropy, ScreeningKeepsTheIntervalsHonestWithFewRunsAStage) {
   EXPECT_GT(screened, unscreened + 5);
 }
 
-// With the sweep's own seeds the model gives the twin's estimates: the twenty of
+// With the sweep's own seeds the model gives the twin's estimates: the forty of
 // docs/validation.md (adit sweep scenarios/rare/walker_offset.lua --method ce --event
-// "separation < 0.5" --runs 60 --final-runs 200 --rho 0.1 --seed 11 .. 30), of which 16 cover,
-// come out again to the printed digits, so the twin adds no scatter of its own. Over 2,000
-// base seeds these intervals cover 94.8 %: 16 of 20 was an unlucky set of seeds (at 94.8 %,
-// one in fifty sets of twenty covers 16 times or fewer).
+// "separation < 0.5" --runs 60 --final-runs 200 --rho 0.1 --seed 11 .. 50; 16 of the first
+// twenty cover, 18 of the second) come out again to the printed digits, so the twin adds no
+// scatter of its own. Over 2,000 base seeds these intervals cover 94.8 %: 16 of 20 was an
+// unlucky set of seeds (at 94.8 %, fewer than one set of twenty in fifty covers 16 times or
+// fewer).
 TEST(CrossEntropy, WithTheSweepsSeedsTheModelGivesTheTwinsEstimatesAndTheirCover) {
   adit::test::ModelCe m;
   m.per_stage = 60, m.final_runs = 200, m.max_stages = 8, m.sweep_seeds = true;
-  const std::pair<std::uint64_t, double> twin[] = {
-      {11, 0.0008905071182004434}, {19, 0.00063263202461245}, {23, 0.000661272289373387}, {26, 0.001161907132875648}};
+  const std::pair<std::uint64_t, double> twin[] = {{11, 0.0008905071182004434}, {19, 0.00063263202461245},
+                                                   {23, 0.000661272289373387},  {26, 0.001161907132875648},
+                                                   {46, 0.0006831573437},       {50, 0.0006844603861}};
   for (const auto& [seed, p] : twin) EXPECT_NEAR(adit::test::modelCrossEntropy(seed, m).estimate.p, p, 1e-12) << seed;
+  auto cover = [&](std::uint64_t from, std::uint64_t to) {
+    int n = 0;
+    for (std::uint64_t seed = from; seed <= to; ++seed) {
+      const IsEstimate e = adit::test::modelCrossEntropy(seed, m).estimate;
+      n += e.lo <= kTrue && kTrue <= e.hi;
+    }
+    return n;
+  };
+  EXPECT_EQ(cover(11, 30), 16);
+  EXPECT_EQ(cover(31, 50), 18);
   int covered = 0;
-  for (std::uint64_t seed = 11; seed <= 30; ++seed) {
-    const IsEstimate e = adit::test::modelCrossEntropy(seed, m).estimate;
-    covered += e.lo <= kTrue && kTrue <= e.hi;
-  }
-  EXPECT_EQ(covered, 16);
-  covered = 0;
   for (std::uint64_t seed = 1; seed <= 2000; ++seed) {
     const IsEstimate e = adit::test::modelCrossEntropy(seed, m).estimate;
     covered += e.lo <= kTrue && kTrue <= e.hi;
