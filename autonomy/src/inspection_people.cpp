@@ -250,8 +250,9 @@ void InspectionPlanner::stepAside(const StateEstimate& x, const PersonTrack& wor
     }
 }
 
-// Tracks gone since the last tick are remembered where a detection last placed them, standing,
-// for person_memory_s, or until a track is again within a metre of them.
+// Tracks gone since the last tick are remembered where the tracker last had them (at most a
+// second past their last detection, on their velocity), standing, for person_memory_s, or
+// until a track is again within a metre of them.
 void InspectionPlanner::rememberLost(std::uint64_t t_us) {
   if (def_.person_memory_s <= 0) return;
   const auto memory_us = static_cast<std::uint64_t>(def_.person_memory_s * 1e6);

@@ -15,19 +15,23 @@ namespace {
 // The least-squares velocity (horizontal) of timed points, zero until they span min_span_us.
 // Seen at 10 Hz over 2 s, with 0.4 m of range noise (5 % at 8 m), its noise is ~0.15 m/s.
 Eigen::Vector3d slope(const std::vector<std::pair<std::uint64_t, Eigen::Vector3d>>& seen, double min_span_us) {
-  if (seen.size() < 3 || static_cast<double>(seen.back().first - seen.front().first) < min_span_us)
-    return Eigen::Vector3d::Zero();
+  if (seen.size() < 3) return Eigen::Vector3d::Zero();
+  auto since_s = [&](std::uint64_t t_us) {  // signed: a late sample must not wrap around
+    return (static_cast<double>(t_us) - static_cast<double>(seen.front().first)) * 1e-6;
+  };
+  if (since_s(seen.back().first) * 1e6 < min_span_us) return Eigen::Vector3d::Zero();
   const double n = static_cast<double>(seen.size());
   double t_mean = 0.0;
   Eigen::Vector2d p_mean = Eigen::Vector2d::Zero();
-  for (const auto& [t_us, p] : seen) t_mean += (t_us - seen.front().first) * 1e-6 / n, p_mean += p.head<2>() / n;
+  for (const auto& [t_us, p] : seen) t_mean += since_s(t_us) / n, p_mean += p.head<2>() / n;
   double stt = 0.0;
   Eigen::Vector2d stp = Eigen::Vector2d::Zero();
   for (const auto& [t_us, p] : seen) {
-    const double dt = (t_us - seen.front().first) * 1e-6 - t_mean;
+    const double dt = since_s(t_us) - t_mean;
     stt += dt * dt;
     stp += dt * (p.head<2>() - p_mean);
   }
+  if (!(stt > 0.0)) return Eigen::Vector3d::Zero();
   return Eigen::Vector3d(stp.x() / stt, stp.y() / stt, 0.0);
 }
 }  // namespace

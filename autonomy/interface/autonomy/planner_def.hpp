@@ -52,11 +52,13 @@ struct PlannerDef {
   // passes the forklift on the side away from the walker, and with the VIO 0.5 m off by then
   // touches it on the way back (docs/validation.md).
   double walkway_pass_m = 0.0;
-  // Zigzag row ends keep this far from where people were seen walking or standing (each end
-  // moving in no further than the row's middle): a walker's turn at the far end of a hall is
-  // behind the cameras while the rows are flown, and large_hall.lua's walker turns 0.7 m
-  // behind the rows and 0.5 m across from their ends. The footprint and the run's earlier
-  // views still reach the face's edge. 0 = off.
+  // Zigzag row ends keep this far (centre to centre) from where people were seen walking or
+  // standing, and from the line ahead of one seen walking toward the face: a walker's turn
+  // at the far end of a hall is behind the cameras while the rows are flown, and
+  // large_hall.lua's walker turns 0.7 m behind the rows and 0.5 m across from their ends. An
+  // end comes nearer the face first, else moves in (no further than the row's middle), and
+  // turns toward the face's edge where its footprint no longer reaches it. Only rows 2 m
+  // long or more move (inspection_face.cpp says why). 0 = off.
   double row_walkway_clear_m = 1.6;
   // A person no longer tracked is kept this long where last seen, standing: they may still be
   // there, beside or behind, where the cameras do not look (the tracker forgets a track
