@@ -381,7 +381,7 @@ TEST(InspectionPlanner, ZigzagRowEndsKeepOffWhereAPersonWasSeenWalking) {
 namespace {
 // A person stands at x = 8, 1 m left of the middle, seen only while the vehicle goes from
 // x = 1.2 to 1.6, too far off for new paths to pass them (then hidden, say, behind a
-// forklift); the tracker forgets them 3 s later, some 20 s before the vehicle gets there.
+// forklift); the tracker forgets them 3 s later, some 15 s before the vehicle gets there.
 // Returns the vehicle's closest approach to them.
 double closestPassingSomeoneSeenOnlyFromAfar(PlannerDef def) {
   Flight f(makeCorridor({20.0}), def);
