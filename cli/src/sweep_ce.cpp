@@ -126,7 +126,7 @@ std::optional<std::vector<SweepLine>> gatherShards(const std::string& dir, const
 StageResult runStage(const SweepOptions& o, const ScenarioDef& def, const std::string& out, int k, int runs,
                      const Proposal& q, bool last) {
   SweepOptions so = o;
-  so.seed = childSeed(o.seed, static_cast<std::uint64_t>(k));  // each stage its own draws
+  so.seed = stageSeed(o.seed, k);  // each stage its own draws
   so.runs = runs;
   const std::string dir = out + "/stage-" + std::to_string(k), mine = shardDir(dir, o);
   makeFolder(mine + "/runs", "--out");

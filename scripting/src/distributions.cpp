@@ -22,6 +22,16 @@ double field(lua_State* L, int index, const char* key) {
 
 }  // namespace
 
+std::uint64_t samplerSeed(std::uint64_t run_seed, int draw) {
+  return childSeed(streamSeed(run_seed, Stream::Sampler), static_cast<std::uint64_t>(draw));
+}
+
+Rng valueStream(std::uint64_t sampler_seed, const std::string& path) {
+  std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a of the key path
+  for (unsigned char c : path) h = (h ^ c) * 0x100000001b3ull;
+  return Rng::stream(sampler_seed, h);
+}
+
 void installSampler(lua_State* L, Sampler* s) {
   lua_pushlightuserdata(L, s);
   lua_rawsetp(L, LUA_REGISTRYINDEX, &kSamplerKey);
@@ -37,9 +47,7 @@ bool sampleIfDistribution(lua_State* L, int index, const std::string& name, doub
   lua_getfield(L, index, "dist");
   const std::string kind = lua_tostring(L, -1);
   lua_pop(L, 1);
-  std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a of the key path
-  for (unsigned char c : name) h = (h ^ c) * 0x100000001b3ull;
-  Rng r = Rng::stream(s->seed, h);
+  Rng r = valueStream(s->seed, name);
   // The proposal steers only what the load draws (the parameters), never a draw of the run.
   const ProposalDist* q = nullptr;
   if (s->proposal != nullptr && s->record != nullptr) {

@@ -86,7 +86,7 @@ void prepareState(ScriptState& st, Loader& ld, std::uint64_t seed, int draw, con
   // math.random draws from a fixed seed so a scenario file always builds the same world;
   // distributions draw from the run's seed (and the draw), apart from the world's streams.
   luaL_dostring(L, "math.randomseed(0)");
-  st.sampler = Sampler{childSeed(streamSeed(seed, Stream::Sampler), static_cast<std::uint64_t>(draw)),
+  st.sampler = Sampler{samplerSeed(seed, draw),
                        &ld.def.parameters, &ld.def.draw_records, proposal};
   installSampler(L, &st.sampler);
   ld.keys.values = &ld.overrides;

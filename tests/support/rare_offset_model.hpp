@@ -15,6 +15,7 @@
 #include "cli/cross_entropy.hpp"
 #include "cli/sweep_record.hpp"
 #include "engine/rng.hpp"
+#include "scripting/distributions.hpp"
 
 namespace adit::test {
 
@@ -67,18 +68,12 @@ inline std::vector<SweepLine> modelStage(const Proposal& q, std::uint64_t seed, 
 
 // The same stage seeded as the sweep seeds it: run i of a stage whose seed is stage_seed has
 // the seed sweepRunSeed(stage_seed, i), and each value comes from the run's sampler stream
-// for its key path (autonomy/seed_tree.hpp, Stream::Sampler; the first draw of the load).
+// for its key path (the first draw of the load).
 inline std::vector<SweepLine> sweepSeededStage(const Proposal& q, std::uint64_t stage_seed, int n) {
-  auto fnv = [](const std::string& path) {
-    std::uint64_t h = 0xcbf29ce484222325ull;
-    for (unsigned char c : path) h = (h ^ c) * 0x100000001b3ull;
-    return h;
-  };
   std::vector<SweepLine> lines;
   for (int i = 0; i < n; ++i) {
-    const std::uint64_t sampler = childSeed(streamSeed(sweepRunSeed(stage_seed, i), Stream::Sampler), 0);
-    lines.push_back(
-        modelRun(q, i, Rng::stream(sampler, fnv("offset")), Rng::stream(sampler, fnv("walker_speed"))));
+    const std::uint64_t sampler = samplerSeed(sweepRunSeed(stage_seed, i), 0);
+    lines.push_back(modelRun(q, i, valueStream(sampler, "offset"), valueStream(sampler, "walker_speed")));
   }
   return lines;
 }
@@ -93,8 +88,8 @@ struct ModelCe {
   int per_stage = 100, final_runs = 400;
   CeSettings settings{};
   int max_stages = 10;
-  // false: the model's stage seeds childSeed(seed, 100 + k); true: the sweep's, childSeed(seed,
-  // k) (cli/src/sweep_ce.cpp), with sweepSeededStage.
+  // false: the model's stage seeds childSeed(seed, 100 + k); true: the sweep's, stageSeed(seed,
+  // k), with sweepSeededStage.
   bool sweep_seeds = false;
 };
 
@@ -108,7 +103,7 @@ inline ModelOutcome modelCrossEntropy(std::uint64_t seed, const ModelCe& m) {
     const bool last = ce.finalStage();
     const int n = last ? m.final_runs : m.per_stage;
     const std::uint64_t k = static_cast<std::uint64_t>(ce.stage());
-    const std::vector<SweepLine> lines = m.sweep_seeds ? sweepSeededStage(ce.proposal(), childSeed(seed, k), n)
+    const std::vector<SweepLine> lines = m.sweep_seeds ? sweepSeededStage(ce.proposal(), stageSeed(seed, ce.stage()), n)
                                                        : modelStage(ce.proposal(), childSeed(seed, 100 + k), n);
     out.runs += static_cast<int>(lines.size());
     ce.record(lines);

@@ -5,10 +5,12 @@
 // within the stage's level (the rho-quantile, never below the threshold) refit the proposal by
 // weighted maximum likelihood (moments for the Beta), and the final stage's runs give the
 // estimate, weighted by their exact likelihood ratios.
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "autonomy/seed_tree.hpp"
 #include "cli/sweep_record.hpp"
 #include "scripting/proposal.hpp"
 #include "scripting/scenario_def.hpp"
@@ -109,6 +111,11 @@ class CrossEntropy {
   int stage_ = 0, final_;
   bool reached_ = false;
 };
+
+// The base seed of stage k's runs (a plain sweep's seeds under it, adit sweep --method ce).
+inline std::uint64_t stageSeed(std::uint64_t base_seed, int k) {
+  return childSeed(base_seed, static_cast<std::uint64_t>(k));
+}
 
 struct IsEstimate {
   int runs = 0, hits = 0;     // the final stage's runs; of them, in the event

@@ -22,6 +22,11 @@ struct Sampler {
   const Proposal* proposal = nullptr;        // what the load's draws come from, if not their own
 };
 
+// The sampler seed of draw `draw` of a run (a require() that rejects a draw redraws with the
+// next), and the random stream of the value at key path `path` under it: FNV-1a of the path.
+std::uint64_t samplerSeed(std::uint64_t run_seed, int draw);
+Rng valueStream(std::uint64_t sampler_seed, const std::string& path);
+
 // Makes `s` the sampler of the state (it must outlive the state's use).
 void installSampler(lua_State* L, Sampler* s);
 // If the value at `index` is a distribution, samples it, records it as `name` and returns
