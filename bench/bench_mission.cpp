@@ -102,7 +102,7 @@ int main(int argc, char** argv) {
   }
   const double w = median(wall);
   std::printf("\n%s, seed 1, %d run(s)\n", def.name.c_str(), runs);
-  std::printf("real-time factor (median)   %.2f   (target >= 20)\n", median(rtf));
+  std::printf("real-time factor (median)   %.2f   (target >= 100)\n", median(rtf));
   if (process) printProcessCost(rtf, rtf_process, pair_ratio);
   std::printf("depth frames rendered        %d of %d%s, %d of them whole\n", last.sensors.depth_frames_rendered,
               last.sensors.depth_frames, render_all ? " (--render-all-depth)" : " (the ones the autonomy reads)",

@@ -47,6 +47,7 @@ bool positive(const char* s, int& out) {
 
 // Runs argv, its output to log; returns its exit status (-1 when it did not exit).
 int run(const std::vector<std::string>& argv, const std::string& log) {
+  std::fflush(nullptr);  // else the child's freopen writes what the parent had buffered a second time
   const pid_t pid = fork();
   if (pid < 0) return -1;
   if (pid == 0) {
