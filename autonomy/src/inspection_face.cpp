@@ -99,17 +99,22 @@ std::optional<double> tunnelAxis(const octomap::OcTree& map, const Eigen::Vector
 
 // The face ahead of p0 and its extent; false (with face_failure_) when the map does not show it.
 bool InspectionPlanner::measureFace(const Eigen::Vector3d& p0, FaceExtent& e) {
-  // The face is square to the tunnel: the first guess is the tunnel's direction from its side
-  // walls, or where they do not show it (a hall) the way the last Forward paths went (they
-  // may have crossed at an angle, and steps aside for people bend them), then the face's own
-  // normal in the map.
+  // The face is square to the tunnel: its direction from the side walls where they show it,
+  // else (walls out of reach) the face's own normal in the map, from the way the last Forward
+  // paths went (they may have crossed at an angle, and steps aside for people bend them). The
+  // walls are the better judge where both are there: metres of them are seen close on the way
+  // in, while the face's front in the map is layered, seen from several places as the estimate
+  // drifted, and a line through the layers can slant (11 deg off the walls in large_hall.lua
+  // seed 8 with walkways on, 9 deg in seed 3: both then missed a strip of the face).
   if (const std::optional<double> axis = tunnelAxis(*map_, p0, heading_)) {
     heading_ = *axis;
-  } else if (trail_.size() >= 2) {
-    const Eigen::Vector3d along = trail_.back() - trail_[trail_.size() - std::min<std::size_t>(trail_.size(), 5)];
-    if (along.head<2>().norm() > 0.5) heading_ = std::atan2(along.y(), along.x());
+  } else {
+    if (trail_.size() >= 2) {
+      const Eigen::Vector3d along = trail_.back() - trail_[trail_.size() - std::min<std::size_t>(trail_.size(), 5)];
+      if (along.head<2>().norm() > 0.5) heading_ = std::atan2(along.y(), along.x());
+    }
+    heading_ = faceNormal(*map_, p0, heading_);
   }
-  heading_ = faceNormal(*map_, p0, heading_);
   const Eigen::Vector3d dir = horizontal(heading_), left = leftOf(heading_);
   // The face: the first occupied voxel straight ahead.
   const double D = firstHitWide(*map_, p0, dir, 10.0);

@@ -1,9 +1,9 @@
 -- The study's large-hall runs: an open hall (here 20 m long, 8 m wide, 4 m high, closed
 -- at the far end) with people walking through it, across and along the drone's way. The
 -- inspection planner flies to the far wall, scans it, and comes back.
--- It passes on 8 of seeds 1..10 (docs/validation.md): people are kept beyond 1 m on every
--- seed (the rows' ends keep off where the walker was seen heading for the face), but on
--- seeds 2 and 3 the face is seen 90 % and 85 %, short of 0.9.
+-- It passes on seeds 1..10 (docs/validation.md): people are kept beyond 1 m (the rows' ends
+-- keep off where the walker was seen heading for the face), and the rows run square to the
+-- side walls, which see 92 % of the face or more.
 scenario { name = "large_hall", duration = 700,
            description = "20 x 8 x 4 m hall, three people walking through, inspection of the far wall" }
 

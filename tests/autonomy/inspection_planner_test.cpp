@@ -327,6 +327,33 @@ TEST(InspectionPlanner, FaceNormalIsSquareToTheFaceWhateverTheWayThere) {
   EXPECT_LT(firstHitWide(*open, Eigen::Vector3d(15.0, 0.0, 1.0), Eigen::Vector3d::UnitX(), 3.0), 0.0);
 }
 
+// Where the side walls show the tunnel's direction, the rows run square to it, even when the
+// face's front in the map is layered as drifting views leave it (large_hall.lua seed 8: fronts
+// 0.1 to 0.4 m apart across the face, through which a fitted line slants 11 degrees; the rows
+// then kept 1.5 m from the face at one end and 2.9 m at the other, and missed a strip of it).
+TEST(InspectionPlanner, ZigzagRowsAreSquareToTheWallsWhenTheFaceIsLayered) {
+  Corridor hall;
+  hall.length_m = 21.0;  // the face at x = 20
+  hall.width_m = 8.0;
+  const auto map = makeCorridor(hall);
+  // The face's front, nearest first from the right: 19.8, 19.9, 20.0 and 20.1 m.
+  setBox(*map, {19.8, -4.0, 0.0}, {20.0, 0.2, 4.0}, true);
+  setBox(*map, {19.9, 0.2, 0.0}, {20.0, 1.1, 4.0}, true);
+  setBox(*map, {20.0, 2.2, 0.0}, {20.1, 4.0, 4.0}, false);
+  map->updateInnerOccupancy();
+  Flight f(map);
+  ASSERT_TRUE(f.until(PlannerState::Inspection)) << ::testing::PrintToString(f.names());
+  const auto& zz = f.planner->zigzag();
+  ASSERT_GE(zz.size(), 4u);
+  double lo = 1e9, hi = -1e9, left = -1e9, right = 1e9;
+  for (const auto& w : zz) {
+    lo = std::min(lo, w.x()), hi = std::max(hi, w.x());
+    left = std::max(left, w.y()), right = std::min(right, w.y());
+  }
+  EXPECT_LT(hi - lo, 0.2) << lo << " to " << hi;  // square: one standoff along every row
+  EXPECT_GT(left - right, 4.5);                    // and across the face, less the side margins
+}
+
 namespace {
 // A hall's far end: an 8 m wide dead end (face at x = 15), a person seen walking along the
 // left wall (y = 3.2) toward the face up to x = 12 (0.7 m short of the rows at the standoff)
