@@ -18,8 +18,9 @@ sensors  { depth = { rate = 30, width = 320, height = 240, noise = param("depth_
            vio = { position_noise = param("vio_noise", uniform(0.002, 0.006)) } }
 
 -- The walker comes back, and overtakes from behind where the cameras do not look: new paths
--- keep 2 m from where people were seen walking, where the walls allow (off by default;
--- docs/validation.md has the sweeps with and without).
+-- keep 2 m from where people were seen walking, where the walls allow (the default since
+-- 2026-12-24, set here as the sweeps before it had it; docs/validation.md has the sweeps
+-- with and without).
 planner  { walkway_pass = 2.0 }
 
 mission  { takeoff(1.0), autonomy "tunnel_inspection", land() }

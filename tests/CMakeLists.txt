@@ -194,12 +194,14 @@ foreach(row IN LISTS pinned_rows)
                        ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp;PATH=/usr/bin:$ENV{PATH}")
 endforeach()
 
-# Issue 18's matrix over seeds, cut down for CI: the experiments that pass on seeds 1..10
-# (docs/validation.md) pass as written on seeds 2 and 3 too (seed 1 is pinned above).
+# Issue 18's matrix over seeds, cut down for CI: every experiment scenario with a planner or a
+# mission passes as written on seeds 2 and 3 (seed 1 is pinned above; the table of seeds
+# 1..10 is in docs/validation.md). The hall failed both until its rows ran square to the walls.
 add_test(NAME experiments.pass_on_seeds_2_and_3
          COMMAND adit matrix scenarios/experiments/tunnel_inspection.lua scenarios/experiments/forklift_tunnel.lua
-                 scenarios/experiments/mockup_tunnel.lua scenarios/experiments/reflective_mapping.lua
-                 scenarios/experiments/position_mode.lua --seeds 2..3 --jobs 2
+                 scenarios/experiments/mockup_tunnel.lua scenarios/experiments/large_hall.lua
+                 scenarios/experiments/reflective_mapping.lua scenarios/experiments/position_mode.lua
+                 --seeds 2..3 --jobs 2
                  --out ${CMAKE_CURRENT_BINARY_DIR}/experiments_seeds
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(experiments.pass_on_seeds_2_and_3 PROPERTIES TIMEOUT 1500 PROCESSORS 2

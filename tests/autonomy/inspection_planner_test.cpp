@@ -249,17 +249,17 @@ double rightmostPassingTheWalkway(PlannerDef def) {
 TEST(InspectionPlanner, KeepsAwayFromWhereAPersonWasSeenWalking) {
   // The walker (y = 1.3) may come back, from behind; passing there the vehicle keeps the
   // walkway distance (2 m, so y <= -0.7) as far as the side safe distance to the right wall
-  // (1.5 m, y >= -0.5) allows: the two are weighed equally. With it off (the default) or set
-  // low it flies the middle.
-  PlannerDef on;
-  on.walkway_pass_m = 2.0;
-  const double passing = rightmostPassingTheWalkway(on);
+  // (1.5 m, y >= -0.5) allows: the two are weighed equally (2 m is the default). With it off
+  // or set low it flies the middle.
+  const double passing = rightmostPassingTheWalkway(PlannerDef{});
   EXPECT_LT(passing, -0.45);
   EXPECT_GT(passing, -0.8);  // not pressed against the wall
   PlannerDef low;
   low.walkway_pass_m = 0.5;
   EXPECT_GT(rightmostPassingTheWalkway(low), -0.3);
-  EXPECT_GT(rightmostPassingTheWalkway(PlannerDef{}), -0.3);
+  PlannerDef off;
+  off.walkway_pass_m = 0.0;
+  EXPECT_GT(rightmostPassingTheWalkway(off), -0.3);
 }
 
 // Someone standing just left of the way ahead: the vehicle steps right, but not to within a
@@ -426,9 +426,12 @@ double closestPassingSomeoneSeenOnlyFromAfar(PlannerDef def) {
 
 // Remembered where last seen (person_memory 20 s), the person is held off and stepped aside
 // from, beyond the keep-out distance (1.45 m); forgotten with the track, passed at 1 m.
+// Walkways off in both: new paths keep off where a person stood too.
 TEST(InspectionPlanner, KeepsClearOfAPersonNoLongerTracked) {
-  const double remembered = closestPassingSomeoneSeenOnlyFromAfar(PlannerDef{});
-  PlannerDef off;
+  PlannerDef on;
+  on.walkway_pass_m = 0.0;
+  const double remembered = closestPassingSomeoneSeenOnlyFromAfar(on);
+  PlannerDef off = on;
   off.person_memory_s = 0.0;
   const double forgotten = closestPassingSomeoneSeenOnlyFromAfar(off);
   EXPECT_GT(remembered, 1.45);

@@ -48,10 +48,10 @@ struct PlannerDef {
   double person_pass_m = 1.7;      // new paths keep this far to the side of people ahead
   // New paths keep this far, where the walls allow, from where people were seen walking:
   // they come back, and from behind, where the cameras do not look. Forward weighs it
-  // against the side safe distance. 0 = off, the default: on, forklift_tunnel.lua seed 3
-  // passes the forklift on the side away from the walker, and with the VIO 0.5 m off by then
-  // touches it on the way back (docs/validation.md).
-  double walkway_pass_m = 0.0;
+  // against the side safe distance. 0 = off. On by default since the face's direction comes
+  // from the side walls: the experiments pass on seeds 1..10 either way, and with it people
+  // are passed farther off (docs/validation.md).
+  double walkway_pass_m = 2.0;
   // Zigzag row ends keep this far (centre to centre) from where people were seen walking or
   // standing, and from the line ahead of one seen walking toward the face: a walker's turn
   // at the far end of a hall is behind the cameras while the rows are flown, and
