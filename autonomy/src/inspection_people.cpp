@@ -107,6 +107,27 @@ bool crosses(const WalkwayPoint& w, const Eigen::Vector3d& along) {
 }
 }  // namespace
 
+bool InspectionPlanner::lookBehind(const StateEstimate& x) {
+  constexpr double kLookBehindNearM = 10.0;
+  if (def_.look_behind_s <= 0.0 || t_s_ - last_look_behind_s_ < def_.look_behind_s) return false;
+  const Eigen::Vector3d way = horizontal(follower_.yaw()), left = leftOf(follower_.yaw());
+  double side = 0.0;
+  bool along = false;
+  for (const WalkwayPoint& w : walkway_) {
+    Eigen::Vector3d rel = w.p_W - x.p_WB;
+    rel.z() = 0.0;
+    if (std::abs(w.dir_W.dot(way)) < 0.85 || rel.norm() > kLookBehindNearM) continue;  // crossing, standing, far
+    along = true;
+    side += rel.dot(left);
+  }
+  if (!along) return false;
+  last_look_behind_s_ = t_s_;
+  const double turn = (side >= 0.0 ? 1.0 : -1.0) * radians(150.0);
+  follower_.turn(follower_.target(), follower_.yaw(), {turn, -turn});
+  ++stats_.look_behinds;
+  return true;
+}
+
 double InspectionPlanner::walkwayDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
   const Eigen::Vector2d a2 = a.head<2>(), ab = (b - a).head<2>();
   const double len2 = ab.squaredNorm();

@@ -465,6 +465,7 @@ void InspectionPlanner::step(const StateEstimate& x, int map_version) {
       }
       break;
     case PlannerState::Forward:
+      if (lookBehind(x)) break;
       if (!planForward(x, def_.forward_search_deg)) enter(PlannerState::AfterInfoGatherForward, x);
       break;
     case PlannerState::AfterInfoGatherForward: afterGatherForward(x); break;

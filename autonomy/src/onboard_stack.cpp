@@ -91,6 +91,7 @@ const std::vector<Param>& params() {
       real("planner.walkway_pass_m", pl, &P::walkway_pass_m),
       real("planner.row_walkway_clear_m", pl, &P::row_walkway_clear_m),
       real("planner.person_memory_s", pl, &P::person_memory_s),
+      real("planner.look_behind_s", pl, &P::look_behind_s),
       real("planner.person_lookahead_s", pl, &P::person_lookahead_s),
       real("planner.person_clear_s", pl, &P::person_clear_s),
       real("planner.person_radius_m", pl, &P::person_radius_m),

@@ -160,6 +160,7 @@ int lPlanner(lua_State* L, Loader& ld) {
   p.walkway_pass_m = t.number("walkway_pass", p.walkway_pass_m);
   p.row_walkway_clear_m = t.number("row_walkway_clear", p.row_walkway_clear_m);
   p.person_memory_s = t.number("person_memory", p.person_memory_s);
+  p.look_behind_s = t.number("look_behind", p.look_behind_s);
   t.finish();
   autonomy::validatePlanner(p);
   return 0;

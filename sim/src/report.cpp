@@ -116,6 +116,7 @@ json diagnosticsOf(const ScenarioDef& def, const RunResult& r) {
         {"zigzag_skipped", p.zigzag_skipped},
         {"zigzag_walkway_clip_m", p.zigzag_walkway_clip_m},
         {"zigzag_looks", p.zigzag_looks},
+        {"look_behinds", p.look_behinds},
         {"zigzag_rows", p.zigzag_rows},
         {"relocalisation_m", p.relocalised ? xyz(p.relocalisation_m) : json(nullptr)},
         {"relocalisation_fit",

@@ -262,6 +262,41 @@ TEST(InspectionPlanner, KeepsAwayFromWhereAPersonWasSeenWalking) {
   EXPECT_GT(rightmostPassingTheWalkway(off), -0.3);
 }
 
+namespace {
+// Flies Forward for 60 s, a person seen for 4 s on the way at x = 6..8, 1.3 m left, walking
+// (vx, vy); returns the looks behind and the largest yaw, in degrees, from the way forward.
+std::pair<int, double> looksBehind(PlannerDef def, double vx, double vy) {
+  Flight f(makeCorridor({30.0}), def);
+  if (!f.until(PlannerState::Forward)) return {-1, 0.0};
+  const std::uint64_t t0 = f.t_us;
+  double most = 0.0;
+  while (f.t_us < t0 + 60000000 && f.planner->state() == PlannerState::Forward) {
+    const double t = (f.t_us - t0) * 1e-6;
+    if (t < 4.0 && f.t_us % 100000 == 0) f.see(Eigen::Vector3d(6.0 + vx * t, 1.3 + vy * t, 0.9));
+    f.step();
+    const double yaw = std::atan2(2.0 * f.x.q_WB.w() * f.x.q_WB.z(), 1.0 - 2.0 * f.x.q_WB.z() * f.x.q_WB.z());
+    if (std::abs(yaw) > std::abs(most)) most = yaw;
+  }
+  return {f.planner->stats().look_behinds, most * 180.0 / M_PI};
+}
+}  // namespace
+
+// With look_behind set, someone seen walking along the tunnel makes the vehicle look behind
+// before a leg, once the time has passed: 150 deg toward their side (left) and back, so the
+// camera's 70 deg pass straight behind. Nobody seen, or someone crossing: no look.
+TEST(InspectionPlanner, LooksBehindWhereSomeoneWalksAlongTheWay) {
+  PlannerDef def;
+  def.look_behind_s = 20.0;
+  const auto [looks, yaw_deg] = looksBehind(def, 0.6, 0.0);
+  EXPECT_GE(looks, 2);  // at 20 s and again after 40 s of the minute
+  EXPECT_LE(looks, 3);
+  EXPECT_NEAR(yaw_deg, 150.0, 5.0);
+  EXPECT_EQ(looksBehind(def, -0.6, 0.0).first, looks);  // walking toward it: they come back too
+  EXPECT_EQ(looksBehind(def, 0.0, -0.6).first, 0);      // crossing
+  EXPECT_EQ(looksBehind(PlannerDef{}, 0.6, 0.0).first, 0);  // off, the default
+  EXPECT_LT(std::abs(looksBehind(PlannerDef{}, 0.6, 0.0).second), 40.0);
+}
+
 // Someone standing just left of the way ahead: the vehicle steps right, but not to within a
 // metre of the right wall (y = -2): pressed against it, it would have no way on. It backs
 // off instead, and passes once the person is gone.

@@ -52,6 +52,7 @@ struct PlannerStats {
   int zigzag_waypoints = 0, zigzag_skipped = 0;
   double zigzag_walkway_clip_m = 0.0;  // how far row ends moved, in and toward the face, to keep off walkways
   int zigzag_looks = 0;                // turns at row ends toward the face's edge
+  int look_behinds = 0;                // looks behind before a leg (PlannerDef::look_behind_s)
   double face_distance_m = 0.0;                                      // from where PreInspection started
   double face_width_m = 0.0, face_bottom_m = 0.0, face_top_m = 0.0;  // extent found in the map
   int zigzag_rows = 0;
@@ -156,6 +157,9 @@ class InspectionPlanner {
   void lookAround(const StateEstimate& x);
   void handlePeople(const StateEstimate& x, const std::vector<PersonTrack>& people);
   void rememberLost(std::uint64_t t_us);
+  // A look behind if one is due before the next leg (PlannerDef::look_behind_s): true when
+  // it began one.
+  bool lookBehind(const StateEstimate& x);
   const PersonTrack* closestComing(const StateEstimate& x, const std::vector<PersonTrack>& people,
                                    const std::vector<Eigen::Vector3d>& rest) const;
   void resumeWhenClear(const StateEstimate& x);
@@ -212,6 +216,7 @@ class InspectionPlanner {
   bool person_hold_ = false;
   double hold_along_ = 0.0;  // the way it was going when the hold began
   double clear_since_ = -1.0;
+  double last_look_behind_s_ = 0.0;
   PlannerStats stats_;
 };
 

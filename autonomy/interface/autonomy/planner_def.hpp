@@ -65,6 +65,13 @@ struct PlannerDef {
   // after 3 s unseen; at the cruise speed 20 s is 6 m). Holds and steps aside count them as
   // the tracked. 0 = off.
   double person_memory_s = 20.0;
+  // Before a Forward leg the vehicle looks behind (turns 150 deg toward the walkway's side
+  // and back, in place: the camera's 70 deg then pass straight behind) when someone was seen
+  // walking along the way within 10 m and this long has passed since the last look (or the
+  // start): a walker comes back, and overtakes from behind, where the cameras do not look.
+  // The study's look-around turns 90 deg either way and never sees behind. Forward only: with
+  // looks on the way home as well, missions ran out of time (docs/validation.md). 0 = never.
+  double look_behind_s = 0.0;
   double person_lookahead_s = 2.0;
   double person_clear_s = 1.5;    // resume after the way has been clear this long
   double person_radius_m = 0.45;  // depth points this close to a track are the person's
@@ -112,6 +119,7 @@ inline void validatePlanner(const PlannerDef& p, const std::string& path = "plan
   c.atLeastZero("walkway_pass", p.walkway_pass_m, "must be >= 0 (0 = off)");
   c.atLeastZero("row_walkway_clear", p.row_walkway_clear_m, "must be >= 0 (0 = off)");
   c.atLeastZero("person_memory", p.person_memory_s, "must be >= 0 (0 = off)");
+  c.atLeastZero("look_behind", p.look_behind_s, "must be >= 0 (0 = never)");
 }
 
 }  // namespace adit::autonomy
