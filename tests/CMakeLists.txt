@@ -194,9 +194,9 @@ foreach(row IN LISTS pinned_rows)
                        ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp;PATH=/usr/bin:$ENV{PATH}")
 endforeach()
 
-# Issue 18's matrix over seeds, cut down for CI: every experiment scenario with a planner or a
-# mission passes as written on seeds 2 and 3 (seed 1 is pinned above; the table of seeds
-# 1..10 is in docs/validation.md). The hall failed both until its rows ran square to the walls.
+# Issue 18's matrix over seeds, cut down for CI: the six experiments of docs/validation.md's
+# table of seeds 1..10 pass as written on seeds 2 and 3 (seed 1 is pinned above; the wind
+# tests have their own). The hall failed both until its rows ran square to the walls.
 add_test(NAME experiments.pass_on_seeds_2_and_3
          COMMAND adit matrix scenarios/experiments/tunnel_inspection.lua scenarios/experiments/forklift_tunnel.lua
                  scenarios/experiments/mockup_tunnel.lua scenarios/experiments/large_hall.lua

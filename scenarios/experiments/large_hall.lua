@@ -2,8 +2,8 @@
 -- at the far end) with people walking through it, across and along the drone's way. The
 -- inspection planner flies to the far wall, scans it, and comes back.
 -- It passes on seeds 1..10 (docs/validation.md): people are kept beyond 1 m (the rows' ends
--- keep off where the walker was seen heading for the face), and the rows run square to the
--- side walls, which see 92 % of the face or more.
+-- keep off where the walker was seen heading for the face), and with the rows square to the
+-- side walls 91 % of the face or more is seen.
 scenario { name = "large_hall", duration = 700,
            description = "20 x 8 x 4 m hall, three people walking through, inspection of the far wall" }
 
