@@ -283,7 +283,8 @@ std::pair<int, double> looksBehind(PlannerDef def, double vx, double vy) {
 
 // With look_behind set, someone seen walking along the tunnel makes the vehicle look behind
 // before a leg, once the time has passed: 150 deg toward their side (left) and back, so the
-// camera's 70 deg pass straight behind. Nobody seen, or someone crossing: no look.
+// camera's 70 deg pass straight behind. Someone crossing, or the option off (the default):
+// no look.
 TEST(InspectionPlanner, LooksBehindWhereSomeoneWalksAlongTheWay) {
   PlannerDef def;
   def.look_behind_s = 20.0;

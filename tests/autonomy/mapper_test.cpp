@@ -1,6 +1,7 @@
 #include "autonomy/mapper.hpp"
 #include "autonomy/map_tree.hpp"
 #include "autonomy/ray_keys.hpp"
+#include "../support/temp_file.hpp"
 
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
@@ -93,8 +94,7 @@ TEST(Mapper, InsertsEveryNthFrame) {
 TEST(Mapper, WritesABinaryTreeThatOctomapReadsBack) {
   Mapper m(everyFrame());
   m.insert(frame(3.0f), StateEstimate{});
-  const std::string path =
-      (std::filesystem::temp_directory_path() / ("adit_map_" + std::to_string(::getpid()) + ".bt")).string();
+  const std::string path = adit::test::tempPath("map.bt");
   m.write(path);
   octomap::OcTree back(0.1);
   ASSERT_TRUE(back.readBinary(path));

@@ -7,16 +7,13 @@
 #include <fstream>
 
 #include "engine/errors.hpp"
+#include "../support/temp_file.hpp"
 
 using namespace adit;
 namespace fs = std::filesystem;
 
 namespace {
-fs::path tmpFile(const std::string& name, const std::string& content) {
-  const fs::path p = fs::temp_directory_path() / ("adit_mesh_test_" + std::to_string(::getpid()) + "_" + name);
-  std::ofstream(p, std::ios::binary) << content;
-  return p;
-}
+fs::path tmpFile(const std::string& name, const std::string& content) { return test::tempFile(name, content); }
 const char* kObjQuad = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
 }  // namespace
 

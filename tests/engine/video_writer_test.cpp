@@ -7,12 +7,12 @@
 
 #include "../support/mp4_probe.hpp"
 #include "engine/errors.hpp"
+#include "../support/temp_file.hpp"
 
 using namespace adit;
 
 TEST(VideoWriter, WritesAnMp4ThatLibavformatDecodes) {
-  const std::string path =
-      (std::filesystem::temp_directory_path() / ("adit_video_" + std::to_string(::getpid()) + ".mp4")).string();
+  const std::string path = test::tempPath("video.mp4");
   {
     VideoWriter v(path, 320, 240, 30);
     std::vector<std::uint8_t> rgb(320 * 240 * 3);
@@ -34,8 +34,7 @@ TEST(VideoWriter, WritesAnMp4ThatLibavformatDecodes) {
 // The encoder runs on its own thread: a frame is the caller's buffer as it was when
 // addFrame returned, in order, however soon the caller overwrites it.
 TEST(VideoWriter, EachFrameIsTheBufferAsHandedOverInOrder) {
-  const std::string path =
-      (std::filesystem::temp_directory_path() / ("adit_video_order_" + std::to_string(::getpid()) + ".mp4")).string();
+  const std::string path = test::tempPath("video_order.mp4");
   const int n = 40;
   {
     VideoWriter v(path, 320, 240, 30);

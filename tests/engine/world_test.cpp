@@ -14,6 +14,7 @@
 #include "engine/rng.hpp"
 #include "engine/rotor.hpp"
 #include "engine/tunnel.hpp"
+#include "../support/temp_file.hpp"
 
 using namespace adit;
 
@@ -142,14 +143,13 @@ TEST(World, GuardRingTouchingAnObstacleIsAContact) {
 }
 
 TEST(World, MeshPropIsACollisionBody) {
-  const auto path = std::filesystem::temp_directory_path() / ("adit_world_mesh_" + std::to_string(::getpid()) + ".obj");
-  std::ofstream(path) << "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nf 1 2 3 4\n";
+  const std::string path = test::tempFile("deck.obj", "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nf 1 2 3 4\n");
   WorldDef d;
   d.ground_plane = false;
   PropDef deck;
   deck.name = "deck";
   deck.shape = PropShape::Mesh;
-  deck.mesh_file = path.string();
+  deck.mesh_file = path;
   deck.mesh_frame.scale = Eigen::Vector3d(2, 2, 1);
   deck.p_W = Eigen::Vector3d(0, 0, 0.5);
   d.props.push_back(deck);
