@@ -116,7 +116,8 @@ bool InspectionPlanner::lookBehind(const StateEstimate& x) {
   for (const WalkwayPoint& w : walkway_) {
     Eigen::Vector3d rel = w.p_W - x.p_WB;
     rel.z() = 0.0;
-    if (std::abs(w.dir_W.dot(way)) < 0.85 || rel.norm() > kLookBehindNearM) continue;  // crossing, standing, far
+    const bool walking_along = w.dir_W.squaredNorm() > 0.25 && !crosses(w, way);  // not standing, not crossing
+    if (!walking_along || rel.norm() > kLookBehindNearM) continue;
     along = true;
     side += rel.dot(left);
   }
