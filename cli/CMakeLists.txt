@@ -7,6 +7,7 @@ add_library(adit_cli STATIC
   src/sweep.cpp
   src/sweep_ce.cpp
   src/cross_entropy.cpp
+  src/local_search.cpp
   src/sweep_record.cpp
   src/sweep_summary.cpp
   src/stats.cpp

@@ -103,7 +103,7 @@ adit_test(sim_tests SOURCES sim/mission_test.cpp sim/motion_profile_test.cpp sim
 add_executable(adit_with_faults support/adit_with_faults.cpp)
 target_link_libraries(adit_with_faults PRIVATE adit_cli adit_warnings)
 
-adit_test(cli_tests SOURCES cli/stats_test.cpp cli/cross_entropy_test.cpp cli/flags_test.cpp e2e/cli_test.cpp e2e/hardening_test.cpp
+adit_test(cli_tests SOURCES cli/stats_test.cpp cli/cross_entropy_test.cpp cli/local_search_test.cpp cli/flags_test.cpp e2e/cli_test.cpp e2e/hardening_test.cpp
   LIBS adit_cli nlohmann_json::nlohmann_json PkgConfig::LIBAV)
 add_dependencies(cli_tests adit adit_with_faults)
 # The sampling methods end to end: hundreds of missions each, several minutes in the

@@ -219,7 +219,7 @@ Proposal fitProposal(const std::vector<SweepLine>& lines, const RareEvent& e, do
   for (const SweepLine& l : lines)
     if (const auto x = eventScore(e, l); x && *x <= level) elite.push_back(&l);
   if (elite.empty()) return previous;
-  std::vector<double> w = s.likelihood_weights ? relativeWeights(elite) : std::vector<double>(elite.size(), 1.0);
+  const std::vector<double> w = relativeWeights(elite);
   double total = 0.0;
   for (double x : w) total += x;
   std::map<std::string, std::vector<std::pair<double, double>>> at;  // path -> (coord, weight)

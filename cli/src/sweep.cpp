@@ -223,11 +223,17 @@ std::optional<SweepLine> runLine(int index, std::uint64_t seed, const std::strin
   return line;
 }
 
+// The proposal file run `index` draws from: "" for the scenario's own distributions.
+const std::string& runProposal(const Options& o, int index) {
+  static const std::string none;
+  return o.proposals.empty() ? none : o.proposals[static_cast<std::size_t>(index) % o.proposals.size()];
+}
+
 std::string replayCommand(const SweepIdentity& id, const Options& o, int index) {
   std::string replay = "adit run " + shellQuote(id.file) + " --seed " + std::to_string(sweepRunSeed(o.seed, index));
   for (const auto& [k, v] : o.sets) replay += " --set " + shellQuote(k + "=" + v);
   if (o.ros) replay += " --ros";  // with the ADIT_ROS_* settings of sweep.json's flown_by
-  if (!o.proposal.empty()) replay += " --proposal " + shellQuote(o.proposal);
+  if (const std::string& q = runProposal(o, index); !q.empty()) replay += " --proposal " + shellQuote(q);
   return replay;
 }
 
@@ -264,7 +270,7 @@ void plan(const Options& o, const SweepIdentity& id, const std::string& out, con
     Job j;
     j.argv = {self, "run", id.file, "--seed", std::to_string(sweepRunSeed(o.seed, i)), "--quiet", "--out", dir};
     if (o.ros) j.argv.push_back("--ros");
-    if (!o.proposal.empty()) j.argv.insert(j.argv.end(), {"--proposal", o.proposal});
+    if (const std::string& q = runProposal(o, i); !q.empty()) j.argv.insert(j.argv.end(), {"--proposal", q});
     for (const auto& [k, v] : o.sets) j.argv.insert(j.argv.end(), {"--set", k + "=" + v});
     j.log_path = dir + "/adit.log";
     j.timeout_s = o.timeout_s;
@@ -279,7 +285,8 @@ StageResult runSweepStage(const Options& o, const ScenarioDef& def, const std::s
                           const std::function<bool(const std::vector<SweepLine>&)>& stop) {
   SweepIdentity now = SweepIdentity::of(def, o.scenario, o.seed, o.runs, o.shard, o.shards, o.sets);
   if (o.ros) now.flown_by = rosFlownBy();
-  if (!o.proposal.empty()) now.addInput(o.proposal);
+  for (const std::string& q : o.proposals)
+    if (!q.empty()) now.addInput(q);
   StageResult st;
   st.id = openSweepFolder(out, now);
   const SweepIdentity& id = st.id;
@@ -367,7 +374,7 @@ int sweepCommand(const std::vector<std::string>& args) {
 
 int falsifyCommand(const std::vector<std::string>& a) {
   const Flags f(a,
-                {"--event", "--budget", "--runs", "--seed", "--jobs", "--out", "--timeout", "--set", "--rho", "--shard"},
+                {"--event", "--budget", "--runs", "--seed", "--jobs", "--out", "--timeout", "--set", "--shard"},
                 {"--random"});
   if (f.positional().empty()) throw InputError("falsify: no scenario file given");
   if (f.positional().size() > 1)
@@ -385,7 +392,6 @@ int falsifyCommand(const std::vector<std::string>& a) {
   o.out = f.text("--out");
   o.timeout_s = f.seconds("--timeout", o.timeout_s);
   o.sets = f.sets();
-  o.rho = parseRho(f, 0.2);
   o.random = f.has("--random");
   shardOf(f, o);
   const ScenarioDef def = loadScenario(o.scenario, o.sets, o.seed);

@@ -16,6 +16,7 @@
 
 #include "autonomy/seed_tree.hpp"
 #include "cli/cross_entropy.hpp"
+#include "cli/local_search.hpp"
 #include "cli/plot.hpp"
 #include "cli/workers.hpp"
 #include "engine/errors.hpp"
@@ -30,8 +31,8 @@ namespace {
 
 // The stage's proposal file: written when new; when resuming, the refit must give the same
 // text, or the earlier stages are not what this folder holds.
-std::string writeProposal(const std::string& dir, const Proposal& p) {
-  const std::string path = fs::absolute(dir + "/proposal.json").lexically_normal().string();
+std::string writeProposal(const std::string& dir, const std::string& name, const Proposal& p) {
+  const std::string path = fs::absolute(dir + "/" + name).lexically_normal().string();
   const std::string text = proposalToJson(p).dump(2) + "\n";
   if (const std::optional<std::string> old = readWholeFile(path)) {
     if (*old != text)
@@ -119,20 +120,36 @@ std::optional<std::vector<SweepLine>> gatherShards(const std::string& dir, const
   }
 }
 
-// Stage k in OUT/stage-k: a plain sweep of `runs` runs with the stage's own seeds, drawn from q
-// (written as the stage's proposal.json; stage 0 draws from the scenario's distributions).
-// Sharded, this process runs its share in OUT/stage-k/shard-I and then gathers the others';
-// result.complete is false when they did not come.
+// What a stage's runs draw from, as its line says.
+std::string drawnFrom(const std::vector<std::string>& files) {
+  if (files.empty()) return " from the scenario's distributions";
+  if (files.size() == 1) return " from " + files[0];
+  std::string s = " from " + std::to_string(files.size()) + " proposals in turn:";
+  for (const std::string& f : files) s += " " + (f.empty() ? std::string("the scenario's distributions,") : f + ",");
+  s.pop_back();
+  return s;
+}
+
+// Stage k in OUT/stage-k: a plain sweep of `runs` runs with the stage's own seeds, run i drawn
+// from slots[i % size] (written as the stage's proposal.json, or proposal-J.json for several;
+// an empty proposal is the scenario's distributions, as stage 0's). Sharded, this process runs
+// its share in OUT/stage-k/shard-I and then gathers the others'; result.complete is false when
+// they did not come.
 StageResult runStage(const SweepOptions& o, const ScenarioDef& def, const std::string& out, int k, int runs,
-                     const Proposal& q, bool last) {
+                     const std::vector<Proposal>& slots, bool last) {
   SweepOptions so = o;
   so.seed = stageSeed(o.seed, k);  // each stage its own draws
   so.runs = runs;
   const std::string dir = out + "/stage-" + std::to_string(k), mine = shardDir(dir, o);
   makeFolder(mine + "/runs", "--out");
-  so.proposal = q.draws.empty() ? "" : writeProposal(dir, q);
-  std::printf("stage %d%s: %d runs%s%s\n", k, last ? " (final)" : "", runs,
-              so.proposal.empty() ? " from the scenario's distributions" : (" from " + so.proposal).c_str(),
+  so.proposals.clear();
+  for (std::size_t j = 0; j < slots.size(); ++j)
+    so.proposals.push_back(slots[j].draws.empty() ? ""
+                           : writeProposal(dir, slots.size() == 1 ? "proposal.json"
+                                                                  : "proposal-" + std::to_string(j) + ".json",
+                                           slots[j]));
+  if (so.proposals.size() == 1 && so.proposals[0].empty()) so.proposals.clear();
+  std::printf("stage %d%s: %d runs%s%s\n", k, last ? " (final)" : "", runs, drawnFrom(so.proposals).c_str(),
               o.shards > 1 ? (", shard " + std::to_string(o.shard) + "/" + std::to_string(o.shards)).c_str() : "");
   StageResult st;
   {
@@ -312,7 +329,7 @@ int crossEntropySweep(const SweepOptions& o, const ScenarioDef& def) {
       std::printf(
           "adit sweep --method ce: warning: no stage's level reached the event; the final stage samples "
           "from the last proposal anyway (more --stages or runs per stage)\n");
-    const StageResult st = runStage(o, def, out, k, last ? o.final_runs : o.runs, ce.proposal(), last);
+    const StageResult st = runStage(o, def, out, k, last ? o.final_runs : o.runs, {ce.proposal()}, last);
     total_runs += static_cast<int>(st.lines.size());
     if (const int rc = stageExit(st); rc != 0) return rc;
     const Proposal drawn_from = ce.proposal();
@@ -362,11 +379,22 @@ json foundJson(const Found& f) {
           {"replay", f.line->replay}};
 }
 
+// The slots a falsification stage drew from, with the run each kernel was centred on.
+json slotsJson(const std::vector<Proposal>& slots, const std::vector<std::optional<std::pair<int, int>>>& centres) {
+  json out = json::array();
+  for (std::size_t j = 0; j < slots.size(); ++j) {
+    json around = nullptr;
+    if (j < centres.size() && centres[j]) around = {{"stage", centres[j]->first}, {"index", centres[j]->second}};
+    out.push_back({{"proposal", proposalToJson(slots[j])}, {"around", around}});
+  }
+  return out;
+}
+
 }  // namespace
 
-// Cross-entropy as an optimiser (equal-weight elites, no defensive share, narrowing allowed):
-// stages until a run is in the event or the budget is spent. --random draws every stage from
-// the scenario's own distributions with the same seeds: random search at the same budget.
+// Best-first local search (cli/local_search.hpp): stages until a run is in the event or the
+// budget is spent. --random draws every stage from the scenario's own distributions with the
+// same seeds: random search at the same budget.
 int falsify(const SweepOptions& o, const ScenarioDef& def) {
   if (def.conditioned && !o.random)
     throw InputError(def.file + ": adit falsify steers the scenario's draws, and a require() conditions them on an " +
@@ -384,10 +412,8 @@ int falsify(const SweepOptions& o, const ScenarioDef& def) {
              {"runs_per_stage", o.runs},
              {"budget", o.budget},
              {"random", o.random},
-             {"rho", o.rho}});
-  CeSettings settings = CeSettings::optimiser();
-  settings.rho = o.rho;
-  CrossEntropy ce(event, settings, 1'000'000);
+             {"search", o.random ? "random" : "local"}});
+  LocalSearch search(event, LocalSearchDef{});
   std::printf("adit falsify: %s, event %s, %d runs a stage, budget %d%s\n", def.name.c_str(), event.text.c_str(),
               o.runs, o.budget, o.random ? ", random search" : "");
   std::deque<StageResult> done;  // the lines stay where they are as stages are added
@@ -395,9 +421,9 @@ int falsify(const SweepOptions& o, const ScenarioDef& def) {
   std::optional<Found> worst, first;
   int used = 0;
   while (used < o.budget && !first) {
-    const int k = ce.stage();
-    const Proposal q = o.random ? Proposal{} : ce.proposal();
-    done.push_back(runStage(o, def, out, k, std::min(o.runs, o.budget - used), q, false));
+    const int k = search.stage(), runs = std::min(o.runs, o.budget - used);
+    const std::vector<Proposal> slots = o.random ? std::vector<Proposal>{Proposal{}} : search.plan(runs);
+    done.push_back(runStage(o, def, out, k, runs, slots, false));
     const StageResult& st = done.back();
     if (const int rc = stageExit(st); rc != 0) return rc;
     for (const SweepLine& l : st.lines) {
@@ -408,11 +434,16 @@ int falsify(const SweepOptions& o, const ScenarioDef& def) {
       if (worst) best_by_runs.push_back({f.runs_before + 1, worst->score});
     }
     used += static_cast<int>(st.lines.size());
-    const double level = ce.record(st.lines);
-    stages.push_back(stageJson(k, st, event, level, q));
+    int hits = 0;
+    for (const SweepLine& l : st.lines) hits += inEvent(event, l);
+    stages.push_back({{"stage", k},
+                      {"runs", st.lines.size()},
+                      {"in_event", hits},
+                      {"slots", slotsJson(slots, o.random ? decltype(search.centres()){} : search.centres())}});
+    search.record(st.lines);
     std::printf("stage %d: best score %s after %d runs\n", k, worst ? threeFigures(worst->score).c_str() : "-", used);
   }
-  json summary = {{"method", o.random ? "random" : "cross-entropy"},
+  json summary = {{"method", o.random ? "random" : "local search"},
                   {"scenario", def.name},
                   {"event", event.text},
                   {"budget", o.budget},

@@ -32,7 +32,9 @@ struct SweepOptions {
   int stages = 8;      // at most, the final one included
   int final_runs = 0;  // 0: --runs
   double rho = 0.1;
-  std::string proposal;  // the runs' --proposal (absolute), empty for the scenario's own
+  // The runs' --proposal files (absolute): run i draws from proposals[i % size], "" the scenario's
+  // own distributions; none: every run from the scenario's own.
+  std::vector<std::string> proposals;
   // adit falsify
   int budget = 200;     // runs in all
   bool random = false;  // --random: every stage from the scenario's own distributions

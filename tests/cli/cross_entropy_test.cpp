@@ -139,35 +139,6 @@ TEST(CrossEntropy, TheEstimateWarnsWhenNoRunOrOneWeightCarriesIt) {
   EXPECT_GT(r.max_share, 0.99);
 }
 
-TEST(CrossEntropy, AsAnOptimiserItFindsTheRareEventInFarFewerRunsThanRandomSearch) {
-  // adit falsify's settings: runs until the first in the event, 20 a stage, over 20 seeds.
-  ScenarioDef def;
-  const RareEvent e = parseEvent("separation < 0.5", def);
-  double total = 0;
-  int found = 0;
-  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
-    CrossEntropy ce(e, CeSettings::optimiser(), 1000);
-    int runs = 0;
-    bool hit = false;
-    while (!hit && runs < 400) {
-      const std::vector<SweepLine> lines = modelStage(ce.proposal(), childSeed(seed, 200 + ce.stage()), 20);
-      for (const SweepLine& l : lines) {
-        ++runs;
-        if (inEvent(e, l)) {
-          hit = true;
-          break;
-        }
-      }
-      ce.record(lines);
-    }
-    found += hit;
-    total += runs;
-  }
-  EXPECT_EQ(found, 20);
-  // Random search needs 1 / p = 1,125 runs on average.
-  EXPECT_LT(total / 20, 1.0 / kTrue / 5) << total / 20;
-}
-
 // At the setting the twin's estimates use (60 runs a stage, 200 in the final one), 500
 // estimates with different base seeds: screening out the speed, which the event does not
 // depend on, brings the intervals' cover to 95 % (473 of 500; without it 460, most of the

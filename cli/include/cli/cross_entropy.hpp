@@ -52,26 +52,11 @@ struct CeSettings {
   // Each fitted draw mixes in this share of the scenario's own distribution, so no weight
   // exceeds 1 / defensive per draw (defensive importance sampling).
   double defensive = 0.1;
-  // false: every elite run weighs the same (cross-entropy as an optimiser: falsification
-  // looks for the worst case, not for the event's distribution).
-  bool likelihood_weights = true;
   // Refit only the draws whose elite values differ from the stage's (eliteDiffers): one the
   // event does not depend on keeps its distribution, instead of drifting with a few elite
   // runs' chance values and loading the weights with its ratios (cross-entropy with
   // screening, Rubinstein 2009).
   bool screen = true;
-
-  // adit falsify's: a proposal that may narrow onto one worst case, but slowly.
-  static CeSettings optimiser() {
-    CeSettings s;
-    s.rho = 0.2;
-    s.min_sd = 0.05;
-    s.max_shrink = 0.8;  // a few elite runs would narrow it faster than the mean can move
-    s.defensive = 0.0;
-    s.likelihood_weights = false;
-    s.screen = false;  // three elite runs a stage can never show a difference
-    return s;
-  }
 };
 
 // Whether the elite runs' values of one draw (coordinates; indices for choice and integer)
