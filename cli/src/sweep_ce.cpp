@@ -2,6 +2,7 @@
 // sweeps (stage-0, stage-1, ... in the output folder), each drawing from the proposal the
 // stage before it fitted (its proposal.json). A stage is a synchronisation point; within one
 // the runs are a plain sweep's (jobs, resume, replay). See docs/sweeps.md.
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <limits>
@@ -148,7 +149,8 @@ StageResult runStage(const SweepOptions& o, const ScenarioDef& def, const std::s
                            : writeProposal(dir, slots.size() == 1 ? "proposal.json"
                                                                   : "proposal-" + std::to_string(j) + ".json",
                                            slots[j]));
-  if (so.proposals.size() == 1 && so.proposals[0].empty()) so.proposals.clear();
+  if (std::all_of(so.proposals.begin(), so.proposals.end(), [](const std::string& f) { return f.empty(); }))
+    so.proposals.clear();  // nothing steered (stage 0, or a scenario that draws nothing)
   std::printf("stage %d%s: %d runs%s%s\n", k, last ? " (final)" : "", runs, drawnFrom(so.proposals).c_str(),
               o.shards > 1 ? (", shard " + std::to_string(o.shard) + "/" + std::to_string(o.shards)).c_str() : "");
   StageResult st;
