@@ -64,7 +64,8 @@ void LocalSearch::record(const std::vector<SweepLine>& lines) {
   for (const auto& c : centres_)
     if (c) used_.insert(*c);
   for (const SweepLine& l : lines)
-    if (const std::optional<double> s = eventScore(event_, l)) pool_.push_back({*s, stage_, l.index, l});
+    if (const std::optional<double> s = eventScore(event_, l); s && !std::isnan(*s))  // NaN would not order
+      pool_.push_back({*s, stage_, l.index, l});
   centres_.clear();
   ++stage_;
 }
