@@ -148,26 +148,32 @@ TEST(LocalSearch, FindsTheRareOffsetInFarFewerRunsThanRandomSearch) {
   EXPECT_LT(total / 20, 1.0 / adit::test::kTrue / 5) << total / 20;  // random search: 1,125 on average
 }
 
-TEST(LocalSearch, OnANoisyScoreItFindsARareEventInFarFewerRunsThanRandomSearch) {
-  // Below 0.05 m: one run in 700, and one in 20 within the band. Random search's mean is
-  // about 700 runs; 400 base seeds each, 15 runs a stage, the same seeds.
+namespace {
+
+// Mean runs to the first in the event over 400 base seeds, 15 runs a stage: (local search,
+// random search with the same seeds).
+std::pair<double, double> noisyMeans(const std::string& event, int budget) {
   double local = 0, random = 0;
   for (std::uint64_t seed = 1; seed <= 400; ++seed) {
-    local += runsToFirst("separation < 0.05", NoisyModel::run, seed, 15, 3000, false);
-    random += runsToFirst("separation < 0.05", NoisyModel::run, seed, 15, 3000, true);
+    local += runsToFirst(event, NoisyModel::run, seed, 15, budget, false);
+    random += runsToFirst(event, NoisyModel::run, seed, 15, budget, true);
   }
-  EXPECT_GT(random / 400, 600.0);
-  EXPECT_LT(local / 400, random / 400 / 4) << "local " << local / 400 << ", random " << random / 400;
+  return {local / 400, random / 400};
+}
+
+}  // namespace
+
+TEST(LocalSearch, OnANoisyScoreItFindsARareEventInFarFewerRunsThanRandomSearch) {
+  // Below 0.05 m: one run in 750, and one in 15 within the band.
+  const auto [local, random] = noisyMeans("separation < 0.05", 3000);
+  EXPECT_GT(random, 600.0);
+  EXPECT_LT(local, random / 4) << "local " << local << ", random " << random;
 }
 
 TEST(LocalSearch, WhereTheEventIsLikelyInTheBandItIsNoWorseThanRandomSearch) {
   // Below 0.6 m: 1.4 %, but nearly two runs in three within the band, so the first run there
   // is likely in the event already and there is little to gain; half of each stage explores.
-  double local = 0, random = 0;
-  for (std::uint64_t seed = 1; seed <= 400; ++seed) {
-    local += runsToFirst("separation < 0.6", NoisyModel::run, seed, 15, 1000, false);
-    random += runsToFirst("separation < 0.6", NoisyModel::run, seed, 15, 1000, true);
-  }
-  EXPECT_GT(random / 400, 55.0);
-  EXPECT_LT(local / 400, 1.1 * random / 400) << "local " << local / 400 << ", random " << random / 400;
+  const auto [local, random] = noisyMeans("separation < 0.6", 1000);
+  EXPECT_GT(random, 55.0);
+  EXPECT_LT(local, 1.1 * random) << "local " << local << ", random " << random;
 }
