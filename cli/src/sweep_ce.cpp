@@ -30,15 +30,15 @@ using nlohmann::json;
 
 namespace {
 
-// The stage's proposal file: written when new; when resuming, the refit must give the same
-// text, or the earlier stages are not what this folder holds.
+// A stage's proposal file: written when new; when resuming, what the earlier stages give now must
+// be the same text, or they are not what this folder holds.
 std::string writeProposal(const std::string& dir, const std::string& name, const Proposal& p) {
   const std::string path = fs::absolute(dir + "/" + name).lexically_normal().string();
   const std::string text = proposalToJson(p).dump(2) + "\n";
   if (const std::optional<std::string> old = readWholeFile(path)) {
     if (*old != text)
-      throw InputError(path + " differs from the proposal refitted from the stage before it: that stage's runs " +
-                       "changed; remove the folder or choose another --out");
+      throw InputError(path + " differs from the proposal made now from the earlier stages: their runs changed; " +
+                       "remove the folder or choose another --out");
     return path;
   }
   writeFileAtomic(path, text);
