@@ -8,33 +8,17 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <system_error>
 
 #include "engine/errors.hpp"
 #include "scripting/budget.hpp"
 #include "scripting/scenario_def.hpp"
 #include "scripting/script.hpp"
-
-namespace {
-
-// The input as a file, in a folder of this process's own that goes when it exits normally
-// (libFuzzer exits at the end of its time; a crash leaves it, with the input that crashed).
-struct InputFile {
-  pid_t owner = ::getpid();
-  std::filesystem::path dir = std::filesystem::temp_directory_path() / ("adit_fuzz_" + std::to_string(::getpid()));
-  std::string path = (dir / "input.lua").string();
-  InputFile() { std::filesystem::create_directories(dir); }
-  ~InputFile() {
-    std::error_code ec;
-    if (::getpid() == owner) std::filesystem::remove_all(dir, ec);
-  }
-};
-
-}  // namespace
+#include "../tests/support/temp_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const InputFile input;
-  const std::string& path = input.path;
+  // The tests' own folder: removed when the process exits normally (libFuzzer does at the end
+  // of its time); a crash leaves it, with the input that crashed.
+  static const std::string path = adit::test::tempPath("input.lua");
   {
     std::ofstream f(path, std::ios::binary | std::ios::trunc);
     f.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));

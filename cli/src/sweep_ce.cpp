@@ -168,14 +168,18 @@ StageResult runStage(const SweepOptions& o, const ScenarioDef& def, const std::s
   return st;
 }
 
-json stageJson(int k, const StageResult& st, const RareEvent& e, double level, const Proposal& drawn_from) {
+// A stage's entry in summary.json: its number, runs and runs in the event.
+json stageCounts(int k, const StageResult& st, const RareEvent& e) {
   int hits = 0;
   for (const SweepLine& l : st.lines) hits += inEvent(e, l);
-  return {{"stage", k},
-          {"runs", st.lines.size()},
-          {"in_event", hits},
-          {"level", std::isfinite(level) ? json(level) : json(nullptr)},
-          {"proposal", proposalToJson(drawn_from)}};
+  return {{"stage", k}, {"runs", st.lines.size()}, {"in_event", hits}};
+}
+
+json stageJson(int k, const StageResult& st, const RareEvent& e, double level, const Proposal& drawn_from) {
+  json j = stageCounts(k, st, e);
+  j["level"] = std::isfinite(level) ? json(level) : json(nullptr);
+  j["proposal"] = proposalToJson(drawn_from);
+  return j;
 }
 
 json estimateJson(const IsEstimate& r) {
@@ -436,12 +440,9 @@ int falsify(const SweepOptions& o, const ScenarioDef& def) {
       if (worst) best_by_runs.push_back({f.runs_before + 1, worst->score});
     }
     used += static_cast<int>(st.lines.size());
-    int hits = 0;
-    for (const SweepLine& l : st.lines) hits += inEvent(event, l);
-    stages.push_back({{"stage", k},
-                      {"runs", st.lines.size()},
-                      {"in_event", hits},
-                      {"slots", slotsJson(slots, o.random ? decltype(search.centres()){} : search.centres())}});
+    json stage = stageCounts(k, st, event);
+    stage["slots"] = slotsJson(slots, search.centres());  // --random plans nothing: no centres
+    stages.push_back(stage);
     search.record(st.lines);
     std::printf("stage %d: best score %s after %d runs\n", k, worst ? threeFigures(worst->score).c_str() : "-", used);
   }
