@@ -96,7 +96,7 @@ adit_test(render_tests
 adit_test(scripting_tests SOURCES scripting/table_reader_test.cpp scripting/scenario_loader_test.cpp scripting/proposal_test.cpp
   LIBS adit_scripting lua54)
 
-adit_test(sim_tests SOURCES sim/mission_test.cpp sim/motion_profile_test.cpp sim/simulation_test.cpp sim/robustness_test.cpp sim/script_test.cpp sim/report_test.cpp e2e/scenarios_test.cpp
+adit_test(sim_tests SOURCES sim/mission_test.cpp sim/mapped_fraction_test.cpp sim/motion_profile_test.cpp sim/simulation_test.cpp sim/robustness_test.cpp sim/script_test.cpp sim/report_test.cpp e2e/scenarios_test.cpp
   LIBS adit_sim nlohmann_json::nlohmann_json PkgConfig::LIBAV)
 
 # adit with the tests' fault hooks (a run that aborts): built here, never installed.

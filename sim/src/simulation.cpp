@@ -207,6 +207,7 @@ struct Simulation::Impl {
   autonomy::CompanionOutput answer;
   std::vector<autonomy::StampedDepth> depth_pool;
   FaceCoverage coverage;
+  std::vector<PropWitness> witnesses;  // the props mapped_fraction judges
   bool coverage_frame = false;  // this tick's whole depth frame is one the coverage asked for
   RateSchedule mocap_sched;
   Rng mocap_rng;
@@ -218,6 +219,18 @@ SensorsDef withVehicleVio(SensorsDef sd, const VehicleDef& v) {
   sd.vio.wander_time_s = v.vio_wander_time_s;
   sd.vio.latency_s = v.vio_latency_s;
   return sd;
+}
+// One witness a prop that a mapped_fraction expectation names (the loader checked the names).
+std::vector<PropWitness> witnessesFor(const ScenarioDef& def) {
+  std::vector<PropWitness> out;
+  for (const ExpectDef& e : def.expects) {
+    if (e.signal != Signal::MappedFraction) continue;
+    const auto named = [&](const auto& w) { return w.name() == e.target; };
+    if (std::any_of(out.begin(), out.end(), named)) continue;
+    for (const PropDef& p : def.world.props)
+      if (p.name == e.target) out.emplace_back(p, def.mapping.resolution_m, def.mapping.max_range_m);
+  }
+  return out;
 }
 std::unique_ptr<World> buildWorld(const ScenarioDef& def, std::uint64_t seed) {
   if (!(def.duration_s > 0) || def.duration_s > ScenarioDef::kMaxDuration_s)
@@ -254,6 +267,7 @@ Simulation::Impl::Impl(const ScenarioDef& d, const RunOptions& o)
       next_progress(wall0 + std::chrono::duration<double>(o.progress_every_s)),
       on_ekf(d.controller_state == ControllerState::Estimator),
       coverage(d.world),
+      witnesses(witnessesFor(d)),
       mocap_sched(d.mocap.rate_hz),
       // Motion capture: its own noise stream, so asking for it changes nothing else in the run.
       mocap_rng(Rng::stream(o.seed, Stream::Mocap)) {
@@ -414,6 +428,11 @@ void Simulation::Impl::collect(const autonomy::SensorFrame& frame, bool have_fix
     copyInto(d.image, *frame.depth);
     d.x = x;
     d.pose_valid = have_fix;
+    // Where a mapper given this frame puts what it sees: the witnesses take the frames it maps.
+    const auto nth = static_cast<std::uint64_t>(std::max(1, client.depth_every_nth));
+    if (have_fix && frame.depth->seq % nth == 0)
+      for (PropWitness& w : witnesses)
+        w.observe(world->drone().T_WB() * frame.depth->T_BC, T_WB(x) * frame.depth->T_BC, *frame.depth);
   }
 }
 
@@ -553,11 +572,9 @@ void Simulation::Impl::judge() {
   const autonomy::Mapper* mapper = localMapper();
   // The map is this process's, or the one a companion process wrote into the run folder.
   const std::string client_map = (opt.run_dir.empty() ? std::string(".") : opt.run_dir) + "/map.bt";
-  for (const ExpectDef& e : def.expects)
-    if (e.signal == Signal::MappedFraction && (mapper || r.companion.external))
-      for (const PropDef& p : def.world.props)
-        if (p.name == e.target)
-          monitors.setMappedFraction(p.name, mapper ? mappedFraction(p, *mapper) : mappedFraction(p, client_map));
+  if (mapper || r.companion.external)
+    for (const PropWitness& w : witnesses)
+      monitors.setMappedFraction(w.name(), mapper ? w.fraction(*mapper) : w.fraction(client_map));
   const autonomy::OnboardStack* stack = companion ? companion->localStack() : nullptr;
   if (stack && stack->planner()) {
     const autonomy::InspectionPlanner& planner = *stack->planner();
