@@ -15,9 +15,14 @@ mission  {
   land(),
 }
 
+-- The held and the landed position are the estimate's, which wanders from the truth as the
+-- T265 does: the real vehicle hovering in still air drifted 0.19 m in x and 0.29 m in y (the
+-- hover wind test the vehicle file is fitted to). Over 200 seeds the hold drifts 0.20 m
+-- (median; 99 % below 0.42) and it lands 0.17 m from the start (99 % below 0.41), so the
+-- bounds are the 0.5 m the long scenarios come home within (docs/validation.md).
 expect   {
   no_collision(),
   always(speed():below(1.0)),
-  max_drift("xy"):below(0.3),   -- the true position against the held one: VIO drift shows
-  returned_to_start(0.3),
+  max_drift("xy"):below(0.5),   -- the true position against the held one: VIO drift shows
+  returned_to_start(0.5),
 }
