@@ -38,19 +38,21 @@ bool InspectionPlanner::avoidPeople(const Eigen::Vector3d& from, Eigen::Vector3d
     return false;
   }
   // What shifting the leg's end sideways by s costs: how far it leaves the end inside the
-  // passing distance of the tracked people ahead, plus a little for the shift itself. (The
-  // walkways are weighed against the walls in planForward's choice of heading.)
+  // passing distance of the tracked people ahead, across where they will be in
+  // person_lookahead_s on the tracker's velocity (a crosser is passed behind, not stepped
+  // along with), and inside the walkways' passing distance, plus a little for the shift
+  // itself. (planForward weighs the walkways against the walls in its choice of heading.)
   std::vector<double> tracks;  // lateral offsets (to the left) from the end
   for (const PersonTrack& p : people_) {
     const Eigen::Vector3d rel = p.p_W - end;
-    const double ahead = rel.dot(fwd), side = rel.dot(left);
+    const double ahead = rel.dot(fwd), side = (rel + p.v_W * def_.person_lookahead_s).dot(left);
     if (ahead >= -1.5 && ahead <= 4.0 && std::abs(side) < def_.person_pass_m) tracks.push_back(side);
   }
   if (tracks.empty()) return false;
   auto cost = [&](double s) {
     double t = 0.0;
     for (double side : tracks) t = std::max(t, def_.person_pass_m - std::abs(side - s));
-    return 4.0 * t + 0.02 * std::abs(s);
+    return 4.0 * (t + walkwayCost(end + left * s, heading)) + 0.02 * std::abs(s);
   };
   // Shifts of up to 0.8 m either way, cheapest first; the first the map allows, with a
   // metre to the wall on that side, wins if it is better than staying.

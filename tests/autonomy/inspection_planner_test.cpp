@@ -263,6 +263,43 @@ TEST(InspectionPlanner, KeepsAwayFromWhereAPersonWasSeenWalking) {
 }
 
 namespace {
+// Flies forward past a walkway along the left wall (a walker seen at y = 1.3, x = 10..12),
+// and at x = 5 someone 3 m ahead crosses from the right (y = -0.8) toward the left wall at
+// 0.4 m/s, seen until they reach it; returns the vehicle's highest y (leftmost) over the
+// next 12 s.
+double leftmostPassingACrosser(PlannerDef def) {
+  Flight f(makeCorridor({20.0}), def);
+  if (!f.until(PlannerState::Forward)) return 1e9;
+  while (f.x.p_WB.x() < 3.0) f.step();
+  std::uint64_t t0 = f.t_us;
+  while (f.t_us < t0 + 4000000) {
+    if (f.t_us % 100000 == 0) f.see(Eigen::Vector3d(10.0 + 0.5 * (f.t_us - t0) * 1e-6, 1.3, 0.9));
+    f.step();
+  }
+  while (f.x.p_WB.x() < 5.0 && f.t_us < t0 + 300000000) f.step();
+  t0 = f.t_us;
+  const double x_cross = f.x.p_WB.x() + 3.0;
+  double highest = -1e9;
+  while (f.t_us < t0 + 12000000 && !f.planner->finished()) {
+    const double y = -0.8 + 0.4 * (f.t_us - t0) * 1e-6;
+    if (y < 1.5 && f.t_us % 100000 == 0) f.see(Eigen::Vector3d(x_cross, y, 0.9));
+    f.step();
+    highest = std::max(highest, f.x.p_WB.y());
+  }
+  return highest;
+}
+}  // namespace
+
+// A leg's end steps aside for the people ahead where they will be, on the tracker's
+// velocity, and not into a walkway: a crosser heading for the left wall is passed behind,
+// on the right, clear of where the walker along that wall was seen. (Shifted away from
+// where the crosser was, the leg's end went left with them, to y = 0.7, 0.6 m from the
+// walkway.)
+TEST(InspectionPlanner, PassesACrosserBehindAndClearOfAWalkway) {
+  EXPECT_LT(leftmostPassingACrosser(PlannerDef{}), 0.2);
+}
+
+namespace {
 // Flies Forward for 60 s, a person seen for 4 s on the way at x = 6..8, 1.3 m left, walking
 // (vx, vy); returns the looks behind and the largest yaw, in degrees, from the way forward.
 std::pair<int, double> looksBehind(PlannerDef def, double vx, double vy) {

@@ -141,7 +141,8 @@ class InspectionPlanner {
   // Backward on the next leg home, else Stop (with "no path to the start" unless a reason
   // was given already).
   void headHome(const StateEstimate& x);
-  // Moves a path's end sideways, away from people near it; false if nobody is near.
+  // Moves a path's end sideways, away from people near it (and, with walkways on, out of
+  // the walkways while doing so); false if it did not move it.
   bool avoidPeople(const Eigen::Vector3d& from, Eigen::Vector3d& end, double heading) const;
   // Where people have been seen walking: points on the floor plane, 0.4 m apart, each with
   // the direction walked there (zero where the person stood).
