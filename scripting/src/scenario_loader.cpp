@@ -3,6 +3,7 @@
 // once per draw of its sampled values until every require() holds, then the checks that
 // need the whole scenario.
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 
@@ -139,6 +140,16 @@ void completeDef(Loader& ld, const ScriptState& st, const std::string& path) {
       throw InputError(e.where + ": " + e.name + ": no prop named '" + e.target + "'" + didYouMean(e.target, names));
     const PropDef& p = ld.def.world.props[static_cast<std::size_t>(it - names.begin())];
     if (p.shape != PropShape::Box) throw InputError(e.where + ": " + e.name + ": only box props can be judged");
+    // Its mid-plane is judged every 0.1 m (sim/mapped_fraction.hpp), each sample kept with
+    // where the frames put it: 2,500 m2 (250,000 samples) is a 50 x 50 m wall.
+    Eigen::Vector3d ext = p.size_m;
+    std::sort(ext.data(), ext.data() + 3);
+    if (!(ext[1] * ext[2] <= 2500.0)) {
+      char area[64];
+      std::snprintf(area, sizeof area, "%.0f", ext[1] * ext[2]);
+      throw InputError(e.where + ": " + e.name + ": the prop's largest face is " + area +
+                       " m2, and mapped_fraction judges at most 2500 m2 (a 50 x 50 m wall): judge a smaller prop");
+    }
     if (!ld.def.sensors.depth.enabled || !ld.def.mapping.enabled)
       throw InputError(e.where + ": " + e.name + ": needs the depth camera and mapping on");
   }

@@ -55,6 +55,7 @@ void PropWitness::observe(const Eigen::Isometry3d& T_WC, const Eigen::Isometry3d
     // Returned, and by the prop itself rather than something in front of it.
     if (std::isnan(z) || std::abs(z - p_C.z()) > 0.15) continue;
     const Eigen::Vector3d p_est = T_WC_est * p_C;
+    if (!p_est.allFinite()) continue;  // a diverged estimate places nothing (octomap takes no NaN)
     std::vector<Eigen::Vector3d>& places = placed_W_[i];
     const auto near = [&](const Eigen::Vector3d& q) { return ((q - p_est) / res_).cwiseAbs().maxCoeff() < 0.5; };
     if (places.size() < kMaxPlaces && std::none_of(places.begin(), places.end(), near)) places.push_back(p_est);

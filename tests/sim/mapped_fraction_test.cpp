@@ -76,6 +76,14 @@ TEST(PropWitness, OnlyFramesWithAReturnOnTheSheetWithinRangePlaceIt) {
   EXPECT_EQ(near.fraction(shiftedMap), 0.0);
 }
 
+TEST(PropWitness, ADivergedEstimatePlacesNothing) {
+  PropWitness w(sheet(), 0.1, 8.0);
+  Eigen::Isometry3d lost = kEst;
+  lost.translation().x() = std::numeric_limits<double>::quiet_NaN();
+  w.observe(kTrue, lost, frame(2.0f));
+  EXPECT_TRUE(w.placed(0).empty());
+}
+
 TEST(PropWitness, ReadsTheNearestPixelOfTheFramesGrid) {
   PropWitness w(sheet(), 0.1, 8.0);
   w.observe(kTrue, kEst, frame(2.0f, 8));  // only every 8th pixel measured, the rest NaN
