@@ -116,6 +116,39 @@ void checkOverridesUsed(const Loader& ld, const std::string& path) {
 }
 
 // The checks and settings that need the whole scenario, once its file has run.
+// The props mapped_fraction judges: named, boxes, seen by a mapping depth camera, and in
+// all no larger than the witnesses can keep (sim/mapped_fraction.hpp judges a prop's
+// mid-plane every 0.1 m, each sample with where the frames put it): 2,500 m2 of faces,
+// 250,000 samples, is a 50 x 50 m wall.
+void checkMappedFractions(const ScenarioDef& def) {
+  constexpr double kMaxFaces_m2 = 2500.0;
+  std::vector<std::string> names, judged;
+  for (const PropDef& p : def.world.props) names.push_back(p.name);
+  double faces_m2 = 0.0;
+  for (const ExpectDef& e : def.expects) {
+    if (e.signal != Signal::MappedFraction || e.kind != ExpectDef::Kind::Predicate) continue;
+    const auto it = std::find(names.begin(), names.end(), e.target);
+    if (it == names.end())
+      throw InputError(e.where + ": " + e.name + ": no prop named '" + e.target + "'" + didYouMean(e.target, names));
+    const PropDef& p = def.world.props[static_cast<std::size_t>(it - names.begin())];
+    if (p.shape != PropShape::Box) throw InputError(e.where + ": " + e.name + ": only box props can be judged");
+    if (std::find(judged.begin(), judged.end(), p.name) == judged.end()) {
+      judged.push_back(p.name);
+      Eigen::Vector3d ext = p.size_m;
+      std::sort(ext.data(), ext.data() + 3);
+      faces_m2 += ext[1] * ext[2];
+    }
+    if (!(faces_m2 <= kMaxFaces_m2)) {
+      char area[64];
+      std::snprintf(area, sizeof area, "%.0f", faces_m2);
+      throw InputError(e.where + ": " + e.name + ": the judged props' largest faces come to " + area +
+                       " m2, and mapped_fraction judges at most 2500 m2 in all (a 50 x 50 m wall): judge smaller props");
+    }
+    if (!def.sensors.depth.enabled || !def.mapping.enabled)
+      throw InputError(e.where + ": " + e.name + ": needs the depth camera and mapping on");
+  }
+}
+
 void completeDef(Loader& ld, const ScriptState& st, const std::string& path) {
   for (const auto& [k, v] : ld.keys.applied) ld.def.parameters.emplace_back(k, v);
   if (!ld.have_drone) throw InputError(path + ": no drone { vehicle = ..., start = {...} } in the scenario");
@@ -131,28 +164,7 @@ void completeDef(Loader& ld, const ScriptState& st, const std::string& path) {
     if (m.kind == StepKind::Autonomy && m.companion.command.empty() && !ld.def.sensors.depth.enabled)
       throw InputError(m.where + ": autonomy \"" + m.behaviour +
                        "\" maps with the depth camera, which sensors { depth = { enabled = false } } turns off");
-  for (const ExpectDef& e : ld.def.expects) {
-    if (e.signal != Signal::MappedFraction || e.kind != ExpectDef::Kind::Predicate) continue;
-    std::vector<std::string> names;
-    for (const PropDef& p : ld.def.world.props) names.push_back(p.name);
-    const auto it = std::find(names.begin(), names.end(), e.target);
-    if (it == names.end())
-      throw InputError(e.where + ": " + e.name + ": no prop named '" + e.target + "'" + didYouMean(e.target, names));
-    const PropDef& p = ld.def.world.props[static_cast<std::size_t>(it - names.begin())];
-    if (p.shape != PropShape::Box) throw InputError(e.where + ": " + e.name + ": only box props can be judged");
-    // Its mid-plane is judged every 0.1 m (sim/mapped_fraction.hpp), each sample kept with
-    // where the frames put it: 2,500 m2 (250,000 samples) is a 50 x 50 m wall.
-    Eigen::Vector3d ext = p.size_m;
-    std::sort(ext.data(), ext.data() + 3);
-    if (!(ext[1] * ext[2] <= 2500.0)) {
-      char area[64];
-      std::snprintf(area, sizeof area, "%.0f", ext[1] * ext[2]);
-      throw InputError(e.where + ": " + e.name + ": the prop's largest face is " + area +
-                       " m2, and mapped_fraction judges at most 2500 m2 (a 50 x 50 m wall): judge a smaller prop");
-    }
-    if (!ld.def.sensors.depth.enabled || !ld.def.mapping.enabled)
-      throw InputError(e.where + ": " + e.name + ": needs the depth camera and mapping on");
-  }
+  checkMappedFractions(ld.def);
   // The planner's zigzag spacing follows the depth camera's field of view.
   ld.def.planner.camera_hfov_deg = ld.def.sensors.depth.camera.hfov_deg;
   ld.def.planner.camera_vfov_deg = ld.def.sensors.depth.camera.vfov_deg;
