@@ -115,7 +115,6 @@ void checkOverridesUsed(const Loader& ld, const std::string& path) {
   }
 }
 
-// The checks and settings that need the whole scenario, once its file has run.
 // The props mapped_fraction judges: named, boxes, seen by a mapping depth camera, and in
 // all no larger than the witnesses can keep (sim/mapped_fraction.hpp judges a prop's
 // mid-plane every 0.1 m, each sample with where the frames put it): 2,500 m2 of faces,
@@ -149,6 +148,7 @@ void checkMappedFractions(const ScenarioDef& def) {
   }
 }
 
+// The checks and settings that need the whole scenario, once its file has run.
 void completeDef(Loader& ld, const ScriptState& st, const std::string& path) {
   for (const auto& [k, v] : ld.keys.applied) ld.def.parameters.emplace_back(k, v);
   if (!ld.have_drone) throw InputError(path + ": no drone { vehicle = ..., start = {...} } in the scenario");
