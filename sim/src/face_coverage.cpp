@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/tunnel.hpp"
+#include "sim/depth_return.hpp"
 
 namespace adit {
 namespace {
@@ -53,14 +54,7 @@ void FaceCoverage::observe(const Eigen::Isometry3d& T_WC, const autonomy::DepthI
   const Eigen::Isometry3d T_CW = T_WC.inverse();
   for (std::size_t i = 0; i < samples_.size(); ++i) {
     if (seen_[i]) continue;
-    const Eigen::Vector3d p = T_CW * samples_[i];
-    if (p.z() <= 0.05 || p.norm() > max_range_m_) continue;
-    const int u = static_cast<int>(std::floor(d.fx * p.x() / p.z() + d.cx));
-    const int v = static_cast<int>(std::floor(d.fy * p.y() / p.z() + d.cy));
-    if (u < 0 || v < 0 || u >= d.width || v >= d.height) continue;
-    const float z = d.depth_m[static_cast<std::size_t>(v) * d.width + u];
-    // Returned, and by the face itself rather than something in front of it.
-    if (std::isnan(z) || std::abs(z - p.z()) > 0.15) continue;
+    if (!returnedOn(d, T_CW * samples_[i], max_range_m_)) continue;  // by the face, not what is before it
     seen_[i] = 1;
     ++seen_count_;
   }

@@ -1,6 +1,7 @@
 #include "sim/mapped_fraction.hpp"
 
 #include "autonomy/geometry.hpp"
+#include "sim/depth_return.hpp"
 
 #include <octomap/OcTree.h>
 
@@ -10,17 +11,6 @@
 #include <limits>
 
 namespace adit {
-
-namespace {
-// The nearest pixel of the image's grid to u along one axis (k/2 + k i, within the image).
-int nearestOnGrid(int u, int stride, int size) {
-  if (stride <= 1) return u;
-  const int o = stride / 2;
-  const int i = static_cast<int>(std::lround(static_cast<double>(u - o) / stride));
-  const int last = (size - 1 - o) / stride;
-  return o + stride * std::clamp(i, 0, std::max(0, last));
-}
-}  // namespace
 
 PropWitness::PropWitness(const PropDef& p, double resolution_m, double max_range_m)
     : name_(p.name),
@@ -46,14 +36,7 @@ void PropWitness::observe(const Eigen::Isometry3d& T_WC, const Eigen::Isometry3d
   const Eigen::Isometry3d T_CW = T_WC.inverse();
   for (std::size_t i = 0; i < samples_W_.size(); ++i) {
     const Eigen::Vector3d p_C = T_CW * samples_W_[i];
-    if (p_C.z() <= 0.05 || p_C.norm() > max_range_) continue;
-    const double uf = d.fx * p_C.x() / p_C.z() + d.cx, vf = d.fy * p_C.y() / p_C.z() + d.cy;
-    if (!(uf >= 0 && vf >= 0 && uf < d.width && vf < d.height)) continue;
-    const int u = nearestOnGrid(static_cast<int>(uf), d.pixel_stride, d.width);
-    const int v = nearestOnGrid(static_cast<int>(vf), d.pixel_stride, d.height);
-    const float z = d.depth_m[static_cast<std::size_t>(v) * d.width + u];
-    // Returned, and by the prop itself rather than something in front of it.
-    if (std::isnan(z) || std::abs(z - p_C.z()) > 0.15) continue;
+    if (!returnedOn(d, p_C, max_range_)) continue;
     const Eigen::Vector3d p_est = T_WC_est * p_C;
     if (!p_est.allFinite()) continue;  // a diverged estimate places nothing (octomap takes no NaN)
     std::vector<Eigen::Vector3d>& places = placed_W_[i];
